@@ -1,0 +1,509 @@
+//! Cases: the wing plus everything a computation needs (MODEL.md §5).
+//!
+//! A [`Case`] groups the section properties, the springs, the wing geometry, the aerodynamic
+//! model, an optional dimensional reference and the initial condition. Its tables and keys are
+//! those of the TOML case files (`[section]`, `[springs]`, `[wing]`, `[aero]`, `[reference]`,
+//! `[initial]`); `Default` is the `eken-kaya-2015` case, so a file only states what differs.
+
+use crate::aero;
+use crate::error::Error;
+use crate::math::{cos, deg2rad, tan};
+use crate::modes::ModalConstants;
+use core::f64::consts::PI;
+
+/// Bending root β₁ as the paper rounds it: 0.5969π (Eq. 12).
+pub const BENDING_ROOT_PAPER: f64 = 0.5969 * PI;
+/// Exact first root of 1 + cos β cosh β = 0.
+pub const BENDING_ROOT_EXACT: f64 = 1.875_104_068_711_961;
+
+/// Section properties, normal to the elastic axis (MODEL.md §1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct Section {
+    /// Mass ratio μ = m/(π ρ b²).
+    pub mu: f64,
+    /// Elastic axis position a, in semichords aft of mid-chord.
+    pub a: f64,
+    /// Centre of mass x_α, in semichords aft of the elastic axis.
+    pub x_alpha: f64,
+    /// Radius of gyration about the elastic axis, r_α = √(I_α/(m b²)).
+    pub r_alpha: f64,
+    /// Frequency ratio ω̄ = ω_h/ω_α.
+    pub omega_ratio: f64,
+    /// Viscous damping ratio in plunge ζ_ξ (enters as 2ζ).
+    pub zeta_xi: f64,
+    /// Viscous damping ratio in pitch ζ_α (enters as 2ζ).
+    pub zeta_alpha: f64,
+}
+
+/// Restoring forces G_ξ(ξ) = β_ξ ξ + γ_ξ ξ³ and G_α(θ) = β_α θ + γ_α θ³ (Eqs. 16-17).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct Springs {
+    /// Linear plunge stiffness factor β_ξ.
+    pub beta_xi: f64,
+    /// Cubic plunge stiffness γ_ξ (positive hardens).
+    pub gamma_xi: f64,
+    /// Linear pitch stiffness factor β_α.
+    pub beta_alpha: f64,
+    /// Cubic pitch stiffness γ_α (positive hardens).
+    pub gamma_alpha: f64,
+}
+
+/// Spanwise mode shapes of the single-mode Galerkin projection (MODEL.md §2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum ModeShapes {
+    /// First cantilever bending mode and first torsion mode sin(πη/2).
+    Cantilever,
+    /// Two-dimensional typical section: φ_h = φ_α = 1, no spanwise derivatives.
+    Section,
+}
+
+/// Wing geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct Wing {
+    /// Mode shapes.
+    pub modes: ModeShapes,
+    /// Sweep angle Λ of the elastic axis, degrees (positive swept back).
+    pub sweep_deg: f64,
+    /// Span ratio l/b: span along the elastic axis over the normal semichord.
+    pub span_ratio: f64,
+    /// Root β₁ of the bending mode (0.5969π in the paper, 1.8751040687 exact).
+    pub bending_root: f64,
+}
+
+/// Lift-curve slope C_Lα used in the loads (MODEL.md §3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LiftSlope {
+    /// Thin-aerofoil theory, 2π (TOML `"2pi"`).
+    TwoPi,
+    /// Swept Helmbold slope from the section slope and aspect ratio (TOML `"3d"`).
+    ThreeD,
+    /// A given slope per radian.
+    Value(f64),
+}
+
+/// Wagner function coefficients, R. T. Jones: φ(τ) = 1 − ψ₁e^(−ε₁τ) − ψ₂e^(−ε₂τ) (Eq. 6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct Wagner {
+    /// ψ₁.
+    pub psi1: f64,
+    /// ψ₂.
+    pub psi2: f64,
+    /// ε₁.
+    pub eps1: f64,
+    /// ε₂.
+    pub eps2: f64,
+}
+
+/// Aerodynamic model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct Aero {
+    /// The lift slope used in the equations.
+    pub lift_slope: LiftSlope,
+    /// Section lift slope C entering the 3-D correction (2π for thin aerofoils).
+    pub section_lift_slope: f64,
+    /// Unswept aspect ratio AR₀ of the 3-D correction (AR = AR₀ cos²Λ).
+    pub aspect_ratio: f64,
+    /// Wagner function coefficients.
+    pub wagner: Wagner,
+}
+
+/// Dimensional reference for reporting speeds in m/s.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Reference {
+    /// b·ω_α in m/s (V = U* · b ω_α); `None` reports nondimensional speeds only
+    /// (TOML `"none"`).
+    pub b_omega_alpha: Option<f64>,
+}
+
+/// Initial condition: the pitch angle at τ = 0; every other state starts at zero (Eq. 29).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct Initial {
+    /// Initial pitch θ(0) (the tip pitch, φ_α(1) = 1), degrees.
+    pub alpha_deg: f64,
+}
+
+/// A complete case: wing, aerodynamics, reference and initial condition.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct Case {
+    /// Section properties.
+    pub section: Section,
+    /// Springs.
+    pub springs: Springs,
+    /// Wing geometry and modes.
+    pub wing: Wing,
+    /// Aerodynamic model.
+    pub aero: Aero,
+    /// Dimensional reference.
+    pub reference: Reference,
+    /// Initial condition.
+    pub initial: Initial,
+}
+
+/// Names of the built-in cases.
+pub const PRESETS: [&str; 2] = ["eken-kaya-2015", "lee-1997"];
+
+impl Default for Section {
+    /// Paper Table 1.
+    fn default() -> Self {
+        Self { mu: 37.8, a: -0.2, x_alpha: 0.12, r_alpha: 0.526, omega_ratio: 0.136, zeta_xi: 0.0, zeta_alpha: 0.0 }
+    }
+}
+impl Default for Springs {
+    /// Paper Table 1: hardening cubic spring in pitch only.
+    fn default() -> Self {
+        Self { beta_xi: 1.0, gamma_xi: 0.0, beta_alpha: 1.0, gamma_alpha: 3.0 }
+    }
+}
+impl Default for Wing {
+    /// Cantilever modes with the paper's β₁; l/b = 5.6 reproduces Table 2's swept rows.
+    fn default() -> Self {
+        Self { modes: ModeShapes::Cantilever, sweep_deg: 0.0, span_ratio: 5.6, bending_root: BENDING_ROOT_PAPER }
+    }
+}
+impl Default for Wagner {
+    /// R. T. Jones's approximation.
+    fn default() -> Self {
+        Self { psi1: 0.165, psi2: 0.335, eps1: 0.0455, eps2: 0.3 }
+    }
+}
+impl Default for Aero {
+    /// 3-D corrected slope from 2π with AR₀ = 12.4 (reproduces Table 2's 0° row).
+    fn default() -> Self {
+        Self { lift_slope: LiftSlope::ThreeD, section_lift_slope: 2.0 * PI, aspect_ratio: 12.4, wagner: Wagner::default() }
+    }
+}
+impl Default for Initial {
+    fn default() -> Self {
+        Self { alpha_deg: 1.0 }
+    }
+}
+impl Default for Case {
+    /// The `eken-kaya-2015` case.
+    fn default() -> Self {
+        Self::eken_kaya_2015()
+    }
+}
+
+impl Case {
+    /// `eken-kaya-2015`: paper Table 1 at Λ = 0, 3-D lift slope, b ω_α = 28.1587 m/s.
+    pub fn eken_kaya_2015() -> Self {
+        Self {
+            section: Section::default(),
+            springs: Springs::default(),
+            wing: Wing::default(),
+            aero: Aero::default(),
+            reference: Reference { b_omega_alpha: Some(28.1587) },
+            initial: Initial::default(),
+        }
+    }
+
+    /// `lee-1997`: the classic 2-D section of Lee, Gong & Wong (1997) with γ_α = 80.
+    pub fn lee_1997() -> Self {
+        Self {
+            section: Section { mu: 100.0, a: -0.5, x_alpha: 0.25, r_alpha: 0.5, omega_ratio: 0.2, zeta_xi: 0.0, zeta_alpha: 0.0 },
+            springs: Springs { beta_xi: 1.0, gamma_xi: 0.0, beta_alpha: 1.0, gamma_alpha: 80.0 },
+            wing: Wing { modes: ModeShapes::Section, sweep_deg: 0.0, ..Wing::default() },
+            aero: Aero { lift_slope: LiftSlope::TwoPi, ..Aero::default() },
+            reference: Reference { b_omega_alpha: None },
+            initial: Initial::default(),
+        }
+    }
+
+    /// A built-in case by name (see [`PRESETS`]).
+    pub fn preset(name: &str) -> Option<Self> {
+        match name {
+            "eken-kaya-2015" => Some(Self::eken_kaya_2015()),
+            "lee-1997" => Some(Self::lee_1997()),
+            _ => None,
+        }
+    }
+
+    /// Sweep angle Λ in radians.
+    pub fn sweep_rad(&self) -> f64 {
+        deg2rad(self.wing.sweep_deg)
+    }
+
+    /// κ = (b/l) tan Λ, the spanwise-flow parameter of the swept strip (MODEL.md §1).
+    pub fn kappa(&self) -> f64 {
+        tan(self.sweep_rad()) / self.wing.span_ratio
+    }
+
+    /// cos Λ: U_n* = U* cos Λ.
+    pub fn cos_sweep(&self) -> f64 {
+        cos(self.sweep_rad())
+    }
+
+    /// The lift slope C_Lα used in the equations, per radian.
+    pub fn lift_slope_value(&self) -> f64 {
+        match self.aero.lift_slope {
+            LiftSlope::TwoPi => 2.0 * PI,
+            LiftSlope::ThreeD => {
+                aero::lift_slope_3d(self.aero.section_lift_slope, self.sweep_rad(), self.aero.aspect_ratio)
+            }
+            LiftSlope::Value(c) => c,
+        }
+    }
+
+    /// Initial pitch θ(0) in radians.
+    pub fn initial_pitch(&self) -> f64 {
+        deg2rad(self.initial.alpha_deg)
+    }
+
+    /// Checks every field against its physical range; the error names the field.
+    pub fn validate(&self) -> Result<(), Error> {
+        let s = &self.section;
+        positive("section.mu", s.mu)?;
+        within("section.a", s.a, -1.0, 1.0, "must be within the chord, -1 <= a <= 1")?;
+        within("section.x_alpha", s.x_alpha, -2.0, 2.0, "must be finite with |x_alpha| <= 2 semichords")?;
+        positive("section.r_alpha", s.r_alpha)?;
+        positive("section.omega_ratio", s.omega_ratio)?;
+        non_negative("section.zeta_xi", s.zeta_xi)?;
+        non_negative("section.zeta_alpha", s.zeta_alpha)?;
+        let k = &self.springs;
+        positive("springs.beta_xi", k.beta_xi)?;
+        finite("springs.gamma_xi", k.gamma_xi)?;
+        positive("springs.beta_alpha", k.beta_alpha)?;
+        finite("springs.gamma_alpha", k.gamma_alpha)?;
+        let w = &self.wing;
+        if !(w.sweep_deg.is_finite() && w.sweep_deg.abs() < 90.0) {
+            return Err(invalid("wing.sweep_deg", w.sweep_deg, "must be finite with |sweep_deg| < 90"));
+        }
+        positive("wing.span_ratio", w.span_ratio)?;
+        positive("wing.bending_root", w.bending_root)?;
+        let a = &self.aero;
+        if let LiftSlope::Value(c) = a.lift_slope {
+            positive("aero.lift_slope", c)?;
+        }
+        positive("aero.section_lift_slope", a.section_lift_slope)?;
+        positive("aero.aspect_ratio", a.aspect_ratio)?;
+        let wg = &a.wagner;
+        within("aero.wagner.psi1", wg.psi1, 0.0, 1.0, "must be within 0 <= psi1 <= 1")?;
+        within("aero.wagner.psi2", wg.psi2, 0.0, 1.0, "must be within 0 <= psi2 <= 1")?;
+        if wg.psi1 + wg.psi2 >= 1.0 {
+            return Err(invalid("aero.wagner.psi2", wg.psi2, "psi1 + psi2 must be < 1 (phi(0) > 0)"));
+        }
+        positive("aero.wagner.eps1", wg.eps1)?;
+        positive("aero.wagner.eps2", wg.eps2)?;
+        if wg.eps1 == wg.eps2 {
+            return Err(invalid("aero.wagner.eps2", wg.eps2, "must differ from eps1"));
+        }
+        if let Some(v) = self.reference.b_omega_alpha {
+            positive("reference.b_omega_alpha", v)?;
+        }
+        if !(self.initial.alpha_deg.is_finite() && self.initial.alpha_deg.abs() < 90.0) {
+            return Err(invalid("initial.alpha_deg", self.initial.alpha_deg, "must be finite with |alpha_deg| < 90"));
+        }
+        self.check_mass_matrix(&ModalConstants::new(self))
+    }
+
+    /// The symmetric structural mass matrix [[c3, c5 x_α], [c5 x_α, c4 r_α²]] (per m b² l) and
+    /// its aerodynamically augmented form must be positive definite.
+    pub(crate) fn check_mass_matrix(&self, c: &ModalConstants) -> Result<(), Error> {
+        let s = &self.section;
+        let structural = c.c3 * c.c4 * s.r_alpha * s.r_alpha - c.c5 * c.c5 * s.x_alpha * s.x_alpha;
+        if !(c.c3 > 0.0 && structural > 0.0) {
+            return Err(Error::MassMatrixNotPositiveDefinite { determinant: structural });
+        }
+        let nh = self.lift_slope_value() / (2.0 * PI * s.mu);
+        let m11 = c.c3 * (1.0 + nh);
+        let m12 = c.c5 * (s.x_alpha - nh * s.a);
+        let m22 = c.c4 * (s.r_alpha * s.r_alpha + nh * (0.125 + s.a * s.a));
+        let total = m11 * m22 - m12 * m12;
+        if !(total > 0.0) {
+            return Err(Error::MassMatrixNotPositiveDefinite { determinant: total });
+        }
+        Ok(())
+    }
+
+    /// Dimensional speed in m/s for a free-stream U*, when the case has a reference.
+    pub fn velocity_m_s(&self, speed: f64) -> Option<f64> {
+        self.reference.b_omega_alpha.map(|r| speed * r)
+    }
+}
+
+fn invalid(field: &'static str, value: f64, allowed: &'static str) -> Error {
+    Error::InvalidField { field, value, allowed }
+}
+fn finite(field: &'static str, v: f64) -> Result<(), Error> {
+    if v.is_finite() { Ok(()) } else { Err(invalid(field, v, "must be a finite number")) }
+}
+fn positive(field: &'static str, v: f64) -> Result<(), Error> {
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(field, v, "must be a finite number > 0")) }
+}
+fn non_negative(field: &'static str, v: f64) -> Result<(), Error> {
+    if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(invalid(field, v, "must be a finite number >= 0")) }
+}
+fn within(field: &'static str, v: f64, lo: f64, hi: f64, allowed: &'static str) -> Result<(), Error> {
+    if v.is_finite() && v >= lo && v <= hi { Ok(()) } else { Err(invalid(field, v, allowed)) }
+}
+
+impl core::str::FromStr for LiftSlope {
+    type Err = Error;
+    /// `2pi`, `3d` or a positive number per radian.
+    fn from_str(s: &str) -> Result<Self, Error> {
+        match s.trim() {
+            "2pi" => Ok(Self::TwoPi),
+            "3d" => Ok(Self::ThreeD),
+            t => match t.parse::<f64>() {
+                Ok(v) if v.is_finite() && v > 0.0 => Ok(Self::Value(v)),
+                Ok(v) => Err(invalid("aero.lift_slope", v, "must be 2pi, 3d or a finite number > 0")),
+                Err(_) => Err(invalid("aero.lift_slope", f64::NAN, "must be 2pi, 3d or a finite number > 0")),
+            },
+        }
+    }
+}
+
+impl core::fmt::Display for LiftSlope {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::TwoPi => f.write_str("2pi"),
+            Self::ThreeD => f.write_str("3d"),
+            Self::Value(v) => write!(f, "{v}"),
+        }
+    }
+}
+
+impl core::fmt::Display for ModeShapes {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            Self::Cantilever => "cantilever",
+            Self::Section => "section",
+        })
+    }
+}
+
+#[cfg(feature = "serde")]
+mod serde_impls {
+    //! `lift_slope` is `"2pi"`, `"3d"` or a number; `b_omega_alpha` a number or `"none"`.
+    use super::{LiftSlope, Reference};
+    use core::fmt;
+    use serde::de::{self, Deserializer, MapAccess, Visitor};
+    use serde::ser::{SerializeStruct, Serializer};
+    use serde::{Deserialize, Serialize};
+
+    impl Serialize for LiftSlope {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            match self {
+                LiftSlope::TwoPi => s.serialize_str("2pi"),
+                LiftSlope::ThreeD => s.serialize_str("3d"),
+                LiftSlope::Value(v) => s.serialize_f64(*v),
+            }
+        }
+    }
+
+    struct LiftSlopeVisitor;
+    impl Visitor<'_> for LiftSlopeVisitor {
+        type Value = LiftSlope;
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("\"2pi\", \"3d\" or a number")
+        }
+        fn visit_str<E: de::Error>(self, v: &str) -> Result<LiftSlope, E> {
+            match v {
+                "2pi" => Ok(LiftSlope::TwoPi),
+                "3d" => Ok(LiftSlope::ThreeD),
+                _ => Err(E::invalid_value(de::Unexpected::Str(v), &self)),
+            }
+        }
+        fn visit_f64<E: de::Error>(self, v: f64) -> Result<LiftSlope, E> {
+            Ok(LiftSlope::Value(v))
+        }
+        fn visit_i64<E: de::Error>(self, v: i64) -> Result<LiftSlope, E> {
+            Ok(LiftSlope::Value(v as f64))
+        }
+        fn visit_u64<E: de::Error>(self, v: u64) -> Result<LiftSlope, E> {
+            Ok(LiftSlope::Value(v as f64))
+        }
+    }
+    impl<'de> Deserialize<'de> for LiftSlope {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            d.deserialize_any(LiftSlopeVisitor)
+        }
+    }
+
+    /// Either a number or the word "none".
+    struct OptionalSpeed(Option<f64>);
+    struct OptionalSpeedVisitor;
+    impl Visitor<'_> for OptionalSpeedVisitor {
+        type Value = OptionalSpeed;
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("a speed in m/s or \"none\"")
+        }
+        fn visit_str<E: de::Error>(self, v: &str) -> Result<OptionalSpeed, E> {
+            if v == "none" { Ok(OptionalSpeed(None)) } else { Err(E::invalid_value(de::Unexpected::Str(v), &self)) }
+        }
+        fn visit_f64<E: de::Error>(self, v: f64) -> Result<OptionalSpeed, E> {
+            Ok(OptionalSpeed(Some(v)))
+        }
+        fn visit_i64<E: de::Error>(self, v: i64) -> Result<OptionalSpeed, E> {
+            Ok(OptionalSpeed(Some(v as f64)))
+        }
+        fn visit_u64<E: de::Error>(self, v: u64) -> Result<OptionalSpeed, E> {
+            Ok(OptionalSpeed(Some(v as f64)))
+        }
+    }
+    impl<'de> Deserialize<'de> for OptionalSpeed {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            d.deserialize_any(OptionalSpeedVisitor)
+        }
+    }
+
+    impl Serialize for Reference {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            let mut st = s.serialize_struct("Reference", 1)?;
+            match self.b_omega_alpha {
+                Some(v) => st.serialize_field("b_omega_alpha", &v)?,
+                None => st.serialize_field("b_omega_alpha", "none")?,
+            }
+            st.end()
+        }
+    }
+
+    #[derive(Deserialize)]
+    #[serde(field_identifier, rename_all = "snake_case")]
+    enum Field {
+        BOmegaAlpha,
+    }
+
+    struct ReferenceVisitor;
+    impl<'de> Visitor<'de> for ReferenceVisitor {
+        type Value = Reference;
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("a [reference] table with b_omega_alpha")
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Reference, A::Error> {
+            let mut out = Reference::default_for_files();
+            while let Some(Field::BOmegaAlpha) = map.next_key::<Field>()? {
+                out.b_omega_alpha = map.next_value::<OptionalSpeed>()?.0;
+            }
+            Ok(out)
+        }
+    }
+    impl<'de> Deserialize<'de> for Reference {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            d.deserialize_struct("Reference", &["b_omega_alpha"], ReferenceVisitor)
+        }
+    }
+
+    impl Reference {
+        /// The `eken-kaya-2015` reference, which omitted keys take.
+        fn default_for_files() -> Self {
+            super::Case::eken_kaya_2015().reference
+        }
+    }
+}

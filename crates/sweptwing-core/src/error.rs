@@ -1,0 +1,53 @@
+//! The core's error type: every failure says what went wrong and where.
+
+/// Errors of the core. Input errors name the offending field (as its TOML key, e.g.
+/// `section.mu`) and the allowed range; computation errors say how far they got.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A case field is outside its physical range.
+    #[error("{field} = {value}: {allowed}")]
+    InvalidField {
+        /// TOML key of the field, `table.key`.
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// The structural (or aero-augmented) mass matrix is not positive definite.
+    #[error(
+        "mass matrix is not positive definite (determinant {determinant:.6e}): the wing needs \
+         r_alpha^2 c3 c4 > x_alpha^2 c5^2, i.e. a positive moment of inertia about the centre of mass"
+    )]
+    MassMatrixNotPositiveDefinite {
+        /// Determinant of the symmetric 2×2 mass matrix.
+        determinant: f64,
+    },
+    /// A run-time argument (not a case field) is outside its range.
+    #[error("{name} = {value}: {allowed}")]
+    InvalidArgument {
+        /// Name of the argument as users spell it (`speed`, `dt`, ...).
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// An eigenvalue computation did not converge.
+    #[error("eigenvalue solver did not converge at U_n* = {speed_normal}")]
+    EigenFailed {
+        /// Normal speed at which it failed.
+        speed_normal: f64,
+    },
+    /// An iterative solve stopped without meeting its tolerance.
+    #[error("{what} did not converge after {iterations} iterations (residual {residual:.3e})")]
+    NoConvergence {
+        /// What was being solved.
+        what: &'static str,
+        /// Iterations spent.
+        iterations: usize,
+        /// The residual reached.
+        residual: f64,
+    },
+}

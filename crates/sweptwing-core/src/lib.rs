@@ -1,0 +1,48 @@
+//! # sweptwing-core
+//!
+//! The no-alloc numerical core of **sweptwing**: the two-degree-of-freedom (plunge ξ, pitch α)
+//! swept cantilever wing of Eken & Kaya (2015) with strip theory normal to the elastic axis,
+//! single-mode Galerkin projection, Wagner unsteady aerodynamics (R. T. Jones approximation,
+//! four lag states) and cubic springs.
+//!
+//! The equations follow the project's model spec (`MODEL.md`): section numbers below (§) refer
+//! to it, equation numbers (Eq.) to the paper.
+//!
+//! Module map, one piece of physics each:
+//! - [`case`]: the wing and everything a computation needs, with validation;
+//! - [`modes`]: cantilever mode shapes and the modal constants c1..c13 (§2);
+//! - [`aero`]: the Wagner function and the 3-D lift slope (§3);
+//! - [`model`]: the coefficients A1..A12, B1..B12, the 8-state right-hand side and the
+//!   linear matrix J(U_n*) (§4);
+//! - [`integrate`]: fixed-step RK4 on the 8-state system;
+//! - [`flutter`]: linear flutter and divergence, root tracking for V-g data;
+//! - [`paper`]: the published numbers we compare against.
+//!
+//! Without the default `std` feature the crate is `#![no_std]` and does not link `alloc`:
+//! every hot path works on fixed-size arrays. The `std` feature adds the layers that need the
+//! heap or threads: TOML case files, tables of results and parallel sweeps.
+#![cfg_attr(not(feature = "std"), no_std)]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod aero;
+pub mod case;
+mod error;
+pub mod flutter;
+pub mod integrate;
+mod math;
+pub mod model;
+pub mod modes;
+pub mod paper;
+#[cfg(feature = "std")]
+pub mod io;
+#[cfg(feature = "std")]
+pub mod sweep;
+
+pub use case::{Aero, Case, Initial, LiftSlope, ModeShapes, Reference, Section, Springs, Wagner, Wing};
+pub use error::Error;
+pub use flutter::{Flutter, FlutterKind, FlutterOptions};
+pub use model::{Coefficients, Model, State};
+
+/// Result type of the core.
+pub type Result<T> = core::result::Result<T, Error>;
