@@ -1,0 +1,144 @@
+//! The equation coefficients and modal constants of sweptwing-core against the symbolic
+//! derivation `tools/derive_coefficients.py`.
+//!
+//! The fixture `data/coefficients.json` holds eight random parameter sets (both mode shapes,
+//! swept forward and back, damped, varied Wagner coefficients) with c1..c13 and A1..A12, B1..B12
+//! evaluated at 30 digits from expressions derived from the energies and strip-theory loads.
+//! Regenerate it with `python3 tools/derive_coefficients.py --fixture tests/data/coefficients.json`
+//! and check it is current with `--check`.
+
+use serde::Deserialize;
+use sweptwing_core::model::Coefficients;
+use sweptwing_core::modes::ModalConstants;
+use sweptwing_core::{Case, LiftSlope, ModeShapes};
+
+const FIXTURE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/coefficients.json");
+
+/// Relative tolerance, absolute for values below 1.
+const TOLERANCE: f64 = 1e-12;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Fixture {
+    generator: String,
+    cases: Vec<Entry>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Entry {
+    inputs: Inputs,
+    modal: [f64; 13],
+    a: [f64; 11],
+    a12: [f64; 2],
+    b: [f64; 11],
+    b12: [f64; 2],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Inputs {
+    mu: f64,
+    a: f64,
+    x_alpha: f64,
+    r_alpha: f64,
+    omega_ratio: f64,
+    zeta_xi: f64,
+    zeta_alpha: f64,
+    modes: String,
+    bending_root: f64,
+    sweep_deg: f64,
+    span_ratio: f64,
+    lift_slope: f64,
+    psi1: f64,
+    psi2: f64,
+    eps1: f64,
+    eps2: f64,
+    speed_normal: f64,
+}
+
+impl Inputs {
+    fn case(&self) -> Case {
+        let mut case = Case::default();
+        let s = &mut case.section;
+        s.mu = self.mu;
+        s.a = self.a;
+        s.x_alpha = self.x_alpha;
+        s.r_alpha = self.r_alpha;
+        s.omega_ratio = self.omega_ratio;
+        s.zeta_xi = self.zeta_xi;
+        s.zeta_alpha = self.zeta_alpha;
+        let w = &mut case.wing;
+        w.modes = match self.modes.as_str() {
+            "cantilever" => ModeShapes::Cantilever,
+            "section" => ModeShapes::Section,
+            other => panic!("unknown modes {other:?} in the fixture"),
+        };
+        w.sweep_deg = self.sweep_deg;
+        w.span_ratio = self.span_ratio;
+        w.bending_root = self.bending_root;
+        case.aero.lift_slope = LiftSlope::Value(self.lift_slope);
+        let g = &mut case.aero.wagner;
+        g.psi1 = self.psi1;
+        g.psi2 = self.psi2;
+        g.eps1 = self.eps1;
+        g.eps2 = self.eps2;
+        case
+    }
+}
+
+fn fixture() -> Fixture {
+    let text = std::fs::read_to_string(FIXTURE).unwrap_or_else(|e| panic!("{FIXTURE}: {e}"));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{FIXTURE}: {e}"))
+}
+
+/// Asserts `got[i]` ≈ `want[i]` for every i; `label(i)` names the quantity in the message.
+fn assert_close(case: usize, label: impl Fn(usize) -> String, got: &[f64], want: &[f64]) {
+    assert_eq!(got.len(), want.len());
+    for (i, (&g, &w)) in got.iter().zip(want).enumerate() {
+        let allowed = TOLERANCE * w.abs().max(1.0);
+        assert!(
+            (g - w).abs() <= allowed,
+            "case {case}: {}: Rust {g:e}, derivation {w:e} (difference {:e}, allowed {allowed:e})",
+            label(i),
+            g - w
+        );
+    }
+}
+
+#[test]
+fn fixture_covers_the_parameter_space() {
+    let f = fixture();
+    assert_eq!(f.generator, "tools/derive_coefficients.py");
+    assert_eq!(f.cases.len(), 8);
+    let inputs: Vec<&Inputs> = f.cases.iter().map(|e| &e.inputs).collect();
+    assert!(inputs.iter().any(|i| i.modes == "cantilever") && inputs.iter().any(|i| i.modes == "section"));
+    assert!(inputs.iter().any(|i| i.sweep_deg < 0.0) && inputs.iter().any(|i| i.sweep_deg > 0.0));
+    for i in &inputs {
+        assert!(i.a != -0.5 && i.zeta_xi > 0.0 && i.zeta_alpha > 0.0);
+        assert!(i.r_alpha * i.r_alpha > i.x_alpha * i.x_alpha);
+        assert!(i.case().validate().is_ok());
+    }
+}
+
+#[test]
+fn modal_constants_match_the_derivation() {
+    for (n, entry) in fixture().cases.iter().enumerate() {
+        let modal = ModalConstants::new(&entry.inputs.case()).to_array();
+        assert_close(n, |i| format!("c{}", i + 1), &modal, &entry.modal);
+    }
+}
+
+#[test]
+fn coefficients_match_the_derivation() {
+    for (n, entry) in fixture().cases.iter().enumerate() {
+        let case = entry.inputs.case();
+        let modal = ModalConstants::new(&case);
+        let co = Coefficients::new(&case, &modal, entry.inputs.lift_slope, entry.inputs.speed_normal);
+        let forcing = |letter: char| move |i: usize| format!("{letter}12{}", ["xi", "theta"][i]);
+        assert_close(n, |i| format!("A{}", i + 1), &co.a, &entry.a);
+        assert_close(n, forcing('A'), &co.a12, &entry.a12);
+        assert_close(n, |i| format!("B{}", i + 1), &co.b, &entry.b);
+        assert_close(n, forcing('B'), &co.b12, &entry.b12);
+    }
+}

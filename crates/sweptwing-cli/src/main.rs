@@ -1,1 +1,168 @@
-fn main() {}
+//! `sweptwing`: flutter boundaries and limit-cycle oscillations of swept wings.
+//!
+//! Exit codes: 0 success; 2 bad input (one line on stderr naming the file, key or option);
+//! 1 a computation that could not finish, with the reason.
+
+mod commands;
+mod output;
+
+use clap::{Args, Parser, Subcommand};
+use output::Format;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "sweptwing",
+    version,
+    about = "Flutter boundaries and limit-cycle oscillations of swept wings (Eken & Kaya 2015 and beyond)",
+    propagate_version = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// The case and the overrides every computing command takes.
+#[derive(Args, Clone)]
+pub struct CaseArgs {
+    /// Built-in case name (see `sweptwing cases`) or a TOML case file.
+    #[arg(long, default_value = "eken-kaya-2015", value_name = "NAME|FILE")]
+    pub case: String,
+    /// Lift slope: `2pi`, `3d` or a number per radian (overrides the case).
+    #[arg(long, value_name = "2pi|3d|NUM")]
+    pub lift_slope: Option<String>,
+}
+
+/// The sweep-angle override of single-sweep commands.
+#[derive(Args, Clone)]
+pub struct SweepArg {
+    /// Sweep angle of the elastic axis in degrees (overrides the case).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub sweep_deg: Option<f64>,
+}
+
+/// Where and how results are written.
+#[derive(Args, Clone)]
+pub struct OutArgs {
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Write to FILE instead of stdout (`-` is stdout).
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<String>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the built-in cases.
+    Cases(OutArgs),
+    /// Work with one case.
+    #[command(subcommand)]
+    Case(CaseCommand),
+    /// Linear flutter (or divergence) speed and frequency.
+    Flutter {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        sweep: SweepArg,
+        #[command(flatten)]
+        out: OutArgs,
+        /// Search limit in free-stream speed U* = U/(b ω_α).
+        #[arg(long, default_value_t = 100.0)]
+        max_speed: f64,
+    },
+    /// Flutter speed against sweep angle for both lift slopes (paper Fig. 2).
+    FlutterSweep {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        out: OutArgs,
+        /// Sweep angles in degrees: A:B:STEP (inclusive), a list A,B,C, or one value.
+        #[arg(long, default_value = "0:60:1", value_name = "A:B:STEP", allow_hyphen_values = true)]
+        sweep_deg: String,
+        /// Print the paper's Table 2 beside ours, with the differences in percent.
+        #[arg(long)]
+        table2: bool,
+    },
+    /// Damping and frequency of every root against speed (V-g / V-f data).
+    Vg {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        sweep: SweepArg,
+        #[command(flatten)]
+        out: OutArgs,
+        /// Free-stream speeds U* as A:B:N (N points from A to B).
+        #[arg(long, default_value = "0.5:8:76", value_name = "A:B:N")]
+        speeds: String,
+    },
+}
+
+#[derive(Subcommand)]
+enum CaseCommand {
+    /// Print a case as complete TOML (every key).
+    Show {
+        /// Built-in case name or TOML file.
+        name: String,
+        /// Write to FILE instead of stdout.
+        #[arg(long, short, value_name = "FILE")]
+        output: Option<String>,
+    },
+}
+
+/// A failure with its exit code: 2 for bad input, 1 for a computation that could not finish.
+#[derive(Debug)]
+pub struct CliError {
+    pub code: u8,
+    pub message: String,
+}
+
+impl CliError {
+    pub fn input(message: impl Into<String>) -> Self {
+        Self { code: 2, message: message.into() }
+    }
+    pub fn compute(message: impl Into<String>) -> Self {
+        Self { code: 1, message: message.into() }
+    }
+}
+
+impl From<sweptwing_core::Error> for CliError {
+    fn from(e: sweptwing_core::Error) -> Self {
+        use sweptwing_core::Error as E;
+        match e {
+            E::InvalidField { .. } | E::InvalidArgument { .. } | E::MassMatrixNotPositiveDefinite { .. } => {
+                Self::input(e.to_string())
+            }
+            _ => Self::compute(e.to_string()),
+        }
+    }
+}
+
+impl From<sweptwing_core::io::CaseError> for CliError {
+    fn from(e: sweptwing_core::io::CaseError) -> Self {
+        Self::input(e.to_string())
+    }
+}
+
+fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Cases(out) => commands::cases(&out),
+        Command::Case(CaseCommand::Show { name, output }) => commands::case_show(&name, output.as_deref()),
+        Command::Flutter { case, sweep, out, max_speed } => commands::flutter(&case, &sweep, &out, max_speed),
+        Command::FlutterSweep { case, out, sweep_deg, table2 } => {
+            commands::flutter_sweep(&case, &out, &sweep_deg, table2)
+        }
+        Command::Vg { case, sweep, out, speeds } => commands::vg(&case, &sweep, &out, &speeds),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", e.message.replace('\n', " "));
+            ExitCode::from(e.code)
+        }
+    }
+}

@@ -185,7 +185,12 @@ impl Default for Wagner {
 impl Default for Aero {
     /// 3-D corrected slope from 2π with AR₀ = 12.4 (reproduces Table 2's 0° row).
     fn default() -> Self {
-        Self { lift_slope: LiftSlope::ThreeD, section_lift_slope: 2.0 * PI, aspect_ratio: 12.4, wagner: Wagner::default() }
+        Self {
+            lift_slope: LiftSlope::ThreeD,
+            section_lift_slope: 2.0 * PI,
+            aspect_ratio: 12.4,
+            wagner: Wagner::default(),
+        }
     }
 }
 impl Default for Initial {
@@ -216,7 +221,15 @@ impl Case {
     /// `lee-1997`: the classic 2-D section of Lee, Gong & Wong (1997) with γ_α = 80.
     pub fn lee_1997() -> Self {
         Self {
-            section: Section { mu: 100.0, a: -0.5, x_alpha: 0.25, r_alpha: 0.5, omega_ratio: 0.2, zeta_xi: 0.0, zeta_alpha: 0.0 },
+            section: Section {
+                mu: 100.0,
+                a: -0.5,
+                x_alpha: 0.25,
+                r_alpha: 0.5,
+                omega_ratio: 0.2,
+                zeta_xi: 0.0,
+                zeta_alpha: 0.0,
+            },
             springs: Springs { beta_xi: 1.0, gamma_xi: 0.0, beta_alpha: 1.0, gamma_alpha: 80.0 },
             wing: Wing { modes: ModeShapes::Section, sweep_deg: 0.0, ..Wing::default() },
             aero: Aero { lift_slope: LiftSlope::TwoPi, ..Aero::default() },
@@ -317,7 +330,7 @@ impl Case {
     pub(crate) fn check_mass_matrix(&self, c: &ModalConstants) -> Result<(), Error> {
         let s = &self.section;
         let structural = c.c3 * c.c4 * s.r_alpha * s.r_alpha - c.c5 * c.c5 * s.x_alpha * s.x_alpha;
-        if !(c.c3 > 0.0 && structural > 0.0) {
+        if c.c3 <= 0.0 || structural.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
             return Err(Error::MassMatrixNotPositiveDefinite { determinant: structural });
         }
         let nh = self.lift_slope_value() / (2.0 * PI * s.mu);
@@ -325,7 +338,7 @@ impl Case {
         let m12 = c.c5 * (s.x_alpha - nh * s.a);
         let m22 = c.c4 * (s.r_alpha * s.r_alpha + nh * (0.125 + s.a * s.a));
         let total = m11 * m22 - m12 * m12;
-        if !(total > 0.0) {
+        if total.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
             return Err(Error::MassMatrixNotPositiveDefinite { determinant: total });
         }
         Ok(())

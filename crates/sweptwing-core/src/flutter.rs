@@ -8,10 +8,10 @@
 //! critical eigenvalue, to `rel_tol` in speed. The critical eigenvalue is polished by Newton's
 //! method on det D(λ) = 0 (see [`Model::dynamic_matrix`]), which also gives the eigenvector.
 
+use crate::Case;
 use crate::error::Error;
 use crate::math::{abs, brent, sqrt};
 use crate::model::{Aeroelastic, Model};
-use crate::Case;
 use nalgebra::Schur;
 use num_complex::Complex64;
 
@@ -80,8 +80,8 @@ pub struct Flutter {
 /// The eight eigenvalues of J at a model's speed, per unit τ.
 pub fn eigenvalues(model: &Model) -> Result<[Complex64; 8], Error> {
     let j = model.linear_matrix();
-    let schur = Schur::try_new(j, f64::EPSILON, 10_000)
-        .ok_or(Error::EigenFailed { speed_normal: model.speed_normal() })?;
+    let schur =
+        Schur::try_new(j, f64::EPSILON, 10_000).ok_or(Error::EigenFailed { speed_normal: model.speed_normal() })?;
     let ev = schur.complex_eigenvalues();
     let mut out = [Complex64::new(0.0, 0.0); 8];
     for (o, e) in out.iter_mut().zip(ev.iter()) {
@@ -195,15 +195,15 @@ pub fn flutter_of(sys: &Aeroelastic, options: &FlutterOptions) -> Result<Flutter
             bracket = Some((u0, g0, u1, g1));
             break;
         }
-        if let Some((um, gm)) = prev {
-            if g0 > gm && g0 >= g1 {
-                if let Some((up, gp)) = golden_max(&growth, um, u1)? {
-                    if gp >= 0.0 {
-                        let gl = growth(um)?;
-                        bracket = Some((um, gl, up, gp));
-                        break;
-                    }
-                }
+        // A local maximum of the growth rate below zero: look closer for a hump mode.
+        if let Some((um, gm)) = prev
+            && g0 > gm
+            && g0 >= g1
+        {
+            let (up, gp) = golden_max(&growth, um, u1)?;
+            if gp >= 0.0 {
+                bracket = Some((um, gm, up, gp));
+                break;
             }
         }
         prev = Some((u0, g0));
@@ -240,7 +240,7 @@ fn result(sys: &Aeroelastic, model: &Model, kind: FlutterKind, lam: Complex64) -
 }
 
 /// Golden-section search for the maximum of `f` on [a, b]; returns (x, f(x)).
-fn golden_max(f: &impl Fn(f64) -> Result<f64, Error>, mut a: f64, mut b: f64) -> Result<Option<(f64, f64)>, Error> {
+fn golden_max(f: &impl Fn(f64) -> Result<f64, Error>, mut a: f64, mut b: f64) -> Result<(f64, f64), Error> {
     let r = 0.5 * (sqrt(5.0) - 1.0);
     let mut c = b - r * (b - a);
     let mut d = a + r * (b - a);
@@ -260,16 +260,16 @@ fn golden_max(f: &impl Fn(f64) -> Result<f64, Error>, mut a: f64, mut b: f64) ->
             fd = f(d)?;
         }
         if fc >= 0.0 {
-            return Ok(Some((c, fc)));
+            return Ok((c, fc));
         }
         if fd >= 0.0 {
-            return Ok(Some((d, fd)));
+            return Ok((d, fd));
         }
         if b - a < 1e-10 * b {
             break;
         }
     }
-    Ok(Some(if fc > fd { (c, fc) } else { (d, fd) }))
+    Ok(if fc > fd { (c, fc) } else { (d, fd) })
 }
 
 /// One tracked root of the V-g / V-f analysis at one speed.

@@ -30,12 +30,12 @@ pub mod case;
 mod error;
 pub mod flutter;
 pub mod integrate;
+#[cfg(feature = "std")]
+pub mod io;
 mod math;
 pub mod model;
 pub mod modes;
 pub mod paper;
-#[cfg(feature = "std")]
-pub mod io;
 #[cfg(feature = "std")]
 pub mod sweep;
 

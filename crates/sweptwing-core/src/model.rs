@@ -144,7 +144,11 @@ impl Aeroelastic {
     /// The model at normal speed U_n* (> 0).
     pub fn at_speed_normal(&self, speed_normal: f64) -> Result<Model, Error> {
         if !(speed_normal.is_finite() && speed_normal > 0.0) {
-            return Err(Error::InvalidArgument { name: "speed", value: speed_normal, allowed: "must be a finite number > 0" });
+            return Err(Error::InvalidArgument {
+                name: "speed",
+                value: speed_normal,
+                allowed: "must be a finite number > 0",
+            });
         }
         Ok(Model::from_coefficients(
             &self.case,

@@ -29,8 +29,7 @@ pub fn flutter_sweep(
     slopes: &[LiftSlope],
     options: &FlutterOptions,
 ) -> Result<Vec<FlutterSweepRow>, Error> {
-    let points: Vec<(f64, LiftSlope)> =
-        sweeps_deg.iter().flat_map(|&s| slopes.iter().map(move |&l| (s, l))).collect();
+    let points: Vec<(f64, LiftSlope)> = sweeps_deg.iter().flat_map(|&s| slopes.iter().map(move |&l| (s, l))).collect();
     points
         .par_iter()
         .map(|&(sweep_deg, lift_slope)| {
@@ -68,10 +67,6 @@ pub fn table2(case: &Case, options: &FlutterOptions) -> Result<Vec<Table2Compari
     Ok(TABLE2
         .iter()
         .zip(rows.chunks(2))
-        .map(|(paper, pair)| Table2Comparison {
-            paper: *paper,
-            two_pi: pair[0].flutter,
-            three_d: pair[1].flutter,
-        })
+        .map(|(paper, pair)| Table2Comparison { paper: *paper, two_pi: pair[0].flutter, three_d: pair[1].flutter })
         .collect())
 }

@@ -1,0 +1,145 @@
+//! The command line as users meet it: outputs, exit codes and one-line errors.
+
+use std::process::{Command, Output};
+
+fn sweptwing(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sweptwing")).args(args).output().expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+/// Exit code 2 and exactly one line on stderr that contains `needle`, no panic or backtrace.
+fn assert_bad_input(args: &[&str], needle: &str) {
+    let o = sweptwing(args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: {err}");
+    assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE"), "{err}");
+}
+
+#[test]
+fn cases_lists_the_presets() {
+    let o = sweptwing(&["cases"]);
+    assert!(o.status.success());
+    let s = stdout(&o);
+    assert!(s.contains("eken-kaya-2015") && s.contains("lee-1997"));
+}
+
+#[test]
+fn case_show_prints_complete_toml_that_reads_back() {
+    let o = sweptwing(&["case", "show", "lee-1997"]);
+    assert!(o.status.success());
+    let toml = stdout(&o);
+    for key in [
+        "[section]",
+        "mu = 100.0",
+        "[springs]",
+        "gamma_alpha = 80.0",
+        "[wing]",
+        "modes = \"section\"",
+        "[aero]",
+        "lift_slope = \"2pi\"",
+        "[aero.wagner]",
+        "[reference]",
+        "[initial]",
+    ] {
+        assert!(toml.contains(key), "missing {key}:\n{toml}");
+    }
+    let dir = std::env::temp_dir().join(format!("sweptwing-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("lee.toml");
+    std::fs::write(&path, &toml).unwrap();
+    let o = sweptwing(&["flutter", "--case", path.to_str().unwrap(), "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!((v["speed"].as_f64().unwrap() - 6.285092).abs() < 2e-6);
+}
+
+#[test]
+fn flutter_json_has_the_documented_keys() {
+    let o = sweptwing(&[
+        "flutter",
+        "--case",
+        "eken-kaya-2015",
+        "--sweep-deg",
+        "30",
+        "--lift-slope",
+        "2pi",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for key in ["speed", "speed_normal", "frequency_ratio", "kind", "velocity_m_s"] {
+        assert!(v.get(key).is_some(), "missing {key} in {v}");
+    }
+    assert_eq!(v["kind"], "flutter");
+    let (u, un) = (v["speed"].as_f64().unwrap(), v["speed_normal"].as_f64().unwrap());
+    assert!((un - u * 30f64.to_radians().cos()).abs() < 1e-12);
+    assert!((v["velocity_m_s"].as_f64().unwrap() - 96.02).abs() < 0.01);
+    // No reference: velocity is null.
+    let o = sweptwing(&["flutter", "--case", "lee-1997", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v["velocity_m_s"].is_null());
+}
+
+#[test]
+fn flutter_sweep_gives_both_lift_slopes_per_angle() {
+    let o = sweptwing(&["flutter-sweep", "--sweep-deg", "0:60:15", "--format", "csv"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    let lines: Vec<&str> = s.lines().collect();
+    assert!(lines[0].starts_with("sweep_deg,lift_slope,"));
+    assert_eq!(lines.len(), 1 + 5 * 2);
+    assert!(lines[1].starts_with("0.0,2pi,") && lines[2].starts_with("0.0,3d,"));
+}
+
+#[test]
+fn table2_beside_the_paper() {
+    let o = sweptwing(&["flutter-sweep", "--table2", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    for r in rows {
+        assert!(r["diff_2pi_pct"].as_f64().unwrap().abs() < 3.0);
+        assert!(r["diff_3d_pct"].as_f64().unwrap().abs() < 3.0);
+    }
+    assert!(rows[0]["diff_2pi_pct"].as_f64().unwrap().abs() < 0.01);
+}
+
+#[test]
+fn vg_rows_per_root() {
+    let o = sweptwing(&["vg", "--case", "lee-1997", "--speeds", "1:7:4", "--format", "csv"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stdout(&o).lines().count(), 1 + 4 * 8);
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line() {
+    assert_bad_input(&["flutter", "--case", "no-such-case"], "no-such-case");
+    assert_bad_input(&["flutter", "--lift-slope", "4d"], "--lift-slope");
+    assert_bad_input(&["flutter", "--sweep-deg", "90"], "wing.sweep_deg");
+    assert_bad_input(&["flutter-sweep", "--sweep-deg", "60:0:1"], "--sweep-deg");
+    assert_bad_input(&["flutter-sweep", "--case", "lee-1997", "--table2"], "b_omega_alpha");
+    assert_bad_input(&["vg", "--speeds", "0:5:3"], "--speeds");
+
+    let dir = std::env::temp_dir().join(format!("sweptwing-cli-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad_value = dir.join("bad-value.toml");
+    std::fs::write(&bad_value, "[section]\nmu = -3\n").unwrap();
+    assert_bad_input(&["flutter", "--case", bad_value.to_str().unwrap()], "section.mu");
+    let bad_key = dir.join("bad-key.toml");
+    std::fs::write(&bad_key, "[wing]\nsweep = 30\n").unwrap();
+    assert_bad_input(&["flutter", "--case", bad_key.to_str().unwrap()], "bad-key.toml:2");
+    let bad_syntax = dir.join("bad-syntax.toml");
+    std::fs::write(&bad_syntax, "[section\nmu = 3\n").unwrap();
+    assert_bad_input(&["flutter", "--case", bad_syntax.to_str().unwrap()], "bad-syntax.toml:1");
+}

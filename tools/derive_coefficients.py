@@ -1,0 +1,549 @@
+#!/usr/bin/env python3
+"""Derive the equation coefficients A1..A12, B1..B12 of MODEL.md §4 from first principles.
+
+Nothing of the coefficient table is typed in for the derivation: the equations of motion are
+built symbolically (sympy) from the energies and the strip-theory loads, projected on the modes,
+made dimensionless and then read off term by term. The MODEL.md table is typed once, in
+``model_md_table``, and used only to compare with the result.
+
+Conventions (MODEL.md §1). h plunge positive down, α pitch positive nose up, lift L positive
+up, moment M about the elastic axis (EA) positive nose up. y runs along the EA from the root
+(0) to the tip (l), η = y/l. Single-mode Galerkin: h = b φ_h(η) ξ, α = φ_α(η) θ. Reduced time
+τ = U_n t/b, with U_n = U cos Λ and U_s = U sin Λ = U_n tan Λ; ′ is d/dτ.
+
+Steps, one function each:
+
+1. Structure (``structural_densities``). Spanwise densities of the kinetic energy
+   T = ½∫[m(ḣ + b x_α α̇)² + I_cg α̇²]dy, the strain energy V = ½∫[EI h″² + GJ α′²]dy and the
+   Rayleigh dissipation D = ½∫[C_h ḣ² + C_α α̇²]dy (paper Eqs. 9-11). Since ξ, θ do not depend
+   on η, the Euler-Lagrange operator d/dt ∂/∂q̇ − ∂/∂q (+ ∂/∂q̇ of D, + ∂/∂q of V; Eqs. 7-8 with
+   the dissipation differentiated by the rate, as Rayleigh's function must be) is applied to the
+   densities and the span integral is taken afterwards. The stiffness (from V) is kept apart: it
+   becomes the lumped G_ξ, G_α terms.
+2. Loads (``section_loads``). Strip theory normal to the EA: every time derivative is
+   D = ∂/∂t + U_s ∂/∂y = (U_n/b)∂τ + (U_n tan Λ/l)∂η. Downwash at ¾ chord
+   w = Dh + U_n α + b(½ − a)Dα; lift and moment of MODEL.md §3 with the Wagner response
+   w(0)φ(τ) + ∫₀^τ φ(τ−σ) dw/dσ dσ. ``wagner_response`` integrates it by parts (``by_parts``)
+   to φ(0)w(τ) + ∫φ′(τ−σ)w(σ)dσ, splits φ′ into its exponentials and turns each exponential
+   convolution into lag states (``exponential_lag``): ∫e^(−ε(τ−σ))q dσ is the lag state of q,
+   and ∫e^(−ε(τ−σ))q′ dσ = q − e^(−ετ)q(0) − ε·(lag state), again by parts. Lag states:
+   w1, w2 of θ with ε1, ε2; w3, w4 of ξ with ε1, ε2 (paper Eq. 23).
+3. Projection (``generalised_forces``, ``span_integral``). Virtual work of the loads,
+   δW = ∫(−L δh + M δα)dy (the minus sign because lift is up and h is down), gives
+   Q_ξ = −b l∫Lφ_h dη and Q_θ = l∫Mφ_α dη. Every span integral is expanded into terms
+   (coefficient) × (product of two mode factors); each product is put under a placeholder
+   ∫₀¹ … dη and the placeholder is identified with its constant c1..c13 (MODEL.md §2). An
+   integral with no constant is an error.
+4. Nondimensionalisation (``nondimensionalise``). μ = m/(πρb²), I_α = I_cg + m b² x_α² =
+   m b² r_α², ω_h² = c1 EI/(c3 m l⁴), ω_α² = c2 GJ/(c4 I_α l²), ω̄ = ω_h/ω_α,
+   U_n* = U_n/(b ω_α), κ = (b/l) tan Λ, damping in the 2ζω convention C_h = 2ζ_ξ ω_h m,
+   C_α = 2ζ_α ω_α I_α (so the mass-normalised equations carry 2ζ_ξω_h c3 and 2ζ_αω_α c4). The
+   plunge equation (coordinate ξ, structural inertia m l b² c3 ξ̈ = m l U_n² c3 ξ″) is divided
+   by m l U_n², which is the paper's division of the h-equation by m l U_n²/b; the pitch
+   equation (inertia I_α l c4 θ̈) by m l r_α² U_n².
+5. Coefficients (``equation_coefficients``). The dimensionless left-hand side is linear in
+   ξ″, θ″, ξ′, θ′, ξ, θ, w1..w4 and the initial values ξ(0), θ(0); the latter come with
+   e^(−ε_j τ) and must add up to a multiple of φ′(τ), which moves to the right-hand side as
+   A12, B12. The stiffness from V gives A11 = c3(ω̄/U_n*)², B11 = c4/U_n*² (the linear
+   structural stiffness is β times these).
+
+Numbers: c1..c13 for the cantilever modes (mpmath.quad at 30 digits) and for section modes
+(φ_h = φ_α = 1), and the coefficients evaluated from the derived expressions at 30 digits.
+
+Usage:
+  derive_coefficients.py                 print the derivation and the comparison with MODEL.md
+  derive_coefficients.py --fixture PATH  write the JSON fixture read by tests/coefficients.rs
+  derive_coefficients.py --check PATH    exit 1 if PATH differs from a fresh fixture
+"""
+
+import argparse
+import json
+import math
+import random
+import sys
+
+import mpmath
+import sympy as sp
+
+GENERATOR = "tools/derive_coefficients.py"
+DIGITS = 30
+SEED = 2015
+CASES = 8
+CHECK_TOLERANCE = 1e-14
+
+mpmath.mp.dps = DIGITS
+
+# Independent variables: physical time, reduced time, span station, convolution variable, lag.
+t, tau, eta, sigma, s = sp.symbols("t tau eta sigma s", real=True)
+
+# Dimensional quantities.
+m, I_cg, I_alpha, b, l, EI, GJ, C_h, C_alpha, rho, U_n, omega_h, omega_alpha = sp.symbols(
+    "m I_cg I_alpha b l EI GJ C_h C_alpha rho U_n omega_h omega_alpha", positive=True
+)
+sweep = sp.Symbol("Lambda", real=True)
+
+# Dimensionless parameters (the fixture inputs, with κ in place of sweep and span ratio).
+mu, r_alpha, omega_ratio, speed, C = sp.symbols("mu r_alpha omega_bar U_n_star C", positive=True)
+a, x_alpha, kappa = sp.symbols("a x_alpha kappa", real=True)
+zeta_xi, zeta_alpha, psi1, psi2, eps1, eps2 = sp.symbols(
+    "zeta_xi zeta_alpha psi1 psi2 epsilon1 epsilon2", nonnegative=True
+)
+PARAMETERS = (mu, a, x_alpha, r_alpha, omega_ratio, zeta_xi, zeta_alpha, kappa, C, psi1, psi2, eps1, eps2, speed)
+
+# Modal constants, lag states, time modes and mode shapes.
+c = sp.symbols("c1:14", real=True)
+w1, w2, w3, w4 = sp.symbols("w1:5", real=True)
+LAG_STATES = {("theta", eps1): w1, ("theta", eps2): w2, ("xi", eps1): w3, ("xi", eps2): w4}
+xi, theta = sp.Function("xi", real=True), sp.Function("theta", real=True)
+phi_h, phi_alpha = sp.Function("phi_h")(eta), sp.Function("phi_alpha")(eta)
+
+# MODEL.md §2: the integrands of c1..c13 over η ∈ [0, 1], derivatives in η.
+MODAL_INTEGRANDS = (
+    sp.diff(phi_h, eta, 2) ** 2,
+    sp.diff(phi_alpha, eta) ** 2,
+    phi_h**2,
+    phi_alpha**2,
+    phi_h * phi_alpha,
+    sp.diff(phi_h, eta) * phi_h,
+    sp.diff(phi_alpha, eta) * phi_h,
+    sp.diff(phi_h, eta, 2) * phi_h,
+    sp.diff(phi_alpha, eta, 2) * phi_h,
+    sp.diff(phi_h, eta) * phi_alpha,
+    sp.diff(phi_alpha, eta) * phi_alpha,
+    sp.diff(phi_h, eta, 2) * phi_alpha,
+    sp.diff(phi_alpha, eta, 2) * phi_alpha,
+)
+INTEGRAL_TO_CONSTANT = {sp.Integral(f, (eta, 0, 1)): ck for f, ck in zip(MODAL_INTEGRANDS, c)}
+
+# Names of the unknowns of each equation, in the order of the coefficients 1..10.
+UNKNOWNS = (
+    sp.Derivative(xi(tau), (tau, 2)),
+    sp.Derivative(theta(tau), (tau, 2)),
+    sp.Derivative(xi(tau), tau),
+    sp.Derivative(theta(tau), tau),
+    xi(tau),
+    theta(tau),
+    w1,
+    w2,
+    w3,
+    w4,
+)
+INITIAL_VALUES = (xi(0), theta(0))
+
+
+# ---------------------------------------------------------------- step 1: structure
+
+
+def d_dy(f, n=1):
+    """∂ⁿf/∂yⁿ with y = l η."""
+    return sp.diff(f, eta, n) / l**n
+
+
+def structural_densities():
+    """Euler-Lagrange on the spanwise densities of T, V and D (paper Eqs. 7-11), physical time.
+
+    Returns {name: (inertia and damping, stiffness)} for the coordinates ξ and θ, per unit span.
+    """
+    h = b * phi_h * xi(t)
+    alpha = phi_alpha * theta(t)
+    h_t, alpha_t = sp.diff(h, t), sp.diff(alpha, t)
+    kinetic = (m * (h_t + b * x_alpha * alpha_t) ** 2 + I_cg * alpha_t**2) / 2
+    potential = (EI * d_dy(h, 2) ** 2 + GJ * d_dy(alpha) ** 2) / 2
+    dissipation = (C_h * h_t**2 + C_alpha * alpha_t**2) / 2
+    equations = {}
+    for q in (xi(t), theta(t)):
+        q_t = sp.diff(q, t)
+        inertia = sp.diff(sp.diff(kinetic, q_t), t) - sp.diff(kinetic, q) + sp.diff(dissipation, q_t)
+        equations[q.func.__name__] = (inertia, sp.diff(potential, q))
+    return equations
+
+
+def to_reduced_time(expr):
+    """Rewrites ξ(t), θ(t) and their t-derivatives in τ = U_n t/b: d/dt = (U_n/b) d/dτ."""
+    rules = {}
+    for q in (xi, theta):
+        rules[q(t)] = q(tau)
+        for n in (1, 2):
+            rules[sp.Derivative(q(t), (t, n))] = (U_n / b) ** n * sp.Derivative(q(tau), (tau, n))
+    return expr.xreplace(rules)
+
+
+# ---------------------------------------------------------------- step 2: loads
+
+
+def strip_derivative(f):
+    """D = ∂/∂t + U_s ∂/∂y in reduced time: (U_n/b)∂f/∂τ + (U_n tan Λ/l)∂f/∂η."""
+    return U_n / b * sp.diff(f, tau) + U_n * sp.tan(sweep) / l * sp.diff(f, eta)
+
+
+def wagner(x):
+    """R. T. Jones's Wagner function φ(x) = 1 − ψ1 e^(−ε1 x) − ψ2 e^(−ε2 x)."""
+    return 1 - psi1 * sp.exp(-eps1 * x) - psi2 * sp.exp(-eps2 * x)
+
+
+def by_parts(u, v):
+    """∫₀^τ u ∂v/∂σ dσ = [u v]₀^τ + ∫₀^τ (−∂u/∂σ) v dσ: the boundary term and the new integrand."""
+    uv = u * v
+    return uv.subs(sigma, tau) - uv.subs(sigma, 0), -sp.diff(u, sigma) * v
+
+
+def exponential_lag(w, eps):
+    """∫₀^τ e^(−ε(τ−σ)) w(σ) dσ for w linear in ξ, ξ′, θ, θ′ (coefficients may depend on η).
+
+    ∫e^(−ε(τ−σ)) q dσ is the lag state of q; the rates are integrated by parts, which gives
+    q(τ) − e^(−ετ) q(0) − ε·(lag state of q).
+    """
+    kernel = sp.exp(-eps * (tau - sigma))
+    rules = {}
+    for q in (xi, theta):
+        state = LAG_STATES[(q.__name__, eps)]
+        boundary, integrand = by_parts(kernel, q(sigma))
+        rate = sp.simplify(integrand / (kernel * q(sigma)))
+        assert not rate.has(sigma, tau), rate
+        rules[sp.Derivative(q(tau), tau)] = boundary + rate * state
+        rules[q(tau)] = state
+    return w.xreplace(rules)
+
+
+def wagner_response(w):
+    """w(0)φ(τ) + ∫₀^τ φ(τ−σ) dw/dσ dσ in lag states, for a downwash w(τ) linear in ξ, ξ′, θ, θ′.
+
+    By parts it is φ(0)w(τ) + ∫₀^τ φ′(τ−σ) w(σ) dσ; φ′ is a sum of exponentials, each of which
+    ``exponential_lag`` turns into lag states and initial values.
+    """
+    assert not w.has(sp.Derivative(xi(tau), (tau, 2)), sp.Derivative(theta(tau), (tau, 2)))
+    W = sp.Function("W")
+    boundary, integrand = by_parts(wagner(tau - sigma), W(sigma))
+    instantaneous = sp.expand(W(0) * wagner(tau) + boundary)
+    assert not instantaneous.has(W(0)), instantaneous
+    response = instantaneous.coeff(W(tau)) * w
+    kernels = sp.expand((integrand / W(sigma)).subs(sigma, tau - s))
+    for term in sp.Add.make_args(kernels):
+        weight, exponential = term.as_independent(s)
+        assert isinstance(exponential, sp.exp), term
+        response += weight * exponential_lag(w, -exponential.args[0] / s)
+    return response
+
+
+def section_loads():
+    """h, α and the lift and moment per unit span of MODEL.md §3 (strip theory, reduced time)."""
+    h = b * phi_h * xi(tau)
+    alpha = phi_alpha * theta(tau)
+    D = strip_derivative
+    aft = sp.Rational(1, 2) - a
+    downwash = D(h) + U_n * alpha + b * aft * D(alpha)
+    circulatory = wagner_response(downwash)
+    lift = C / 2 * rho * b**2 * (D(D(h)) + U_n * D(alpha) - b * a * D(D(alpha))) + C * rho * U_n * b * circulatory
+    moment = (
+        C / 2 * rho * b**2 * (b * a * D(D(h)) - U_n * b * aft * D(alpha) - b**2 * (sp.Rational(1, 8) + a**2) * D(D(alpha)))
+        + C * rho * U_n * b**2 * (sp.Rational(1, 2) + a) * circulatory
+    )
+    return h, alpha, lift, moment
+
+
+# ---------------------------------------------------------------- step 3: projection
+
+
+def span_integral(density):
+    """∫₀^l density dy = l ∫₀¹ density dη, with every mode-factor product identified as its c."""
+    total = 0
+    for term in sp.Add.make_args(sp.expand(density)):
+        coefficient, shape = term.as_independent(eta)
+        total += coefficient * sp.Integral(shape, (eta, 0, 1))
+    projected = total.xreplace(INTEGRAL_TO_CONSTANT)
+    left = projected.atoms(sp.Integral)
+    if left:
+        raise ValueError(f"span integrals with no modal constant: {left}")
+    return l * projected
+
+
+def generalised_forces(h, alpha, lift, moment):
+    """Q_ξ, Q_θ by virtual work δW = ∫(−L δh + M δα)dy with δh = ∂h/∂ξ δξ, δα = ∂α/∂θ δθ."""
+    d_xi, d_theta = sp.symbols("delta_xi delta_theta")
+    virtual_work = -lift * sp.diff(h, xi(tau)) * d_xi + moment * sp.diff(alpha, theta(tau)) * d_theta
+    return {"xi": span_integral(sp.diff(virtual_work, d_xi)), "theta": span_integral(sp.diff(virtual_work, d_theta))}
+
+
+# ---------------------------------------------------------------- step 4: nondimensionalisation
+
+# Applied in this order: each line may introduce the symbols that later lines eliminate.
+NONDIMENSIONAL_SUBSTITUTIONS = (
+    (I_cg, I_alpha - m * b**2 * x_alpha**2),
+    (EI, omega_h**2 * c[2] * m * l**4 / c[0]),
+    (GJ, omega_alpha**2 * c[3] * I_alpha * l**2 / c[1]),
+    (C_h, 2 * zeta_xi * omega_h * m),
+    (C_alpha, 2 * zeta_alpha * omega_alpha * I_alpha),
+    (I_alpha, m * b**2 * r_alpha**2),
+    (omega_h, omega_ratio * omega_alpha),
+    (omega_alpha, U_n / (b * speed)),
+    (m, mu * sp.pi * rho * b**2),
+    (sp.tan(sweep), kappa * l / b),
+)
+DIMENSIONAL = {m, I_cg, I_alpha, b, l, EI, GJ, C_h, C_alpha, rho, U_n, omega_h, omega_alpha, sweep}
+
+
+def nondimensionalise(expr, scale):
+    """expr/scale in the dimensionless groups of MODEL.md §1; fails if a dimension is left."""
+    out = expr / scale
+    for old, new in NONDIMENSIONAL_SUBSTITUTIONS:
+        out = out.subs(old, new)
+    out = sp.expand(sp.powsimp(sp.expand(out)))
+    assert not out.free_symbols & DIMENSIONAL, out.free_symbols & DIMENSIONAL
+    return out
+
+
+# ---------------------------------------------------------------- step 5: coefficients
+
+
+def equation_coefficients(rest, stiffness, coordinate, letter):
+    """Reads off {letter1..letter11, letter12xi, letter12theta} of one dimensionless equation.
+
+    `rest` is the left-hand side without the structural stiffness, `stiffness` that stiffness,
+    proportional to `coordinate`.
+    """
+    placeholders = sp.symbols(f"u0:{len(UNKNOWNS) + len(INITIAL_VALUES)}")
+    lhs = sp.expand(rest.xreplace(dict(zip(UNKNOWNS + INITIAL_VALUES, placeholders))))
+    coefficients = [lhs.coeff(u) for u in placeholders]
+    remainder = sp.simplify(lhs - sum(k * u for k, u in zip(coefficients, placeholders)))
+    assert remainder == 0 and not any(k.has(*placeholders) for k in coefficients), remainder
+    out = {}
+    for n, k in enumerate(coefficients[: len(UNKNOWNS)], 1):
+        assert not k.has(tau), (letter, n, k)
+        out[f"{letter}{n}"] = sp.simplify(k)
+    lumped = sp.simplify(stiffness / coordinate)
+    assert not lumped.has(tau, xi, theta), lumped
+    out[f"{letter}11"] = lumped
+    wagner_rate = sp.diff(wagner(tau), tau)
+    for name, k in zip(("xi", "theta"), coefficients[len(UNKNOWNS) :]):
+        # On the left −(coefficient)·φ′(τ)·x(0); it moves to the right-hand side.
+        forcing = sp.cancel(-k / wagner_rate)
+        assert not forcing.has(tau), (letter, name, forcing)
+        out[f"{letter}12{name}"] = sp.simplify(forcing)
+    return out
+
+
+def derive():
+    """The coefficients A1..A12θ, B1..B12θ as sympy expressions in PARAMETERS and c1..c13."""
+    structure = structural_densities()
+    forces = generalised_forces(*section_loads())
+    scales = {"xi": m * l * U_n**2, "theta": m * l * r_alpha**2 * U_n**2}
+    # r_α is dimensionless but defined by I_α: the pitch scale is m l r_α² U_n² = I_α l U_n²/b².
+    coordinates = {"xi": xi(tau), "theta": theta(tau)}
+    derived = {}
+    for name, letter in (("xi", "A"), ("theta", "B")):
+        inertia, stiffness = structure[name]
+        rest = to_reduced_time(span_integral(inertia)) - forces[name]
+        stiff = to_reduced_time(span_integral(stiffness))
+        derived.update(
+            equation_coefficients(
+                nondimensionalise(rest, scales[name]),
+                nondimensionalise(stiff, scales[name]),
+                coordinates[name],
+                letter,
+            )
+        )
+    return derived
+
+
+COEFFICIENT_NAMES = (
+    [f"A{n}" for n in range(1, 12)] + ["A12xi", "A12theta"] + [f"B{n}" for n in range(1, 12)] + ["B12xi", "B12theta"]
+)
+
+
+# ---------------------------------------------------------------- MODEL.md, for comparison only
+
+
+def model_md_table():
+    """MODEL.md §4 typed by hand. Used ONLY by ``compare_with_model``, never by the fixture."""
+    c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11, c12, c13 = c
+    k = kappa
+    qh = C / (sp.pi * mu)
+    qa = C / (sp.pi * mu * r_alpha**2)
+    nh = C / (2 * sp.pi * mu)
+    na = C / (2 * sp.pi * mu * r_alpha**2)
+    p = sp.Rational(1, 2) - a
+    P = sp.Rational(1, 2) + a
+    phi0 = 1 - psi1 - psi2
+    S = psi1 * eps1 + psi2 * eps2
+    e2 = sp.Rational(1, 8) + a**2
+    table = {
+        "A1": c3 * (1 + nh),
+        "A2": c5 * (x_alpha - nh * a),
+        "A3": 2 * zeta_xi * c3 * omega_ratio / speed + qh * phi0 * c3 + 2 * nh * k * c6,
+        "A4": qh * phi0 * p * c5 + nh * (c5 - 2 * a * k * c7),
+        "A5": qh * (phi0 * k * c6 + S * c3) + nh * k**2 * c8,
+        "A6": qh * (phi0 * (c5 + p * k * c7) + S * p * c5) + nh * (k * c7 - a * k**2 * c9),
+        "A11": c3 * (omega_ratio / speed) ** 2,
+        "A12xi": qh * c3,
+        "A12theta": qh * p * c5,
+        "B1": c5 * (x_alpha / r_alpha**2 - na * a),
+        "B2": c4 * (1 + na * e2),
+        "B3": -qa * P * phi0 * c5 - 2 * na * a * k * c10,
+        "B4": 2 * zeta_alpha * c4 / speed - qa * P * phi0 * p * c4 + na * (p * c4 + 2 * e2 * k * c11),
+        "B5": -qa * P * (phi0 * k * c10 + S * c5) - na * a * k**2 * c12,
+        "B6": -qa * P * (phi0 * (c4 + p * k * c11) + S * p * c4) + na * (p * k * c11 + e2 * k**2 * c13),
+        "B11": c4 / speed**2,
+        "B12xi": -qa * P * c5,
+        "B12theta": -qa * P * p * c4,
+    }
+    for j, (psi, eps) in enumerate(((psi1, eps1), (psi2, eps2)), 1):
+        table[f"A{6 + j}"] = qh * psi * eps * (c5 + p * k * c7 - eps * p * c5)
+        table[f"A{8 + j}"] = qh * psi * eps * (k * c6 - eps * c3)
+        table[f"B{6 + j}"] = -qa * P * psi * eps * (c4 + p * k * c11 - eps * p * c4)
+        table[f"B{8 + j}"] = -qa * P * psi * eps * (k * c10 - eps * c5)
+    return table
+
+
+def compare_with_model(derived):
+    """Prints each derived coefficient and whether it agrees with MODEL.md; True if all agree."""
+    table = model_md_table()
+    all_agree = True
+    for name in COEFFICIENT_NAMES:
+        expr = derived[name]
+        print(f"{name} = {sp.sstr(sp.collect(sp.expand(expr), c, sp.factor))}")
+        difference = sp.simplify(expr - table[name])
+        if difference == 0:
+            print("    MODEL.md: agrees")
+        else:
+            all_agree = False
+            print(f"    MODEL.md: DIFFERS, derived - MODEL.md = {sp.sstr(sp.factor(difference))}")
+    return all_agree
+
+
+# ---------------------------------------------------------------- numbers
+
+
+def mode_shapes(kind, beta):
+    """(φ_h, φ_α) in η: cantilever bending and torsion modes, or section modes (both 1)."""
+    if kind == "cantilever":
+        ratio = (sp.sinh(beta) + sp.sin(beta)) / (sp.cosh(beta) + sp.cos(beta))
+        bending = ratio * (sp.cos(beta * eta) - sp.cosh(beta * eta)) + sp.sinh(beta * eta) - sp.sin(beta * eta)
+        return bending, sp.sin(sp.pi * eta / 2)
+    if kind == "section":
+        return sp.Integer(1), sp.Integer(1)
+    raise ValueError(f"unknown mode shapes {kind!r}")
+
+
+def modal_integrands(kind):
+    """The c1..c13 integrands as mpmath functions of (η, β₁) for the given mode shapes."""
+    beta = sp.Symbol("beta_1", positive=True)
+    shape_h, shape_alpha = mode_shapes(kind, beta)
+    concrete = {phi_h: shape_h, phi_alpha: shape_alpha}
+    return [sp.lambdify((eta, beta), f.subs(concrete).doit(), "mpmath") for f in MODAL_INTEGRANDS]
+
+
+def modal_constants(integrands, beta):
+    """c1..c13 at 30 digits: mpmath.quad over η ∈ [0, 1] at bending root `beta`."""
+    root = mpmath.mpf(beta)
+    return [mpmath.quad(lambda x, f=f: f(x, root), [0, 1]) for f in integrands]
+
+
+def random_inputs(rng, index):
+    """One fixture parameter set; every third set uses section modes."""
+    x_alpha_value = rng.uniform(-0.2, 0.4)
+
+    def r(x):
+        return round(x, 6)
+
+    return {
+        "mu": r(rng.uniform(5.0, 150.0)),
+        "a": r(rng.uniform(-0.45, 0.45)),
+        "x_alpha": r(x_alpha_value),
+        # r_α > |x_α| keeps the structural mass matrix positive definite.
+        "r_alpha": r(abs(x_alpha_value) + rng.uniform(0.1, 0.5)),
+        "omega_ratio": r(rng.uniform(0.1, 1.0)),
+        "zeta_xi": r(rng.uniform(0.005, 0.08)),
+        "zeta_alpha": r(rng.uniform(0.005, 0.08)),
+        "modes": "section" if index % 3 == 2 else "cantilever",
+        "bending_root": r(rng.uniform(1.7, 2.1)),
+        "sweep_deg": r(rng.uniform(-60.0, 75.0)),
+        "span_ratio": r(rng.uniform(2.0, 12.0)),
+        "lift_slope": r(rng.uniform(2.5, 6.5)),
+        "psi1": r(rng.uniform(0.1, 0.25)),
+        "psi2": r(rng.uniform(0.25, 0.45)),
+        "eps1": r(rng.uniform(0.02, 0.1)),
+        "eps2": r(rng.uniform(0.2, 0.6)),
+        "speed_normal": r(rng.uniform(0.5, 6.0)),
+    }
+
+
+def build_fixture(derived):
+    """The fixture: CASES random parameter sets with their c1..c13 and coefficients."""
+    evaluate = {
+        name: sp.lambdify(PARAMETERS + c, derived[name], "mpmath") for name in COEFFICIENT_NAMES
+    }
+    integrands = {kind: modal_integrands(kind) for kind in ("cantilever", "section")}
+    rng = random.Random(SEED)
+    cases = []
+    for index in range(CASES):
+        inputs = random_inputs(rng, index)
+        modal = modal_constants(integrands[inputs["modes"]], inputs["bending_root"])
+        mp = {key: mpmath.mpf(v) for key, v in inputs.items() if key != "modes"}
+        k = mpmath.tan(mpmath.radians(mp["sweep_deg"])) / mp["span_ratio"]
+        args = (
+            mp["mu"], mp["a"], mp["x_alpha"], mp["r_alpha"], mp["omega_ratio"], mp["zeta_xi"],
+            mp["zeta_alpha"], k, mp["lift_slope"], mp["psi1"], mp["psi2"], mp["eps1"], mp["eps2"],
+            mp["speed_normal"],
+        )  # fmt: skip
+        values = {name: float(evaluate[name](*args, *modal)) for name in COEFFICIENT_NAMES}
+        cases.append(
+            {
+                "inputs": inputs,
+                "modal": [float(v) for v in modal],
+                "a": [values[f"A{n}"] for n in range(1, 12)],
+                "a12": [values["A12xi"], values["A12theta"]],
+                "b": [values[f"B{n}"] for n in range(1, 12)],
+                "b12": [values["B12xi"], values["B12theta"]],
+            }
+        )
+    return {"generator": GENERATOR, "cases": cases}
+
+
+def fixture_differences(expected, found, where="fixture"):
+    """Human-readable differences between two fixtures (numbers beyond CHECK_TOLERANCE relative)."""
+    if isinstance(expected, dict):
+        if not isinstance(found, dict) or set(expected) != set(found):
+            return [f"{where}: keys {sorted(found) if isinstance(found, dict) else found!r} != {sorted(expected)}"]
+        return [d for key in expected for d in fixture_differences(expected[key], found[key], f"{where}.{key}")]
+    if isinstance(expected, list):
+        if not isinstance(found, list) or len(found) != len(expected):
+            return [f"{where}: length differs"]
+        return [d for i, (e, f) in enumerate(zip(expected, found)) for d in fixture_differences(e, f, f"{where}[{i}]")]
+    if isinstance(expected, float):
+        ok = isinstance(found, (int, float)) and not isinstance(found, bool)
+        if ok and math.isclose(found, expected, rel_tol=CHECK_TOLERANCE, abs_tol=0.0):
+            return []
+        return [f"{where}: file has {found!r}, derivation gives {expected!r}"]
+    return [] if found == expected else [f"{where}: file has {found!r}, derivation gives {expected!r}"]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--fixture", metavar="PATH", help="write the JSON fixture to PATH")
+    group.add_argument("--check", metavar="PATH", help="exit 1 if the fixture at PATH is stale")
+    args = parser.parse_args()
+
+    derived = derive()
+    if args.fixture:
+        with open(args.fixture, "w", encoding="utf-8") as out:
+            json.dump(build_fixture(derived), out, indent=1)
+            out.write("\n")
+        print(f"wrote {args.fixture} ({CASES} cases)")
+        return 0
+    if args.check:
+        with open(args.check, encoding="utf-8") as f:
+            found = json.load(f)
+        differences = fixture_differences(build_fixture(derived), found)
+        for line in differences:
+            print(line, file=sys.stderr)
+        if differences:
+            print(f"{args.check} differs from the derivation; regenerate with --fixture", file=sys.stderr)
+            return 1
+        print(f"{args.check} agrees with the derivation")
+        return 0
+    return 0 if compare_with_model(derived) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,48 @@
+//! Runs the no-alloc core without `std` or an allocator and exits 0 when the answers are
+//! right: the lee-1997 flutter speed and a short RK4 run.
+#![no_std]
+#![no_main]
+
+use sweptwing_core::flutter::{FlutterOptions, flutter};
+use sweptwing_core::integrate::{Rk4, initial_state};
+use sweptwing_core::model::Aeroelastic;
+use sweptwing_core::Case;
+
+// The C runtime provides `_start`, `memcpy` and friends; nothing here provides an allocator.
+#[link(name = "c")]
+unsafe extern "C" {}
+
+/// The prebuilt `core` refers to the unwinding personality even under `panic = "abort"`.
+#[unsafe(no_mangle)]
+extern "C" fn rust_eh_personality() {}
+
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    loop {}
+}
+
+fn check() -> Result<(), i32> {
+    let case = Case::lee_1997();
+    let f = flutter(&case, &FlutterOptions::default()).map_err(|_| 3)?;
+    if (f.speed - 6.285092).abs() > 2e-6 {
+        return Err(4);
+    }
+    let model = Aeroelastic::new(&case).map_err(|_| 5)?.at_speed(1.5 * f.speed).map_err(|_| 6)?;
+    let mut x = initial_state(&case);
+    let mut rk = Rk4::new(model, 0.05, &x, true).map_err(|_| 7)?;
+    for _ in 0..20_000 {
+        x = rk.step(&x);
+    }
+    if !x.iter().all(|v| v.is_finite()) || x[2].abs() > 1.0 {
+        return Err(8);
+    }
+    Ok(())
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
+    match check() {
+        Ok(()) => 0,
+        Err(code) => code,
+    }
+}
