@@ -326,8 +326,8 @@ def derive():
     """The coefficients A1..A12θ, B1..B12θ as sympy expressions in PARAMETERS and c1..c13."""
     structure = structural_densities()
     forces = generalised_forces(*section_loads())
+    # Structural inertia: m l b² c3 ξ̈ = m l U_n² c3 ξ″ and I_α l c4 θ̈ = m l r_α² U_n² c4 θ″.
     scales = {"xi": m * l * U_n**2, "theta": m * l * r_alpha**2 * U_n**2}
-    # r_α is dimensionless but defined by I_α: the pitch scale is m l r_α² U_n² = I_α l U_n²/b².
     coordinates = {"xi": xi(tau), "theta": theta(tau)}
     derived = {}
     for name, letter in (("xi", "A"), ("theta", "B")):
@@ -484,7 +484,7 @@ def build_fixture(derived):
             mp["mu"], mp["a"], mp["x_alpha"], mp["r_alpha"], mp["omega_ratio"], mp["zeta_xi"],
             mp["zeta_alpha"], k, mp["lift_slope"], mp["psi1"], mp["psi2"], mp["eps1"], mp["eps2"],
             mp["speed_normal"],
-        )  # fmt: skip
+        )
         values = {name: float(evaluate[name](*args, *modal)) for name in COEFFICIENT_NAMES}
         cases.append(
             {

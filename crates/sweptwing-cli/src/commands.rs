@@ -1,10 +1,17 @@
 //! One function per command: load the case, compute with the core, hand a table to `output`.
 
+use crate::output::Format;
 use crate::output::{Table, emit, num, opt, text};
-use crate::{CaseArgs, CliError, OutArgs, SweepArg};
+use crate::{CaseArgs, CliError, OutArgs, SpeedArgs, SweepArg};
+use std::io::Write;
+use std::ops::ControlFlow;
 use sweptwing_core::case::PRESETS;
+use sweptwing_core::flutter::Speed;
 use sweptwing_core::flutter::{FlutterOptions, vg as vg_data};
+use sweptwing_core::integrate::{DecayStop, Rk4, RunOptions, Sink, StopReason, initial_state, run};
 use sweptwing_core::io::load_case;
+use sweptwing_core::lco::{LcoOptions, measure};
+use sweptwing_core::model::Aeroelastic;
 use sweptwing_core::sweep::{Table2Comparison, flutter_sweep as sweep_flutter, table2};
 use sweptwing_core::{Case, Flutter, LiftSlope};
 
@@ -214,6 +221,189 @@ pub fn vg(args: &CaseArgs, sweep: &SweepArg, out: &OutArgs, speeds: &str) -> Res
                 num(r.frequency_ratio),
             ]);
         }
+    }
+    emit(out.output.as_deref(), &t.render(out.format))
+}
+
+fn speed_of(s: &SpeedArgs) -> Speed {
+    match (s.speed_ratio, s.speed) {
+        (Some(r), _) => Speed::Ratio(r),
+        (None, Some(u)) => Speed::Free(u),
+        (None, None) => unreachable!("clap requires one of --speed-ratio, --speed"),
+    }
+}
+
+/// Run settings of `simulate`.
+pub struct SimulateArgs {
+    pub dt: f64,
+    pub tau_end: f64,
+    pub every: u64,
+    pub decay_stop: bool,
+}
+
+/// Streams sampled states straight to the writer: nothing is kept in memory.
+struct RowWriter<W: Write> {
+    out: W,
+    format: Format,
+    rows: u64,
+    error: Option<std::io::Error>,
+}
+
+const STATE_COLUMNS: [&str; 9] = ["tau", "xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4"];
+
+impl<W: Write> RowWriter<W> {
+    fn header(&mut self) -> std::io::Result<()> {
+        match self.format {
+            Format::Csv => writeln!(self.out, "{}", STATE_COLUMNS.join(",")),
+            Format::Json => write!(self.out, "["),
+            Format::Table => {
+                let head: Vec<String> = STATE_COLUMNS.iter().map(|c| format!("{c:>14}")).collect();
+                writeln!(self.out, "{}", head.join(""))
+            }
+        }
+    }
+
+    fn footer(&mut self) -> std::io::Result<()> {
+        if self.format == Format::Json {
+            writeln!(self.out, "\n]")?;
+        }
+        self.out.flush()
+    }
+}
+
+impl<W: Write> Sink for RowWriter<W> {
+    fn sample(&mut self, tau: f64, x: &sweptwing_core::State) -> ControlFlow<()> {
+        let r = match self.format {
+            Format::Csv => {
+                writeln!(self.out, "{tau},{},{},{},{},{},{},{},{}", x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7])
+            }
+            Format::Json => {
+                let sep = if self.rows == 0 { "\n" } else { ",\n" };
+                let fields: Vec<String> = STATE_COLUMNS[1..]
+                    .iter()
+                    .zip(x.iter())
+                    .map(|(k, v)| format!("\"{k}\": {}", serde_json::Value::from(*v)))
+                    .collect();
+                write!(self.out, "{sep}  {{\"tau\": {}, {}}}", serde_json::Value::from(tau), fields.join(", "))
+            }
+            Format::Table => {
+                let cells: Vec<String> =
+                    std::iter::once(tau).chain(x.iter().copied()).map(|v| format!("{v:>14.6e}")).collect();
+                writeln!(self.out, "{}", cells.join(""))
+            }
+        };
+        self.rows += 1;
+        match r {
+            Ok(()) => ControlFlow::Continue(()),
+            Err(e) => {
+                self.error = Some(e);
+                ControlFlow::Break(())
+            }
+        }
+    }
+}
+
+pub fn simulate(
+    args: &CaseArgs,
+    sweep: &SweepArg,
+    speed: &SpeedArgs,
+    run_args: &SimulateArgs,
+    format: Format,
+    output: Option<&str>,
+) -> Result<(), CliError> {
+    let case = case_of(args, sweep.sweep_deg)?;
+    let sys = Aeroelastic::new(&case)?;
+    let (u, _) = speed_of(speed).resolve(&sys)?;
+    let x0 = initial_state(&case);
+    let mut rk = Rk4::new(sys.at_speed(u)?, run_args.dt, &x0, true)?;
+    let options = RunOptions {
+        dt: run_args.dt,
+        tau_end: run_args.tau_end,
+        every: run_args.every,
+        decay: run_args.decay_stop.then(DecayStop::default),
+        ..RunOptions::default()
+    };
+    if options.every == 0 {
+        return Err(CliError::input("--every 0: must be >= 1"));
+    }
+    let sink: Box<dyn Write> = match output {
+        None | Some("-") => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
+        Some(p) => Box::new(std::io::BufWriter::new(
+            std::fs::File::create(p).map_err(|e| CliError::input(format!("{p}: cannot write: {e}")))?,
+        )),
+    };
+    let mut w = RowWriter { out: sink, format, rows: 0, error: None };
+    let io = |e: std::io::Error| CliError::compute(format!("writing the output failed: {e}"));
+    w.header().map_err(io)?;
+    let outcome = run(&mut rk, &x0, &options, &mut w)?;
+    if let Some(e) = w.error.take() {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            return Ok(());
+        }
+        return Err(io(e));
+    }
+    w.footer().map_err(io)?;
+    let how = match outcome.reason {
+        StopReason::EndTime => "reached the end time".to_string(),
+        StopReason::Decayed => "decayed to rest (use --no-decay-stop to keep going)".to_string(),
+        StopReason::Diverged => "diverged".to_string(),
+        StopReason::Sink => "stopped".to_string(),
+    };
+    eprintln!("U* = {u}: {how} at tau = {:.6}, {} rows", outcome.tau, w.rows);
+    if outcome.reason == StopReason::Diverged {
+        return Err(CliError::compute(format!(
+            "the response diverged at tau = {:.6} (|theta| beyond 2 pi or a non-finite state)",
+            outcome.tau
+        )));
+    }
+    Ok(())
+}
+
+pub fn lco(
+    args: &CaseArgs,
+    sweep: &SweepArg,
+    speed: &SpeedArgs,
+    out: &OutArgs,
+    dt: f64,
+    tau_end: f64,
+) -> Result<(), CliError> {
+    let case = case_of(args, sweep.sweep_deg)?;
+    let sys = Aeroelastic::new(&case)?;
+    let (u, boundary) = speed_of(speed).resolve(&sys)?;
+    let options = LcoOptions { dt, tau_max: tau_end, ..LcoOptions::default() };
+    let m = measure(&sys.at_speed(u)?, &initial_state(&case), true, &options)?;
+    let ratio = match boundary {
+        Some(f) => Some(u / f.speed),
+        None => None,
+    };
+    let mut t = Table::new(vec![
+        "kind",
+        "amplitude_deg",
+        "mean_deg",
+        "plunge_amplitude",
+        "frequency_ratio",
+        "period_k",
+        "tau_end",
+        "converged",
+        "speed",
+        "speed_ratio",
+    ]);
+    t.single = true;
+    let finite = |x: f64| if x.is_finite() { num(x) } else { serde_json::Value::Null };
+    t.push(vec![
+        text(m.kind.as_str()),
+        finite(m.amplitude_deg),
+        num(m.mean_deg),
+        finite(m.plunge_amplitude),
+        opt(m.frequency_ratio),
+        serde_json::Value::from(m.period_k),
+        num(m.tau_end),
+        serde_json::Value::from(m.converged),
+        num(u),
+        opt(ratio),
+    ]);
+    if !m.converged {
+        t.notes.push(format!("not settled by tau = {tau_end}: the figures are those of the last cycles"));
     }
     emit(out.output.as_deref(), &t.render(out.format))
 }

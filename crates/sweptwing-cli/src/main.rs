@@ -96,6 +96,62 @@ enum Command {
         #[arg(long, default_value = "0.5:8:76", value_name = "A:B:N")]
         speeds: String,
     },
+    /// Time history by RK4: τ and the eight states (paper Figs. 4 and 5b).
+    Simulate {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        sweep: SweepArg,
+        #[command(flatten)]
+        speed: SpeedArgs,
+        /// RK4 step in τ.
+        #[arg(long, default_value_t = sweptwing_core::integrate::DEFAULT_DT)]
+        dt: f64,
+        /// End time τ.
+        #[arg(long, default_value_t = 1000.0)]
+        tau_end: f64,
+        /// Write every K-th step.
+        #[arg(long, default_value_t = 1, value_name = "K")]
+        every: u64,
+        /// Keep going after the motion has decayed to rest (by default the run stops there).
+        #[arg(long)]
+        no_decay_stop: bool,
+        /// Output format (CSV unless asked otherwise).
+        #[arg(long, value_enum, default_value_t = Format::Csv)]
+        format: Format,
+        /// Write to FILE instead of stdout (`-` is stdout).
+        #[arg(long, short, value_name = "FILE")]
+        output: Option<String>,
+    },
+    /// Measure the limit cycle (or rest, or divergence) a run settles into.
+    Lco {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        sweep: SweepArg,
+        #[command(flatten)]
+        speed: SpeedArgs,
+        #[command(flatten)]
+        out: OutArgs,
+        /// RK4 step in τ.
+        #[arg(long, default_value_t = sweptwing_core::integrate::DEFAULT_DT)]
+        dt: f64,
+        /// Longest run in τ (the measurement stops earlier once the transient has settled).
+        #[arg(long, default_value_t = 10_000.0)]
+        tau_end: f64,
+    },
+}
+
+/// The speed of a time-domain run: a ratio to the linear flutter speed, or U* itself.
+#[derive(Args, Clone)]
+#[group(required = true, multiple = false)]
+pub struct SpeedArgs {
+    /// Speed ratio U*/U*_L to the case's linear flutter speed.
+    #[arg(long, value_name = "R")]
+    pub speed_ratio: Option<f64>,
+    /// Free-stream speed U* = U/(b ω_α).
+    #[arg(long, value_name = "U")]
+    pub speed: Option<f64>,
 }
 
 #[derive(Subcommand)]
@@ -153,11 +209,29 @@ fn run(cli: Cli) -> Result<(), CliError> {
             commands::flutter_sweep(&case, &out, &sweep_deg, table2)
         }
         Command::Vg { case, sweep, out, speeds } => commands::vg(&case, &sweep, &out, &speeds),
+        Command::Simulate { case, sweep, speed, dt, tau_end, every, no_decay_stop, format, output } => {
+            let run = commands::SimulateArgs { dt, tau_end, every, decay_stop: !no_decay_stop };
+            commands::simulate(&case, &sweep, &speed, &run, format, output.as_deref())
+        }
+        Command::Lco { case, sweep, speed, out, dt, tau_end } => {
+            commands::lco(&case, &sweep, &speed, &out, dt, tau_end)
+        }
     }
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // Help and version go to stdout as clap prints them.
+        Err(e) if !e.use_stderr() => e.exit(),
+        // Usage errors: clap's first line only ("error: ..."), exit code 2.
+        Err(e) => {
+            let text = e.render().to_string();
+            let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("error: bad arguments");
+            eprintln!("{first} (see --help)");
+            return ExitCode::from(2);
+        }
+    };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

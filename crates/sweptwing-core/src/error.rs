@@ -40,6 +40,12 @@ pub enum Error {
         /// Normal speed at which it failed.
         speed_normal: f64,
     },
+    /// A speed ratio needs a linear flutter speed, and the case has none in the search range.
+    #[error("no linear flutter or divergence up to U* = {up_to}: give a speed instead of a speed ratio")]
+    NoFlutter {
+        /// The search limit.
+        up_to: f64,
+    },
     /// An iterative solve stopped without meeting its tolerance.
     #[error("{what} did not converge after {iterations} iterations (residual {residual:.3e})")]
     NoConvergence {

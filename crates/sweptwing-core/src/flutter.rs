@@ -442,3 +442,45 @@ mod tests {
         }
     }
 }
+
+/// A speed as users give it: free-stream U* = U/(b ω_α), or a ratio U*/U*_L to the case's
+/// linear flutter (or divergence) speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Speed {
+    /// Free-stream U*.
+    Free(f64),
+    /// U*/U*_L.
+    Ratio(f64),
+}
+
+impl Speed {
+    /// The free-stream U* for a system, and the linear boundary when a ratio needed it.
+    pub fn resolve(&self, sys: &Aeroelastic) -> Result<(f64, Option<Flutter>), Error> {
+        match *self {
+            Speed::Free(u) => {
+                if !(u.is_finite() && u > 0.0) {
+                    return Err(Error::InvalidArgument {
+                        name: "speed",
+                        value: u,
+                        allowed: "must be a finite number > 0",
+                    });
+                }
+                Ok((u, None))
+            }
+            Speed::Ratio(r) => {
+                if !(r.is_finite() && r > 0.0) {
+                    return Err(Error::InvalidArgument {
+                        name: "speed_ratio",
+                        value: r,
+                        allowed: "must be a finite number > 0",
+                    });
+                }
+                let f = flutter_of(sys, &FlutterOptions::default())?;
+                if f.kind == FlutterKind::Stable {
+                    return Err(Error::NoFlutter { up_to: f.speed });
+                }
+                Ok((r * f.speed, Some(f)))
+            }
+        }
+    }
+}

@@ -1,24 +1,33 @@
 //! Time marching: classical fixed-step fourth-order Runge-Kutta on the 8-state system
-//! X′ = F(X, τ) (paper §3.2, Eq. 26), including the initial-value forcing d(τ) ∝ φ′(τ).
+//! X′ = F(X, τ) (paper §3.2, Eqs. 26-29), including the initial-value forcing d(τ) ∝ φ′(τ).
 //!
-//! The forcing's exponentials e^(−ε_j τ) are carried from step to step by multiplication with
-//! e^(−ε_j dτ/2) (no `exp` per stage) and flushed to zero once they can no longer change the
-//! state, so a long run never computes with subnormal numbers from them.
+//! - [`Rk4`] advances one step. The forcing's exponentials e^(−ε_j τ) are carried from step to
+//!   step by multiplication with e^(−ε_j dτ/2) (no `exp` per stage) and flushed to zero once they
+//!   can no longer change the state, so a long run never computes with subnormal numbers.
+//! - [`run`] drives a whole simulation: it hands every k-th state and every Poincaré-section
+//!   crossing to a caller-supplied [`Sink`] (the core keeps nothing), and stops at the end time,
+//!   once the motion has decayed to an equilibrium, when it diverges, or when the sink asks.
+//! - Crossings are located inside the step by cubic Hermite interpolation between the step's end
+//!   points and slopes, which is O(dτ⁴) accurate like the step itself.
 
 use crate::error::Error;
-use crate::math::exp;
-use crate::model::{Model, State};
+use crate::math::{abs, exp};
+use crate::model::{Model, State, idx};
+use core::ops::ControlFlow;
 
 /// Below this the forcing's exponentials are flushed to zero: far under the rounding of any
 /// state of size 1e-200 or more, and far above the subnormal range.
 const FORCING_FLUSH: f64 = 1e-290;
+
+/// Default step dτ (see the convergence study in BENCHMARKS.md and the tests).
+pub const DEFAULT_DT: f64 = 0.05;
 
 /// A classical RK4 stepper for one model at one speed.
 #[derive(Debug, Clone, Copy)]
 pub struct Rk4 {
     model: Model,
     dt: f64,
-    tau: f64,
+    steps: u64,
     amp: [f64; 2],
     lag: [f64; 2],
     half: [f64; 2],
@@ -26,17 +35,17 @@ pub struct Rk4 {
 
 impl Rk4 {
     /// A stepper with step `dt` (> 0, in τ) for a run that starts at τ = 0 from `x0`. With
-    /// `forced`, the initial-value forcing of a run started from rest at (ξ(0), θ(0)) with zero
-    /// lag states is included (paper Eqs. 21-22); a run that continues an earlier motion (lag
-    /// states already built up) passes `false`.
+    /// `forced`, the initial-value forcing of a run started at (ξ(0), θ(0)) with zero lag states
+    /// is included (paper Eqs. 21-22); a run that continues an earlier motion (lag states already
+    /// built up) passes `false`.
     pub fn new(model: Model, dt: f64, x0: &State, forced: bool) -> Result<Self, Error> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(Error::InvalidArgument { name: "dt", value: dt, allowed: "must be a finite number > 0" });
         }
         let w = *model.wagner();
-        let amp = if forced { model.initial_forcing(x0[0], x0[2]) } else { [0.0, 0.0] };
-        let lag = if forced { [w.psi1 * w.eps1, w.psi2 * w.eps2] } else { [0.0, 0.0] };
-        Ok(Self { model, dt, tau: 0.0, amp, lag, half: [exp(-0.5 * w.eps1 * dt), exp(-0.5 * w.eps2 * dt)] })
+        let amp = if forced { model.initial_forcing(x0[idx::XI], x0[idx::THETA]) } else { [0.0, 0.0] };
+        let lag = if forced && amp != [0.0, 0.0] { [w.psi1 * w.eps1, w.psi2 * w.eps2] } else { [0.0, 0.0] };
+        Ok(Self { model, dt, steps: 0, amp, lag, half: [exp(-0.5 * w.eps1 * dt), exp(-0.5 * w.eps2 * dt)] })
     }
 
     /// The model.
@@ -49,51 +58,430 @@ impl Rk4 {
         self.dt
     }
 
-    /// τ reached.
+    /// τ reached: steps × dτ (not a running sum, so it carries no accumulated rounding).
     pub fn tau(&self) -> f64 {
-        self.tau
+        self.steps as f64 * self.dt
     }
 
-    /// Forcing accelerations at the current τ plus `half_steps` × dτ/2.
     #[inline(always)]
     fn drive(&self, l0: f64, l1: f64) -> [f64; 2] {
         let s = l0 + l1;
         [self.amp[0] * s, self.amp[1] * s]
     }
 
+    /// F(X) at the current τ.
+    #[inline]
+    pub fn slope(&self, x: &State) -> State {
+        self.model.rhs(x, self.drive(self.lag[0], self.lag[1]))
+    }
+
     /// One RK4 step from `x` at the current τ; advances τ by dτ and returns X(τ + dτ).
     #[inline]
     pub fn step(&mut self, x: &State) -> State {
+        self.step_with_slope(x).0
+    }
+
+    /// One RK4 step, also returning F(X) at the start of the step (the first stage), which
+    /// Hermite interpolation inside the step needs.
+    #[inline]
+    pub fn step_with_slope(&mut self, x: &State) -> (State, State) {
         let h = self.dt;
         let m = &self.model;
         let [l0, l1] = self.lag;
         let [h0, h1] = self.half;
         let (m0, m1) = (l0 * h0, l1 * h1);
         let (e0, e1) = (m0 * h0, m1 * h1);
-        let d_start = self.drive(l0, l1);
         let d_mid = self.drive(m0, m1);
-        let d_end = self.drive(e0, e1);
 
-        let k1 = m.rhs(x, d_start);
+        let k1 = m.rhs(x, self.drive(l0, l1));
         let t: State = core::array::from_fn(|i| x[i] + 0.5 * h * k1[i]);
         let k2 = m.rhs(&t, d_mid);
         let t: State = core::array::from_fn(|i| x[i] + 0.5 * h * k2[i]);
         let k3 = m.rhs(&t, d_mid);
         let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
-        let k4 = m.rhs(&t, d_end);
+        let k4 = m.rhs(&t, self.drive(e0, e1));
         let sixth = h / 6.0;
         let out: State = core::array::from_fn(|i| x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
 
-        self.tau += h;
+        self.steps += 1;
         self.lag = [if e0 < FORCING_FLUSH { 0.0 } else { e0 }, if e1 < FORCING_FLUSH { 0.0 } else { e1 }];
-        out
+        (out, k1)
     }
 }
 
 /// The initial state of a case's run: θ(0) from `initial.alpha_deg`, everything else zero
-/// (paper Eq. 29).
+/// (paper Eq. 29, with the lag states w1..w4 starting at zero).
 pub fn initial_state(case: &crate::Case) -> State {
     let mut x = [0.0; 8];
-    x[crate::model::idx::THETA] = case.initial_pitch();
+    x[idx::THETA] = case.initial_pitch();
     x
 }
+
+/// A Poincaré section: state component `component` passing through `level`.
+/// The extrema of θ are the section θ′ = 0 (`component = idx::THETA_RATE`, `level = 0`):
+/// falling crossings are maxima, rising ones minima.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoincareSection {
+    /// Index into the state (see [`idx`]).
+    pub component: usize,
+    /// The level crossed.
+    pub level: f64,
+}
+
+impl PoincareSection {
+    /// Extrema of the pitch angle θ (θ′ = 0).
+    pub const PITCH_EXTREMA: Self = Self { component: idx::THETA_RATE, level: 0.0 };
+    /// Extrema of the plunge ξ (ξ′ = 0).
+    pub const PLUNGE_EXTREMA: Self = Self { component: idx::XI_RATE, level: 0.0 };
+}
+
+/// One crossing of a Poincaré section, located inside the step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Crossing {
+    /// Which of the run's sections (its index in [`RunOptions::sections`]).
+    pub section: usize,
+    /// Whether the component was increasing through the level.
+    pub rising: bool,
+    /// τ of the crossing.
+    pub tau: f64,
+    /// The interpolated state at the crossing.
+    pub state: State,
+}
+
+/// What a run reports to its caller while it goes. Every method may stop the run by returning
+/// `ControlFlow::Break(())`.
+pub trait Sink {
+    /// Every `every`-th state (and the initial one), with its τ.
+    fn sample(&mut self, _tau: f64, _x: &State) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+    /// Every crossing of one of the run's Poincaré sections.
+    fn crossing(&mut self, _c: &Crossing) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+    /// After every step, with the new state (for running measurements that need every step).
+    fn step(&mut self, _tau: f64, _x: &State) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+}
+
+/// A sink that keeps nothing.
+impl Sink for () {}
+
+/// Stop once the motion has come to rest: over `windows` consecutive windows of `window` τ,
+/// the peak-to-peak range of both ξ and θ stayed below `threshold`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DecayStop {
+    /// Largest peak-to-peak range (ξ in semichords, θ in radians) that counts as rest.
+    pub threshold: f64,
+    /// Window length in τ; `None` takes two periods of the slower uncoupled mode,
+    /// 4π U_n*/min(ω̄, 1).
+    pub window: Option<f64>,
+    /// Consecutive quiet windows required.
+    pub windows: u32,
+}
+
+impl Default for DecayStop {
+    fn default() -> Self {
+        Self { threshold: 1e-9, window: None, windows: 3 }
+    }
+}
+
+/// Settings of [`run`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunOptions<'a> {
+    /// Step dτ.
+    pub dt: f64,
+    /// End time τ_end.
+    pub tau_end: f64,
+    /// Hand every `every`-th state to [`Sink::sample`] (≥ 1).
+    pub every: u64,
+    /// Poincaré sections whose crossings go to [`Sink::crossing`].
+    pub sections: &'a [PoincareSection],
+    /// Stop early once the motion has decayed (`None`: never).
+    pub decay: Option<DecayStop>,
+    /// Divergence bound on |θ| in radians (the run also stops on any non-finite state).
+    pub theta_bound: f64,
+    /// Divergence bound on |ξ| in semichords.
+    pub xi_bound: f64,
+}
+
+impl Default for RunOptions<'_> {
+    fn default() -> Self {
+        Self {
+            dt: DEFAULT_DT,
+            tau_end: 10_000.0,
+            every: 1,
+            sections: &[],
+            decay: Some(DecayStop::default()),
+            theta_bound: 2.0 * core::f64::consts::PI,
+            xi_bound: 1e3,
+        }
+    }
+}
+
+/// Why a run stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// τ_end reached.
+    EndTime,
+    /// The motion decayed to an equilibrium (see [`DecayStop`]).
+    Decayed,
+    /// A state became non-finite or left the bounds.
+    Diverged,
+    /// The sink asked to stop.
+    Sink,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcome {
+    /// Why it stopped.
+    pub reason: StopReason,
+    /// τ at the stop (for divergence: where it happened).
+    pub tau: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// The last state.
+    pub state: State,
+}
+
+/// Runs `rk` from `x0` (at the stepper's current τ) under `options`, reporting to `sink`.
+pub fn run<S: Sink + ?Sized>(
+    rk: &mut Rk4,
+    x0: &State,
+    options: &RunOptions<'_>,
+    sink: &mut S,
+) -> Result<Outcome, Error> {
+    let o = options;
+    if !(o.tau_end.is_finite() && o.tau_end >= 0.0) {
+        return Err(Error::InvalidArgument {
+            name: "tau_end",
+            value: o.tau_end,
+            allowed: "must be a finite number >= 0",
+        });
+    }
+    if o.every == 0 {
+        return Err(Error::InvalidArgument { name: "every", value: 0.0, allowed: "must be >= 1" });
+    }
+    if !(o.theta_bound > 0.0 && o.xi_bound > 0.0) {
+        return Err(Error::InvalidArgument {
+            name: "theta_bound",
+            value: o.theta_bound,
+            allowed: "bounds must be > 0",
+        });
+    }
+    if let Some(s) = o.sections.iter().find(|s| s.component >= 8 || !s.level.is_finite()) {
+        return Err(Error::InvalidArgument {
+            name: "section",
+            value: s.component as f64,
+            allowed: "component must be 0..=7 with a finite level",
+        });
+    }
+    let mut decay = match o.decay {
+        Some(d) => Some(DecayWatch::new(&d, rk.model().speed_normal(), rk.model().omega_ratio(), rk.tau())?),
+        None => None,
+    };
+    let dt = rk.dt();
+    let n_steps = libm::ceil((o.tau_end - rk.tau()) / dt - 1e-9).max(0.0) as u64;
+    let mut x = *x0;
+    let out = |reason, tau, steps, state| Ok(Outcome { reason, tau, steps, state });
+    if sink.sample(rk.tau(), &x).is_break() {
+        return out(StopReason::Sink, rk.tau(), 0, x);
+    }
+    for n in 1..=n_steps {
+        let tau0 = rk.tau();
+        let (x1, f0) = rk.step_with_slope(&x);
+        let tau1 = rk.tau();
+        if !(abs(x1[idx::THETA]) <= o.theta_bound && abs(x1[idx::XI]) <= o.xi_bound && x1.iter().all(|v| v.is_finite()))
+        {
+            return out(StopReason::Diverged, tau1, n, x1);
+        }
+        for (si, s) in o.sections.iter().enumerate() {
+            let (a, b) = (x[s.component] - s.level, x1[s.component] - s.level);
+            // A crossing: strictly one side before, the other side (or on the level) after.
+            if (a < 0.0 && b >= 0.0) || (a > 0.0 && b <= 0.0) {
+                let f1 = rk.slope(&x1);
+                let c = locate(&x, &x1, &f0, &f1, dt, tau0, s, si, a < 0.0);
+                if sink.crossing(&c).is_break() {
+                    return out(StopReason::Sink, tau1, n, x1);
+                }
+            }
+        }
+        x = x1;
+        if sink.step(tau1, &x).is_break() {
+            return out(StopReason::Sink, tau1, n, x);
+        }
+        if n % o.every == 0 && sink.sample(tau1, &x).is_break() {
+            return out(StopReason::Sink, tau1, n, x);
+        }
+        if let Some(d) = decay.as_mut()
+            && d.quiet(tau1, &x)
+        {
+            return out(StopReason::Decayed, tau1, n, x);
+        }
+    }
+    out(StopReason::EndTime, rk.tau(), n_steps, x)
+}
+
+/// Watches the peak-to-peak range of ξ and θ over consecutive windows.
+struct DecayWatch {
+    threshold: f64,
+    window: f64,
+    needed: u32,
+    start: f64,
+    quiet_windows: u32,
+    lo: [f64; 2],
+    hi: [f64; 2],
+}
+
+impl DecayWatch {
+    fn new(d: &DecayStop, speed_normal: f64, omega_ratio: f64, tau0: f64) -> Result<Self, Error> {
+        if !(d.threshold.is_finite() && d.threshold > 0.0) {
+            return Err(Error::InvalidArgument { name: "decay.threshold", value: d.threshold, allowed: "must be > 0" });
+        }
+        let window = d.window.unwrap_or(4.0 * core::f64::consts::PI * speed_normal / omega_ratio.min(1.0));
+        if !(window.is_finite() && window > 0.0) {
+            return Err(Error::InvalidArgument { name: "decay.window", value: window, allowed: "must be > 0" });
+        }
+        Ok(Self {
+            threshold: d.threshold,
+            window,
+            needed: d.windows.max(1),
+            start: tau0,
+            quiet_windows: 0,
+            lo: [f64::INFINITY; 2],
+            hi: [f64::NEG_INFINITY; 2],
+        })
+    }
+
+    #[inline]
+    fn quiet(&mut self, tau: f64, x: &State) -> bool {
+        for (k, &i) in [idx::XI, idx::THETA].iter().enumerate() {
+            self.lo[k] = self.lo[k].min(x[i]);
+            self.hi[k] = self.hi[k].max(x[i]);
+        }
+        if tau - self.start < self.window {
+            return false;
+        }
+        let still = self.hi[0] - self.lo[0] < self.threshold && self.hi[1] - self.lo[1] < self.threshold;
+        self.quiet_windows = if still { self.quiet_windows + 1 } else { 0 };
+        self.start = tau;
+        self.lo = [f64::INFINITY; 2];
+        self.hi = [f64::NEG_INFINITY; 2];
+        self.quiet_windows >= self.needed
+    }
+}
+
+/// Cubic Hermite interpolation of component data on a step of length `h`, at fraction s ∈ [0, 1].
+#[inline]
+pub fn hermite(y0: f64, y1: f64, d0: f64, d1: f64, h: f64, s: f64) -> f64 {
+    let s2 = s * s;
+    let s3 = s2 * s;
+    (2.0 * s3 - 3.0 * s2 + 1.0) * y0 + (s3 - 2.0 * s2 + s) * h * d0 + (-2.0 * s3 + 3.0 * s2) * y1 + (s3 - s2) * h * d1
+}
+
+/// Locates the crossing of section `s` inside the step [x0, x1] by the Illinois variant of
+/// regula falsi on the component's Hermite cubic, and interpolates the whole state there.
+#[allow(clippy::too_many_arguments)]
+fn locate(
+    x0: &State,
+    x1: &State,
+    f0: &State,
+    f1: &State,
+    h: f64,
+    tau0: f64,
+    s: &PoincareSection,
+    section: usize,
+    rising: bool,
+) -> Crossing {
+    let c = s.component;
+    let g = |t: f64| hermite(x0[c], x1[c], f0[c], f1[c], h, t) - s.level;
+    let (mut a, mut b) = (0.0, 1.0);
+    let (mut ga, mut gb) = (g(a), g(b));
+    let mut t = 1.0;
+    if gb == 0.0 {
+        t = 1.0;
+    } else {
+        let mut side = 0;
+        for _ in 0..60 {
+            t = (a * gb - b * ga) / (gb - ga);
+            let gt = g(t);
+            if gt == 0.0 || (b - a) < 1e-15 {
+                break;
+            }
+            if (gt > 0.0) == (gb > 0.0) {
+                b = t;
+                gb = gt;
+                if side == -1 {
+                    ga *= 0.5;
+                }
+                side = -1;
+            } else {
+                a = t;
+                ga = gt;
+                if side == 1 {
+                    gb *= 0.5;
+                }
+                side = 1;
+            }
+            if abs(gt) <= 1e-15 * (abs(x0[c]) + abs(x1[c]) + abs(s.level)) {
+                break;
+            }
+        }
+    }
+    let state: State = core::array::from_fn(|i| hermite(x0[i], x1[i], f0[i], f1[i], h, t));
+    Crossing { section, rising, tau: tau0 + t * h, state }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hermite_reproduces_cubics() {
+        // y = 1 + 2t − t² + 0.5 t³ on [0.3, 0.3 + h].
+        let y = |t: f64| 1.0 + 2.0 * t - t * t + 0.5 * t * t * t;
+        let dy = |t: f64| 2.0 - 2.0 * t + 1.5 * t * t;
+        let (t0, h) = (0.3, 0.7);
+        for s in [0.0, 0.25, 0.5, 0.9, 1.0] {
+            let v = hermite(y(t0), y(t0 + h), dy(t0), dy(t0 + h), h, s);
+            assert!((v - y(t0 + s * h)).abs() < 1e-14);
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+mod history {
+    use super::*;
+    use std::vec::Vec;
+
+    /// A sink that keeps every sampled state (τ and X).
+    #[derive(Debug, Clone, Default, PartialEq)]
+    pub struct History {
+        /// Sample times τ.
+        pub tau: Vec<f64>,
+        /// Sampled states, one per τ.
+        pub states: Vec<State>,
+    }
+
+    impl Sink for History {
+        fn sample(&mut self, tau: f64, x: &State) -> ControlFlow<()> {
+            self.tau.push(tau);
+            self.states.push(*x);
+            ControlFlow::Continue(())
+        }
+    }
+
+    /// Runs `rk` from `x0` and keeps every `options.every`-th state.
+    pub fn simulate(rk: &mut Rk4, x0: &State, options: &RunOptions<'_>) -> Result<(History, Outcome), Error> {
+        let mut h = History::default();
+        let expected = ((options.tau_end - rk.tau()) / rk.dt() / options.every.max(1) as f64).clamp(0.0, 1e7);
+        h.tau.reserve(expected as usize + 2);
+        h.states.reserve(expected as usize + 2);
+        let out = run(rk, x0, options, &mut h)?;
+        Ok((h, out))
+    }
+}
+#[cfg(feature = "std")]
+pub use history::{History, simulate};

@@ -14,7 +14,8 @@
 //! - [`aero`]: the Wagner function and the 3-D lift slope (§3);
 //! - [`model`]: the coefficients A1..A12, B1..B12, the 8-state right-hand side and the
 //!   linear matrix J(U_n*) (§4);
-//! - [`integrate`]: fixed-step RK4 on the 8-state system;
+//! - [`integrate`]: fixed-step RK4 on the 8-state system, stop conditions, Poincaré sections;
+//! - [`lco`]: limit-cycle measurement and classification from a run;
 //! - [`flutter`]: linear flutter and divergence, root tracking for V-g data;
 //! - [`paper`]: the published numbers we compare against.
 //!
@@ -32,6 +33,7 @@ pub mod flutter;
 pub mod integrate;
 #[cfg(feature = "std")]
 pub mod io;
+pub mod lco;
 mod math;
 pub mod model;
 pub mod modes;

@@ -185,6 +185,7 @@ pub struct Model {
     forcing: [[f64; 2]; 2],
     eps: [f64; 2],
     beta: [f64; 2],
+    omega_ratio: f64,
     wagner: crate::case::Wagner,
 }
 
@@ -220,6 +221,7 @@ impl Model {
             forcing,
             eps: [w.eps1, w.eps2],
             beta: [sp.beta_xi, sp.beta_alpha],
+            omega_ratio: case.section.omega_ratio,
             wagner: w,
         }
     }
@@ -227,6 +229,11 @@ impl Model {
     /// U_n* of this model.
     pub fn speed_normal(&self) -> f64 {
         self.speed_normal
+    }
+
+    /// ω̄ = ω_h/ω_α of the case.
+    pub fn omega_ratio(&self) -> f64 {
+        self.omega_ratio
     }
 
     /// Wagner lag rates ε₁, ε₂.

@@ -1,0 +1,371 @@
+//! Limit-cycle measurement from a time-marching run (paper §4.2, Figs. 3-5).
+//!
+//! The run is watched through two Poincaré sections, θ′ = 0 (pitch extrema) and ξ′ = 0 (plunge
+//! extrema), each crossing located inside its step. Every pitch maximum closes a *cycle* whose
+//! record holds the maximum (θ and ξ there), the cycle's pitch and plunge extremes, its length,
+//! and the running integrals of θ and ξ. The Poincaré points are the pitch maxima.
+//!
+//! The transient is over when the sequence of cycles has become periodic: for the smallest lag
+//! k ≤ block/2, every one of the last 2·block cycles matches the one k cycles earlier (its
+//! maximum, the plunge there and its length) to `rel_tol`. The measurement is then taken over
+//! the newest whole periods (k·⌊block/k⌋ cycles):
+//!
+//! - amplitude: half the peak-to-peak of θ (and of ξ);
+//! - mean: the time average of θ over whole periods (the paper's shifted equilibria);
+//! - frequency: ω/ω_α = 2π U_n* / T with T the period in τ (the fundamental, as harmonic
+//!   balance gives it);
+//! - period k: the number of distinct Poincaré points per period (1 for a period-1 LCO; a
+//!   period-1 orbit whose pitch has a secondary maximum also shows 2).
+//!
+//! Classification: `equilibrium` (the run decayed to rest), `lco` (periodic with k ≤ block/2, to
+//! `rel_tol` when converged or to `distinct_tol` when the run ended first), `aperiodic` (no such
+//! period), `divergent` (left the bounds).
+
+use crate::error::Error;
+use crate::integrate::{Crossing, DecayStop, PoincareSection, Rk4, RunOptions, Sink, StopReason, run};
+use crate::math::abs;
+use crate::model::{Model, State, idx};
+use core::ops::ControlFlow;
+
+/// Most cycles a comparison block can hold.
+pub const MAX_BLOCK: usize = 32;
+const RING: usize = 3 * MAX_BLOCK + 2;
+
+/// What the motion settled into.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum LcoKind {
+    /// Decayed to rest (at zero or at a shifted static equilibrium).
+    Equilibrium,
+    /// A limit cycle of period k (k pitch maxima per period).
+    Lco,
+    /// Bounded motion without a short period (quasi-periodic or chaotic), or not settled.
+    Aperiodic,
+    /// Left the bounds or became non-finite.
+    Divergent,
+}
+
+impl LcoKind {
+    /// The name users see.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Self::Equilibrium => "equilibrium",
+            Self::Lco => "lco",
+            Self::Aperiodic => "aperiodic",
+            Self::Divergent => "divergent",
+        }
+    }
+}
+
+/// Settings of [`measure`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LcoOptions {
+    /// RK4 step dτ.
+    pub dt: f64,
+    /// Longest run, τ.
+    pub tau_max: f64,
+    /// Relative tolerance of the settling test.
+    pub rel_tol: f64,
+    /// Cycles per comparison block (2..=32).
+    pub block: usize,
+    /// When the run ends before settling: Poincaré points that repeat to this fraction of the
+    /// amplitude still count as periodic (a slowly settling LCO) rather than aperiodic.
+    pub distinct_tol: f64,
+    /// Rest detection (the run stops early once the motion has decayed).
+    pub decay: DecayStop,
+    /// Divergence bound on |θ|, radians.
+    pub theta_bound: f64,
+}
+
+impl Default for LcoOptions {
+    fn default() -> Self {
+        Self {
+            dt: crate::integrate::DEFAULT_DT,
+            tau_max: 10_000.0,
+            rel_tol: 1e-7,
+            block: 16,
+            distinct_tol: 1e-3,
+            decay: DecayStop::default(),
+            theta_bound: 2.0 * core::f64::consts::PI,
+        }
+    }
+}
+
+/// The measured motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lco {
+    /// Classification.
+    pub kind: LcoKind,
+    /// Half the peak-to-peak of θ, degrees (0 at an equilibrium).
+    pub amplitude_deg: f64,
+    /// Time-averaged θ, degrees (the equilibrium itself when at rest).
+    pub mean_deg: f64,
+    /// Half the peak-to-peak of ξ = h/b.
+    pub plunge_amplitude: f64,
+    /// Time-averaged ξ.
+    pub plunge_mean: f64,
+    /// ω/ω_α of the oscillation (`None` at rest or when divergent).
+    pub frequency_ratio: Option<f64>,
+    /// Distinct Poincaré points (pitch maxima) per period: 1 for a period-1 LCO, 0 when there is
+    /// no oscillation.
+    pub period_k: usize,
+    /// Whether the transient settled (or the motion decayed) before `tau_max`.
+    pub converged: bool,
+    /// τ at which the run stopped.
+    pub tau_end: f64,
+    /// The final state (to continue from, e.g. in a speed sweep).
+    pub state: State,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Cycle {
+    tau: f64,
+    length: f64,
+    xi_at_max: f64,
+    theta_max: f64,
+    theta_min: f64,
+    xi_max: f64,
+    xi_min: f64,
+    int_theta: f64,
+    int_xi: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct BlockStats {
+    amplitude: f64,
+    mean: f64,
+    xi_amplitude: f64,
+    xi_mean: f64,
+    cycle: f64,
+}
+
+/// The running measurement: a [`Sink`] over a fixed ring of cycle records (no allocation).
+struct Meter {
+    block: usize,
+    rel_tol: f64,
+    ring: [Cycle; RING],
+    count: usize,
+    open: Cycle,
+    started: bool,
+    last_tau: f64,
+    last: State,
+    int_theta: f64,
+    int_xi: f64,
+    settled: bool,
+}
+
+impl Meter {
+    fn new(block: usize, rel_tol: f64, tau0: f64, x0: &State) -> Self {
+        Self {
+            block,
+            rel_tol,
+            ring: [Cycle::default(); RING],
+            count: 0,
+            open: Cycle::default(),
+            started: false,
+            last_tau: tau0,
+            last: *x0,
+            int_theta: 0.0,
+            int_xi: 0.0,
+            settled: false,
+        }
+    }
+
+    /// The i-th most recent closed cycle (0 = newest).
+    fn recent(&self, i: usize) -> &Cycle {
+        &self.ring[(self.count - 1 - i) % RING]
+    }
+
+    /// Statistics of the newest `n` cycles (`n` < records held).
+    fn stats(&self, n: usize) -> BlockStats {
+        let end = self.recent(0);
+        let start = self.recent(n);
+        let (mut th_hi, mut th_lo, mut xi_hi, mut xi_lo) =
+            (f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY);
+        for i in 0..n {
+            let c = self.recent(i);
+            th_hi = th_hi.max(c.theta_max);
+            th_lo = th_lo.min(c.theta_min);
+            xi_hi = xi_hi.max(c.xi_max);
+            xi_lo = xi_lo.min(c.xi_min);
+        }
+        let span = end.tau - start.tau;
+        BlockStats {
+            amplitude: 0.5 * (th_hi - th_lo),
+            mean: (end.int_theta - start.int_theta) / span,
+            xi_amplitude: 0.5 * (xi_hi - xi_lo),
+            xi_mean: (end.int_xi - start.int_xi) / span,
+            cycle: span / n as f64,
+        }
+    }
+
+    /// The smallest lag k ≤ block/2 at which each of the newest `n` cycles repeats the one k
+    /// cycles before it, to `tol` relative to the motion's size.
+    fn period(&self, n: usize, tol: f64) -> Option<usize> {
+        if self.count < n + self.block / 2 {
+            return None;
+        }
+        let s = self.stats(n);
+        let (th, xi) = (s.amplitude.max(1e-300), s.xi_amplitude + s.amplitude);
+        (1..=self.block / 2).find(|&k| {
+            (0..n).all(|i| {
+                let (a, b) = (self.recent(i), self.recent(i + k));
+                abs(a.theta_max - b.theta_max) <= tol * th
+                    && abs(a.xi_at_max - b.xi_at_max) <= tol * xi
+                    && abs(a.length - b.length) <= tol * s.cycle
+            })
+        })
+    }
+
+    fn check_settled(&mut self) {
+        if self.count > 2 * self.block + self.block / 2 {
+            self.settled = self.period(2 * self.block, self.rel_tol).is_some();
+        }
+    }
+}
+
+impl Sink for Meter {
+    fn crossing(&mut self, c: &Crossing) -> ControlFlow<()> {
+        // Running integrals up to the crossing (trapezoid on the partial step).
+        let dtau = c.tau - self.last_tau;
+        let int_theta = self.int_theta + 0.5 * dtau * (self.last[idx::THETA] + c.state[idx::THETA]);
+        let int_xi = self.int_xi + 0.5 * dtau * (self.last[idx::XI] + c.state[idx::XI]);
+        let (th, xi) = (c.state[idx::THETA], c.state[idx::XI]);
+        match (c.section, c.rising) {
+            // θ′ falling through 0: a pitch maximum closes the open cycle.
+            (0, false) => {
+                if self.started {
+                    let o = &self.open;
+                    self.ring[self.count % RING] = Cycle {
+                        tau: c.tau,
+                        length: c.tau - o.tau,
+                        xi_at_max: xi,
+                        theta_max: th,
+                        theta_min: o.theta_min.min(th),
+                        xi_max: o.xi_max.max(xi),
+                        xi_min: o.xi_min.min(xi),
+                        int_theta,
+                        int_xi,
+                    };
+                    self.count += 1;
+                    self.check_settled();
+                }
+                self.started = true;
+                self.open = Cycle {
+                    tau: c.tau,
+                    length: 0.0,
+                    xi_at_max: xi,
+                    theta_max: th,
+                    theta_min: th,
+                    xi_max: xi,
+                    xi_min: xi,
+                    int_theta,
+                    int_xi,
+                };
+                if self.settled {
+                    return ControlFlow::Break(());
+                }
+            }
+            (0, true) => self.open.theta_min = self.open.theta_min.min(th),
+            _ => {
+                self.open.xi_max = self.open.xi_max.max(xi);
+                self.open.xi_min = self.open.xi_min.min(xi);
+            }
+        }
+        ControlFlow::Continue(())
+    }
+
+    fn step(&mut self, tau: f64, x: &State) -> ControlFlow<()> {
+        let h = tau - self.last_tau;
+        self.int_theta += 0.5 * h * (self.last[idx::THETA] + x[idx::THETA]);
+        self.int_xi += 0.5 * h * (self.last[idx::XI] + x[idx::XI]);
+        self.last_tau = tau;
+        self.last = *x;
+        ControlFlow::Continue(())
+    }
+}
+
+/// Runs the model from `x0` and measures what the motion settles into. `forced` includes the
+/// initial-value forcing of a run from rest (see [`Rk4::new`]).
+pub fn measure(model: &Model, x0: &State, forced: bool, options: &LcoOptions) -> Result<Lco, Error> {
+    let o = options;
+    if !(2..=MAX_BLOCK).contains(&o.block) {
+        return Err(Error::InvalidArgument { name: "block", value: o.block as f64, allowed: "must be 2..=32" });
+    }
+    if !(o.rel_tol.is_finite() && o.rel_tol > 0.0) {
+        return Err(Error::InvalidArgument { name: "rel_tol", value: o.rel_tol, allowed: "must be > 0" });
+    }
+    if !(o.tau_max.is_finite() && o.tau_max > 0.0) {
+        return Err(Error::InvalidArgument {
+            name: "tau_end",
+            value: o.tau_max,
+            allowed: "must be a finite number > 0",
+        });
+    }
+    let mut rk = Rk4::new(*model, o.dt, x0, forced)?;
+    let sections = [PoincareSection::PITCH_EXTREMA, PoincareSection::PLUNGE_EXTREMA];
+    let run_options = RunOptions {
+        dt: o.dt,
+        tau_end: o.tau_max,
+        every: u64::MAX,
+        sections: &sections,
+        decay: Some(o.decay),
+        theta_bound: o.theta_bound,
+        xi_bound: 1e3,
+    };
+    let mut meter = Meter::new(o.block, o.rel_tol, 0.0, x0);
+    let out = run(&mut rk, x0, &run_options, &mut meter)?;
+    let un = model.speed_normal();
+    let state = out.state;
+    let at_rest = |converged| Lco {
+        kind: LcoKind::Equilibrium,
+        amplitude_deg: 0.0,
+        mean_deg: state[idx::THETA].to_degrees(),
+        plunge_amplitude: 0.0,
+        plunge_mean: state[idx::XI],
+        frequency_ratio: None,
+        period_k: 0,
+        converged,
+        tau_end: out.tau,
+        state,
+    };
+    match out.reason {
+        StopReason::Diverged => Ok(Lco {
+            kind: LcoKind::Divergent,
+            amplitude_deg: f64::INFINITY,
+            mean_deg: state[idx::THETA].to_degrees(),
+            plunge_amplitude: f64::INFINITY,
+            plunge_mean: state[idx::XI],
+            frequency_ratio: None,
+            period_k: 0,
+            converged: true,
+            tau_end: out.tau,
+            state,
+        }),
+        StopReason::Decayed => Ok(at_rest(true)),
+        StopReason::Sink | StopReason::EndTime => {
+            if meter.count < 2 * o.block {
+                // Too few cycles to measure: the motion is (nearly) at rest or far too slow.
+                return Ok(at_rest(false));
+            }
+            let tol = if meter.settled { o.rel_tol } else { o.distinct_tol };
+            let k = meter.period(o.block, tol);
+            let n = k.map_or(o.block, |k| k * (o.block / k));
+            let s = meter.stats(n);
+            let period = k.map_or(s.cycle, |k| k as f64 * s.cycle);
+            Ok(Lco {
+                kind: if k.is_some() { LcoKind::Lco } else { LcoKind::Aperiodic },
+                amplitude_deg: s.amplitude.to_degrees(),
+                mean_deg: s.mean.to_degrees(),
+                plunge_amplitude: s.xi_amplitude,
+                plunge_mean: s.xi_mean,
+                frequency_ratio: Some(2.0 * core::f64::consts::PI * un / period),
+                period_k: k.unwrap_or(0),
+                converged: meter.settled,
+                tau_end: out.tau,
+                state,
+            })
+        }
+    }
+}
