@@ -372,10 +372,7 @@ pub fn lco(
     let (u, boundary) = speed_of(speed).resolve(&sys)?;
     let options = LcoOptions { dt, tau_max: tau_end, ..LcoOptions::default() };
     let m = measure(&sys.at_speed(u)?, &initial_state(&case), true, &options)?;
-    let ratio = match boundary {
-        Some(f) => Some(u / f.speed),
-        None => None,
-    };
+    let ratio = boundary.map(|f| u / f.speed);
     let mut t = Table::new(vec![
         "kind",
         "amplitude_deg",
