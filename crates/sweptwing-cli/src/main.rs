@@ -147,10 +147,10 @@ enum Command {
 #[group(required = true, multiple = false)]
 pub struct SpeedArgs {
     /// Speed ratio U*/U*_L to the case's linear flutter speed.
-    #[arg(long, value_name = "R")]
+    #[arg(long, value_name = "R", allow_negative_numbers = true)]
     pub speed_ratio: Option<f64>,
     /// Free-stream speed U* = U/(b ω_α).
-    #[arg(long, value_name = "U")]
+    #[arg(long, value_name = "U", allow_negative_numbers = true)]
     pub speed: Option<f64>,
 }
 
@@ -224,11 +224,16 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         // Help and version go to stdout as clap prints them.
         Err(e) if !e.use_stderr() => e.exit(),
-        // Usage errors: clap's first line only ("error: ..."), exit code 2.
+        // Usage errors: clap's message folded onto one line, without the usage block; exit 2.
         Err(e) => {
             let text = e.render().to_string();
-            let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("error: bad arguments");
-            eprintln!("{first} (see --help)");
+            let message: Vec<&str> = text
+                .lines()
+                .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+                .map(str::trim)
+                .filter(|l| !l.is_empty())
+                .collect();
+            eprintln!("{} (see --help)", message.join(" "));
             return ExitCode::from(2);
         }
     };

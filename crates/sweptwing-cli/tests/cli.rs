@@ -143,3 +143,39 @@ fn bad_input_exits_2_with_one_line() {
     std::fs::write(&bad_syntax, "[section\nmu = 3\n").unwrap();
     assert_bad_input(&["flutter", "--case", bad_syntax.to_str().unwrap()], "bad-syntax.toml:1");
 }
+
+#[test]
+fn simulate_writes_tau_and_the_eight_states() {
+    let o = sweptwing(&["simulate", "--case", "lee-1997", "--speed-ratio", "1.5", "--tau-end", "10", "--every", "20"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    let lines: Vec<&str> = s.lines().collect();
+    assert_eq!(lines[0], "tau,xi,xi_rate,theta,theta_rate,w1,w2,w3,w4");
+    // τ = 0, 1, ..., 10 with dτ = 0.05 and every 20th step.
+    assert_eq!(lines.len(), 1 + 11);
+    assert!(lines[11].starts_with("10,"));
+    assert!(lines[1].starts_with("0,0,0,0.017453292519943295,"));
+}
+
+#[test]
+fn lco_json_has_the_documented_keys() {
+    let o = sweptwing(&["lco", "--case", "lee-1997", "--speed-ratio", "1.5", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for key in ["kind", "amplitude_deg", "mean_deg", "plunge_amplitude", "frequency_ratio", "period_k", "tau_end"] {
+        assert!(v.get(key).is_some(), "missing {key} in {v}");
+    }
+    assert_eq!(v["kind"], "lco");
+    assert!((v["amplitude_deg"].as_f64().unwrap() / 8.1357 - 1.0).abs() < 1e-3);
+    assert_eq!(v["period_k"], 1);
+}
+
+#[test]
+fn time_domain_bad_input_exits_2() {
+    assert_bad_input(&["simulate", "--case", "lee-1997"], "--speed");
+    assert_bad_input(&["simulate", "--case", "lee-1997", "--speed", "3", "--speed-ratio", "2"], "cannot be used");
+    assert_bad_input(&["simulate", "--case", "lee-1997", "--speed", "-3"], "speed");
+    assert_bad_input(&["simulate", "--case", "lee-1997", "--speed", "3", "--dt", "0"], "dt");
+    assert_bad_input(&["lco", "--case", "lee-1997", "--speed-ratio", "0"], "speed_ratio");
+    assert_bad_input(&["simulate", "--case", "lee-1997", "--speed", "3", "--every", "0"], "every");
+}

@@ -1,0 +1,293 @@
+//! RK4 and the LCO measurement against independent results: an adaptive Dormand-Prince
+//! reference, the matrix exponential of the linear system, the literature (Lee, Gong & Wong
+//! 1997 via MODEL.md §6), exact scalings, and the paper's qualitative findings.
+
+use nalgebra::{Complex, SMatrix, SVector};
+use num_complex::Complex64;
+use std::ops::ControlFlow;
+use sweptwing_core::Case;
+use sweptwing_core::flutter::{Speed, eigenvalues, eigenvector, polish_eigenvalue};
+use sweptwing_core::integrate::{
+    Crossing, DecayStop, PoincareSection, Rk4, RunOptions, Sink, StopReason, initial_state, run,
+};
+use sweptwing_core::lco::{LcoKind, LcoOptions, measure};
+use sweptwing_core::model::{Aeroelastic, Model, State, idx};
+use sweptwing_tests::dopri5;
+
+fn model_at_ratio(case: &Case, ratio: f64) -> Model {
+    let sys = Aeroelastic::new(case).unwrap();
+    let (u, _) = Speed::Ratio(ratio).resolve(&sys).unwrap();
+    sys.at_speed(u).unwrap()
+}
+
+fn rk4_to(model: &Model, x0: &State, dt: f64, tau: f64) -> State {
+    let mut rk = Rk4::new(*model, dt, x0, true).unwrap();
+    let n = (tau / dt).round() as u64;
+    let mut x = *x0;
+    for _ in 0..n {
+        x = rk.step(&x);
+    }
+    x
+}
+
+fn reference(model: &Model, x0: &State, tau: f64) -> State {
+    let (xi0, th0) = (x0[idx::XI], x0[idx::THETA]);
+    dopri5(|t, x| model.rhs_at(t, x, xi0, th0), 0.0, *x0, tau, 1e-13, 1e-16)
+}
+
+fn max_err(a: &State, b: &State) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+#[test]
+fn rk4_converges_to_the_adaptive_reference_with_order_four() {
+    let mut swept = Case::eken_kaya_2015();
+    swept.wing.sweep_deg = 45.0;
+    for (case, ratio) in [(Case::lee_1997(), 1.5), (swept, 1.2)] {
+        let model = model_at_ratio(&case, ratio);
+        let x0 = initial_state(&case);
+        let tau = 60.0;
+        let exact = reference(&model, &x0, tau);
+        let errs: Vec<f64> =
+            [0.1, 0.05, 0.025].iter().map(|&dt| max_err(&rk4_to(&model, &x0, dt, tau), &exact)).collect();
+        for w in errs.windows(2) {
+            let order = (w[0] / w[1]).log2();
+            assert!((3.7..4.3).contains(&order), "observed order {order} from errors {errs:?}");
+        }
+        // Against itself at dτ/2: the Richardson estimate of the dτ = 0.05 error is close to the true one.
+        let (a, b) = (rk4_to(&model, &x0, 0.05, tau), rk4_to(&model, &x0, 0.025, tau));
+        let estimate = max_err(&a, &b) * 16.0 / 15.0;
+        assert!((estimate / errs[1] - 1.0).abs() < 0.1, "estimate {estimate} vs {}", errs[1]);
+        assert!(errs[1] < 1e-6 * exact.iter().fold(0.0f64, |m, v| m.max(v.abs())));
+    }
+}
+
+/// exp(A τ) z0 for the linear system with the forcing's two exponentials as extra states
+/// (z = [X, e^(−ε₁τ), e^(−ε₂τ)]), from the eigen-decomposition of A.
+fn linear_exact(model: &Model, x0: &State, taus: &[f64]) -> Vec<State> {
+    type M10 = SMatrix<Complex64, 10, 10>;
+    let w = *model.wagner();
+    let amp = model.initial_forcing(x0[idx::XI], x0[idx::THETA]);
+    let j = model.linear_matrix();
+    let mut v = M10::zeros();
+    let mut lambdas = [Complex64::new(0.0, 0.0); 10];
+    for (k, l) in eigenvalues(model).unwrap().iter().enumerate() {
+        let l = polish_eigenvalue(model, *l);
+        lambdas[k] = l;
+        for (i, c) in eigenvector(model, l).iter().enumerate() {
+            v[(i, k)] = *c;
+        }
+    }
+    // Forcing modes: (J + εI) v_x = −b with b the forcing column.
+    for (m, (psi, eps)) in [(w.psi1, w.eps1), (w.psi2, w.eps2)].iter().enumerate() {
+        let mut b = SVector::<f64, 8>::zeros();
+        b[1] = amp[0] * psi * eps;
+        b[3] = amp[1] * psi * eps;
+        let shifted = j + SMatrix::<f64, 8, 8>::identity() * *eps;
+        let vx = shifted.lu().solve(&(-b)).unwrap();
+        let k = 8 + m;
+        lambdas[k] = Complex64::new(-eps, 0.0);
+        for i in 0..8 {
+            v[(i, k)] = Complex::new(vx[i], 0.0);
+        }
+        v[(k, k)] = Complex::new(1.0, 0.0);
+    }
+    let mut z0 = SVector::<Complex64, 10>::zeros();
+    for i in 0..8 {
+        z0[i] = Complex::new(x0[i], 0.0);
+    }
+    z0[8] = Complex::new(1.0, 0.0);
+    z0[9] = Complex::new(1.0, 0.0);
+    let c = v.lu().solve(&z0).unwrap();
+    taus.iter()
+        .map(|&t| {
+            let mut x = [0.0; 8];
+            for k in 0..10 {
+                let e = c[k] * (lambdas[k] * t).exp();
+                for i in 0..8 {
+                    x[i] += (v[(i, k)] * e).re;
+                }
+            }
+            x
+        })
+        .collect()
+}
+
+#[test]
+fn linear_response_matches_the_matrix_exponential() {
+    // Cantilever modes couple all eight states. (With section modes one combination of the lag
+    // states per ε is unobservable and J has the eigenvalues −ε₁, −ε₂ exactly, which makes the
+    // forcing resonant with them; that case is covered by the adaptive reference above.)
+    let mut swept = Case::eken_kaya_2015();
+    swept.wing.sweep_deg = 30.0;
+    for mut case in [Case::eken_kaya_2015(), swept] {
+        case.springs.gamma_alpha = 0.0;
+        for ratio in [0.7, 1.05] {
+            let model = model_at_ratio(&case, ratio);
+            let x0 = initial_state(&case);
+            let taus = [5.0, 50.0, 200.0];
+            let exact = linear_exact(&model, &x0, &taus);
+            for (t, e) in taus.iter().zip(&exact) {
+                let x = rk4_to(&model, &x0, 0.01, *t);
+                let scale = e.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                assert!(max_err(&x, e) < 1e-8 * scale, "τ = {t}, U/U_L = {ratio}: {x:?} vs {e:?}");
+            }
+        }
+    }
+}
+
+fn lco_at(case: &Case, ratio: f64) -> sweptwing_core::lco::Lco {
+    measure(&model_at_ratio(case, ratio), &initial_state(case), true, &LcoOptions::default()).unwrap()
+}
+
+#[test]
+fn lee_1997_limit_cycle_at_one_and_a_half_times_flutter() {
+    let l = lco_at(&Case::lee_1997(), 1.5);
+    assert_eq!(l.kind, LcoKind::Lco);
+    assert_eq!(l.period_k, 1);
+    assert!(l.converged);
+    assert!((l.amplitude_deg / 8.1357 - 1.0).abs() < 1e-3, "amplitude {}", l.amplitude_deg);
+    let w = l.frequency_ratio.unwrap();
+    assert!((w / 0.69199 - 1.0).abs() < 1e-3, "ω/ω_α {w}");
+    assert!(l.mean_deg.abs() < 1e-6);
+}
+
+#[test]
+fn amplitude_scales_as_one_over_root_gamma() {
+    let mut a = Case::lee_1997();
+    a.springs.gamma_alpha = 80.0;
+    let mut b = a;
+    b.springs.gamma_alpha = 20.0;
+    let (la, lb) = (lco_at(&a, 1.5), lco_at(&b, 1.5));
+    let ratio = lb.amplitude_deg / la.amplitude_deg;
+    assert!((ratio - 2.0).abs() < 1e-5, "amplitude ratio {ratio}");
+    assert!((lb.plunge_amplitude / la.plunge_amplitude - 2.0).abs() < 1e-5);
+    assert!((lb.frequency_ratio.unwrap() - la.frequency_ratio.unwrap()).abs() < 1e-6);
+}
+
+#[test]
+fn swept_wings_oscillate_about_a_shifted_mean_at_twice_flutter_speed() {
+    for (sweep, asymmetric) in [(0.0, false), (30.0, false), (45.0, true), (60.0, true)] {
+        let mut c = Case::eken_kaya_2015();
+        c.wing.sweep_deg = sweep;
+        let l = lco_at(&c, 2.0);
+        assert_eq!(l.kind, LcoKind::Lco, "Λ = {sweep}°");
+        if asymmetric {
+            assert!(l.mean_deg.abs() > 1.0, "Λ = {sweep}°: mean {}°", l.mean_deg);
+        } else {
+            assert!(l.mean_deg.abs() < 1e-4 * l.amplitude_deg, "Λ = {sweep}°: mean {}°", l.mean_deg);
+        }
+    }
+}
+
+#[test]
+fn default_step_is_converged() {
+    // The LCO of lee-1997 at 1.5 U_L with dτ = 0.1, 0.05, 0.025, 0.0125: the default 0.05
+    // is within 1e-5 of the Richardson-extrapolated amplitude and frequency.
+    let case = Case::lee_1997();
+    let model = model_at_ratio(&case, 1.5);
+    let at = |dt: f64| {
+        let o = LcoOptions { dt, rel_tol: 1e-9, ..LcoOptions::default() };
+        let l = measure(&model, &initial_state(&case), true, &o).unwrap();
+        (l.amplitude_deg, l.frequency_ratio.unwrap())
+    };
+    let rows: Vec<(f64, (f64, f64))> = [0.1, 0.05, 0.025, 0.0125].iter().map(|&dt| (dt, at(dt))).collect();
+    let (a_fine, w_fine) = rows[3].1;
+    let (a_mid, w_mid) = rows[2].1;
+    let a_ext = a_fine + (a_fine - a_mid) / 15.0;
+    let w_ext = w_fine + (w_fine - w_mid) / 15.0;
+    for (dt, (a, w)) in &rows {
+        println!(
+            "dτ = {dt:<7} amplitude {a:.9}°  ω/ω_α {w:.9}  errors {:.2e} {:.2e}",
+            a / a_ext - 1.0,
+            w / w_ext - 1.0
+        );
+    }
+    let (a, w) = rows[1].1;
+    assert!((a / a_ext - 1.0).abs() < 1e-5 && (w / w_ext - 1.0).abs() < 1e-5);
+}
+
+/// Counts crossings and stops at the n-th.
+struct StopAfter {
+    n: usize,
+    seen: Vec<Crossing>,
+}
+impl Sink for StopAfter {
+    fn crossing(&mut self, c: &Crossing) -> ControlFlow<()> {
+        self.seen.push(*c);
+        if self.seen.len() >= self.n { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+    }
+}
+
+#[test]
+fn every_stop_condition_is_reported() {
+    let case = Case::lee_1997();
+    let x0 = initial_state(&case);
+    // End time.
+    let mut rk = Rk4::new(model_at_ratio(&case, 1.5), 0.05, &x0, true).unwrap();
+    let o = RunOptions { tau_end: 100.0, ..RunOptions::default() };
+    let out = run(&mut rk, &x0, &o, &mut ()).unwrap();
+    assert_eq!((out.reason, out.steps), (StopReason::EndTime, 2000));
+    assert!((out.tau - 100.0).abs() < 1e-12);
+    // Decayed: below flutter the motion dies out, and the run stops long before τ_end.
+    let mut rk = Rk4::new(model_at_ratio(&case, 0.5), 0.05, &x0, true).unwrap();
+    let o = RunOptions { tau_end: 1e6, ..RunOptions::default() };
+    let out = run(&mut rk, &x0, &o, &mut ()).unwrap();
+    assert_eq!(out.reason, StopReason::Decayed);
+    assert!(out.tau < 1e4, "{}", out.tau);
+    assert!(out.state[idx::THETA].abs() < 1e-9);
+    // Diverged: the linear wing above flutter grows without bound.
+    let mut lin = case;
+    lin.springs.gamma_alpha = 0.0;
+    let mut rk = Rk4::new(model_at_ratio(&lin, 1.2), 0.05, &x0, true).unwrap();
+    let o = RunOptions { tau_end: 1e6, ..RunOptions::default() };
+    let out = run(&mut rk, &x0, &o, &mut ()).unwrap();
+    assert_eq!(out.reason, StopReason::Diverged);
+    assert!(out.state[idx::THETA].abs() > o.theta_bound && out.tau < 1e5);
+    // And the measurement reports it.
+    let l = lco_at(&lin, 1.2);
+    assert_eq!(l.kind, LcoKind::Divergent);
+    // The sink asks to stop.
+    let mut rk = Rk4::new(model_at_ratio(&case, 1.5), 0.05, &x0, true).unwrap();
+    let sections = [PoincareSection::PITCH_EXTREMA];
+    let o = RunOptions { sections: &sections, decay: None, ..RunOptions::default() };
+    let mut sink = StopAfter { n: 3, seen: Vec::new() };
+    let out = run(&mut rk, &x0, &o, &mut sink).unwrap();
+    assert_eq!(out.reason, StopReason::Sink);
+    assert_eq!(sink.seen.len(), 3);
+    let _ = DecayStop::default();
+}
+
+#[test]
+fn poincare_crossings_are_located_inside_the_step() {
+    // Pitch extrema found with dτ = 0.05 and Hermite interpolation agree with a run at
+    // dτ = 0.0005, and the interpolated θ′ is zero there.
+    let case = Case::lee_1997();
+    let x0 = initial_state(&case);
+    let model = model_at_ratio(&case, 1.5);
+    let crossings = |dt: f64| {
+        let mut rk = Rk4::new(model, dt, &x0, true).unwrap();
+        let sections = [PoincareSection::PITCH_EXTREMA];
+        let o =
+            RunOptions { sections: &sections, decay: None, tau_end: 1500.0, every: u64::MAX, ..RunOptions::default() };
+        let mut sink = StopAfter { n: usize::MAX, seen: Vec::new() };
+        run(&mut rk, &x0, &o, &mut sink).unwrap();
+        sink.seen
+    };
+    let (coarse, fine) = (crossings(0.05), crossings(0.0005));
+    assert_eq!(coarse.len(), fine.len());
+    assert!(coarse.len() > 20);
+    for (c, f) in coarse.iter().zip(&fine) {
+        assert_eq!(c.rising, f.rising);
+        assert!((c.tau - f.tau).abs() < 1e-5, "τ {} vs {}", c.tau, f.tau);
+        assert!((c.state[idx::THETA] - f.state[idx::THETA]).abs() < 1e-8);
+        assert!(c.state[idx::THETA_RATE].abs() < 1e-12);
+    }
+    // Falling crossings of θ′ are maxima of θ, rising ones minima: they alternate, each maximum
+    // above the minima beside it.
+    for w in coarse.windows(2) {
+        assert_ne!(w[0].rising, w[1].rising);
+        let (max, min) = if w[0].rising { (w[1], w[0]) } else { (w[0], w[1]) };
+        assert!(max.state[idx::THETA] > min.state[idx::THETA]);
+    }
+}
