@@ -46,6 +46,12 @@ pub enum Error {
         /// The search limit.
         up_to: f64,
     },
+    /// No Hopf point to start an LCO branch from.
+    #[error("no limit-cycle branch: {what}")]
+    NoHopf {
+        /// Why.
+        what: &'static str,
+    },
     /// An iterative solve stopped without meeting its tolerance.
     #[error("{what} did not converge after {iterations} iterations (residual {residual:.3e})")]
     NoConvergence {

@@ -105,17 +105,9 @@ fn least_stable(ev: &[Complex64; 8]) -> Complex64 {
 /// det D(λ) and its derivative, for Newton's method on the characteristic equation.
 fn det_and_derivative(model: &Model, lambda: Complex64) -> (Complex64, Complex64) {
     let d = model.dynamic_matrix(lambda);
-    let (a, b) = (&model.coefficients.a, &model.coefficients.b);
-    let [e1, e2] = model.lag_rates();
-    let one = Complex64::new(1.0, 0.0);
-    let s1 = one / ((lambda + e1) * (lambda + e1));
-    let s2 = one / ((lambda + e2) * (lambda + e2));
-    let d11 = lambda * (2.0 * a[0]) + a[2] - s1 * a[8] - s2 * a[9];
-    let d12 = lambda * (2.0 * a[1]) + a[3] - s1 * a[6] - s2 * a[7];
-    let d21 = lambda * (2.0 * b[0]) + b[2] - s1 * b[8] - s2 * b[9];
-    let d22 = lambda * (2.0 * b[1]) + b[3] - s1 * b[6] - s2 * b[7];
+    let r = model.dynamic_matrix_rate(lambda);
     let det = d[0][0] * d[1][1] - d[0][1] * d[1][0];
-    let ddet = d11 * d[1][1] + d[0][0] * d22 - d12 * d[1][0] - d[0][1] * d21;
+    let ddet = r[0][0] * d[1][1] + d[0][0] * r[1][1] - r[0][1] * d[1][0] - d[0][1] * r[1][0];
     (det, ddet)
 }
 

@@ -17,6 +17,9 @@
 //! - [`integrate`]: fixed-step RK4 on the 8-state system, stop conditions, Poincaré sections;
 //! - [`lco`]: limit-cycle measurement and classification from a run;
 //! - [`flutter`]: linear flutter and divergence, root tracking for V-g data;
+//! - [`harmonic_balance`]: periodic orbits by Newton harmonic balance;
+//! - [`floquet`]: their stability (Hill's method, monodromy matrix);
+//! - [`continuation`] (std): LCO branches through folds, bifurcation labels, jumps;
 //! - [`paper`]: the published numbers we compare against.
 //!
 //! Without the default `std` feature the crate is `#![no_std]` and does not link `alloc`:
@@ -25,11 +28,17 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// Numerical kernels index several arrays (states, harmonics, matrix rows) by one index.
+#![allow(clippy::needless_range_loop)]
 
 pub mod aero;
 pub mod case;
+#[cfg(feature = "std")]
+pub mod continuation;
 mod error;
+pub mod floquet;
 pub mod flutter;
+pub mod harmonic_balance;
 pub mod integrate;
 #[cfg(feature = "std")]
 pub mod io;

@@ -185,6 +185,7 @@ pub struct Model {
     forcing: [[f64; 2]; 2],
     eps: [f64; 2],
     beta: [f64; 2],
+    gamma: [f64; 2],
     omega_ratio: f64,
     wagner: crate::case::Wagner,
 }
@@ -221,6 +222,7 @@ impl Model {
             forcing,
             eps: [w.eps1, w.eps2],
             beta: [sp.beta_xi, sp.beta_alpha],
+            gamma: [sp.gamma_xi, sp.gamma_alpha],
             omega_ratio: case.section.omega_ratio,
             wagner: w,
         }
@@ -229,6 +231,11 @@ impl Model {
     /// U_n* of this model.
     pub fn speed_normal(&self) -> f64 {
         self.speed_normal
+    }
+
+    /// Cubic spring constants (γ_ξ, γ_α).
+    pub fn cubic_stiffness(&self) -> [f64; 2] {
+        self.gamma
     }
 
     /// ω̄ = ω_h/ω_α of the case.
@@ -324,6 +331,25 @@ impl Model {
         j[(7, 0)] = 1.0;
         j[(7, 7)] = -self.eps[1];
         j
+    }
+
+    /// dD/dλ, the derivative of [`Model::dynamic_matrix`]:
+    /// dD11/dλ = 2A1λ + A3 − A9/(λ+ε₁)² − A10/(λ+ε₂)², and likewise for the other entries.
+    pub fn dynamic_matrix_rate(&self, lambda: Complex64) -> [[Complex64; 2]; 2] {
+        let (a, b) = (&self.coefficients.a, &self.coefficients.b);
+        let one = Complex64::new(1.0, 0.0);
+        let s1 = one / ((lambda + self.eps[0]) * (lambda + self.eps[0]));
+        let s2 = one / ((lambda + self.eps[1]) * (lambda + self.eps[1]));
+        [
+            [
+                lambda * (2.0 * a[0]) + a[2] - s1 * a[8] - s2 * a[9],
+                lambda * (2.0 * a[1]) + a[3] - s1 * a[6] - s2 * a[7],
+            ],
+            [
+                lambda * (2.0 * b[0]) + b[2] - s1 * b[8] - s2 * b[9],
+                lambda * (2.0 * b[1]) + b[3] - s1 * b[6] - s2 * b[7],
+            ],
+        ]
     }
 
     /// Coefficients of the cubic terms: `[[ξ³ in ξ″, θ³ in ξ″], [ξ³ in θ″, θ³ in θ″]]`.

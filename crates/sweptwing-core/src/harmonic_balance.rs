@@ -1,0 +1,771 @@
+//! Harmonic balance (paper §3.1), generalised: any number of harmonics, odd-only or all
+//! (constant and even terms for the asymmetric oscillations of swept wings), Newton's method
+//! with the analytic Jacobian, no allocation.
+//!
+//! # Formulation
+//! Each degree of freedom is a truncated Fourier series in the phase φ = ωτ,
+//!
+//! ```text
+//! ξ(τ) = Σ_k a_k^ξ cos kωτ + b_k^ξ sin kωτ,   θ(τ) = Σ_k a_k^θ cos kωτ + b_k^θ sin kωτ,
+//! ```
+//!
+//! up to harmonic H, over the harmonic set k ∈ {1, 3, …, H} (odd: symmetric LCOs,
+//! x(φ+π) = −x(φ)) or k ∈ {0, 1, …, H} (all). The lag states are eliminated exactly in the frequency domain,
+//! w = x/(ikω + ε), so the linear part of harmonic k is the 2×2 matrix D(ikω) of
+//! [`Model::dynamic_matrix`], and with X_k = a_k − i b_k the balance of harmonic k reads
+//!
+//! ```text
+//! R_k = D(ikω) X_k + N_k = 0,   N_k the k-th Fourier coefficient of [A11 γ_ξ ξ³, B11 γ_α θ³].
+//! ```
+//!
+//! The phase is fixed by b_1^θ = 0 (θ's first harmonic is a pure cosine) and ω takes its place
+//! among the unknowns: four real equations and unknowns per harmonic, two for the constant.
+//!
+//! # Cubic terms
+//! By alternating frequency and time (AFT) on N = 4M + 4 equally spaced phases, M the highest
+//! harmonic: a cube of a series with harmonics up to M has harmonics up to 3M, and with more than
+//! 4M samples none of them aliases onto a retained harmonic ≤ M, so the AFT coefficients equal
+//! the exact convolution. AFT costs O(N M) per residual against O(M²)–O(M³) for writing out the
+//! triple convolution, is simpler to differentiate, and extends to other nonlinearities unchanged.
+
+use crate::error::Error;
+use crate::math::{abs, cos, sin, sqrt};
+use crate::model::{Model, State, idx};
+use core::f64::consts::PI;
+use num_complex::Complex64;
+
+/// Highest harmonic H a solution can carry.
+pub const MAX_ORDER: usize = 25;
+/// Most unknowns of the balance (full set: 2 + 4H) plus one continuation parameter.
+pub const MAX_UNKNOWNS: usize = 2 * (2 * MAX_ORDER + 1) + 1;
+
+/// Which harmonics the series carry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum HarmonicSet {
+    /// 1, 3, …, 2H−1: symmetric oscillations about zero.
+    Odd,
+    /// 0, 1, 2, …, H: any periodic oscillation, including a mean offset.
+    All,
+}
+
+/// The harmonic set up to harmonic H, and the packing of the unknowns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    set: HarmonicSet,
+    order: usize,
+}
+
+/// Degree-of-freedom indices in [`Fourier`].
+pub const PLUNGE: usize = 0;
+/// Pitch.
+pub const PITCH: usize = 1;
+
+impl Layout {
+    /// The harmonics of `set` up to H = `harmonics` (1..=25; the odd set keeps the odd ones ≤ H).
+    pub fn new(set: HarmonicSet, harmonics: usize) -> Result<Self, Error> {
+        if !(1..=MAX_ORDER).contains(&harmonics) {
+            return Err(Error::InvalidArgument {
+                name: "harmonics",
+                value: harmonics as f64,
+                allowed: "must be 1..=25",
+            });
+        }
+        let order = match set {
+            HarmonicSet::Odd => harmonics - (1 - harmonics % 2),
+            HarmonicSet::All => harmonics,
+        };
+        Ok(Self { set, order })
+    }
+
+    /// The harmonic set.
+    pub fn set(&self) -> HarmonicSet {
+        self.set
+    }
+
+    /// The highest harmonic carried, M (H, or the largest odd number ≤ H).
+    pub fn order(&self) -> usize {
+        self.order
+    }
+
+    /// Number of harmonics in the set, the constant term included.
+    pub fn terms(&self) -> usize {
+        match self.set {
+            HarmonicSet::Odd => self.order.div_ceil(2),
+            HarmonicSet::All => self.order + 1,
+        }
+    }
+
+    /// The i-th harmonic of the set.
+    fn harmonic(&self, i: usize) -> usize {
+        match self.set {
+            HarmonicSet::Odd => 2 * i + 1,
+            HarmonicSet::All => i,
+        }
+    }
+
+    /// Whether harmonic k belongs to the set.
+    pub fn contains(&self, k: usize) -> bool {
+        k <= self.order && (self.set == HarmonicSet::All || k % 2 == 1)
+    }
+
+    /// Real unknowns (and equations) of the balance.
+    pub fn unknowns(&self) -> usize {
+        match self.set {
+            HarmonicSet::Odd => 4 * self.terms(),
+            HarmonicSet::All => 2 + 4 * self.order,
+        }
+    }
+
+    /// AFT samples per period: N = 4M + 4 > 4M, so no harmonic of a cube aliases.
+    pub fn samples(&self) -> usize {
+        4 * self.order() + 4
+    }
+
+    /// Position of the cosine (`sine = false`) or sine coefficient of harmonic k of a degree of
+    /// freedom in the unknown vector. The slot of θ's first sine holds ω.
+    fn slot(&self, dof: usize, k: usize, sine: bool) -> usize {
+        let (base, k0) = match self.set {
+            HarmonicSet::Odd => (4 * (k / 2), false),
+            HarmonicSet::All if k == 0 => (0, true),
+            HarmonicSet::All => (2 + 4 * (k - 1), false),
+        };
+        if k0 { dof } else { base + 2 * dof + usize::from(sine) }
+    }
+
+    /// The slot of ω.
+    pub fn omega_slot(&self) -> usize {
+        self.slot(PITCH, 1, true)
+    }
+}
+
+/// Fourier coefficients of ξ and θ by harmonic index: `cos[dof][k]`, `sin[dof][k]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fourier {
+    /// Cosine coefficients a_k (a_0 is the mean).
+    pub cos: [[f64; MAX_ORDER + 1]; 2],
+    /// Sine coefficients b_k.
+    pub sin: [[f64; MAX_ORDER + 1]; 2],
+}
+
+impl Default for Fourier {
+    fn default() -> Self {
+        Self { cos: [[0.0; MAX_ORDER + 1]; 2], sin: [[0.0; MAX_ORDER + 1]; 2] }
+    }
+}
+
+impl Fourier {
+    /// The series of one degree of freedom at phase φ.
+    pub fn value(&self, dof: usize, phase: f64, order: usize) -> f64 {
+        let mut v = self.cos[dof][0];
+        for k in 1..=order {
+            let kp = k as f64 * phase;
+            v += self.cos[dof][k] * cos(kp) + self.sin[dof][k] * sin(kp);
+        }
+        v
+    }
+
+    /// d/dφ of the series.
+    pub fn slope(&self, dof: usize, phase: f64, order: usize) -> f64 {
+        let mut v = 0.0;
+        for k in 1..=order {
+            let kp = k as f64 * phase;
+            v += k as f64 * (self.sin[dof][k] * cos(kp) - self.cos[dof][k] * sin(kp));
+        }
+        v
+    }
+
+    /// The coefficients rotated to start at phase φ0 later: x(φ) ← x(φ + φ0).
+    pub fn shifted(&self, phase: f64, order: usize) -> Self {
+        let mut out = *self;
+        for d in 0..2 {
+            for k in 1..=order {
+                let (c, s) = (cos(k as f64 * phase), sin(k as f64 * phase));
+                let (a, b) = (self.cos[d][k], self.sin[d][k]);
+                out.cos[d][k] = a * c + b * s;
+                out.sin[d][k] = b * c - a * s;
+            }
+        }
+        out
+    }
+}
+
+/// Settings of the Newton solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HbOptions {
+    /// Converged when the Newton step is below `step_tol` × (size of the solution).
+    pub step_tol: f64,
+    /// Iteration limit.
+    pub max_iterations: usize,
+}
+
+impl Default for HbOptions {
+    fn default() -> Self {
+        Self { step_tol: 1e-12, max_iterations: 50 }
+    }
+}
+
+/// A harmonic-balance solution: a periodic orbit of the model at one speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HarmonicBalance {
+    /// The harmonics carried.
+    pub layout: Layout,
+    /// The Fourier coefficients, phase fixed by b_1^θ = 0.
+    pub fourier: Fourier,
+    /// Frequency ω per unit τ.
+    pub omega: f64,
+    /// U_n* of the model it solves.
+    pub speed_normal: f64,
+    /// Largest equation residual |R| at the solution.
+    pub residual: f64,
+    /// Newton iterations spent.
+    pub iterations: usize,
+}
+
+/// Amplitudes of an orbit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Extent {
+    /// Half the peak-to-peak of θ, radians.
+    pub amplitude: f64,
+    /// Mean of θ (a_0), radians.
+    pub mean: f64,
+    /// Half the peak-to-peak of ξ.
+    pub plunge_amplitude: f64,
+    /// Mean of ξ.
+    pub plunge_mean: f64,
+}
+
+impl HarmonicBalance {
+    /// ω/ω_α = ω U_n*.
+    pub fn frequency_ratio(&self) -> f64 {
+        self.omega * self.speed_normal
+    }
+
+    /// Peak-to-peak extent of θ and ξ, by sampling the series finely (16 points per period of
+    /// the highest harmonic) and polishing each extremum with Newton steps on the derivative.
+    pub fn extent(&self) -> Extent {
+        let m = self.layout.order();
+        let f = &self.fourier;
+        let mut out = [(0.0, 0.0); 2];
+        for (d, slot) in out.iter_mut().enumerate() {
+            let n = 16 * m + 16;
+            let (mut hi, mut lo) = ((f64::NEG_INFINITY, 0.0), (f64::INFINITY, 0.0));
+            for i in 0..n {
+                let p = 2.0 * PI * i as f64 / n as f64;
+                let v = f.value(d, p, m);
+                if v > hi.0 {
+                    hi = (v, p);
+                }
+                if v < lo.0 {
+                    lo = (v, p);
+                }
+            }
+            let polish = |mut p: f64| {
+                for _ in 0..4 {
+                    let h = 1e-4;
+                    let d1 = f.slope(d, p, m);
+                    let d2 = (f.slope(d, p + h, m) - f.slope(d, p - h, m)) / (2.0 * h);
+                    if d2 == 0.0 {
+                        break;
+                    }
+                    let step = d1 / d2;
+                    if abs(step) > PI / (2 * m) as f64 {
+                        break;
+                    }
+                    p -= step;
+                }
+                f.value(d, p, m)
+            };
+            let (vmax, vmin) = (polish(hi.1).max(hi.0), polish(lo.1).min(lo.0));
+            *slot = (0.5 * (vmax - vmin), f.cos[d][0]);
+        }
+        Extent { amplitude: out[1].0, mean: out[1].1, plunge_amplitude: out[0].0, plunge_mean: out[0].1 }
+    }
+
+    /// Truncation estimate: the share of the top retained harmonic in the motion,
+    /// |X_M| / (Σ_k |X_k|²)^½, the larger of ξ and θ. Small (≪ 1e-3) when H suffices.
+    pub fn truncation(&self) -> f64 {
+        let m = self.layout.order();
+        let mut worst: f64 = 0.0;
+        for d in 0..2 {
+            let mut total = 0.0;
+            for k in 1..=m {
+                let (a, b) = (self.fourier.cos[d][k], self.fourier.sin[d][k]);
+                total += a * a + b * b;
+            }
+            let (a, b) = (self.fourier.cos[d][m], self.fourier.sin[d][m]);
+            let top = a * a + b * b;
+            if total > 0.0 {
+                worst = worst.max(sqrt(top / total));
+            }
+        }
+        worst
+    }
+
+    /// The full 8-state X at phase φ of the orbit, lag states from w = x/(ikω + ε).
+    pub fn state_at(&self, model: &Model, phase: f64) -> State {
+        let m = self.layout.order();
+        let f = &self.fourier;
+        let w = self.omega;
+        let [e1, e2] = model.lag_rates();
+        let mut x = [0.0; 8];
+        for (d, (pos, rate, l1, l2)) in
+            [(idx::XI, idx::XI_RATE, idx::W3, idx::W4), (idx::THETA, idx::THETA_RATE, idx::W1, idx::W2)]
+                .into_iter()
+                .enumerate()
+        {
+            x[pos] = f.value(d, phase, m);
+            x[rate] = w * f.slope(d, phase, m);
+            x[l1] = f.cos[d][0] / e1;
+            x[l2] = f.cos[d][0] / e2;
+            for k in 1..=m {
+                let xk = Complex64::new(f.cos[d][k], -f.sin[d][k]);
+                let e = Complex64::from_polar(1.0, k as f64 * phase);
+                let s = Complex64::new(0.0, k as f64 * w);
+                x[l1] += (xk / (s + e1) * e).re;
+                x[l2] += (xk / (s + e2) * e).re;
+            }
+        }
+        x
+    }
+}
+
+/// Residual R(u) of the balance at model `model` (see the module docs), for the unknowns `u`
+/// (coefficients with ω in θ's first-sine slot). Writes `layout.unknowns()` entries.
+pub fn residual(model: &Model, layout: &Layout, u: &[f64], r: &mut [f64]) {
+    let (f, omega) = unpack(layout, u);
+    let nl = nonlinear_coefficients(model, layout, &f);
+    for i in 0..layout.terms() {
+        let k = layout.harmonic(i);
+        let d = model.dynamic_matrix(Complex64::new(0.0, k as f64 * omega));
+        for eq in 0..2 {
+            let mut acc = Complex64::new(nl.cos[eq][k], -nl.sin[eq][k]);
+            for dof in 0..2 {
+                acc += d[eq][dof] * Complex64::new(f.cos[dof][k], -f.sin[dof][k]);
+            }
+            r[layout.slot(eq, k, false)] = acc.re;
+            if k > 0 {
+                r[layout.slot(eq, k, true)] = -acc.im;
+            }
+        }
+    }
+}
+
+/// The Jacobian ∂R/∂u (row-major into `jac`, `layout.unknowns()` square).
+pub fn jacobian(model: &Model, layout: &Layout, u: &[f64], jac: &mut [[f64; MAX_UNKNOWNS]; MAX_UNKNOWNS]) {
+    let n = layout.unknowns();
+    let (f, omega) = unpack(layout, u);
+    for row in jac.iter_mut().take(n) {
+        row[..n].fill(0.0);
+    }
+    let ws = layout.omega_slot();
+    // Linear part, harmonic by harmonic, and the ω column.
+    for i in 0..layout.terms() {
+        let k = layout.harmonic(i);
+        let lam = Complex64::new(0.0, k as f64 * omega);
+        let d = model.dynamic_matrix(lam);
+        let dd = model.dynamic_matrix_rate(lam);
+        for eq in 0..2 {
+            let rc = layout.slot(eq, k, false);
+            let mut dr = Complex64::new(0.0, 0.0);
+            for dof in 0..2 {
+                let ca = layout.slot(dof, k, false);
+                jac[rc][ca] += d[eq][dof].re;
+                if k > 0 {
+                    let cb = layout.slot(dof, k, true);
+                    let rs = layout.slot(eq, k, true);
+                    jac[rs][ca] += -d[eq][dof].im;
+                    jac[rc][cb] += d[eq][dof].im;
+                    jac[rs][cb] += d[eq][dof].re;
+                    dr += Complex64::new(0.0, k as f64) * dd[eq][dof] * Complex64::new(f.cos[dof][k], -f.sin[dof][k]);
+                }
+            }
+            if k > 0 {
+                jac[rc][ws] = dr.re;
+                jac[layout.slot(eq, k, true)][ws] = -dr.im;
+            }
+        }
+    }
+    // Cubic part by AFT: ∂N_k/∂(a_j, b_j) = (2/N) Σ_n 3 g x_n² (cos, sin)(kφ_n) (cos, sin)(jφ_n).
+    let gains = cubic_gains(model);
+    let ns = layout.samples();
+    let m = layout.order();
+    let mut cs = [0.0; MAX_ORDER + 1];
+    let mut sn = [0.0; MAX_ORDER + 1];
+    for dof in 0..2 {
+        let g = gains[dof];
+        if g == 0.0 {
+            continue;
+        }
+        for s in 0..ns {
+            let p = 2.0 * PI * s as f64 / ns as f64;
+            trig_table(p, m, &mut cs, &mut sn);
+            let mut x = f.cos[dof][0];
+            for k in 1..=m {
+                x += f.cos[dof][k] * cs[k] + f.sin[dof][k] * sn[k];
+            }
+            let dn = 3.0 * g * x * x / ns as f64;
+            for i in 0..layout.terms() {
+                let k = layout.harmonic(i);
+                let wk = if k == 0 { 1.0 } else { 2.0 };
+                let (rc, rs) = (layout.slot(dof, k, false), layout.slot(dof, k, true));
+                for jj in 0..layout.terms() {
+                    let j = layout.harmonic(jj);
+                    let ca = layout.slot(dof, j, false);
+                    jac[rc][ca] += wk * dn * cs[k] * cs[j];
+                    if k > 0 {
+                        jac[rs][ca] += wk * dn * sn[k] * cs[j];
+                    }
+                    if j > 0 {
+                        let cb = layout.slot(dof, j, true);
+                        if cb == ws {
+                            continue;
+                        }
+                        jac[rc][cb] += wk * dn * cs[k] * sn[j];
+                        if k > 0 {
+                            jac[rs][cb] += wk * dn * sn[k] * sn[j];
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Gains of the cubic terms in the equations: A11 γ_ξ (plunge) and B11 γ_α (pitch).
+fn cubic_gains(model: &Model) -> [f64; 2] {
+    let (a, b) = (&model.coefficients.a, &model.coefficients.b);
+    let g = model.cubic_stiffness();
+    [a[10] * g[0], b[10] * g[1]]
+}
+
+/// cos kφ, sin kφ for k = 0..=m by the angle-addition recurrence.
+fn trig_table(p: f64, m: usize, c: &mut [f64], s: &mut [f64]) {
+    let (c1, s1) = (cos(p), sin(p));
+    c[0] = 1.0;
+    s[0] = 0.0;
+    for k in 1..=m {
+        c[k] = c[k - 1] * c1 - s[k - 1] * s1;
+        s[k] = s[k - 1] * c1 + c[k - 1] * s1;
+    }
+}
+
+/// Fourier coefficients of the cubic terms [A11 γ_ξ ξ³, B11 γ_α θ³] by AFT.
+fn nonlinear_coefficients(model: &Model, layout: &Layout, f: &Fourier) -> Fourier {
+    let gains = cubic_gains(model);
+    let ns = layout.samples();
+    let m = layout.order();
+    let mut out = Fourier::default();
+    let mut cs = [0.0; MAX_ORDER + 1];
+    let mut sn = [0.0; MAX_ORDER + 1];
+    if gains == [0.0, 0.0] {
+        return out;
+    }
+    for s in 0..ns {
+        let p = 2.0 * PI * s as f64 / ns as f64;
+        trig_table(p, m, &mut cs, &mut sn);
+        for dof in 0..2 {
+            if gains[dof] == 0.0 {
+                continue;
+            }
+            let mut x = f.cos[dof][0];
+            for k in 1..=m {
+                x += f.cos[dof][k] * cs[k] + f.sin[dof][k] * sn[k];
+            }
+            let v = gains[dof] * x * x * x / ns as f64;
+            out.cos[dof][0] += v;
+            for k in 1..=m {
+                out.cos[dof][k] += 2.0 * v * cs[k];
+                out.sin[dof][k] += 2.0 * v * sn[k];
+            }
+        }
+    }
+    out
+}
+
+/// The unknowns of a solution.
+pub fn pack(layout: &Layout, f: &Fourier, omega: f64, u: &mut [f64]) {
+    for i in 0..layout.terms() {
+        let k = layout.harmonic(i);
+        for dof in 0..2 {
+            u[layout.slot(dof, k, false)] = f.cos[dof][k];
+            if k > 0 {
+                u[layout.slot(dof, k, true)] = f.sin[dof][k];
+            }
+        }
+    }
+    u[layout.omega_slot()] = omega;
+}
+
+/// The coefficients and ω of an unknown vector (θ's first sine is zero by the phase condition).
+pub fn unpack(layout: &Layout, u: &[f64]) -> (Fourier, f64) {
+    let mut f = Fourier::default();
+    for i in 0..layout.terms() {
+        let k = layout.harmonic(i);
+        for dof in 0..2 {
+            f.cos[dof][k] = u[layout.slot(dof, k, false)];
+            if k > 0 {
+                f.sin[dof][k] = u[layout.slot(dof, k, true)];
+            }
+        }
+    }
+    f.sin[PITCH][1] = 0.0;
+    (f, u[layout.omega_slot()])
+}
+
+/// Dense LU with partial pivoting on the leading n×n block; solves in place. `Err` if singular.
+pub(crate) fn lu_solve<const C: usize>(a: &mut [[f64; C]; C], n: usize, b: &mut [f64]) -> Result<(), ()> {
+    for col in 0..n {
+        let mut piv = col;
+        let mut best = abs(a[col][col]);
+        for (r, row) in a.iter().enumerate().take(n).skip(col + 1) {
+            if abs(row[col]) > best {
+                best = abs(row[col]);
+                piv = r;
+            }
+        }
+        if best == 0.0 || !best.is_finite() {
+            return Err(());
+        }
+        if piv != col {
+            a.swap(piv, col);
+            b.swap(piv, col);
+        }
+        let inv = 1.0 / a[col][col];
+        for r in col + 1..n {
+            let factor = a[r][col] * inv;
+            if factor != 0.0 {
+                let (top, bottom) = a.split_at_mut(r);
+                let pivot_row = &top[col];
+                let row = &mut bottom[0];
+                for c in col..n {
+                    row[c] -= factor * pivot_row[c];
+                }
+                b[r] -= factor * b[col];
+            }
+        }
+    }
+    for col in (0..n).rev() {
+        let mut v = b[col];
+        for c in col + 1..n {
+            v -= a[col][c] * b[c];
+        }
+        b[col] = v / a[col][col];
+    }
+    Ok(())
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(abs(*x)))
+}
+
+/// Solves the balance at `model` by damped Newton from `guess` (its layout and coefficients).
+pub fn solve(model: &Model, guess: &HarmonicBalance, options: &HbOptions) -> Result<HarmonicBalance, Error> {
+    let layout = guess.layout;
+    let n = layout.unknowns();
+    let mut u = [0.0; MAX_UNKNOWNS];
+    pack(&layout, &guess.fourier, guess.omega, &mut u);
+    let mut r = [0.0; MAX_UNKNOWNS];
+    let mut jac = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
+    residual(model, &layout, &u[..n], &mut r[..n]);
+    let mut norm = max_abs(&r[..n]);
+    for it in 1..=options.max_iterations {
+        jacobian(model, &layout, &u[..n], &mut jac);
+        let mut step = [0.0; MAX_UNKNOWNS];
+        for i in 0..n {
+            step[i] = -r[i];
+        }
+        if lu_solve(&mut jac, n, &mut step[..n]).is_err() {
+            return Err(Error::NoConvergence {
+                what: "harmonic balance (singular Jacobian)",
+                iterations: it,
+                residual: norm,
+            });
+        }
+        // Damped step: halve until the residual decreases.
+        let mut alpha = 1.0;
+        let mut trial = [0.0; MAX_UNKNOWNS];
+        let mut rt = [0.0; MAX_UNKNOWNS];
+        let mut accepted = false;
+        for _ in 0..12 {
+            for i in 0..n {
+                trial[i] = u[i] + alpha * step[i];
+            }
+            residual(model, &layout, &trial[..n], &mut rt[..n]);
+            let nt = max_abs(&rt[..n]);
+            if nt.is_finite() && (nt < norm || nt <= f64::EPSILON * max_abs(&trial[..n])) {
+                accepted = true;
+                break;
+            }
+            alpha *= 0.5;
+        }
+        if !accepted {
+            // No decrease along the Newton direction: take the full step if we are at rounding.
+            if alpha * max_abs(&step[..n]) <= options.step_tol * max_abs(&u[..n]) {
+                break;
+            }
+            return Err(Error::NoConvergence { what: "harmonic balance", iterations: it, residual: norm });
+        }
+        u = trial;
+        r = rt;
+        norm = max_abs(&r[..n]);
+        let size = max_abs(&u[..n]);
+        if alpha * max_abs(&step[..n]) <= options.step_tol * size {
+            return finish(model, &layout, &u, norm, it);
+        }
+    }
+    let size = max_abs(&u[..n]);
+    if norm <= 1e-10 * size {
+        return finish(model, &layout, &u, norm, options.max_iterations);
+    }
+    Err(Error::NoConvergence { what: "harmonic balance", iterations: options.max_iterations, residual: norm })
+}
+
+fn finish(
+    model: &Model,
+    layout: &Layout,
+    u: &[f64],
+    residual: f64,
+    iterations: usize,
+) -> Result<HarmonicBalance, Error> {
+    let (fourier, omega) = unpack(layout, u);
+    if !(omega.is_finite() && omega > 0.0) {
+        return Err(Error::NoConvergence { what: "harmonic balance (non-positive frequency)", iterations, residual });
+    }
+    let sol =
+        HarmonicBalance { layout: *layout, fourier, omega, speed_normal: model.speed_normal(), residual, iterations };
+    if sol.fourier.cos[PITCH][1].abs() < 1e-12 && sol.fourier.cos[PLUNGE][1].abs() < 1e-12 {
+        return Err(Error::NoConvergence {
+            what: "harmonic balance (fell onto the equilibrium, not a limit cycle)",
+            iterations,
+            residual,
+        });
+    }
+    Ok(sol)
+}
+
+/// A first-harmonic start from a linear flutter mode: θ = A cos ωτ, ξ = A Re(v_ξ e^(iωτ)),
+/// with v the flutter eigenvector (θ-normalised) and ω its frequency per τ.
+pub fn guess_from_mode(
+    layout: Layout,
+    speed_normal: f64,
+    omega: f64,
+    xi_over_theta: Complex64,
+    amplitude: f64,
+) -> HarmonicBalance {
+    let mut f = Fourier::default();
+    f.cos[PITCH][1] = amplitude;
+    f.cos[PLUNGE][1] = amplitude * xi_over_theta.re;
+    f.sin[PLUNGE][1] = -amplitude * xi_over_theta.im;
+    HarmonicBalance { layout, fourier: f, omega, speed_normal, residual: f64::INFINITY, iterations: 0 }
+}
+
+/// A start from a state on (or near) a limit cycle: one period 2π/ω_guess is integrated by RK4
+/// (unforced) from `x`, its ξ and θ are Fourier-analysed on the fly, and the phase is rotated so
+/// that b_1^θ = 0. `omega_guess` is per unit τ.
+pub fn guess_from_state(model: &Model, layout: Layout, x: &State, omega_guess: f64) -> Result<HarmonicBalance, Error> {
+    if !(omega_guess.is_finite() && omega_guess > 0.0) {
+        return Err(Error::InvalidArgument { name: "omega", value: omega_guess, allowed: "must be > 0" });
+    }
+    let steps = 1024;
+    let period = 2.0 * PI / omega_guess;
+    let dt = period / steps as f64;
+    let mut rk = crate::integrate::Rk4::new(*model, dt, x, false)?;
+    let m = layout.order();
+    let mut f = Fourier::default();
+    let mut cs = [0.0; MAX_ORDER + 1];
+    let mut sn = [0.0; MAX_ORDER + 1];
+    let mut xs = *x;
+    for s in 0..steps {
+        let p = 2.0 * PI * s as f64 / steps as f64;
+        trig_table(p, m, &mut cs, &mut sn);
+        for (d, i) in [(PLUNGE, idx::XI), (PITCH, idx::THETA)] {
+            let v = xs[i] / steps as f64;
+            f.cos[d][0] += v;
+            for k in 1..=m {
+                f.cos[d][k] += 2.0 * v * cs[k];
+                f.sin[d][k] += 2.0 * v * sn[k];
+            }
+        }
+        xs = rk.step(&xs);
+    }
+    for d in 0..2 {
+        for k in 0..=m {
+            if !layout.contains(k) {
+                f.cos[d][k] = 0.0;
+                f.sin[d][k] = 0.0;
+            }
+        }
+    }
+    // θ(φ) = A cos(φ − φ1) + …: shift by φ1 so that θ's first harmonic is a pure cosine.
+    let phase = libm::atan2(f.sin[PITCH][1], f.cos[PITCH][1]);
+    let f = f.shifted(phase, m);
+    Ok(HarmonicBalance {
+        layout,
+        fourier: f,
+        omega: omega_guess,
+        speed_normal: model.speed_normal(),
+        residual: f64::INFINITY,
+        iterations: 0,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Case;
+    use crate::model::Aeroelastic;
+
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let mut case = Case::eken_kaya_2015();
+        case.wing.sweep_deg = 45.0;
+        case.springs.gamma_xi = 1.5;
+        let model = Aeroelastic::new(&case).unwrap().at_speed(6.0).unwrap();
+        for set in [HarmonicSet::Odd, HarmonicSet::All] {
+            let layout = Layout::new(set, 3).unwrap();
+            let n = layout.unknowns();
+            let mut u = [0.0; MAX_UNKNOWNS];
+            for (i, v) in u.iter_mut().enumerate().take(n) {
+                *v = 0.1 * libm::sin(1.0 + 1.7 * i as f64);
+            }
+            u[layout.omega_slot()] = 0.2;
+            let mut jac = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
+            jacobian(&model, &layout, &u[..n], &mut jac);
+            for c in 0..n {
+                let h = 1e-6;
+                let (mut up, mut um) = (u, u);
+                up[c] += h;
+                um[c] -= h;
+                let (mut rp, mut rm) = ([0.0; MAX_UNKNOWNS], [0.0; MAX_UNKNOWNS]);
+                residual(&model, &layout, &up[..n], &mut rp[..n]);
+                residual(&model, &layout, &um[..n], &mut rm[..n]);
+                for r in 0..n {
+                    let fd = (rp[r] - rm[r]) / (2.0 * h);
+                    assert!(
+                        (fd - jac[r][c]).abs() < 1e-7 * (1.0 + fd.abs()),
+                        "{set:?} J[{r}][{c}] = {} vs {fd}",
+                        jac[r][c]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn aft_equals_the_exact_cube() {
+        // (a cos φ)³ = a³ (3 cos φ + cos 3φ)/4: the AFT coefficients are exact.
+        let mut case = Case::lee_1997();
+        case.springs.gamma_alpha = 1.0;
+        let model = Aeroelastic::new(&case).unwrap().at_speed(3.0).unwrap();
+        let layout = Layout::new(HarmonicSet::Odd, 2).unwrap();
+        let mut f = Fourier::default();
+        f.cos[PITCH][1] = 0.3;
+        let nl = nonlinear_coefficients(&model, &layout, &f);
+        let g = model.coefficients.b[10];
+        assert!((nl.cos[PITCH][1] - g * 0.75 * 0.027).abs() < 1e-15);
+        assert!((nl.cos[PITCH][3] - g * 0.25 * 0.027).abs() < 1e-15);
+        assert!(nl.sin[PITCH][1].abs() < 1e-15 && nl.cos[PLUNGE][1] == 0.0);
+    }
+}
