@@ -131,6 +131,9 @@ pub struct BranchPoint {
     pub leading_exponent: Option<f64>,
     /// A bifurcation at this point.
     pub label: Option<Label>,
+    /// For a labelled stability change: the speed ratio where the leading Floquet exponent
+    /// crosses zero, interpolated between this point and the one before (a fold's own ρ).
+    pub label_at: Option<f64>,
     /// Truncation estimate of the balance (see [`HarmonicBalance::truncation`]).
     pub truncation: f64,
     /// The solution (none at the Hopf point).
@@ -356,6 +359,7 @@ pub fn branch(case: &Case, options: &BranchOptions) -> Result<Branch, Error> {
         stable: None,
         leading_exponent: None,
         label: Some(Label::Hopf),
+        label_at: Some(1.0),
         truncation: 0.0,
         solution: None,
     }];
@@ -373,6 +377,7 @@ pub fn branch(case: &Case, options: &BranchOptions) -> Result<Branch, Error> {
             stable,
             leading_exponent: lead,
             label,
+            label_at: label.map(|_| z[n]),
             truncation: sol.truncation(),
             solution: Some(sol),
         })
@@ -469,6 +474,10 @@ fn label_stability(sys: &Aeroelastic, points: &mut [BranchPoint]) -> Result<(), 
             if a != b && !near_fold && points[i].label.is_none() {
                 let w = points[i].solution.as_ref().map_or(0.0, |s| s.omega);
                 points[i].label = Some(classify(ex, w));
+                let (ga, gb) =
+                    (points[i - 1].leading_exponent.unwrap_or(0.0), points[i].leading_exponent.unwrap_or(0.0));
+                let (ra, rb) = (points[i - 1].speed_ratio, points[i].speed_ratio);
+                points[i].label_at = Some(if gb != ga { ra + (rb - ra) * (-ga) / (gb - ga) } else { rb });
             }
         }
     }
@@ -549,7 +558,10 @@ fn classify(ex: &[Complex64; 8], w: f64) -> Label {
     }
 }
 
-/// Jump speeds and bistable ranges implied by a branch's stable segments.
+/// Jump speeds and bistable ranges implied by a branch's stable segments. A stable segment
+/// that ends at a fold (or a period-doubling or torus bifurcation) forces a jump; one that ends
+/// at a branch point hands over to the bifurcating branch (for the supercritical pitchfork of
+/// symmetric LCOs, continuously), so it is listed among the bifurcations, not the jumps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BranchJumps {
     /// Speed ratios where a stable segment ends on increasing speed (the response must jump).
@@ -562,7 +574,8 @@ pub struct BranchJumps {
 
 /// Reads the jumps off a branch: its stable segments, their ends, and their overlaps.
 pub fn jumps_of(branch: &Branch, to: f64) -> BranchJumps {
-    let mut segments: Vec<(f64, f64, bool, bool)> = Vec::new(); // (lo, hi, lo_is_hopf, hi_is_end)
+    // (lo, hi, starts at the Hopf point, reaches the end, ends at a branch point)
+    let mut segments: Vec<(f64, f64, bool, bool, bool)> = Vec::new();
     let pts = &branch.points;
     let mut i = 0;
     while i < pts.len() {
@@ -581,11 +594,12 @@ pub fn jumps_of(branch: &Branch, to: f64) -> BranchJumps {
                 lo = 1.0;
             }
             let to_end = i + 1 == pts.len() && hi >= to;
-            segments.push((lo, hi, from_hopf, to_end));
+            let at_branch_point = pts.get(i + 1).is_some_and(|q| q.label == Some(Label::BranchPoint));
+            segments.push((lo, hi, from_hopf, to_end, at_branch_point));
         }
         i += 1;
     }
-    let up = segments.iter().filter(|s| !s.3).map(|s| s.1).collect();
+    let up = segments.iter().filter(|s| !s.3 && !s.4).map(|s| s.1).collect();
     let down = segments.iter().filter(|s| !s.2).map(|s| s.0).collect();
     let mut bistable = Vec::new();
     for (a, sa) in segments.iter().enumerate() {
@@ -597,4 +611,83 @@ pub fn jumps_of(branch: &Branch, to: f64) -> BranchJumps {
         }
     }
     BranchJumps { up, down, bistable }
+}
+
+/// Jumps and hysteresis of a case: read off the continued branch and confirmed by continued
+/// time-domain sweeps up and down in speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Jumps {
+    /// The branch's reading.
+    pub branch: BranchJumps,
+    /// Bifurcations along the branch other than folds: (label, speed ratio).
+    pub bifurcations: Vec<(Label, f64)>,
+    /// Jumps seen in the time domain raising the speed.
+    pub up: Vec<f64>,
+    /// Jumps seen in the time domain lowering the speed.
+    pub down: Vec<f64>,
+    /// The up sweep.
+    pub up_sweep: Vec<crate::sweep::SweepPoint>,
+    /// The down sweep.
+    pub down_sweep: Vec<crate::sweep::SweepPoint>,
+}
+
+/// Settings of [`jumps`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JumpOptions {
+    /// The branch to read jumps from.
+    pub branch: BranchOptions,
+    /// Speed-ratio step of the time-domain sweeps.
+    pub step: f64,
+    /// Lowest speed ratio of the sweeps.
+    pub from: f64,
+    /// Relative change in amplitude or frequency that counts as a jump.
+    pub threshold: f64,
+    /// Measurement settings of each time-domain run.
+    pub lco: crate::lco::LcoOptions,
+}
+
+impl Default for JumpOptions {
+    fn default() -> Self {
+        Self {
+            branch: BranchOptions::default(),
+            step: 0.01,
+            from: 1.02,
+            threshold: 0.05,
+            lco: crate::lco::LcoOptions::default(),
+        }
+    }
+}
+
+/// Finds the jump speeds and bistable ranges of a case from its continued branch, and confirms
+/// them with time-domain sweeps up to `options.branch.to` and back down.
+pub fn jumps(case: &Case, options: &JumpOptions) -> Result<Jumps, Error> {
+    let o = options;
+    if !(o.step.is_finite() && o.step > 0.0) {
+        return Err(Error::InvalidArgument { name: "step", value: o.step, allowed: "must be > 0" });
+    }
+    let b = branch(case, &o.branch)?;
+    let read = jumps_of(&b, o.branch.to);
+    let bifurcations = b
+        .points
+        .iter()
+        .filter_map(|p| {
+            p.label
+                .filter(|l| !matches!(l, Label::Hopf | Label::Fold))
+                .map(|l| (l, p.label_at.unwrap_or(p.speed_ratio)))
+        })
+        .collect();
+    let n = ((o.branch.to - o.from) / o.step).round().max(1.0) as usize;
+    let ratios: Vec<f64> = (0..=n).map(|i| o.from + (o.branch.to - o.from) * i as f64 / n as f64).collect();
+    let up_sweep = crate::sweep::continued_sweep(case, &ratios, &o.lco, None)?;
+    let top = up_sweep.last().map(|p| p.lco.state);
+    let down_ratios: Vec<f64> = ratios.iter().rev().copied().collect();
+    let down_sweep = crate::sweep::continued_sweep(case, &down_ratios, &o.lco, top)?;
+    Ok(Jumps {
+        branch: read,
+        bifurcations,
+        up: crate::sweep::sweep_jumps(&up_sweep, o.threshold),
+        down: crate::sweep::sweep_jumps(&down_sweep, o.threshold),
+        up_sweep,
+        down_sweep,
+    })
 }

@@ -759,7 +759,7 @@ mod tests {
         let mut case = Case::lee_1997();
         case.springs.gamma_alpha = 1.0;
         let model = Aeroelastic::new(&case).unwrap().at_speed(3.0).unwrap();
-        let layout = Layout::new(HarmonicSet::Odd, 2).unwrap();
+        let layout = Layout::new(HarmonicSet::Odd, 3).unwrap();
         let mut f = Fourier::default();
         f.cos[PITCH][1] = 0.3;
         let nl = nonlinear_coefficients(&model, &layout, &f);

@@ -70,3 +70,81 @@ pub fn table2(case: &Case, options: &FlutterOptions) -> Result<Vec<Table2Compari
         .map(|(paper, pair)| Table2Comparison { paper: *paper, two_pi: pair[0].flutter, three_d: pair[1].flutter })
         .collect())
 }
+
+/// One speed of a continued time-domain sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepPoint {
+    /// U/U_L.
+    pub speed_ratio: f64,
+    /// What the motion settled into at this speed.
+    pub lco: crate::lco::Lco,
+}
+
+/// A time-domain speed sweep in which each run starts from the previous run's final state (the
+/// first from the case's initial condition), as a wind-tunnel test raises or lowers the speed.
+/// Sequential by nature: each point depends on the one before.
+pub fn continued_sweep(
+    case: &Case,
+    speed_ratios: &[f64],
+    options: &crate::lco::LcoOptions,
+    start: Option<crate::model::State>,
+) -> Result<Vec<SweepPoint>, Error> {
+    let sys = crate::model::Aeroelastic::new(case)?;
+    let fl = crate::flutter::flutter_of(&sys, &FlutterOptions::default())?;
+    if fl.kind == crate::flutter::FlutterKind::Stable {
+        return Err(Error::NoFlutter { up_to: fl.speed });
+    }
+    let (mut x, mut forced) = match start {
+        Some(x) => (x, false),
+        None => (crate::integrate::initial_state(case), true),
+    };
+    let mut out = Vec::with_capacity(speed_ratios.len());
+    for &r in speed_ratios {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(Error::InvalidArgument {
+                name: "speed_ratio",
+                value: r,
+                allowed: "must be a finite number > 0",
+            });
+        }
+        let model = sys.at_speed(r * fl.speed)?;
+        let l = crate::lco::measure(&model, &x, forced, options)?;
+        // A run that decayed keeps a tiny disturbance for the next speed, so that an instability
+        // there can grow from it (a wind tunnel is never perfectly quiet).
+        x = l.state;
+        if l.kind == crate::lco::LcoKind::Equilibrium {
+            x[crate::model::idx::THETA] += 1e-4;
+        }
+        forced = false;
+        out.push(SweepPoint { speed_ratio: r, lco: l });
+    }
+    Ok(out)
+}
+
+/// Speed ratios (midpoints) where a continued sweep jumps: the relative change of amplitude or
+/// frequency from one speed to the next exceeds `threshold` and is more than three times the
+/// change on either side (a discontinuity, not the steep √(U − U_L) growth above flutter), or
+/// the motion changes kind.
+pub fn sweep_jumps(points: &[SweepPoint], threshold: f64) -> Vec<f64> {
+    let rel = |x: f64, y: f64| (x - y).abs() / x.abs().max(y.abs()).max(1e-300);
+    let change: Vec<(f64, bool)> = points
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (&w[0].lco, &w[1].lco);
+            let freq = match (a.frequency_ratio, b.frequency_ratio) {
+                (Some(x), Some(y)) => rel(x, y),
+                _ => 0.0,
+            };
+            (rel(a.amplitude_deg, b.amplitude_deg).max(freq), a.kind != b.kind)
+        })
+        .collect();
+    (0..change.len())
+        .filter(|&i| {
+            let (d, kind) = change[i];
+            let before = if i > 0 { change[i - 1].0 } else { 0.0 };
+            let after = change.get(i + 1).map_or(0.0, |c| c.0);
+            kind || (d > threshold && d > 3.0 * before && d > 3.0 * after)
+        })
+        .map(|i| 0.5 * (points[i].speed_ratio + points[i + 1].speed_ratio))
+        .collect()
+}

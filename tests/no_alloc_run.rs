@@ -1,0 +1,143 @@
+//! The time-domain engine and the flutter solve do not touch the heap: a counting global
+//! allocator sees zero allocations during a 200 000-step run with Poincaré sections, a whole
+//! LCO measurement and a flutter solve.
+//!
+//! This binary holds one test on purpose. The allocator counts only on a thread that has
+//! switched counting on, so the test harness's own threads (its reporting, its timers) cannot
+//! add to the count either way.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::hint::black_box;
+use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use sweptwing_core::flutter::{self, Speed};
+use sweptwing_core::integrate::{self, Crossing, PoincareSection, Rk4, RunOptions, Sink, StopReason};
+use sweptwing_core::lco::{self, LcoKind, LcoOptions};
+use sweptwing_core::model::Aeroelastic;
+use sweptwing_core::{Case, FlutterKind, FlutterOptions, State};
+
+/// `System`, counting allocations (alloc, alloc_zeroed and realloc) made while counting is on
+/// for the allocating thread.
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    // `const` with a plain `Cell<bool>`: no lazy initialisation and no destructor, so reading
+    // it from inside the allocator cannot allocate or recurse.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn note() {
+    if COUNTING.try_with(Cell::get).unwrap_or(false) {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
+// SAFETY: every call is forwarded unchanged to `System`; the counter has no effect on memory.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        note();
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made on this thread while `f` runs.
+fn allocations_during<T>(f: impl FnOnce() -> T) -> (usize, T) {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
+    let out = f();
+    COUNTING.with(|c| c.set(false));
+    (ALLOCATIONS.load(Ordering::SeqCst) - before, out)
+}
+
+/// A sink that keeps running figures in fixed-size fields only.
+#[derive(Default)]
+struct Tally {
+    samples: u64,
+    steps: u64,
+    maxima: u64,
+    theta_max: f64,
+    last: State,
+}
+
+impl Sink for Tally {
+    fn sample(&mut self, _tau: f64, x: &State) -> ControlFlow<()> {
+        self.samples += 1;
+        self.last = *x;
+        ControlFlow::Continue(())
+    }
+    fn crossing(&mut self, c: &Crossing) -> ControlFlow<()> {
+        if c.section == 0 && !c.rising {
+            self.maxima += 1;
+            self.theta_max = self.theta_max.max(c.state[2]);
+        }
+        ControlFlow::Continue(())
+    }
+    fn step(&mut self, _tau: f64, _x: &State) -> ControlFlow<()> {
+        self.steps += 1;
+        ControlFlow::Continue(())
+    }
+}
+
+const STEPS: u64 = 200_000;
+
+#[test]
+fn time_domain_run_lco_and_flutter_do_not_allocate() {
+    let case = Case::lee_1997();
+    let (count, (outcome, tally, lco, fl)) = allocations_during(|| {
+        let sys = Aeroelastic::new(&case).unwrap();
+        let (u, _) = Speed::Ratio(1.5).resolve(&sys).unwrap();
+        let model = sys.at_speed(u).unwrap();
+        let x0 = integrate::initial_state(&case);
+
+        // A long run, forced from rest, with both Poincaré sections and a sample every 100 steps.
+        let mut rk = Rk4::new(model, integrate::DEFAULT_DT, &x0, true).unwrap();
+        let sections = [PoincareSection::PITCH_EXTREMA, PoincareSection::PLUNGE_EXTREMA];
+        let options = RunOptions {
+            tau_end: STEPS as f64 * integrate::DEFAULT_DT,
+            every: 100,
+            sections: &sections,
+            ..RunOptions::default()
+        };
+        let mut tally = Tally::default();
+        let outcome = integrate::run(&mut rk, &x0, &options, &mut tally).unwrap();
+
+        // A whole limit-cycle measurement and a flutter solve.
+        let lco = lco::measure(&model, &x0, true, &LcoOptions::default()).unwrap();
+        let fl = flutter::flutter(&Case::lee_1997(), &FlutterOptions::default()).unwrap();
+        black_box((outcome, tally, lco, fl))
+    });
+
+    // The work was really done...
+    assert_eq!(outcome.reason, StopReason::EndTime, "{outcome:?}");
+    assert_eq!(outcome.steps, STEPS);
+    assert_eq!(tally.steps, STEPS);
+    assert_eq!(tally.samples, STEPS / 100 + 1);
+    assert!(tally.maxima > 100, "{} pitch maxima", tally.maxima);
+    assert!(tally.theta_max > 0.1 && tally.theta_max < 0.2, "θ_max = {}", tally.theta_max);
+    assert_eq!(lco.kind, LcoKind::Lco, "{lco:?}");
+    assert_eq!(fl.kind, FlutterKind::Flutter);
+    // ...without a single allocation.
+    assert_eq!(count, 0, "allocations during the run");
+
+    // And the counter does see allocations on this thread (the check above is not vacuous).
+    let (count, v) = allocations_during(|| black_box(Vec::<f64>::with_capacity(16)));
+    drop(v);
+    assert!(count >= 1, "the counting allocator missed an allocation");
+}
