@@ -2,12 +2,14 @@
 
 use crate::output::Format;
 use crate::output::{Table, emit, num, opt, text};
-use crate::{CaseArgs, CliError, OutArgs, SpeedArgs, SweepArg};
+use crate::{CaseArgs, CliError, HarmonicArgs, OutArgs, SpeedArgs, SweepArg};
 use std::io::Write;
 use std::ops::ControlFlow;
 use sweptwing_core::case::PRESETS;
+use sweptwing_core::continuation::{BranchOptions, JumpOptions};
 use sweptwing_core::flutter::Speed;
 use sweptwing_core::flutter::{FlutterOptions, vg as vg_data};
+use sweptwing_core::harmonic_balance::{HarmonicSet, HbOptions, Layout};
 use sweptwing_core::integrate::{DecayStop, Rk4, RunOptions, Sink, StopReason, initial_state, run};
 use sweptwing_core::io::load_case;
 use sweptwing_core::lco::{LcoOptions, measure};
@@ -90,7 +92,7 @@ pub fn cases(out: &OutArgs) -> Result<(), CliError> {
             text(description),
         ]);
     }
-    emit(out.output.as_deref(), &t.render(out.format))
+    emit(out.output.as_deref(), &t.render(out.format()))
 }
 
 pub fn case_show(name: &str, output: Option<&str>) -> Result<(), CliError> {
@@ -123,7 +125,7 @@ pub fn flutter(args: &CaseArgs, sweep: &SweepArg, out: &OutArgs, max_speed: f64)
         t.notes.push(format!("stable up to U* = {} (the search limit, --max-speed)", f.speed));
     }
     t.push(flutter_row(&case, &f));
-    emit(out.output.as_deref(), &t.render(out.format))
+    emit(out.output.as_deref(), &t.render(out.format()))
 }
 
 pub fn flutter_sweep(args: &CaseArgs, out: &OutArgs, sweeps: &str, with_table2: bool) -> Result<(), CliError> {
@@ -167,7 +169,7 @@ pub fn flutter_sweep(args: &CaseArgs, out: &OutArgs, sweeps: &str, with_table2: 
             opt(f.velocity_m_s),
         ]);
     }
-    emit(out.output.as_deref(), &t.render(out.format))
+    emit(out.output.as_deref(), &t.render(out.format()))
 }
 
 fn print_table2(rows: &[Table2Comparison], out: &OutArgs) -> Result<(), CliError> {
@@ -198,7 +200,7 @@ fn print_table2(rows: &[Table2Comparison], out: &OutArgs) -> Result<(), CliError
             opt(Table2Comparison::percent(b, p.barmby_m_s)),
         ]);
     }
-    emit(out.output.as_deref(), &t.render(out.format))
+    emit(out.output.as_deref(), &t.render(out.format()))
 }
 
 pub fn vg(args: &CaseArgs, sweep: &SweepArg, out: &OutArgs, speeds: &str) -> Result<(), CliError> {
@@ -222,7 +224,7 @@ pub fn vg(args: &CaseArgs, sweep: &SweepArg, out: &OutArgs, speeds: &str) -> Res
             ]);
         }
     }
-    emit(out.output.as_deref(), &t.render(out.format))
+    emit(out.output.as_deref(), &t.render(out.format()))
 }
 
 fn speed_of(s: &SpeedArgs) -> Speed {
@@ -402,5 +404,197 @@ pub fn lco(
     if !m.converged {
         t.notes.push(format!("not settled by tau = {tau_end}: the figures are those of the last cycles"));
     }
-    emit(out.output.as_deref(), &t.render(out.format))
+    emit(out.output.as_deref(), &t.render(out.format()))
+}
+
+fn layout_of(h: &HarmonicArgs) -> Result<Layout, CliError> {
+    let set = if h.all_harmonics { HarmonicSet::All } else { HarmonicSet::Odd };
+    Layout::new(set, h.harmonics).map_err(|_| CliError::input(format!("--harmonics {}: must be 1..=25", h.harmonics)))
+}
+
+pub fn hb(
+    args: &CaseArgs,
+    sweep: &SweepArg,
+    speed: &SpeedArgs,
+    harmonics: &HarmonicArgs,
+    out: &OutArgs,
+) -> Result<(), CliError> {
+    use sweptwing_core::harmonic_balance::{guess_from_mode, guess_from_state, solve};
+    let case = case_of(args, sweep.sweep_deg)?;
+    let layout = layout_of(harmonics)?;
+    let sys = Aeroelastic::new(&case)?;
+    let (u, boundary) = speed_of(speed).resolve(&sys)?;
+    let model = sys.at_speed(u)?;
+    // Start from the limit cycle the time domain settles into; where it settles nowhere
+    // (below flutter, or divergent), from the linear flutter mode.
+    let run = measure(&model, &initial_state(&case), true, &LcoOptions::default())?;
+    let guess = match run.frequency_ratio {
+        Some(w) if run.kind == sweptwing_core::lco::LcoKind::Lco => {
+            guess_from_state(&model, layout, &run.state, w / model.speed_normal())?
+        }
+        _ => {
+            let f = match boundary {
+                Some(f) => f,
+                None => sweptwing_core::flutter::flutter_of(&sys, &FlutterOptions::default())?,
+            };
+            guess_from_mode(layout, model.speed_normal(), f.eigenvalue.im, f.eigenvector[0], 0.1)
+        }
+    };
+    let sol = solve(&model, &guess, &HbOptions::default())?;
+    let ex = sweptwing_core::continuation::stability(&sys, &sol)?;
+    let e = sol.extent();
+    let ratio = match boundary {
+        Some(f) => Some(u / f.speed),
+        None => sweptwing_core::flutter::flutter_of(&sys, &FlutterOptions::default())
+            .ok()
+            .filter(|f| f.kind != sweptwing_core::FlutterKind::Stable)
+            .map(|f| u / f.speed),
+    };
+    let mut t = Table::new(vec![
+        "kind",
+        "amplitude_deg",
+        "mean_deg",
+        "plunge_amplitude",
+        "frequency_ratio",
+        "period_k",
+        "tau_end",
+        "harmonics",
+        "all_harmonics",
+        "residual",
+        "truncation",
+        "stable",
+        "leading_exponent",
+        "speed",
+        "speed_ratio",
+    ]);
+    t.single = true;
+    t.push(vec![
+        text("lco"),
+        num(e.amplitude.to_degrees()),
+        num(e.mean.to_degrees()),
+        num(e.plunge_amplitude),
+        num(sol.frequency_ratio()),
+        serde_json::Value::from(1),
+        serde_json::Value::Null,
+        serde_json::Value::from(harmonics.harmonics),
+        serde_json::Value::from(harmonics.all_harmonics),
+        num(sol.residual),
+        num(sol.truncation()),
+        serde_json::Value::from(sweptwing_core::floquet::is_stable(&ex, 1e-7)),
+        num(sweptwing_core::floquet::leading_real_part(&ex)),
+        num(u),
+        opt(ratio),
+    ]);
+    if sol.truncation() > 1e-3 {
+        t.notes.push(format!(
+            "the top harmonic carries {:.1e} of the motion: raise --harmonics for a converged answer",
+            sol.truncation()
+        ));
+    }
+    emit(out.output.as_deref(), &t.render(out.format()))
+}
+
+pub fn branch(
+    args: &CaseArgs,
+    sweep: &SweepArg,
+    harmonics: &HarmonicArgs,
+    out: &OutArgs,
+    to: f64,
+    stability: bool,
+) -> Result<(), CliError> {
+    let case = case_of(args, sweep.sweep_deg)?;
+    let layout = layout_of(harmonics)?;
+    let options =
+        BranchOptions { harmonics: harmonics.harmonics, set: layout.set(), to, stability, ..BranchOptions::default() };
+    let b = sweptwing_core::continuation::branch(&case, &options)?;
+    let mut t = Table::new(vec![
+        "speed_ratio",
+        "speed",
+        "velocity_m_s",
+        "amplitude_deg",
+        "mean_deg",
+        "plunge_amplitude",
+        "frequency_ratio",
+        "stable",
+        "leading_exponent",
+        "label",
+        "label_at",
+        "truncation",
+    ]);
+    t.notes.push(format!(
+        "{} onset at U*_L = {} (hopf coefficient {:.4}); continuation {}",
+        b.criticality.as_str(),
+        b.flutter.speed,
+        b.hopf_coefficient,
+        match b.end {
+            sweptwing_core::continuation::BranchEnd::Reached => "reached the requested speed",
+            sweptwing_core::continuation::BranchEnd::TurnedBack => "stopped: the branch turned back below flutter",
+            sweptwing_core::continuation::BranchEnd::StepTooSmall => "stopped: the step fell below its minimum",
+            sweptwing_core::continuation::BranchEnd::MaxPoints => "stopped at the point limit",
+        }
+    ));
+    for p in &b.points {
+        t.push(vec![
+            num(p.speed_ratio),
+            num(p.speed),
+            opt(case.velocity_m_s(p.speed)),
+            num(p.amplitude_deg),
+            num(p.mean_deg),
+            num(p.plunge_amplitude),
+            num(p.frequency_ratio),
+            p.stable.map_or(serde_json::Value::Null, serde_json::Value::from),
+            opt(p.leading_exponent),
+            p.label.map_or(serde_json::Value::Null, |l| text(l.as_str())),
+            opt(p.label_at),
+            num(p.truncation),
+        ]);
+    }
+    emit(out.output.as_deref(), &t.render(out.format()))
+}
+
+pub fn jumps(
+    args: &CaseArgs,
+    sweep: &SweepArg,
+    harmonics: &HarmonicArgs,
+    out: &OutArgs,
+    to: f64,
+    step: f64,
+) -> Result<(), CliError> {
+    let case = case_of(args, sweep.sweep_deg)?;
+    let layout = layout_of(harmonics)?;
+    if !(step.is_finite() && step > 0.0 && step < to) {
+        return Err(CliError::input(format!("--step {step}: must be > 0 and below --to")));
+    }
+    let options = JumpOptions {
+        branch: BranchOptions { harmonics: harmonics.harmonics, set: layout.set(), to, ..BranchOptions::default() },
+        step,
+        ..JumpOptions::default()
+    };
+    let j = sweptwing_core::continuation::jumps(&case, &options)?;
+    let mut t = Table::new(vec!["source", "event", "speed_ratio", "speed_ratio_to"]);
+    let row = |t: &mut Table, source: &str, event: &str, a: f64, b: Option<f64>| {
+        t.push(vec![text(source), text(event), num(a), opt(b)]);
+    };
+    for &u in &j.branch.up {
+        row(&mut t, "branch", "jump-up", u, None);
+    }
+    for &d in &j.branch.down {
+        row(&mut t, "branch", "jump-down", d, None);
+    }
+    for &(a, b) in &j.branch.bistable {
+        row(&mut t, "branch", "bistable", a, Some(b));
+    }
+    for (label, at) in &j.bifurcations {
+        row(&mut t, "branch", label.as_str(), *at, None);
+    }
+    for &u in &j.up {
+        row(&mut t, "time-domain", "jump-up", u, None);
+    }
+    for &d in &j.down {
+        row(&mut t, "time-domain", "jump-down", d, None);
+    }
+    if t.rows.is_empty() {
+        t.notes.push(format!("no jumps and no bistable range up to U/U_L = {to}"));
+    }
+    emit(out.output.as_deref(), &t.render(out.format()))
 }

@@ -44,12 +44,23 @@ pub struct SweepArg {
 /// Where and how results are written.
 #[derive(Args, Clone)]
 pub struct OutArgs {
-    /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
-    pub format: Format,
+    /// Output format [default: table, or csv/json for an --output file named *.csv/*.json].
+    #[arg(long, value_enum)]
+    pub format: Option<Format>,
     /// Write to FILE instead of stdout (`-` is stdout).
     #[arg(long, short, value_name = "FILE")]
     pub output: Option<String>,
+}
+
+impl OutArgs {
+    /// The format asked for, else the one the output file's extension names, else a table.
+    pub fn format(&self) -> Format {
+        self.format.unwrap_or(match self.output.as_deref() {
+            Some(p) if p.ends_with(".csv") => Format::Csv,
+            Some(p) if p.ends_with(".json") => Format::Json,
+            _ => Format::Table,
+        })
+    }
 }
 
 #[derive(Subcommand)]
@@ -140,6 +151,53 @@ enum Command {
         #[arg(long, default_value_t = 10_000.0)]
         tau_end: f64,
     },
+    /// The limit cycle by Newton harmonic balance, with its Floquet stability.
+    Hb {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        sweep: SweepArg,
+        #[command(flatten)]
+        speed: SpeedArgs,
+        #[command(flatten)]
+        harmonics: HarmonicArgs,
+        #[command(flatten)]
+        out: OutArgs,
+    },
+    /// The LCO branch from the flutter point by continuation, with stability and bifurcations.
+    Branch {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        sweep: SweepArg,
+        #[command(flatten)]
+        harmonics: HarmonicArgs,
+        #[command(flatten)]
+        out: OutArgs,
+        /// Continue up to this speed ratio U/U_L.
+        #[arg(long, default_value_t = 3.0, value_name = "R")]
+        to: f64,
+        /// Skip the Floquet stability of each point (faster).
+        #[arg(long)]
+        no_stability: bool,
+    },
+    /// Jump speeds and bistable ranges, from the branch and from time-domain sweeps up and down.
+    Jumps {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        sweep: SweepArg,
+        #[command(flatten)]
+        harmonics: HarmonicArgs,
+        #[command(flatten)]
+        out: OutArgs,
+        /// Sweep up to this speed ratio U/U_L.
+        #[arg(long, default_value_t = 3.0, value_name = "R")]
+        to: f64,
+        /// Speed-ratio step of the time-domain sweeps.
+        #[arg(long, default_value_t = 0.01)]
+        step: f64,
+    },
 }
 
 /// The speed of a time-domain run: a ratio to the linear flutter speed, or U* itself.
@@ -152,6 +210,17 @@ pub struct SpeedArgs {
     /// Free-stream speed U* = U/(b ω_α).
     #[arg(long, value_name = "U", allow_negative_numbers = true)]
     pub speed: Option<f64>,
+}
+
+/// The harmonic-balance settings.
+#[derive(Args, Clone)]
+pub struct HarmonicArgs {
+    /// Highest harmonic H of the Fourier series (1..=25).
+    #[arg(long, default_value_t = 9, value_name = "H")]
+    pub harmonics: usize,
+    /// Carry every harmonic 0..=H (constant and even terms: asymmetric LCOs), not only the odd ones.
+    #[arg(long)]
+    pub all_harmonics: bool,
 }
 
 #[derive(Subcommand)]
@@ -215,6 +284,13 @@ fn run(cli: Cli) -> Result<(), CliError> {
         }
         Command::Lco { case, sweep, speed, out, dt, tau_end } => {
             commands::lco(&case, &sweep, &speed, &out, dt, tau_end)
+        }
+        Command::Hb { case, sweep, speed, harmonics, out } => commands::hb(&case, &sweep, &speed, &harmonics, &out),
+        Command::Branch { case, sweep, harmonics, out, to, no_stability } => {
+            commands::branch(&case, &sweep, &harmonics, &out, to, !no_stability)
+        }
+        Command::Jumps { case, sweep, harmonics, out, to, step } => {
+            commands::jumps(&case, &sweep, &harmonics, &out, to, step)
         }
     }
 }

@@ -179,3 +179,84 @@ fn time_domain_bad_input_exits_2() {
     assert_bad_input(&["lco", "--case", "lee-1997", "--speed-ratio", "0"], "speed_ratio");
     assert_bad_input(&["simulate", "--case", "lee-1997", "--speed", "3", "--every", "0"], "every");
 }
+
+#[test]
+fn hb_json_has_the_lco_keys_plus_harmonics_and_stability() {
+    let o = sweptwing(&["hb", "--case", "lee-1997", "--speed-ratio", "1.5", "--harmonics", "9", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    for key in [
+        "kind",
+        "amplitude_deg",
+        "mean_deg",
+        "plunge_amplitude",
+        "frequency_ratio",
+        "period_k",
+        "tau_end",
+        "harmonics",
+        "residual",
+        "stable",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key} in {v}");
+    }
+    // MODEL.md §6: harmonic balance up to the 9th harmonic, 8.1353° and 0.69199.
+    assert!((v["amplitude_deg"].as_f64().unwrap() - 8.1353).abs() < 1e-4);
+    assert!((v["frequency_ratio"].as_f64().unwrap() - 0.69199).abs() < 1e-5);
+    assert_eq!(v["stable"], true);
+}
+
+#[test]
+fn branch_writes_csv_by_extension_and_labels_the_branch_point() {
+    let dir = std::env::temp_dir().join(format!("sweptwing-cli-branch-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("branch.csv");
+    let o = sweptwing(&[
+        "branch",
+        "--sweep-deg",
+        "60",
+        "--all-harmonics",
+        "--harmonics",
+        "7",
+        "--to",
+        "1.8",
+        "-o",
+        path.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(&path).unwrap();
+    let mut lines = csv.lines();
+    assert!(lines.next().unwrap().starts_with("speed_ratio,speed,velocity_m_s,amplitude_deg,"));
+    let rows: Vec<&str> = lines.collect();
+    assert!(rows[0].contains(",hopf,"));
+    assert_eq!(rows.iter().filter(|r| r.contains(",branch-point,")).count(), 1, "{csv}");
+}
+
+#[test]
+fn jumps_lists_events() {
+    let o = sweptwing(&[
+        "jumps",
+        "--sweep-deg",
+        "60",
+        "--all-harmonics",
+        "--harmonics",
+        "7",
+        "--to",
+        "1.8",
+        "--step",
+        "0.02",
+        "--format",
+        "csv",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(s.starts_with("source,event,speed_ratio,speed_ratio_to"));
+    assert!(s.contains("branch,branch-point,"), "{s}");
+}
+
+#[test]
+fn harmonic_balance_bad_input_exits_2() {
+    assert_bad_input(&["hb", "--case", "lee-1997", "--speed-ratio", "1.5", "--harmonics", "0"], "--harmonics");
+    assert_bad_input(&["hb", "--case", "lee-1997", "--speed-ratio", "1.5", "--harmonics", "40"], "--harmonics");
+    assert_bad_input(&["branch", "--case", "lee-1997", "--to", "0.5"], "to");
+    assert_bad_input(&["jumps", "--case", "lee-1997", "--step", "0"], "--step");
+}
