@@ -598,3 +598,92 @@ pub fn jumps(
     }
     emit(out.output.as_deref(), &t.render(out.format()))
 }
+
+/// Ctrl-C asks a long sweep to stop; the points done are kept and written.
+pub fn interrupt_flag() -> &'static std::sync::atomic::AtomicBool {
+    use std::sync::OnceLock;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    static FLAG: OnceLock<&'static AtomicBool> = OnceLock::new();
+    FLAG.get_or_init(|| {
+        let flag: &'static AtomicBool = Box::leak(Box::new(AtomicBool::new(false)));
+        let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
+        flag
+    })
+}
+
+/// A progress bar on stderr when it is a terminal; silent otherwise.
+pub fn progress_bar(len: usize, what: &str) -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(len as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})") {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_message(what.to_string());
+    Some(bar)
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn bifurcation(
+    args: &CaseArgs,
+    sweep: &SweepArg,
+    out: &OutArgs,
+    from: f64,
+    to: f64,
+    points: usize,
+    direction: crate::DirectionArg,
+    tau_end: f64,
+) -> Result<(), CliError> {
+    use sweptwing_core::sweep::{BifurcationOptions, Control, Direction, bifurcation as diagram};
+    let case = case_of(args, sweep.sweep_deg)?;
+    if !(from.is_finite() && to.is_finite() && from > 0.0 && to > from) {
+        return Err(CliError::input(format!("--from {from} --to {to}: need 0 < R0 < R1")));
+    }
+    if !(2..=100_000).contains(&points) {
+        return Err(CliError::input(format!("--points {points}: must be 2..=100000")));
+    }
+    let ratios: Vec<f64> = (0..points).map(|i| from + (to - from) * i as f64 / (points - 1) as f64).collect();
+    let dir = match direction {
+        crate::DirectionArg::Up => Direction::Up,
+        crate::DirectionArg::Down => Direction::Down,
+        crate::DirectionArg::Both => Direction::Both,
+        crate::DirectionArg::FromRest => Direction::FromRest,
+    };
+    let total = if dir == Direction::Both { 2 * points } else { points };
+    let bar = progress_bar(total, "bifurcation");
+    let tick = || {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    };
+    let stop = interrupt_flag();
+    let control = Control { progress: Some(&tick), stop: Some(stop) };
+    let options = BifurcationOptions {
+        lco: LcoOptions { tau_max: tau_end, ..LcoOptions::default() },
+        ..BifurcationOptions::default()
+    };
+    let pts = diagram(&case, &ratios, dir, &options, &control)?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let mut t = Table::new(vec!["speed_ratio", "direction", "alpha_deg", "kind", "mean_deg", "converged"]);
+    for p in &pts {
+        for a in &p.alpha_deg {
+            t.push(vec![
+                num(p.speed_ratio),
+                text(p.direction.as_str()),
+                num(*a),
+                text(p.kind.as_str()),
+                num(p.mean_deg),
+                serde_json::Value::from(p.converged),
+            ]);
+        }
+    }
+    if stop.load(std::sync::atomic::Ordering::Relaxed) {
+        t.notes.push(format!("interrupted: {} of {total} speeds done", pts.len()));
+        eprintln!("interrupted: writing the {} speeds done", pts.len());
+    }
+    emit(out.output.as_deref(), &t.render(out.format()))
+}

@@ -181,6 +181,31 @@ enum Command {
         #[arg(long)]
         no_stability: bool,
     },
+    /// Bifurcation diagram: pitch maxima after transients against speed (paper Fig. 5a).
+    Bifurcation {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        sweep: SweepArg,
+        #[command(flatten)]
+        out: OutArgs,
+        /// Lowest speed ratio U/U_L.
+        #[arg(long, default_value_t = 0.9, value_name = "R0")]
+        from: f64,
+        /// Highest speed ratio U/U_L.
+        #[arg(long, default_value_t = 3.0, value_name = "R1")]
+        to: f64,
+        /// Number of speeds.
+        #[arg(long, default_value_t = 100, value_name = "N")]
+        points: usize,
+        /// Sweep direction: up or down continue each run from the previous one; from-rest runs
+        /// every speed from the initial condition, in parallel.
+        #[arg(long, value_enum, default_value_t = DirectionArg::Up)]
+        direction: DirectionArg,
+        /// Longest settling run at each speed, in τ.
+        #[arg(long, default_value_t = 10_000.0)]
+        tau_end: f64,
+    },
     /// Jump speeds and bistable ranges, from the branch and from time-domain sweeps up and down.
     Jumps {
         #[command(flatten)]
@@ -210,6 +235,19 @@ pub struct SpeedArgs {
     /// Free-stream speed U* = U/(b ω_α).
     #[arg(long, value_name = "U", allow_negative_numbers = true)]
     pub speed: Option<f64>,
+}
+
+/// Directions of a bifurcation sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum DirectionArg {
+    /// Increasing speed, each run from the previous final state.
+    Up,
+    /// Decreasing speed, likewise.
+    Down,
+    /// Up, then down.
+    Both,
+    /// Every speed from rest (the case's initial condition), in parallel.
+    FromRest,
 }
 
 /// The harmonic-balance settings.
@@ -288,6 +326,9 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Hb { case, sweep, speed, harmonics, out } => commands::hb(&case, &sweep, &speed, &harmonics, &out),
         Command::Branch { case, sweep, harmonics, out, to, no_stability } => {
             commands::branch(&case, &sweep, &harmonics, &out, to, !no_stability)
+        }
+        Command::Bifurcation { case, sweep, out, from, to, points, direction, tau_end } => {
+            commands::bifurcation(&case, &sweep, &out, from, to, points, direction, tau_end)
         }
         Command::Jumps { case, sweep, harmonics, out, to, step } => {
             commands::jumps(&case, &sweep, &harmonics, &out, to, step)

@@ -344,6 +344,76 @@ impl Case {
         Ok(())
     }
 
+    /// Names of the numeric fields [`Case::set`] accepts, as TOML keys.
+    pub const NUMERIC_FIELDS: [&'static str; 22] = [
+        "section.mu",
+        "section.a",
+        "section.x_alpha",
+        "section.r_alpha",
+        "section.omega_ratio",
+        "section.zeta_xi",
+        "section.zeta_alpha",
+        "springs.beta_xi",
+        "springs.gamma_xi",
+        "springs.beta_alpha",
+        "springs.gamma_alpha",
+        "wing.sweep_deg",
+        "wing.span_ratio",
+        "wing.bending_root",
+        "aero.lift_slope",
+        "aero.section_lift_slope",
+        "aero.aspect_ratio",
+        "aero.wagner.psi1",
+        "aero.wagner.psi2",
+        "aero.wagner.eps1",
+        "aero.wagner.eps2",
+        "initial.alpha_deg",
+    ];
+
+    /// Sets a numeric field by its TOML key (`section.mu`, `wing.sweep_deg`, ...; the short
+    /// names `mu`, `sweep_deg`, ... work too when unambiguous) for parameter sweeps. The value is
+    /// not validated here: [`Case::validate`] does that.
+    pub fn set(&mut self, field: &str, value: f64) -> Result<(), Error> {
+        let key = match field {
+            f if f.contains('.') => f,
+            short => Self::NUMERIC_FIELDS
+                .iter()
+                .copied()
+                .find(|k| k.rsplit('.').next() == Some(short))
+                .ok_or(Error::UnknownField { field: "case" })?,
+        };
+        let slot: &mut f64 = match key {
+            "section.mu" => &mut self.section.mu,
+            "section.a" => &mut self.section.a,
+            "section.x_alpha" => &mut self.section.x_alpha,
+            "section.r_alpha" => &mut self.section.r_alpha,
+            "section.omega_ratio" => &mut self.section.omega_ratio,
+            "section.zeta_xi" => &mut self.section.zeta_xi,
+            "section.zeta_alpha" => &mut self.section.zeta_alpha,
+            "springs.beta_xi" => &mut self.springs.beta_xi,
+            "springs.gamma_xi" => &mut self.springs.gamma_xi,
+            "springs.beta_alpha" => &mut self.springs.beta_alpha,
+            "springs.gamma_alpha" => &mut self.springs.gamma_alpha,
+            "wing.sweep_deg" => &mut self.wing.sweep_deg,
+            "wing.span_ratio" => &mut self.wing.span_ratio,
+            "wing.bending_root" => &mut self.wing.bending_root,
+            "aero.lift_slope" => {
+                self.aero.lift_slope = LiftSlope::Value(value);
+                return Ok(());
+            }
+            "aero.section_lift_slope" => &mut self.aero.section_lift_slope,
+            "aero.aspect_ratio" => &mut self.aero.aspect_ratio,
+            "aero.wagner.psi1" => &mut self.aero.wagner.psi1,
+            "aero.wagner.psi2" => &mut self.aero.wagner.psi2,
+            "aero.wagner.eps1" => &mut self.aero.wagner.eps1,
+            "aero.wagner.eps2" => &mut self.aero.wagner.eps2,
+            "initial.alpha_deg" => &mut self.initial.alpha_deg,
+            _ => return Err(Error::UnknownField { field: "case" }),
+        };
+        *slot = value;
+        Ok(())
+    }
+
     /// Dimensional speed in m/s for a free-stream U*, when the case has a reference.
     pub fn velocity_m_s(&self, speed: f64) -> Option<f64> {
         self.reference.b_omega_alpha.map(|r| speed * r)

@@ -15,6 +15,12 @@ pub enum Error {
         /// The allowed range, in words.
         allowed: &'static str,
     },
+    /// A field name that is not a numeric case field (see `Case::NUMERIC_FIELDS`).
+    #[error("unknown {field} field: give a numeric TOML key such as section.mu or wing.sweep_deg")]
+    UnknownField {
+        /// What kind of field.
+        field: &'static str,
+    },
     /// The structural (or aero-augmented) mass matrix is not positive definite.
     #[error(
         "mass matrix is not positive definite (determinant {determinant:.6e}): the wing needs \

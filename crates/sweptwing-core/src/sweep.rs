@@ -148,3 +148,303 @@ pub fn sweep_jumps(points: &[SweepPoint], threshold: f64) -> Vec<f64> {
         .map(|i| 0.5 * (points[i].speed_ratio + points[i + 1].speed_ratio))
         .collect()
 }
+
+/// How a bifurcation diagram moves through its speeds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    /// Increasing speed, each run from the previous run's final state.
+    Up,
+    /// Decreasing speed, likewise (starting from the top speed's motion reached from rest).
+    Down,
+    /// Up, then down.
+    Both,
+    /// Every speed from the case's initial condition, independently (in parallel).
+    FromRest,
+}
+
+impl Direction {
+    /// The name users see.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Self::Up => "up",
+            Self::Down => "down",
+            Self::Both => "both",
+            Self::FromRest => "from-rest",
+        }
+    }
+}
+
+/// Settings of [`bifurcation`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BifurcationOptions {
+    /// The settling run at each speed.
+    pub lco: crate::lco::LcoOptions,
+    /// After settling, Poincaré points are collected over this many τ.
+    pub collect_tau: f64,
+    /// Maxima closer than this fraction of the amplitude are one point (periodic motion).
+    pub distinct_tol: f64,
+}
+
+impl Default for BifurcationOptions {
+    fn default() -> Self {
+        Self { lco: crate::lco::LcoOptions::default(), collect_tau: 1500.0, distinct_tol: 1e-4 }
+    }
+}
+
+/// The Poincaré points of θ at one speed of a bifurcation diagram.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BifurcationPoint {
+    /// U/U_L.
+    pub speed_ratio: f64,
+    /// `Up`, `Down` or `FromRest`.
+    pub direction: Direction,
+    /// What the motion settled into.
+    pub kind: crate::lco::LcoKind,
+    /// Whether it settled before the measurement's τ limit.
+    pub converged: bool,
+    /// Pitch maxima after the transient, degrees (distinct values for periodic motion; all of
+    /// them for aperiodic motion; the equilibrium pitch itself at rest).
+    pub alpha_deg: Vec<f64>,
+    /// Time-averaged pitch, degrees.
+    pub mean_deg: f64,
+}
+
+/// Collects pitch maxima.
+struct Maxima(Vec<f64>);
+impl crate::integrate::Sink for Maxima {
+    fn crossing(&mut self, c: &crate::integrate::Crossing) -> core::ops::ControlFlow<()> {
+        if !c.rising {
+            self.0.push(c.state[crate::model::idx::THETA].to_degrees());
+        }
+        core::ops::ControlFlow::Continue(())
+    }
+}
+
+/// Settles the motion at one model from `x0`, then collects its Poincaré points.
+fn poincare_at(
+    model: &crate::model::Model,
+    x0: &crate::model::State,
+    forced: bool,
+    o: &BifurcationOptions,
+) -> Result<(crate::lco::Lco, Vec<f64>), Error> {
+    use crate::lco::LcoKind;
+    let l = crate::lco::measure(model, x0, forced, &o.lco)?;
+    match l.kind {
+        LcoKind::Equilibrium => return Ok((l, vec![l.mean_deg])),
+        LcoKind::Divergent => return Ok((l, Vec::new())),
+        _ => {}
+    }
+    let mut rk = crate::integrate::Rk4::new(*model, o.lco.dt, &l.state, false)?;
+    let sections = [crate::integrate::PoincareSection::PITCH_EXTREMA];
+    let run = crate::integrate::RunOptions {
+        dt: o.lco.dt,
+        tau_end: o.collect_tau,
+        every: u64::MAX,
+        sections: &sections,
+        decay: None,
+        theta_bound: o.lco.theta_bound,
+        xi_bound: 1e3,
+    };
+    let mut maxima = Maxima(Vec::new());
+    crate::integrate::run(&mut rk, &l.state, &run, &mut maxima)?;
+    let mut points = maxima.0;
+    if l.kind == LcoKind::Lco {
+        points.sort_by(f64::total_cmp);
+        let tol = o.distinct_tol * l.amplitude_deg.max(1e-12);
+        points.dedup_by(|a, b| (*a - *b).abs() <= tol);
+    }
+    Ok((l, points))
+}
+
+/// A bifurcation diagram: the Poincaré points (pitch maxima) after transients at each speed
+/// ratio (paper Fig. 5a). `Up`/`Down` continue each run from the previous one's final state
+/// (hysteresis shows as different points up and down); `FromRest` runs the speeds in parallel,
+/// each from the case's initial condition, and returns them in input order whatever the thread
+/// count. `stop` (e.g. set by Ctrl-C) ends the sweep early with the points done so far;
+/// `progress` is called once per finished speed.
+pub fn bifurcation(
+    case: &Case,
+    speed_ratios: &[f64],
+    direction: Direction,
+    options: &BifurcationOptions,
+    control: &Control<'_>,
+) -> Result<Vec<BifurcationPoint>, Error> {
+    let sys = crate::model::Aeroelastic::new(case)?;
+    let fl = crate::flutter::flutter_of(&sys, &FlutterOptions::default())?;
+    if fl.kind == crate::flutter::FlutterKind::Stable {
+        return Err(Error::NoFlutter { up_to: fl.speed });
+    }
+    for &r in speed_ratios {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(Error::InvalidArgument {
+                name: "speed_ratio",
+                value: r,
+                allowed: "must be a finite number > 0",
+            });
+        }
+    }
+    let point = |r: f64, x0: &crate::model::State, forced: bool, dir: Direction| -> Result<_, Error> {
+        let model = sys.at_speed(r * fl.speed)?;
+        let (l, alpha_deg) = poincare_at(&model, x0, forced, options)?;
+        control.tick();
+        Ok((
+            BifurcationPoint {
+                speed_ratio: r,
+                direction: dir,
+                kind: l.kind,
+                converged: l.converged,
+                alpha_deg,
+                mean_deg: l.mean_deg,
+            },
+            l.state,
+        ))
+    };
+    let x_rest = crate::integrate::initial_state(case);
+    let continued = |ratios: &[f64], dir: Direction, start: Option<crate::model::State>| -> Result<_, Error> {
+        let mut out = Vec::with_capacity(ratios.len());
+        let (mut x, mut forced) = match start {
+            Some(x) => (x, false),
+            None => (x_rest, true),
+        };
+        for &r in ratios {
+            if control.stopped() {
+                break;
+            }
+            let (p, mut xn) = point(r, &x, forced, dir)?;
+            if p.kind == crate::lco::LcoKind::Equilibrium {
+                xn[crate::model::idx::THETA] += 1e-4;
+            }
+            out.push(p);
+            x = xn;
+            forced = false;
+        }
+        Ok((out, x))
+    };
+    match direction {
+        Direction::FromRest => {
+            use rayon::prelude::*;
+            let done: Vec<Option<BifurcationPoint>> =
+                speed_ratios
+                    .par_iter()
+                    .map(|&r| {
+                        if control.stopped() { Ok(None) } else { point(r, &x_rest, true, direction).map(|p| Some(p.0)) }
+                    })
+                    .collect::<Result<_, Error>>()?;
+            Ok(done.into_iter().flatten().collect())
+        }
+        Direction::Up => Ok(continued(speed_ratios, Direction::Up, None)?.0),
+        Direction::Down => {
+            let mut down: Vec<f64> = speed_ratios.to_vec();
+            down.sort_by(|a, b| b.total_cmp(a));
+            Ok(continued(&down, Direction::Down, None)?.0)
+        }
+        Direction::Both => {
+            let mut up: Vec<f64> = speed_ratios.to_vec();
+            up.sort_by(f64::total_cmp);
+            let (mut out, top) = continued(&up, Direction::Up, None)?;
+            let down: Vec<f64> = up.iter().rev().copied().collect();
+            if !control.stopped() {
+                out.extend(continued(&down, Direction::Down, Some(top))?.0);
+            }
+            Ok(out)
+        }
+    }
+}
+
+/// Progress reporting and cancellation of long sweeps.
+#[derive(Default)]
+pub struct Control<'a> {
+    /// Called once per finished point (from any thread).
+    pub progress: Option<&'a (dyn Fn() + Sync)>,
+    /// When set, the sweep stops starting new points and returns those done.
+    pub stop: Option<&'a core::sync::atomic::AtomicBool>,
+}
+
+impl Control<'_> {
+    fn tick(&self) {
+        if let Some(p) = self.progress {
+            p();
+        }
+    }
+    fn stopped(&self) -> bool {
+        self.stop.is_some_and(|s| s.load(core::sync::atomic::Ordering::Relaxed))
+    }
+}
+
+/// What a grid sweep computes at each point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Quantity {
+    /// The linear flutter point.
+    Flutter,
+    /// The time-domain LCO measurement at this speed ratio to the point's own flutter speed.
+    Lco {
+        /// U/U_L.
+        speed_ratio: f64,
+    },
+}
+
+/// One point of a grid sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridRow {
+    /// The axis values of this point, in axis order.
+    pub values: Vec<f64>,
+    /// The flutter result (always computed: the LCO speed is relative to it).
+    pub flutter: Flutter,
+    /// The LCO measurement, for [`Quantity::Lco`].
+    pub lco: Option<crate::lco::Lco>,
+}
+
+/// A parallel sweep over the Cartesian product of case-parameter axes (C order: the last axis
+/// varies fastest), each point independent; rows come back in grid order whatever the thread
+/// count. Axis names are TOML keys (see [`Case::set`]).
+pub fn grid_sweep(
+    case: &Case,
+    axes: &[(&str, &[f64])],
+    what: Quantity,
+    control: &Control<'_>,
+) -> Result<Vec<GridRow>, Error> {
+    use rayon::prelude::*;
+    for (name, _) in axes {
+        let mut probe = *case;
+        probe.set(name, 0.0)?;
+    }
+    let total: usize = axes.iter().map(|(_, v)| v.len()).product();
+    let point = |i: usize| -> Result<Option<GridRow>, Error> {
+        if control.stopped() {
+            return Ok(None);
+        }
+        let mut c = *case;
+        let mut values = Vec::with_capacity(axes.len());
+        let mut rest = i;
+        let mut idx = vec![0; axes.len()];
+        for (k, (_, v)) in axes.iter().enumerate().rev() {
+            idx[k] = rest % v.len();
+            rest /= v.len();
+        }
+        for (k, (name, v)) in axes.iter().enumerate() {
+            c.set(name, v[idx[k]])?;
+            values.push(v[idx[k]]);
+        }
+        let sys = crate::model::Aeroelastic::new(&c)?;
+        let f = crate::flutter::flutter_of(&sys, &FlutterOptions::default())?;
+        let lco = match what {
+            Quantity::Flutter => None,
+            Quantity::Lco { speed_ratio } => {
+                if f.kind == crate::flutter::FlutterKind::Stable {
+                    return Err(Error::NoFlutter { up_to: f.speed });
+                }
+                let model = sys.at_speed(speed_ratio * f.speed)?;
+                Some(crate::lco::measure(
+                    &model,
+                    &crate::integrate::initial_state(&c),
+                    true,
+                    &crate::lco::LcoOptions::default(),
+                )?)
+            }
+        };
+        control.tick();
+        Ok(Some(GridRow { values, flutter: f, lco }))
+    };
+    let rows: Vec<Option<GridRow>> = (0..total).into_par_iter().map(point).collect::<Result<_, Error>>()?;
+    Ok(rows.into_iter().flatten().collect())
+}
