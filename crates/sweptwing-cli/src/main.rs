@@ -5,6 +5,8 @@
 
 mod commands;
 mod output;
+mod plot;
+mod reproduce;
 
 use clap::{Args, Parser, Subcommand};
 use output::Format;
@@ -206,6 +208,15 @@ enum Command {
         #[arg(long, default_value_t = 10_000.0)]
         tau_end: f64,
     },
+    /// Every table and figure of Eken & Kaya (2015): CSV data, SVG plots and report.md.
+    Reproduce {
+        /// Output folder.
+        #[arg(long, default_value = "results/eken-kaya-2015", value_name = "DIR")]
+        out: std::path::PathBuf,
+        /// Coarser grids (seconds instead of a minute), for checks.
+        #[arg(long)]
+        quick: bool,
+    },
     /// Jump speeds and bistable ranges, from the branch and from time-domain sweeps up and down.
     Jumps {
         #[command(flatten)]
@@ -330,6 +341,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Bifurcation { case, sweep, out, from, to, points, direction, tau_end } => {
             commands::bifurcation(&case, &sweep, &out, from, to, points, direction, tau_end)
         }
+        Command::Reproduce { out, quick } => reproduce::run(&out, quick),
         Command::Jumps { case, sweep, harmonics, out, to, step } => {
             commands::jumps(&case, &sweep, &harmonics, &out, to, step)
         }

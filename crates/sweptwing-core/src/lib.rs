@@ -15,6 +15,7 @@
 //! - [`model`]: the coefficients A1..A12, B1..B12, the 8-state right-hand side and the
 //!   linear matrix J(U_n*) (§4);
 //! - [`integrate`]: fixed-step RK4 on the 8-state system, stop conditions, Poincaré sections;
+//! - [`batch`]: several trajectories stepped in lockstep (vectorised across them), pitch maxima per lane;
 //! - [`lco`]: limit-cycle measurement and classification from a run;
 //! - [`flutter`]: linear flutter and divergence, root tracking for V-g data;
 //! - [`harmonic_balance`]: periodic orbits by Newton harmonic balance;
@@ -32,6 +33,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod aero;
+pub mod batch;
 pub mod case;
 #[cfg(feature = "std")]
 pub mod continuation;

@@ -1,0 +1,482 @@
+//! Batched RK4: up to `N` trajectories (different speeds of one case, different cases, or
+//! different initial states) advanced in lockstep, stored as structure of arrays so that the
+//! compiler vectorises across trajectories.
+//!
+//! - [`Batch`] holds the states and the per-lane coefficients component-major
+//!   (`x[component][lane]`), and [`Batch::step`] advances every lane by one RK4 step. Each lane
+//!   gives **bit-for-bit** the states of [`Rk4::step`](crate::integrate::Rk4::step) on the same
+//!   model, step, initial state and forcing flag: the lane kernel performs the same floating-point
+//!   operations in the same order as [`Model::rhs`] and `Rk4::step_with_slope` (including the
+//!   initial-value forcing `drive`, its exponentials carried by multiplication with
+//!   e^(−ε dτ/2) and flushed to zero below 10⁻²⁹⁰). Rust never contracts `a * b + c` into a
+//!   fused multiply-add, so this holds for every target and `-C target-cpu`.
+//! - Fewer trajectories than lanes: the unused lanes are padded with a copy of the last
+//!   trajectory and ignored.
+//! - [`poincare_batch`] drives a batch to τ_end for bifurcation sweeps: per lane it hands the
+//!   pitch maxima (falling crossings of θ′ = 0, located inside the step exactly like
+//!   [`integrate::run`](crate::integrate::run) does with
+//!   [`PoincareSection::PITCH_EXTREMA`](crate::integrate::PoincareSection::PITCH_EXTREMA)) to a
+//!   callback once the lane's transient is over, and stops a lane that diverges.
+//!
+//! The default lane count [`LANES`] = 8 is the fastest of 4, 8 and 16 on the portable (SSE2)
+//! build; see BENCHMARKS.md, "Batched integrator".
+
+use crate::error::Error;
+use crate::integrate::{Outcome, StopReason, hermite};
+use crate::math::{abs, exp};
+use crate::model::{Aeroelastic, Model, State, idx};
+
+/// Default number of lanes of a [`Batch`] (measured fastest per trajectory; see the module
+/// documentation).
+pub const LANES: usize = 8;
+
+/// Same flush threshold as [`Rk4`](crate::integrate::Rk4) (`integrate::FORCING_FLUSH`).
+const FORCING_FLUSH: f64 = 1e-290;
+
+/// `N` RK4 steppers in lockstep: one step dτ and one τ for all lanes, one model, initial state
+/// and forcing per lane.
+#[derive(Debug, Clone, Copy)]
+pub struct Batch<const N: usize = LANES> {
+    models: [Model; N],
+    active: usize,
+    dt: f64,
+    steps: u64,
+    l: Lanes<N>,
+}
+
+/// The per-lane numbers, component-major and lane-minor (`[component][lane]`), so that one
+/// component of all lanes is contiguous. The alignment lets SSE2 use the coefficients as aligned
+/// memory operands (for even `N`, every row starts on a 16-byte boundary).
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+struct Lanes<const N: usize> {
+    /// States, `x[component][lane]`.
+    x: [[f64; N]; 8],
+    /// Rows of the accelerations ξ″, θ″ per unit state: `rows[row][component][lane]`.
+    rows: [[[f64; N]; 8]; 2],
+    /// Cubic terms, `cubic[row][ξ³ or θ³][lane]`.
+    cubic: [[[f64; N]; 2]; 2],
+    /// Lag rates ε₁, ε₂ per lane.
+    eps: [[f64; N]; 2],
+    /// Forcing accelerations per unit φ′ (zero when not forced).
+    amp: [[f64; N]; 2],
+    /// ψ_j ε_j e^(−ε_j τ) at the current τ.
+    lag: [[f64; N]; 2],
+    /// e^(−ε_j dτ/2).
+    half: [[f64; N]; 2],
+    /// θ and θ′ at the start of the last watched step.
+    prev: [[f64; N]; 2],
+    /// θ″ at the start of the last watched step (its first stage).
+    theta_accel: [f64; N],
+}
+
+impl<const N: usize> Batch<N> {
+    /// A batch of `models.len()` trajectories (1 ≤ len ≤ N) with step `dt` (> 0) starting at
+    /// τ = 0. Lane `k` runs `models[k]` from `x0s[k]`, with the initial-value forcing when
+    /// `forced[k]` (exactly as [`Rk4::new`](crate::integrate::Rk4::new)). `x0s` and `forced`
+    /// hold either one entry per model or a single entry used for every lane. Lanes from
+    /// `models.len()` to `N` are padded with copies of the last trajectory.
+    pub fn new(models: &[Model], dt: f64, x0s: &[State], forced: &[bool]) -> Result<Self, Error> {
+        let n = models.len();
+        if n == 0 || n > N {
+            return Err(Error::InvalidArgument {
+                name: "models",
+                value: n as f64,
+                allowed: "a batch takes between 1 and N (its lane count) models",
+            });
+        }
+        if !(x0s.len() == n || x0s.len() == 1) {
+            return Err(Error::InvalidArgument {
+                name: "x0s",
+                value: x0s.len() as f64,
+                allowed: "one initial state per model, or a single one for all",
+            });
+        }
+        if !(forced.len() == n || forced.len() == 1) {
+            return Err(Error::InvalidArgument {
+                name: "forced",
+                value: forced.len() as f64,
+                allowed: "one forcing flag per model, or a single one for all",
+            });
+        }
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(Error::InvalidArgument { name: "dt", value: dt, allowed: "must be a finite number > 0" });
+        }
+        let src = |lane: usize, len: usize| if len == 1 { 0 } else { lane.min(n - 1) };
+        let models: [Model; N] = core::array::from_fn(|j| models[j.min(n - 1)]);
+        let mut b = Self {
+            models,
+            active: n,
+            dt,
+            steps: 0,
+            l: Lanes {
+                x: [[0.0; N]; 8],
+                rows: [[[0.0; N]; 8]; 2],
+                cubic: [[[0.0; N]; 2]; 2],
+                eps: [[0.0; N]; 2],
+                amp: [[0.0; N]; 2],
+                lag: [[0.0; N]; 2],
+                half: [[0.0; N]; 2],
+                prev: [[0.0; N]; 2],
+                theta_accel: [0.0; N],
+            },
+        };
+        for j in 0..N {
+            let m = &b.models[j];
+            let x0 = &x0s[src(j, x0s.len())];
+            let f = forced[src(j, forced.len())];
+            // J holds the accelerations' rows unchanged (rows 1 and 3).
+            let lin = m.linear_matrix();
+            let cubic = m.cubic();
+            for k in 0..8 {
+                b.l.x[k][j] = x0[k];
+                b.l.rows[0][k][j] = lin[(idx::XI_RATE, k)];
+                b.l.rows[1][k][j] = lin[(idx::THETA_RATE, k)];
+            }
+            for r in 0..2 {
+                for c in 0..2 {
+                    b.l.cubic[r][c][j] = cubic[r][c];
+                }
+            }
+            // As in `Rk4::new`.
+            let w = *m.wagner();
+            let amp = if f { m.initial_forcing(x0[idx::XI], x0[idx::THETA]) } else { [0.0, 0.0] };
+            let lag = if f && amp != [0.0, 0.0] { [w.psi1 * w.eps1, w.psi2 * w.eps2] } else { [0.0, 0.0] };
+            let half = [exp(-0.5 * w.eps1 * dt), exp(-0.5 * w.eps2 * dt)];
+            let eps = m.lag_rates();
+            for r in 0..2 {
+                b.l.eps[r][j] = eps[r];
+                b.l.amp[r][j] = amp[r];
+                b.l.lag[r][j] = lag[r];
+                b.l.half[r][j] = half[r];
+            }
+        }
+        Ok(b)
+    }
+
+    /// A batch of one case at several free-stream speeds U* (1 ≤ `speeds.len()` ≤ N), all from
+    /// `x0` with the same forcing flag.
+    pub fn from_speeds(sys: &Aeroelastic, speeds: &[f64], dt: f64, x0: &State, forced: bool) -> Result<Self, Error> {
+        if speeds.is_empty() || speeds.len() > N {
+            return Err(Error::InvalidArgument {
+                name: "speeds",
+                value: speeds.len() as f64,
+                allowed: "a batch takes between 1 and N (its lane count) speeds",
+            });
+        }
+        let first = sys.at_speed(speeds[0])?;
+        let mut models = [first; N];
+        for (m, &u) in models.iter_mut().zip(speeds).skip(1) {
+            *m = sys.at_speed(u)?;
+        }
+        Self::new(&models[..speeds.len()], dt, core::slice::from_ref(x0), &[forced])
+    }
+
+    /// Number of lanes in use (the rest are padding).
+    pub fn active(&self) -> usize {
+        self.active
+    }
+
+    /// The model of `lane`.
+    pub fn model(&self, lane: usize) -> &Model {
+        &self.models[lane]
+    }
+
+    /// The step dτ.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// τ reached: steps × dτ, as [`Rk4::tau`](crate::integrate::Rk4::tau).
+    pub fn tau(&self) -> f64 {
+        self.steps as f64 * self.dt
+    }
+
+    /// The state of `lane`.
+    pub fn state(&self, lane: usize) -> State {
+        core::array::from_fn(|k| self.l.x[k][lane])
+    }
+
+    /// All states, component-major: `states()[component][lane]`.
+    pub fn states(&self) -> &[[f64; N]; 8] {
+        &self.l.x
+    }
+
+    /// Stops `lane`: its state and forcing are set to zero, so it stays exactly at rest (no
+    /// non-finite or subnormal numbers slow the other lanes down) and its state no longer
+    /// means anything.
+    pub fn stop_lane(&mut self, lane: usize) {
+        for k in 0..8 {
+            self.l.x[k][lane] = 0.0;
+        }
+        for r in 0..2 {
+            self.l.amp[r][lane] = 0.0;
+            self.l.lag[r][lane] = 0.0;
+        }
+    }
+
+    /// F(X) of `lane` at the current τ, as [`Rk4::slope`](crate::integrate::Rk4::slope).
+    pub fn slope(&self, lane: usize, x: &State) -> State {
+        let s = self.l.lag[0][lane] + self.l.lag[1][lane];
+        self.models[lane].rhs(x, [self.l.amp[0][lane] * s, self.l.amp[1][lane] * s])
+    }
+
+    /// One RK4 step of every lane; advances τ by dτ.
+    #[inline]
+    pub fn step(&mut self) {
+        self.l.advance::<false>(self.dt, [0.0; 2]);
+        self.steps += 1;
+    }
+}
+
+impl<const N: usize> Lanes<N> {
+    /// F(X) of lane `j` with the forcing `d0`, `d1`: [`Model::rhs`] operation for operation.
+    #[inline(always)]
+    fn rhs(&self, j: usize, x: &State, d0: f64, d1: f64) -> State {
+        let (xi, th) = (x[0], x[2]);
+        let (xi3, th3) = (xi * xi * xi, th * th * th);
+        let r = &self.rows;
+        let c = &self.cubic;
+        let lin0 = r[0][0][j] * x[0]
+            + r[0][1][j] * x[1]
+            + r[0][2][j] * x[2]
+            + r[0][3][j] * x[3]
+            + r[0][4][j] * x[4]
+            + r[0][5][j] * x[5]
+            + r[0][6][j] * x[6]
+            + r[0][7][j] * x[7];
+        let lin1 = r[1][0][j] * x[0]
+            + r[1][1][j] * x[1]
+            + r[1][2][j] * x[2]
+            + r[1][3][j] * x[3]
+            + r[1][4][j] * x[4]
+            + r[1][5][j] * x[5]
+            + r[1][6][j] * x[6]
+            + r[1][7][j] * x[7];
+        [
+            x[1],
+            lin0 + c[0][0][j] * xi3 + c[0][1][j] * th3 + d0,
+            x[3],
+            lin1 + c[1][0][j] * xi3 + c[1][1][j] * th3 + d1,
+            th - self.eps[0][j] * x[4],
+            th - self.eps[1][j] * x[5],
+            xi - self.eps[0][j] * x[6],
+            xi - self.eps[1][j] * x[7],
+        ]
+    }
+
+    /// One step of every lane: `Rk4::step_with_slope` operation for operation, lane by lane in
+    /// one loop the compiler vectorises across lanes.
+    ///
+    /// With `WATCH`, it also keeps θ, θ′ at the start of the step and θ″ of the first stage (the
+    /// Hermite data of a crossing), and returns whether any lane needs a look: its new state is
+    /// outside the bounds `[θ, ξ]` (or not finite), or θ′ fell through zero. Otherwise it
+    /// returns `false`.
+    #[inline(never)]
+    fn advance<const WATCH: bool>(&mut self, h: f64, bounds: [f64; 2]) -> bool {
+        let half_h = 0.5 * h;
+        let sixth = h / 6.0;
+        let mut event = false;
+        for j in 0..N {
+            let (l0, l1) = (self.lag[0][j], self.lag[1][j]);
+            let (h0, h1) = (self.half[0][j], self.half[1][j]);
+            let (a0, a1) = (self.amp[0][j], self.amp[1][j]);
+            let (m0, m1) = (l0 * h0, l1 * h1);
+            let (e0, e1) = (m0 * h0, m1 * h1);
+            let (s_start, s_mid, s_end) = (l0 + l1, m0 + m1, e0 + e1);
+            let x: State = core::array::from_fn(|i| self.x[i][j]);
+
+            let k1 = self.rhs(j, &x, a0 * s_start, a1 * s_start);
+            let t: State = core::array::from_fn(|i| x[i] + half_h * k1[i]);
+            let k2 = self.rhs(j, &t, a0 * s_mid, a1 * s_mid);
+            let t: State = core::array::from_fn(|i| x[i] + half_h * k2[i]);
+            let k3 = self.rhs(j, &t, a0 * s_mid, a1 * s_mid);
+            let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
+            let k4 = self.rhs(j, &t, a0 * s_end, a1 * s_end);
+            // `s + s` is `2.0 * s` exactly (both are exact doubling, overflow included); the
+            // addition leaves the multiplier ports to the products.
+            let out: State = core::array::from_fn(|i| {
+                let s23 = k2[i] + k3[i];
+                x[i] + sixth * (k1[i] + (s23 + s23) + k4[i])
+            });
+            for i in 0..8 {
+                self.x[i][j] = out[i];
+            }
+            self.lag[0][j] = if e0 < FORCING_FLUSH { 0.0 } else { e0 };
+            self.lag[1][j] = if e1 < FORCING_FLUSH { 0.0 } else { e1 };
+            if WATCH {
+                self.prev[0][j] = x[idx::THETA];
+                self.prev[1][j] = x[idx::THETA_RATE];
+                self.theta_accel[j] = k1[idx::THETA_RATE];
+                // Any non-finite component makes the sum non-finite (a false alarm only when
+                // finite components overflow it, and the exact test follows).
+                let sum = out[0] + out[1] + out[2] + out[3] + out[4] + out[5] + out[6] + out[7];
+                let inside = (abs(out[idx::THETA]) <= bounds[0]) & (abs(out[idx::XI]) <= bounds[1]) & sum.is_finite();
+                let falling = (x[idx::THETA_RATE] > 0.0) & (out[idx::THETA_RATE] <= 0.0);
+                event |= !inside | falling;
+            }
+        }
+        event
+    }
+}
+
+/// Settings of [`poincare_batch`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BatchOptions<const N: usize = LANES> {
+    /// End time τ_end (all lanes).
+    pub tau_end: f64,
+    /// Per lane: pitch maxima before this τ are not reported (the transient).
+    pub tau_transient: [f64; N],
+    /// Divergence bound on |θ|, radians (a lane also stops on any non-finite state).
+    pub theta_bound: f64,
+    /// Divergence bound on |ξ|, semichords.
+    pub xi_bound: f64,
+}
+
+impl<const N: usize> BatchOptions<N> {
+    /// Run to `tau_end`, reporting maxima from `tau_transient` on in every lane, with the
+    /// divergence bounds of [`RunOptions::default`](crate::integrate::RunOptions) (|θ| ≤ 2π, |ξ| ≤ 10³).
+    pub fn new(tau_end: f64, tau_transient: f64) -> Self {
+        Self { tau_end, tau_transient: [tau_transient; N], theta_bound: 2.0 * core::f64::consts::PI, xi_bound: 1e3 }
+    }
+}
+
+/// Runs `batch` from its current τ to `options.tau_end` (the same number of steps as
+/// [`integrate::run`](crate::integrate::run)) and calls `on_max(lane, τ, θ)` for every pitch
+/// maximum of an active lane at τ ≥ `options.tau_transient[lane]`, in time order per lane.
+///
+/// A maximum is a falling crossing of θ′ = 0 (θ′ > 0 before the step, ≤ 0 after it), located by
+/// the Illinois variant of regula falsi on the cubic Hermite interpolant of θ′ inside the step,
+/// with θ interpolated there: the same arithmetic as `integrate::run` with
+/// [`PoincareSection::PITCH_EXTREMA`](crate::integrate::PoincareSection::PITCH_EXTREMA), so the
+/// maxima agree with it exactly.
+///
+/// A lane whose new state is non-finite or leaves |θ| ≤ `theta_bound`, |ξ| ≤ `xi_bound` stops
+/// there (no maximum is reported for that step, as in `run`) and is parked with
+/// [`Batch::stop_lane`]. Returns one [`Outcome`] per lane: [`StopReason::EndTime`] with the final
+/// state, or [`StopReason::Diverged`] with τ, the step count and the state where it diverged.
+/// Entries from [`Batch::active`] on are padding. The run ends early once every lane has stopped.
+pub fn poincare_batch<const N: usize>(
+    batch: &mut Batch<N>,
+    options: &BatchOptions<N>,
+    mut on_max: impl FnMut(usize, f64, f64),
+) -> Result<[Outcome; N], Error> {
+    let o = options;
+    if !(o.tau_end.is_finite() && o.tau_end >= 0.0) {
+        return Err(Error::InvalidArgument {
+            name: "tau_end",
+            value: o.tau_end,
+            allowed: "must be a finite number >= 0",
+        });
+    }
+    if !(o.theta_bound > 0.0 && o.xi_bound > 0.0) {
+        return Err(Error::InvalidArgument {
+            name: "theta_bound",
+            value: o.theta_bound,
+            allowed: "bounds must be > 0",
+        });
+    }
+    if let Some(t) = o.tau_transient.iter().find(|t| t.is_nan()) {
+        return Err(Error::InvalidArgument { name: "tau_transient", value: *t, allowed: "must not be NaN" });
+    }
+    let dt = batch.dt;
+    let n_steps = libm::ceil((o.tau_end - batch.tau()) / dt - 1e-9).max(0.0) as u64;
+    let mut out: [Outcome; N] = core::array::from_fn(|j| Outcome {
+        reason: StopReason::EndTime,
+        tau: batch.tau(),
+        steps: 0,
+        state: batch.state(j),
+    });
+    let mut running = [true; N];
+    let (tb, xb) = (o.theta_bound, o.xi_bound);
+    let mut left = N;
+    for n in 1..=n_steps {
+        let tau0 = batch.tau();
+        let event = batch.l.advance::<true>(dt, [tb, xb]);
+        batch.steps += 1;
+        if !event {
+            continue;
+        }
+        let tau1 = batch.tau();
+        for j in 0..N {
+            if !running[j] {
+                continue;
+            }
+            let x1 = batch.state(j);
+            if !(abs(x1[idx::THETA]) <= tb && abs(x1[idx::XI]) <= xb && x1.iter().all(|v| v.is_finite())) {
+                out[j] = Outcome { reason: StopReason::Diverged, tau: tau1, steps: n, state: x1 };
+                running[j] = false;
+                left -= 1;
+                batch.stop_lane(j);
+                continue;
+            }
+            let (a, b) = (batch.l.prev[1][j], x1[idx::THETA_RATE]);
+            if !(a > 0.0 && b <= 0.0) || j >= batch.active {
+                continue;
+            }
+            let f1 = batch.slope(j, &x1);
+            let th0 = batch.l.prev[0][j];
+            let (t, theta) = locate_max(th0, x1[idx::THETA], a, b, batch.l.theta_accel[j], f1[idx::THETA_RATE], dt);
+            let tau = tau0 + t * dt;
+            if tau >= o.tau_transient[j] {
+                on_max(j, tau, theta);
+            }
+        }
+        if left == 0 {
+            break;
+        }
+    }
+    for j in 0..N {
+        if running[j] {
+            out[j] = Outcome { reason: StopReason::EndTime, tau: batch.tau(), steps: n_steps, state: batch.state(j) };
+        }
+    }
+    Ok(out)
+}
+
+/// The crossing of θ′ = 0 inside a step with θ = `th0` → `th1`, θ′ = `r0` → `r1` and θ″ =
+/// `a0`, `a1` at its ends: the fraction t of the step and θ there. The same iteration, in the
+/// same operations, as `integrate::locate` for the section θ′ = 0.
+#[inline(never)]
+fn locate_max(th0: f64, th1: f64, r0: f64, r1: f64, a0: f64, a1: f64, h: f64) -> (f64, f64) {
+    let level = 0.0;
+    let g = |t: f64| hermite(r0, r1, a0, a1, h, t) - level;
+    let (mut a, mut b) = (0.0, 1.0);
+    let (mut ga, mut gb) = (g(a), g(b));
+    let mut t = 1.0;
+    if gb != 0.0 {
+        let mut side = 0;
+        for _ in 0..60 {
+            t = (a * gb - b * ga) / (gb - ga);
+            let gt = g(t);
+            if gt == 0.0 || (b - a) < 1e-15 {
+                break;
+            }
+            if (gt > 0.0) == (gb > 0.0) {
+                b = t;
+                gb = gt;
+                if side == -1 {
+                    ga *= 0.5;
+                }
+                side = -1;
+            } else {
+                a = t;
+                ga = gt;
+                if side == 1 {
+                    gb *= 0.5;
+                }
+                side = 1;
+            }
+            if abs(gt) <= 1e-15 * (abs(r0) + abs(r1) + abs(level)) {
+                break;
+            }
+        }
+    }
+    // θ′ is θ's slope: the Hermite data of θ are (θ, θ′) at both ends.
+    (t, hermite(th0, th1, r0, r1, h, t))
+}
