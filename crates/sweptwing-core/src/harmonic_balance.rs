@@ -556,6 +556,12 @@ pub(crate) fn lu_solve<const C: usize>(a: &mut [[f64; C]; C], n: usize, b: &mut 
     Ok(())
 }
 
+/// The size of the oscillation in an unknown vector: the largest coefficient other than ω.
+fn motion_size(layout: &Layout, u: &[f64]) -> f64 {
+    let w = layout.omega_slot();
+    u.iter().enumerate().filter(|(i, _)| *i != w).fold(0.0, |m, (_, x)| m.max(abs(*x)))
+}
+
 fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(abs(*x)))
 }
@@ -570,6 +576,7 @@ pub fn solve(model: &Model, guess: &HarmonicBalance, options: &HbOptions) -> Res
     let mut jac = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
     residual(model, &layout, &u[..n], &mut r[..n]);
     let mut norm = max_abs(&r[..n]);
+    let start_size = motion_size(&layout, &u[..n]);
     for it in 1..=options.max_iterations {
         jacobian(model, &layout, &u[..n], &mut jac);
         let mut step = [0.0; MAX_UNKNOWNS];
@@ -583,7 +590,11 @@ pub fn solve(model: &Model, guess: &HarmonicBalance, options: &HbOptions) -> Res
                 residual: norm,
             });
         }
-        // Damped step: halve until the residual decreases.
+        // Damped step: halve until the residual decreases without the motion collapsing. The
+        // equilibrium (all coefficients zero) also has zero residual, and a Newton step from a
+        // start whose amplitude is too small heads for it; a step that more than halves the
+        // motion's size is not taken in one go.
+        let size_now = motion_size(&layout, &u[..n]);
         let mut alpha = 1.0;
         let mut trial = [0.0; MAX_UNKNOWNS];
         let mut rt = [0.0; MAX_UNKNOWNS];
@@ -594,7 +605,8 @@ pub fn solve(model: &Model, guess: &HarmonicBalance, options: &HbOptions) -> Res
             }
             residual(model, &layout, &trial[..n], &mut rt[..n]);
             let nt = max_abs(&rt[..n]);
-            if nt.is_finite() && (nt < norm || nt <= f64::EPSILON * max_abs(&trial[..n])) {
+            let keeps_motion = motion_size(&layout, &trial[..n]) >= 0.5 * size_now;
+            if nt.is_finite() && keeps_motion && (nt < norm || nt <= f64::EPSILON * max_abs(&trial[..n])) {
                 accepted = true;
                 break;
             }
@@ -619,7 +631,13 @@ pub fn solve(model: &Model, guess: &HarmonicBalance, options: &HbOptions) -> Res
     if norm <= 1e-10 * size {
         return finish(model, &layout, &u, norm, options.max_iterations);
     }
-    Err(Error::NoConvergence { what: "harmonic balance", iterations: options.max_iterations, residual: norm })
+    let what = if motion_size(&layout, &u[..n]) < 0.01 * start_size {
+        "harmonic balance (Newton slid towards the equilibrium: start from a larger amplitude, a \
+         time-domain run, or use the continuation near the flutter speed)"
+    } else {
+        "harmonic balance"
+    };
+    Err(Error::NoConvergence { what, iterations: options.max_iterations, residual: norm })
 }
 
 fn finish(
