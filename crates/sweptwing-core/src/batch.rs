@@ -18,16 +18,23 @@
 //!   [`PoincareSection::PITCH_EXTREMA`](crate::integrate::PoincareSection::PITCH_EXTREMA)) to a
 //!   callback once the lane's transient is over, and stops a lane that diverges.
 //!
-//! The default lane count [`LANES`] = 8 is the fastest of 4, 8 and 16 on the portable (SSE2)
-//! build; see BENCHMARKS.md, "Batched integrator".
+//! Lane count: the default [`LANES`] = 8. On the portable (SSE2) build 4, 8 and 16 lanes cost
+//! the same per trajectory to within 3 %: the kernel is bound by its ~317 floating-point
+//! operations per trajectory step, two lanes per instruction, whatever the lane count. Built
+//! with `-C target-cpu=native` (AVX), 8 and 16 are equally fast and 4 is about 10 % slower; 8
+//! wastes less on padding than 16 in a sweep and keeps the batch half the size. See
+//! BENCHMARKS.md, "Batched integrator".
+//!
+//! Like [`Rk4`](crate::integrate::Rk4), the batch does not flush the *states*: a lane that decays
+//! for long enough reaches subnormal numbers and then slows down every lane of its batch.
+//! [`poincare_batch`] stops lanes only when they diverge.
 
 use crate::error::Error;
 use crate::integrate::{Outcome, StopReason, hermite};
 use crate::math::{abs, exp};
 use crate::model::{Aeroelastic, Model, State, idx};
 
-/// Default number of lanes of a [`Batch`] (measured fastest per trajectory; see the module
-/// documentation).
+/// Default number of lanes of a [`Batch`] (see the module documentation for why 8).
 pub const LANES: usize = 8;
 
 /// Same flush threshold as [`Rk4`](crate::integrate::Rk4) (`integrate::FORCING_FLUSH`).
@@ -298,12 +305,7 @@ impl<const N: usize> Lanes<N> {
             let k3 = self.rhs(j, &t, a0 * s_mid, a1 * s_mid);
             let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
             let k4 = self.rhs(j, &t, a0 * s_end, a1 * s_end);
-            // `s + s` is `2.0 * s` exactly (both are exact doubling, overflow included); the
-            // addition leaves the multiplier ports to the products.
-            let out: State = core::array::from_fn(|i| {
-                let s23 = k2[i] + k3[i];
-                x[i] + sixth * (k1[i] + (s23 + s23) + k4[i])
-            });
+            let out: State = core::array::from_fn(|i| x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
             for i in 0..8 {
                 self.x[i][j] = out[i];
             }
