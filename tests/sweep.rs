@@ -68,3 +68,21 @@ fn continued_sweeps_show_the_secondary_bifurcation_hysteresis() {
     assert_eq!(at(&up, 2.1), 1);
     assert!(at(&down, 2.1) > 1);
 }
+
+#[test]
+fn batched_diagram_is_thread_independent_and_matches_the_settled_one() {
+    use sweptwing_core::sweep::bifurcation_batched;
+    let case = Case::lee_1997();
+    let ratios: Vec<f64> = (0..10).map(|i| 1.1 + 0.08 * i as f64).collect();
+    let run = || bifurcation_batched(&case, &ratios, 8000.0, 4000.0, 1e-4);
+    let (one, two) = (in_pool(1, run).unwrap(), in_pool(2, run).unwrap());
+    assert_eq!(one, two);
+    assert_eq!(one.iter().map(|p| p.speed_ratio).collect::<Vec<_>>(), ratios);
+    // On the primary, period-1 LCO both diagrams have one Poincaré point, the same one.
+    let settled =
+        bifurcation(&case, &ratios, Direction::FromRest, &BifurcationOptions::default(), &Control::default()).unwrap();
+    for (b, s) in one.iter().zip(&settled) {
+        assert_eq!(b.alpha_deg.len(), 1, "U/U_L = {}: {:?}", b.speed_ratio, b.alpha_deg);
+        assert!((b.alpha_deg[0] - s.alpha_deg[0]).abs() < 1e-6 * s.alpha_deg[0], "U/U_L = {}", b.speed_ratio);
+    }
+}

@@ -635,6 +635,7 @@ pub fn bifurcation(
     points: usize,
     direction: crate::DirectionArg,
     tau_end: f64,
+    batched: bool,
 ) -> Result<(), CliError> {
     use sweptwing_core::sweep::{BifurcationOptions, Control, Direction, bifurcation as diagram};
     let case = case_of(args, sweep.sweep_deg)?;
@@ -664,7 +665,14 @@ pub fn bifurcation(
         lco: LcoOptions { tau_max: tau_end, ..LcoOptions::default() },
         ..BifurcationOptions::default()
     };
-    let pts = diagram(&case, &ratios, dir, &options, &control)?;
+    let pts = if batched {
+        if dir != Direction::FromRest {
+            return Err(CliError::input("--batched needs --direction from-rest (lockstep runs are independent)"));
+        }
+        sweptwing_core::sweep::bifurcation_batched(&case, &ratios, tau_end, 0.5 * tau_end, 1e-4)?
+    } else {
+        diagram(&case, &ratios, dir, &options, &control)?
+    };
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -676,7 +684,7 @@ pub fn bifurcation(
                 text(p.direction.as_str()),
                 num(*a),
                 text(p.kind.as_str()),
-                num(p.mean_deg),
+                opt(p.mean_deg),
                 serde_json::Value::from(p.converged),
             ]);
         }

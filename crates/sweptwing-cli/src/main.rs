@@ -207,6 +207,10 @@ enum Command {
         /// Longest settling run at each speed, in τ.
         #[arg(long, default_value_t = 10_000.0)]
         tau_end: f64,
+        /// From rest only: run the speeds in lockstep batches of 8, each to --tau-end, and take
+        /// the maxima after τ_end/2 (fixed length instead of the settling test).
+        #[arg(long)]
+        batched: bool,
     },
     /// Every table and figure of Eken & Kaya (2015): CSV data, SVG plots and report.md.
     Reproduce {
@@ -338,8 +342,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Branch { case, sweep, harmonics, out, to, no_stability } => {
             commands::branch(&case, &sweep, &harmonics, &out, to, !no_stability)
         }
-        Command::Bifurcation { case, sweep, out, from, to, points, direction, tau_end } => {
-            commands::bifurcation(&case, &sweep, &out, from, to, points, direction, tau_end)
+        Command::Bifurcation { case, sweep, out, from, to, points, direction, tau_end, batched } => {
+            commands::bifurcation(&case, &sweep, &out, from, to, points, direction, tau_end, batched)
         }
         Command::Reproduce { out, quick } => reproduce::run(&out, quick),
         Command::Jumps { case, sweep, harmonics, out, to, step } => {

@@ -414,14 +414,14 @@ fn figure_5(out: &mut Out, g: &Grids) -> Result<(), CliError> {
                 text(p.direction.as_str()),
                 num(*a),
                 text(p.kind.as_str()),
-                num(p.mean_deg),
+                opt(p.mean_deg),
             ]);
             x.push(p.speed_ratio);
             y.push(*a);
         }
     }
     out.table("fig5a_bifurcation_60deg.csv", &t, Format::Csv)?;
-    let shift = pts.iter().find(|p| p.mean_deg.abs() > 0.5).map(|p| p.speed_ratio);
+    let shift = pts.iter().find(|p| p.mean_deg.is_some_and(|m| m.abs() > 0.5)).map(|p| p.speed_ratio);
     let markers = shift.map(|s| vec![Marker { x: s, label: "mean shift".into() }]).unwrap_or_default();
     let fig = Figure {
         title: "Bifurcation diagram, Λ = 60° (paper Fig. 5a)".into(),

@@ -205,8 +205,8 @@ pub struct BifurcationPoint {
     /// Pitch maxima after the transient, degrees (distinct values for periodic motion; all of
     /// them for aperiodic motion; the equilibrium pitch itself at rest).
     pub alpha_deg: Vec<f64>,
-    /// Time-averaged pitch, degrees.
-    pub mean_deg: f64,
+    /// Time-averaged pitch, degrees (not measured by [`bifurcation_batched`]).
+    pub mean_deg: Option<f64>,
 }
 
 /// Collects pitch maxima.
@@ -294,7 +294,7 @@ pub fn bifurcation(
                 kind: l.kind,
                 converged: l.converged,
                 alpha_deg,
-                mean_deg: l.mean_deg,
+                mean_deg: Some(l.mean_deg),
             },
             l.state,
         ))
@@ -447,4 +447,83 @@ pub fn grid_sweep(
     };
     let rows: Vec<Option<GridRow>> = (0..total).into_par_iter().map(point).collect::<Result<_, Error>>()?;
     Ok(rows.into_iter().flatten().collect())
+}
+
+/// A from-rest bifurcation diagram on the batched integrator: the speeds run in lockstep
+/// batches of [`crate::batch::LANES`] (batches in parallel), each to `tau_end` from the case's
+/// initial condition, and the pitch maxima after `tau_transient` are the Poincaré points
+/// (distinct to `distinct_tol` of their spread). The fixed-length counterpart of
+/// [`bifurcation`] with [`Direction::FromRest`], for dense diagrams where the throughput
+/// matters; results are in input order and independent of the thread count.
+pub fn bifurcation_batched(
+    case: &Case,
+    speed_ratios: &[f64],
+    tau_end: f64,
+    tau_transient: f64,
+    distinct_tol: f64,
+) -> Result<Vec<BifurcationPoint>, Error> {
+    use crate::batch::{Batch, BatchOptions, LANES, poincare_batch};
+    use rayon::prelude::*;
+    if !(tau_transient.is_finite() && tau_transient >= 0.0 && tau_transient < tau_end) {
+        return Err(Error::InvalidArgument {
+            name: "tau_transient",
+            value: tau_transient,
+            allowed: "must be >= 0 and below tau_end",
+        });
+    }
+    let sys = crate::model::Aeroelastic::new(case)?;
+    let fl = crate::flutter::flutter_of(&sys, &FlutterOptions::default())?;
+    if fl.kind == crate::flutter::FlutterKind::Stable {
+        return Err(Error::NoFlutter { up_to: fl.speed });
+    }
+    let x0 = crate::integrate::initial_state(case);
+    let chunks: Vec<&[f64]> = speed_ratios.chunks(LANES).collect();
+    let done: Vec<Vec<BifurcationPoint>> = chunks
+        .par_iter()
+        .map(|ratios| {
+            let speeds: Vec<f64> = ratios.iter().map(|r| r * fl.speed).collect();
+            let mut batch: Batch = Batch::from_speeds(&sys, &speeds, crate::integrate::DEFAULT_DT, &x0, true)?;
+            let mut maxima: Vec<Vec<f64>> = vec![Vec::new(); ratios.len()];
+            let options = BatchOptions::new(tau_end, tau_transient);
+            let outcomes = poincare_batch(&mut batch, &options, |lane, _tau, theta| {
+                if lane < maxima.len() {
+                    maxima[lane].push(theta.to_degrees());
+                }
+            })?;
+            Ok(ratios
+                .iter()
+                .enumerate()
+                .map(|(lane, &r)| {
+                    use crate::lco::LcoKind;
+                    let mut pts = core::mem::take(&mut maxima[lane]);
+                    let end = &outcomes[lane];
+                    let theta_end = end.state[crate::model::idx::THETA].to_degrees();
+                    pts.sort_by(f64::total_cmp);
+                    let size = pts.iter().fold(0.0f64, |m, p| m.max(p.abs()));
+                    let spread = pts.last().zip(pts.first()).map_or(0.0, |(a, b)| a - b);
+                    let tol = distinct_tol * spread.max(size).max(1e-12);
+                    pts.dedup_by(|a, b| (*a - *b).abs() <= tol);
+                    let (kind, alpha_deg) = if end.reason == crate::integrate::StopReason::Diverged {
+                        (LcoKind::Divergent, Vec::new())
+                    } else if pts.is_empty() || spread <= 1e-6 && (size - theta_end.abs()).abs() <= 1e-6 {
+                        // No oscillation left after the transient: at rest.
+                        (LcoKind::Equilibrium, vec![theta_end])
+                    } else if pts.len() <= 16 {
+                        (LcoKind::Lco, pts)
+                    } else {
+                        (LcoKind::Aperiodic, pts)
+                    };
+                    BifurcationPoint {
+                        speed_ratio: r,
+                        direction: Direction::FromRest,
+                        kind,
+                        converged: end.reason != crate::integrate::StopReason::Diverged,
+                        alpha_deg,
+                        mean_deg: None,
+                    }
+                })
+                .collect())
+        })
+        .collect::<Result<_, Error>>()?;
+    Ok(done.into_iter().flatten().collect())
 }
