@@ -173,6 +173,11 @@ pub fn flutter_sweep(args: &CaseArgs, out: &OutArgs, sweeps: &str, with_table2: 
 }
 
 fn print_table2(rows: &[Table2Comparison], out: &OutArgs) -> Result<(), CliError> {
+    emit(out.output.as_deref(), &table2_table(rows).render(out.format()))
+}
+
+/// The paper's Table 2 beside ours, with the differences in percent.
+pub fn table2_table(rows: &[Table2Comparison]) -> Table {
     let mut t = Table::new(vec![
         "sweep_deg",
         "barmby_m_s",
@@ -200,7 +205,7 @@ fn print_table2(rows: &[Table2Comparison], out: &OutArgs) -> Result<(), CliError
             opt(Table2Comparison::percent(b, p.barmby_m_s)),
         ]);
     }
-    emit(out.output.as_deref(), &t.render(out.format()))
+    t
 }
 
 pub fn vg(args: &CaseArgs, sweep: &SweepArg, out: &OutArgs, speeds: &str) -> Result<(), CliError> {

@@ -92,35 +92,13 @@ pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
 
 fn table_2(out: &mut Out, case: &Case) -> Result<(), CliError> {
     let rows = table2(case, &FlutterOptions::default())?;
-    let mut t = Table::new(vec![
-        "sweep_deg",
-        "barmby_m_s",
-        "paper_2pi_m_s",
-        "ours_2pi_m_s",
-        "diff_2pi_pct",
-        "paper_3d_m_s",
-        "ours_3d_m_s",
-        "diff_3d_pct",
-        "ours_3d_vs_barmby_pct",
-    ]);
-    let pct = |a: Option<f64>, b: f64| a.map(|a| 100.0 * (a - b) / b);
-    let mut worst: f64 = 0.0;
-    for r in &rows {
-        let p = &r.paper;
-        let (a, b) = (r.two_pi.velocity_m_s, r.three_d.velocity_m_s);
-        worst = worst.max(pct(a, p.two_pi_m_s).unwrap_or(0.0).abs()).max(pct(b, p.three_d_m_s).unwrap_or(0.0).abs());
-        t.push(vec![
-            num(p.sweep_deg),
-            num(p.barmby_m_s),
-            num(p.two_pi_m_s),
-            opt(a),
-            opt(pct(a, p.two_pi_m_s)),
-            num(p.three_d_m_s),
-            opt(b),
-            opt(pct(b, p.three_d_m_s)),
-            opt(pct(b, p.barmby_m_s)),
-        ]);
-    }
+    let t = crate::commands::table2_table(&rows);
+    let pct = |a: Option<f64>, b: f64| sweptwing_core::sweep::Table2Comparison::percent(a, b);
+    let worst = rows.iter().fold(0.0f64, |m, r| {
+        let a = pct(r.two_pi.velocity_m_s, r.paper.two_pi_m_s).unwrap_or(0.0).abs();
+        let b = pct(r.three_d.velocity_m_s, r.paper.three_d_m_s).unwrap_or(0.0).abs();
+        m.max(a).max(b)
+    });
     out.table("table2.csv", &t, Format::Csv)?;
     let mut md = String::from(
         "| Λ (°) | Barmby (m/s) | paper 2π | ours 2π | Δ (%) | paper 3-D | ours 3-D | Δ (%) |\n|---|---|---|---|---|---|---|---|\n",

@@ -442,43 +442,11 @@ pub fn poincare_batch<const N: usize>(
 }
 
 /// The crossing of θ′ = 0 inside a step with θ = `th0` → `th1`, θ′ = `r0` → `r1` and θ″ =
-/// `a0`, `a1` at its ends: the fraction t of the step and θ there. The same iteration, in the
-/// same operations, as `integrate::locate` for the section θ′ = 0.
+/// `a0`, `a1` at its ends: the fraction t of the step and θ there, located exactly as
+/// `integrate::run` locates it.
 #[inline(never)]
 fn locate_max(th0: f64, th1: f64, r0: f64, r1: f64, a0: f64, a1: f64, h: f64) -> (f64, f64) {
-    let level = 0.0;
-    let g = |t: f64| hermite(r0, r1, a0, a1, h, t) - level;
-    let (mut a, mut b) = (0.0, 1.0);
-    let (mut ga, mut gb) = (g(a), g(b));
-    let mut t = 1.0;
-    if gb != 0.0 {
-        let mut side = 0;
-        for _ in 0..60 {
-            t = (a * gb - b * ga) / (gb - ga);
-            let gt = g(t);
-            if gt == 0.0 || (b - a) < 1e-15 {
-                break;
-            }
-            if (gt > 0.0) == (gb > 0.0) {
-                b = t;
-                gb = gt;
-                if side == -1 {
-                    ga *= 0.5;
-                }
-                side = -1;
-            } else {
-                a = t;
-                ga = gt;
-                if side == 1 {
-                    gb *= 0.5;
-                }
-                side = 1;
-            }
-            if abs(gt) <= 1e-15 * (abs(r0) + abs(r1) + abs(level)) {
-                break;
-            }
-        }
-    }
+    let t = crate::integrate::crossing_fraction(r0, r1, a0, a1, h, 0.0);
     // θ′ is θ's slope: the Hermite data of θ are (θ, θ′) at both ends.
     (t, hermite(th0, th1, r0, r1, h, t))
 }

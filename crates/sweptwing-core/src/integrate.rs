@@ -381,28 +381,15 @@ pub fn hermite(y0: f64, y1: f64, d0: f64, d1: f64, h: f64, s: f64) -> f64 {
     (2.0 * s3 - 3.0 * s2 + 1.0) * y0 + (s3 - 2.0 * s2 + s) * h * d0 + (-2.0 * s3 + 3.0 * s2) * y1 + (s3 - s2) * h * d1
 }
 
-/// Locates the crossing of section `s` inside the step [x0, x1] by the Illinois variant of
-/// regula falsi on the component's Hermite cubic, and interpolates the whole state there.
-#[allow(clippy::too_many_arguments)]
-fn locate(
-    x0: &State,
-    x1: &State,
-    f0: &State,
-    f1: &State,
-    h: f64,
-    tau0: f64,
-    s: &PoincareSection,
-    section: usize,
-    rising: bool,
-) -> Crossing {
-    let c = s.component;
-    let g = |t: f64| hermite(x0[c], x1[c], f0[c], f1[c], h, t) - s.level;
+/// The fraction t ∈ [0, 1] of a step of length `h` at which the cubic Hermite interpolant of
+/// (y0, d0) → (y1, d1) crosses `level`, by the Illinois variant of regula falsi. The caller has
+/// checked that y0 and y1 lie on either side of (or y1 on) the level.
+pub(crate) fn crossing_fraction(y0: f64, y1: f64, d0: f64, d1: f64, h: f64, level: f64) -> f64 {
+    let g = |t: f64| hermite(y0, y1, d0, d1, h, t) - level;
     let (mut a, mut b) = (0.0, 1.0);
     let (mut ga, mut gb) = (g(a), g(b));
     let mut t = 1.0;
-    if gb == 0.0 {
-        t = 1.0;
-    } else {
+    if gb != 0.0 {
         let mut side = 0;
         for _ in 0..60 {
             t = (a * gb - b * ga) / (gb - ga);
@@ -425,11 +412,30 @@ fn locate(
                 }
                 side = 1;
             }
-            if abs(gt) <= 1e-15 * (abs(x0[c]) + abs(x1[c]) + abs(s.level)) {
+            if abs(gt) <= 1e-15 * (abs(y0) + abs(y1) + abs(level)) {
                 break;
             }
         }
     }
+    t
+}
+
+/// Locates the crossing of section `s` inside the step [x0, x1] and interpolates the whole
+/// state there.
+#[allow(clippy::too_many_arguments)]
+fn locate(
+    x0: &State,
+    x1: &State,
+    f0: &State,
+    f1: &State,
+    h: f64,
+    tau0: f64,
+    s: &PoincareSection,
+    section: usize,
+    rising: bool,
+) -> Crossing {
+    let c = s.component;
+    let t = crossing_fraction(x0[c], x1[c], f0[c], f1[c], h, s.level);
     let state: State = core::array::from_fn(|i| hermite(x0[i], x1[i], f0[i], f1[i], h, t));
     Crossing { section, rising, tau: tau0 + t * h, state }
 }
