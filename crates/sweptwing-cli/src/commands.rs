@@ -424,28 +424,11 @@ pub fn hb(
     harmonics: &HarmonicArgs,
     out: &OutArgs,
 ) -> Result<(), CliError> {
-    use sweptwing_core::harmonic_balance::{guess_from_mode, guess_from_state, solve};
     let case = case_of(args, sweep.sweep_deg)?;
     let layout = layout_of(harmonics)?;
     let sys = Aeroelastic::new(&case)?;
     let (u, boundary) = speed_of(speed).resolve(&sys)?;
-    let model = sys.at_speed(u)?;
-    // Start from the limit cycle the time domain settles into; where it settles nowhere
-    // (below flutter, or divergent), from the linear flutter mode.
-    let run = measure(&model, &initial_state(&case), true, &LcoOptions::default())?;
-    let guess = match run.frequency_ratio {
-        Some(w) if run.kind == sweptwing_core::lco::LcoKind::Lco => {
-            guess_from_state(&model, layout, &run.state, w / model.speed_normal())?
-        }
-        _ => {
-            let f = match boundary {
-                Some(f) => f,
-                None => sweptwing_core::flutter::flutter_of(&sys, &FlutterOptions::default())?,
-            };
-            guess_from_mode(layout, model.speed_normal(), f.eigenvalue.im, f.eigenvector[0], 0.1)
-        }
-    };
-    let sol = solve(&model, &guess, &HbOptions::default())?;
+    let sol = sweptwing_core::harmonic_balance::solve_at(&sys, u, layout, boundary.as_ref(), &HbOptions::default())?;
     let ex = sweptwing_core::continuation::stability(&sys, &sol)?;
     let e = sol.extent();
     let ratio = match boundary {

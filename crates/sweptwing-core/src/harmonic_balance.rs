@@ -729,6 +729,41 @@ pub fn guess_from_state(model: &Model, layout: Layout, x: &State, omega_guess: f
     })
 }
 
+/// The limit cycle of a case at free-stream speed U* by harmonic balance, started from the
+/// motion a time-domain run from the case's initial condition settles into; where it settles on
+/// no limit cycle (below flutter, or divergent), from the linear flutter mode with 0.1 rad of
+/// pitch. `flutter` is the case's linear boundary when the caller has it (it is computed
+/// otherwise, when needed).
+pub fn solve_at(
+    sys: &crate::model::Aeroelastic,
+    speed: f64,
+    layout: Layout,
+    flutter: Option<&crate::flutter::Flutter>,
+    options: &HbOptions,
+) -> Result<HarmonicBalance, Error> {
+    let model = sys.at_speed(speed)?;
+    let case = sys.case();
+    let run =
+        crate::lco::measure(&model, &crate::integrate::initial_state(case), true, &crate::lco::LcoOptions::default())?;
+    let guess = match run.frequency_ratio {
+        Some(w) if run.kind == crate::lco::LcoKind::Lco => {
+            guess_from_state(&model, layout, &run.state, w / model.speed_normal())?
+        }
+        _ => {
+            let computed;
+            let f = match flutter {
+                Some(f) => f,
+                None => {
+                    computed = crate::flutter::flutter_of(sys, &crate::flutter::FlutterOptions::default())?;
+                    &computed
+                }
+            };
+            guess_from_mode(layout, model.speed_normal(), f.eigenvalue.im, f.eigenvector[0], 0.1)
+        }
+    };
+    solve(&model, &guess, options)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
