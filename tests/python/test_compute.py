@@ -355,6 +355,18 @@ def test_bifurcation_directions(lee):
     roundtrip(both)
 
 
+def test_bifurcation_batched(lee):
+    ratios = np.linspace(1.1, 1.6, 10)
+    fast = sw.bifurcation(lee, ratios, "from-rest", tau_end=5000.0, batched=True)
+    assert set(fast.direction) == {"from-rest"} and np.isnan(fast.mean_deg).all()
+    np.testing.assert_array_equal(np.unique(fast.speed_ratio), ratios)
+    settled = sw.bifurcation(lee, ratios, "from-rest", tau_end=5000.0)
+    # Period-1 LCOs: one point per speed, the same amplitude as the settling runs.
+    np.testing.assert_allclose(fast.alpha_deg, settled.alpha_deg, rtol=1e-3)
+    with pytest.raises(ValueError, match="from-rest"):
+        sw.bifurcation(lee, ratios, "up", batched=True)
+
+
 def test_bifurcation_errors(lee):
     with pytest.raises(ValueError, match="direction = 'sideways'"):
         sw.bifurcation(lee, [1.2], "sideways")  # type: ignore[arg-type]

@@ -11,7 +11,7 @@ import pytest
 import sweptwing as sw
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-PACKAGE = str(pathlib.Path(sw.__file__).parent)
+SOURCE = ROOT / "crates/sweptwing-py/python/sweptwing"
 
 
 def test_public_api():
@@ -37,7 +37,7 @@ def test_stubs_match_the_compiled_module():
 def test_package_and_example_type_check():
     pytest.importorskip("mypy")
     r = subprocess.run(
-        [sys.executable, "-m", "mypy", "--no-error-summary", PACKAGE, str(ROOT / "examples/quickstart.py")],
+        [sys.executable, "-m", "mypy", "--no-error-summary", str(SOURCE), str(ROOT / "examples/quickstart.py")],
         capture_output=True,
         text=True,
         cwd=ROOT,

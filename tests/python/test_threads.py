@@ -46,33 +46,51 @@ def _threaded() -> float:
 def test_two_threads_run_two_sweeps_in_parallel():
     _sweep()  # warm up
     serial, threaded, rust = [], [], []
-    for _ in range(5):  # best of 5, alternating, so that a busy moment hurts no side alone
+    # Best times over up to ten alternating rounds (stopping once the speed-up shows), so that a
+    # moment when another process holds a core hurts no side alone.
+    for _ in range(10):
         serial.append(_serial())
         threaded.append(_threaded())
         rust.append(_rust_threads())
-    speedup = min(serial) / min(threaded)
-    available = min(serial) / min(rust)
+        speedup = min(serial) / min(threaded)
+        available = min(serial) / min(rust)
+        if len(serial) >= 3 and speedup > 1.3:
+            break
     print(f"\nGIL release: two flutter_sweep calls serial {min(serial) * 1e3:.1f} ms, "
           f"in two Python threads {min(threaded) * 1e3:.1f} ms: speed-up {speedup:.2f} "
-          f"(two Rust threads: {available:.2f})")  # fmt: skip
+          f"(two Rust threads: {available:.2f}; {len(serial)} rounds)")  # fmt: skip
     if available < 1.4 and speedup <= 1.3:
         pytest.skip(f"the machine is busy: even two Rust threads only gave {available:.2f}x")
     assert speedup > 1.3
 
 
-def test_flutter_call_overhead_is_under_20_us(lee):
-    """Python-side cost of ``sw.flutter(case)`` beyond the Rust solve (best of many each)."""
-    sw.flutter(lee)
+def _best_times(case, max_speed: float, rounds: int = 10, calls: int = 20):
+    """Best Rust-side and best Python-side time of one flutter call, interleaved."""
     rust, python = [], []
-    for _ in range(10):
-        rust.append(sw._core._flutter_timed(lee, 20))
-        for _ in range(20):
+    for _ in range(rounds):
+        rust.append(sw._core._flutter_timed(case, calls, max_speed=max_speed))
+        for _ in range(calls):
             t = time.perf_counter()
-            sw.flutter(lee)
+            sw.flutter(case, max_speed=max_speed)
             python.append(time.perf_counter() - t)
-    overhead = min(python) - min(rust)
-    print(f"\nflutter(case): Rust {min(rust) * 1e6:.1f} µs, from Python {min(python) * 1e6:.1f} µs: "
+    return min(rust), min(python)
+
+
+def test_flutter_call_overhead_is_under_20_us(lee):
+    """Python-side cost of ``sw.flutter(case)`` beyond the Rust solve (best of many each).
+
+    On the full solve (about 0.8 ms) the difference drowns in run-to-run noise of ~10 µs, so
+    the bound is checked on a search that stops after the first scan step (a few µs in Rust,
+    the same conversions, GIL release and result object on the Python side)."""
+    sw.flutter(lee)
+    rust, python = _best_times(lee, 100.0)
+    print(f"\nflutter(case), full solve: Rust {rust * 1e6:.1f} µs, from Python {python * 1e6:.1f} µs "
+          f"(difference {(python - rust) * 1e6:+.1f} µs)")  # fmt: skip
+    rust, python = _best_times(lee, 0.051, rounds=20, calls=100)
+    overhead = python - rust
+    print(f"flutter(case), one scan step: Rust {rust * 1e6:.2f} µs, from Python {python * 1e6:.2f} µs: "
           f"overhead {overhead * 1e6:.2f} µs")  # fmt: skip
+    assert sw.flutter(lee, max_speed=0.051).kind == "stable"
     assert overhead < 20e-6
 
 

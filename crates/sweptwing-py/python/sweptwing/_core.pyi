@@ -1,0 +1,644 @@
+"""Type stubs of the compiled core ``sweptwing._core`` (hand-written; checked by mypy.stubtest)."""
+
+import os
+from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union, final
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "Bifurcation",
+    "Branch",
+    "Case",
+    "Flutter",
+    "FlutterSweep",
+    "HarmonicBalance",
+    "Jumps",
+    "Lco",
+    "PRESETS",
+    "Simulation",
+    "Vg",
+    "_flutter_timed",
+    "__version__",
+    "bifurcation",
+    "branch",
+    "flutter",
+    "flutter_sweep",
+    "grid_sweep",
+    "harmonic_balance",
+    "jumps",
+    "lco",
+    "simulate",
+    "vg",
+]
+
+__version__: str
+PRESETS: Tuple[str, ...]
+
+_FloatArray = npt.NDArray[np.float64]
+_ComplexArray = npt.NDArray[np.complex128]
+_ArrayLike = Union[npt.ArrayLike, Sequence[float]]
+_CaseLike = Union["Case", str, "os.PathLike[str]"]
+_LiftSlopeLike = Union[Literal["2pi", "3d"], float]
+_Direction = Literal["up", "down", "both", "from-rest", "from_rest"]
+
+@final
+class Case:
+    """A wing case (TOML tables section, springs, wing, aero, reference, initial)."""
+
+    def __new__(cls, **fields: Any) -> Case: ...
+    @staticmethod
+    def preset(name: str) -> Case: ...
+    @staticmethod
+    def from_toml(path: Union[str, os.PathLike[str]]) -> Case: ...
+    @staticmethod
+    def from_toml_str(text: str) -> Case: ...
+    def to_toml(self) -> str: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    def replace(self, **changes: Any) -> Case: ...
+    def __eq__(self, other: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __getnewargs_ex__(self) -> Tuple[Tuple[()], Dict[str, Any]]: ...
+    @property
+    def mu(self) -> float:
+        """Mass ratio μ = m/(π ρ b²)."""
+    @property
+    def a(self) -> float:
+        """Elastic-axis position a, semichords aft of mid-chord."""
+    @property
+    def x_alpha(self) -> float:
+        """Centre of mass x_α, semichords aft of the elastic axis."""
+    @property
+    def r_alpha(self) -> float:
+        """Radius of gyration r_α about the elastic axis, semichords."""
+    @property
+    def omega_ratio(self) -> float:
+        """Frequency ratio ω̄ = ω_ξ/ω_α."""
+    @property
+    def zeta_xi(self) -> float:
+        """Viscous damping ratio in plunge ζ_ξ."""
+    @property
+    def zeta_alpha(self) -> float:
+        """Viscous damping ratio in pitch ζ_α."""
+    @property
+    def beta_xi(self) -> float:
+        """Linear plunge stiffness factor β_ξ."""
+    @property
+    def gamma_xi(self) -> float:
+        """Cubic plunge stiffness γ_ξ."""
+    @property
+    def beta_alpha(self) -> float:
+        """Linear pitch stiffness factor β_α."""
+    @property
+    def gamma_alpha(self) -> float:
+        """Cubic pitch stiffness γ_α."""
+    @property
+    def modes(self) -> Literal["cantilever", "section"]:
+        """Spanwise mode shapes."""
+    @property
+    def sweep_deg(self) -> float:
+        """Sweep angle Λ, degrees."""
+    @property
+    def span_ratio(self) -> float:
+        """Span ratio l/b."""
+    @property
+    def bending_root(self) -> float:
+        """Bending-mode root β₁."""
+    @property
+    def lift_slope(self) -> Union[str, float]:
+        """``"2pi"``, ``"3d"`` or C_Lα per radian."""
+    @property
+    def lift_slope_value(self) -> float:
+        """C_Lα used at this sweep, per radian."""
+    @property
+    def section_lift_slope(self) -> float:
+        """Section lift slope of the 3-D correction, per radian."""
+    @property
+    def aspect_ratio(self) -> float:
+        """Unswept aspect ratio AR₀."""
+    @property
+    def psi1(self) -> float:
+        """Wagner ψ₁."""
+    @property
+    def psi2(self) -> float:
+        """Wagner ψ₂."""
+    @property
+    def eps1(self) -> float:
+        """Wagner ε₁."""
+    @property
+    def eps2(self) -> float:
+        """Wagner ε₂."""
+    @property
+    def b_omega_alpha(self) -> Optional[float]:
+        """b·ω_α in m/s, or None."""
+    @property
+    def alpha_deg(self) -> float:
+        """Initial pitch θ(0), degrees."""
+
+@final
+class Flutter:
+    """The linear flutter (or divergence) point."""
+
+    def __new__(
+        cls,
+        kind: str,
+        speed: float,
+        speed_normal: float,
+        frequency_ratio: float,
+        velocity_m_s: Optional[float],
+        sweep_deg: float,
+        lift_slope: float,
+        eigenvalue: complex,
+        eigenvector: Any,
+    ) -> Flutter: ...
+    def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def speed(self) -> float: ...
+    @property
+    def speed_normal(self) -> float: ...
+    @property
+    def frequency_ratio(self) -> float: ...
+    @property
+    def velocity_m_s(self) -> Optional[float]: ...
+    @property
+    def sweep_deg(self) -> float: ...
+    @property
+    def lift_slope(self) -> float: ...
+    @property
+    def eigenvalue(self) -> complex: ...
+    @property
+    def eigenvector(self) -> _ComplexArray: ...
+
+@final
+class FlutterSweep:
+    """Flutter speed against sweep angle: one row per angle and lift-slope model."""
+
+    def __new__(
+        cls,
+        sweep_deg: Any,
+        lift_slope: List[str],
+        lift_slope_value: Any,
+        kind: List[str],
+        speed: Any,
+        speed_normal: Any,
+        frequency_ratio: Any,
+        velocity_m_s: Any,
+    ) -> FlutterSweep: ...
+    def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
+    def __len__(self) -> int: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @property
+    def sweep_deg(self) -> _FloatArray: ...
+    @property
+    def lift_slope(self) -> List[str]: ...
+    @property
+    def lift_slope_value(self) -> _FloatArray: ...
+    @property
+    def kind(self) -> List[str]: ...
+    @property
+    def speed(self) -> _FloatArray: ...
+    @property
+    def speed_normal(self) -> _FloatArray: ...
+    @property
+    def frequency_ratio(self) -> _FloatArray: ...
+    @property
+    def velocity_m_s(self) -> _FloatArray: ...
+
+@final
+class Vg:
+    """Damping and frequency of every tracked root against speed, arrays of shape (n, 8)."""
+
+    def __new__(
+        cls,
+        speed: Any,
+        root: Any,
+        real: Any,
+        imag: Any,
+        growth_rate: Any,
+        damping_ratio: Any,
+        frequency_ratio: Any,
+        eigenvalue: Any,
+    ) -> Vg: ...
+    def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
+    def __len__(self) -> int: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @property
+    def speed(self) -> _FloatArray: ...
+    @property
+    def root(self) -> npt.NDArray[np.int64]: ...
+    @property
+    def real(self) -> _FloatArray: ...
+    @property
+    def imag(self) -> _FloatArray: ...
+    @property
+    def growth_rate(self) -> _FloatArray: ...
+    @property
+    def damping_ratio(self) -> _FloatArray: ...
+    @property
+    def frequency_ratio(self) -> _FloatArray: ...
+    @property
+    def eigenvalue(self) -> _ComplexArray: ...
+
+@final
+class Simulation:
+    """A time history: ``tau`` (n,) and ``states`` (n, 8)."""
+
+    def __new__(
+        cls,
+        tau: Any,
+        states: Any,
+        speed: float,
+        speed_ratio: Optional[float],
+        reason: str,
+        tau_end: float,
+        steps: int,
+    ) -> Simulation: ...
+    def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
+    def __len__(self) -> int: ...
+    def to_dict(self) -> Dict[str, _FloatArray]: ...
+    @property
+    def tau(self) -> _FloatArray: ...
+    @property
+    def states(self) -> _FloatArray: ...
+    @property
+    def speed(self) -> float: ...
+    @property
+    def speed_ratio(self) -> Optional[float]: ...
+    @property
+    def reason(self) -> str: ...
+    @property
+    def tau_end(self) -> float: ...
+    @property
+    def steps(self) -> int: ...
+    @property
+    def xi(self) -> _FloatArray: ...
+    @property
+    def xi_rate(self) -> _FloatArray: ...
+    @property
+    def theta(self) -> _FloatArray: ...
+    @property
+    def theta_rate(self) -> _FloatArray: ...
+    @property
+    def w1(self) -> _FloatArray: ...
+    @property
+    def w2(self) -> _FloatArray: ...
+    @property
+    def w3(self) -> _FloatArray: ...
+    @property
+    def w4(self) -> _FloatArray: ...
+
+@final
+class Lco:
+    """The motion a time-domain run settles into."""
+
+    def __new__(
+        cls,
+        kind: str,
+        amplitude_deg: float,
+        mean_deg: float,
+        plunge_amplitude: float,
+        frequency_ratio: Optional[float],
+        period_k: int,
+        tau_end: float,
+        converged: bool,
+        speed: float,
+        speed_ratio: Optional[float],
+        plunge_mean: float,
+        state: Any,
+    ) -> Lco: ...
+    def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def amplitude_deg(self) -> float: ...
+    @property
+    def mean_deg(self) -> float: ...
+    @property
+    def plunge_amplitude(self) -> float: ...
+    @property
+    def frequency_ratio(self) -> Optional[float]: ...
+    @property
+    def period_k(self) -> int: ...
+    @property
+    def tau_end(self) -> float: ...
+    @property
+    def converged(self) -> bool: ...
+    @property
+    def speed(self) -> float: ...
+    @property
+    def speed_ratio(self) -> Optional[float]: ...
+    @property
+    def plunge_mean(self) -> float: ...
+    @property
+    def state(self) -> _FloatArray: ...
+
+@final
+class HarmonicBalance:
+    """A limit cycle by harmonic balance, with its Floquet stability."""
+
+    def __new__(
+        cls,
+        kind: str,
+        amplitude_deg: float,
+        mean_deg: float,
+        plunge_amplitude: float,
+        frequency_ratio: float,
+        period_k: int,
+        tau_end: Optional[float],
+        harmonics: int,
+        all_harmonics: bool,
+        residual: float,
+        truncation: float,
+        stable: bool,
+        leading_exponent: float,
+        speed: float,
+        speed_ratio: Optional[float],
+        plunge_mean: float,
+        omega: float,
+        iterations: int,
+        exponents: Any,
+        cos: Any,
+        sin: Any,
+        case: Case,
+    ) -> HarmonicBalance: ...
+    def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    def orbit(self, points: int = 256) -> Tuple[_FloatArray, _FloatArray]: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def amplitude_deg(self) -> float: ...
+    @property
+    def mean_deg(self) -> float: ...
+    @property
+    def plunge_amplitude(self) -> float: ...
+    @property
+    def frequency_ratio(self) -> float: ...
+    @property
+    def period_k(self) -> int: ...
+    @property
+    def tau_end(self) -> Optional[float]: ...
+    @property
+    def harmonics(self) -> int: ...
+    @property
+    def all_harmonics(self) -> bool: ...
+    @property
+    def residual(self) -> float: ...
+    @property
+    def truncation(self) -> float: ...
+    @property
+    def stable(self) -> bool: ...
+    @property
+    def leading_exponent(self) -> float: ...
+    @property
+    def speed(self) -> float: ...
+    @property
+    def speed_ratio(self) -> Optional[float]: ...
+    @property
+    def plunge_mean(self) -> float: ...
+    @property
+    def omega(self) -> float: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def exponents(self) -> _ComplexArray: ...
+    @property
+    def cos(self) -> _FloatArray: ...
+    @property
+    def sin(self) -> _FloatArray: ...
+    @property
+    def case(self) -> Case: ...
+
+@final
+class Branch:
+    """A continued LCO branch with stability and bifurcation labels."""
+
+    def __new__(
+        cls,
+        speed_ratio: Any,
+        speed: Any,
+        velocity_m_s: Any,
+        amplitude_deg: Any,
+        mean_deg: Any,
+        plunge_amplitude: Any,
+        frequency_ratio: Any,
+        stable: List[Optional[bool]],
+        leading_exponent: Any,
+        label: List[Optional[str]],
+        label_at: Any,
+        truncation: Any,
+        flutter: Flutter,
+        criticality: str,
+        hopf_coefficient: float,
+        end: str,
+    ) -> Branch: ...
+    def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
+    def __len__(self) -> int: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @property
+    def speed_ratio(self) -> _FloatArray: ...
+    @property
+    def speed(self) -> _FloatArray: ...
+    @property
+    def velocity_m_s(self) -> _FloatArray: ...
+    @property
+    def amplitude_deg(self) -> _FloatArray: ...
+    @property
+    def mean_deg(self) -> _FloatArray: ...
+    @property
+    def plunge_amplitude(self) -> _FloatArray: ...
+    @property
+    def frequency_ratio(self) -> _FloatArray: ...
+    @property
+    def stable(self) -> List[Optional[bool]]: ...
+    @property
+    def leading_exponent(self) -> _FloatArray: ...
+    @property
+    def label(self) -> List[Optional[str]]: ...
+    @property
+    def label_at(self) -> _FloatArray: ...
+    @property
+    def truncation(self) -> _FloatArray: ...
+    @property
+    def flutter(self) -> Flutter: ...
+    @property
+    def criticality(self) -> str: ...
+    @property
+    def hopf_coefficient(self) -> float: ...
+    @property
+    def end(self) -> str: ...
+
+@final
+class Jumps:
+    """Jump speeds and bistable ranges, one table row per event."""
+
+    def __new__(
+        cls,
+        source: List[str],
+        event: List[str],
+        speed_ratio: Any,
+        speed_ratio_to: Any,
+        branch_up: List[float],
+        branch_down: List[float],
+        bistable: List[Tuple[float, float]],
+        bifurcations: List[Tuple[str, float]],
+        time_domain_up: List[float],
+        time_domain_down: List[float],
+        up_sweep: Any,
+        down_sweep: Any,
+    ) -> Jumps: ...
+    def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
+    def __len__(self) -> int: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @property
+    def source(self) -> List[str]: ...
+    @property
+    def event(self) -> List[str]: ...
+    @property
+    def speed_ratio(self) -> _FloatArray: ...
+    @property
+    def speed_ratio_to(self) -> _FloatArray: ...
+    @property
+    def branch_up(self) -> List[float]: ...
+    @property
+    def branch_down(self) -> List[float]: ...
+    @property
+    def bistable(self) -> List[Tuple[float, float]]: ...
+    @property
+    def bifurcations(self) -> List[Tuple[str, float]]: ...
+    @property
+    def time_domain_up(self) -> List[float]: ...
+    @property
+    def time_domain_down(self) -> List[float]: ...
+    @property
+    def up_sweep(self) -> Dict[str, Any]: ...
+    @property
+    def down_sweep(self) -> Dict[str, Any]: ...
+
+@final
+class Bifurcation:
+    """A bifurcation diagram: one row per Poincaré point."""
+
+    def __new__(
+        cls,
+        speed_ratio: Any,
+        direction: List[str],
+        alpha_deg: Any,
+        kind: List[str],
+        mean_deg: Any,
+        converged: Any,
+    ) -> Bifurcation: ...
+    def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
+    def __len__(self) -> int: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @property
+    def speed_ratio(self) -> _FloatArray: ...
+    @property
+    def direction(self) -> List[str]: ...
+    @property
+    def alpha_deg(self) -> _FloatArray: ...
+    @property
+    def kind(self) -> List[str]: ...
+    @property
+    def mean_deg(self) -> _FloatArray: ...
+    @property
+    def converged(self) -> npt.NDArray[np.bool_]: ...
+
+def flutter(
+    case: _CaseLike,
+    *,
+    sweep_deg: Optional[float] = None,
+    lift_slope: Optional[_LiftSlopeLike] = None,
+    max_speed: float = 100.0,
+) -> Flutter: ...
+def _flutter_timed(case: _CaseLike, repeat: int = 1, *, max_speed: float = 100.0) -> float: ...
+def flutter_sweep(
+    case: _CaseLike,
+    sweep_deg: _ArrayLike,
+    lift_slope: Union[None, _LiftSlopeLike, Sequence[_LiftSlopeLike]] = None,
+    *,
+    max_speed: float = 100.0,
+    threads: Optional[int] = None,
+) -> FlutterSweep: ...
+def vg(
+    case: _CaseLike,
+    speeds: _ArrayLike,
+    *,
+    sweep_deg: Optional[float] = None,
+    lift_slope: Optional[_LiftSlopeLike] = None,
+) -> Vg: ...
+def simulate(
+    case: _CaseLike,
+    speed_ratio: Optional[float] = None,
+    *,
+    speed: Optional[float] = None,
+    tau_end: float = 1000.0,
+    dt: float = 0.05,
+    every: int = 1,
+    decay_stop: bool = True,
+    sweep_deg: Optional[float] = None,
+    lift_slope: Optional[_LiftSlopeLike] = None,
+) -> Simulation: ...
+def lco(
+    case: _CaseLike,
+    speed_ratio: Optional[float] = None,
+    *,
+    speed: Optional[float] = None,
+    dt: float = 0.05,
+    tau_end: float = 10000.0,
+    sweep_deg: Optional[float] = None,
+    lift_slope: Optional[_LiftSlopeLike] = None,
+) -> Lco: ...
+def harmonic_balance(
+    case: _CaseLike,
+    speed_ratio: Optional[float] = None,
+    harmonics: int = 9,
+    all_harmonics: bool = False,
+    *,
+    speed: Optional[float] = None,
+    sweep_deg: Optional[float] = None,
+    lift_slope: Optional[_LiftSlopeLike] = None,
+) -> HarmonicBalance: ...
+def branch(
+    case: _CaseLike,
+    to: float = 3.0,
+    harmonics: int = 9,
+    all_harmonics: bool = False,
+    *,
+    stability: bool = True,
+    sweep_deg: Optional[float] = None,
+    lift_slope: Optional[_LiftSlopeLike] = None,
+) -> Branch: ...
+def jumps(
+    case: _CaseLike,
+    to: float = 3.0,
+    harmonics: int = 9,
+    all_harmonics: bool = False,
+    *,
+    step: float = 0.01,
+    sweep_deg: Optional[float] = None,
+    lift_slope: Optional[_LiftSlopeLike] = None,
+) -> Jumps: ...
+def bifurcation(
+    case: _CaseLike,
+    speed_ratios: _ArrayLike,
+    direction: _Direction = "up",
+    *,
+    tau_end: float = 10000.0,
+    threads: Optional[int] = None,
+    batched: bool = False,
+    sweep_deg: Optional[float] = None,
+    lift_slope: Optional[_LiftSlopeLike] = None,
+) -> Bifurcation: ...
+def grid_sweep(
+    case: _CaseLike,
+    axes: Union[Mapping[str, _ArrayLike], Sequence[Tuple[str, _ArrayLike]]],
+    what: str = "flutter",
+    threads: Optional[int] = None,
+    *,
+    speed_ratio: Optional[float] = None,
+) -> Dict[str, Any]: ...

@@ -1,0 +1,193 @@
+"""Plotting helpers (matplotlib, an optional dependency: ``pip install sweptwing[plot]``).
+
+Each function draws one result on ``ax`` (a new figure's axes when None) and returns the Axes:
+
+- :func:`vg` and :func:`vf`: damping (or growth rate) and frequency of every root against
+  speed, from :func:`sweptwing.vg`;
+- :func:`flutter_sweep`: flutter speed against sweep angle, from :func:`sweptwing.flutter_sweep`;
+- :func:`bifurcation`: Poincaré points against speed ratio, from :func:`sweptwing.bifurcation`;
+- :func:`branch`: an LCO branch, stable parts solid and unstable parts dashed, bifurcations
+  marked, from :func:`sweptwing.branch`;
+- :func:`phase_portrait`: θ′ against θ (or any two states) of a :func:`sweptwing.simulate` run
+  or a :func:`sweptwing.harmonic_balance` orbit.
+"""
+
+from __future__ import annotations
+
+from typing import Any, List, Optional, Tuple, Union
+
+import numpy as np
+
+from ._core import Bifurcation, Branch, FlutterSweep, HarmonicBalance, Simulation, Vg
+
+__all__ = ["bifurcation", "branch", "flutter_sweep", "phase_portrait", "vf", "vg"]
+
+STATES = ("xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4")
+_STATE_LABELS = {
+    "xi": "ξ = h/b",
+    "xi_rate": "ξ′",
+    "theta": "θ",
+    "theta_rate": "θ′",
+    "w1": "w1",
+    "w2": "w2",
+    "w3": "w3",
+    "w4": "w4",
+}
+_SPEED = "U* = U/(b ω_α)"
+
+
+def _axes(ax: Any) -> Any:
+    if ax is not None:
+        return ax
+    try:
+        import matplotlib.pyplot as plt
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError("sweptwing.plot needs matplotlib: pip install matplotlib") from e
+    _, ax = plt.subplots()
+    return ax
+
+
+def vg(result: Vg, ax: Any = None, *, quantity: str = "damping_ratio", **style: Any) -> Any:
+    """V-g diagram: ``quantity`` (``"damping_ratio"`` ζ or ``"growth_rate"`` σ/ω_α) of every
+    tracked root against free-stream speed U*; a root crossing zero upward is flutter."""
+    if quantity not in ("damping_ratio", "growth_rate", "real"):
+        raise ValueError(f"quantity = {quantity!r}: must be 'damping_ratio', 'growth_rate' or 'real'")
+    ax = _axes(ax)
+    y = np.asarray(getattr(result, quantity))
+    for k in range(y.shape[1]):
+        ax.plot(result.speed, y[:, k], label=f"root {k}", **style)
+    ax.axhline(0.0, color="0.5", lw=0.8)
+    ax.set_xlabel(_SPEED)
+    ax.set_ylabel({"damping_ratio": "damping ratio ζ", "growth_rate": "growth rate σ/ω_α", "real": "Re λ"}[quantity])
+    return ax
+
+
+def vf(result: Vg, ax: Any = None, **style: Any) -> Any:
+    """V-f diagram: ω/ω_α of every tracked root (positive-frequency ones) against U*."""
+    ax = _axes(ax)
+    f = np.asarray(result.frequency_ratio)
+    for k in range(f.shape[1]):
+        if np.all(f[:, k] >= 0.0) and np.any(f[:, k] > 0.0):
+            ax.plot(result.speed, f[:, k], label=f"root {k}", **style)
+    ax.set_xlabel(_SPEED)
+    ax.set_ylabel("frequency ratio ω/ω_α")
+    return ax
+
+
+def flutter_sweep(result: FlutterSweep, ax: Any = None, *, y: str = "speed", **style: Any) -> Any:
+    """Flutter speed against sweep angle Λ, one line per lift-slope model (paper Fig. 2).
+    ``y`` is ``"speed"`` (U*), ``"speed_normal"`` (U_n*), ``"velocity_m_s"`` or
+    ``"frequency_ratio"``."""
+    if y not in ("speed", "speed_normal", "velocity_m_s", "frequency_ratio"):
+        raise ValueError(f"y = {y!r}: must be 'speed', 'speed_normal', 'velocity_m_s' or 'frequency_ratio'")
+    ax = _axes(ax)
+    models = np.asarray(result.lift_slope)
+    sweep = np.asarray(result.sweep_deg)
+    values = np.asarray(getattr(result, y))
+    names = {"2pi": "C_Lα = 2π", "3d": "3-D C_Lα"}
+    for m in dict.fromkeys(models.tolist()):
+        sel = models == m
+        ax.plot(sweep[sel], values[sel], label=names.get(m, f"C_Lα = {m}"), **style)
+    ax.set_xlabel("sweep angle Λ (deg)")
+    ax.set_ylabel({"speed": f"flutter speed {_SPEED}", "speed_normal": "U_n* = U* cos Λ",
+                   "velocity_m_s": "flutter speed (m/s)", "frequency_ratio": "ω/ω_α"}[y])
+    ax.legend()
+    return ax
+
+
+def bifurcation(result: Bifurcation, ax: Any = None, **style: Any) -> Any:
+    """Bifurcation diagram: the Poincaré points θ_max (deg) against U/U_L, one colour per sweep
+    direction (paper Fig. 5a)."""
+    ax = _axes(ax)
+    direction = np.asarray(result.direction)
+    x = np.asarray(result.speed_ratio)
+    a = np.asarray(result.alpha_deg)
+    kw = {"s": 6, **style}
+    for d in dict.fromkeys(direction.tolist()):
+        sel = direction == d
+        ax.scatter(x[sel], a[sel], label=d, **kw)
+    ax.set_xlabel("speed ratio U/U_L")
+    ax.set_ylabel("pitch maxima θ_max (deg)")
+    if len(set(direction.tolist())) > 1:
+        ax.legend()
+    return ax
+
+
+def _runs(stable: List[Optional[bool]]) -> List[Tuple[int, int, Optional[bool]]]:
+    """Maximal runs [i, j] (inclusive, overlapping by one point) of equal stability."""
+    runs: List[Tuple[int, int, Optional[bool]]] = []
+    i = 0
+    n = len(stable)
+    while i < n:
+        j = i
+        while j + 1 < n and stable[j + 1] == stable[i]:
+            j += 1
+        runs.append((max(i - 1, 0) if runs else i, j, stable[i]))
+        i = j + 1
+    return runs
+
+
+def branch(result: Branch, ax: Any = None, *, y: str = "amplitude_deg", color: Any = "C0", **style: Any) -> Any:
+    """An LCO branch against U/U_L: stable parts solid, unstable parts dashed (unknown
+    stability dotted), bifurcations marked and labelled. ``y`` is any array column
+    (``"amplitude_deg"``, ``"mean_deg"``, ``"plunge_amplitude"``, ``"frequency_ratio"``)."""
+    ax = _axes(ax)
+    x = np.asarray(result.speed_ratio)
+    values = np.asarray(getattr(result, y))
+    stable = list(result.stable)
+    for i, j, s in _runs(stable):
+        ls = "-" if s else ("--" if s is False else ":")
+        ax.plot(x[i : j + 1], values[i : j + 1], ls=ls, color=color, **style)
+    ax.plot([], [], "-", color=color, label="stable")
+    ax.plot([], [], "--", color=color, label="unstable")
+    for k, label in enumerate(result.label):
+        if label is not None:
+            ax.plot(x[k], values[k], "o", color="k", ms=4)
+            ax.annotate(label, (x[k], values[k]), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    ax.set_xlabel("speed ratio U/U_L")
+    ax.set_ylabel({"amplitude_deg": "LCO pitch amplitude (deg)", "mean_deg": "mean pitch (deg)",
+                   "plunge_amplitude": "plunge amplitude ξ", "frequency_ratio": "ω/ω_α"}.get(y, y))
+    ax.legend()
+    return ax
+
+
+PhaseSource = Union[Simulation, HarmonicBalance, Tuple[Any, Any]]
+
+
+def phase_portrait(
+    result: PhaseSource,
+    ax: Any = None,
+    *,
+    x: str = "theta",
+    y: str = "theta_rate",
+    skip_tau: float = 0.0,
+    degrees: bool = True,
+    **style: Any,
+) -> Any:
+    """Phase portrait: state ``y`` against state ``x`` (names as in ``sweptwing.STATE_NAMES``;
+    θ and θ′ in degrees when ``degrees``). ``result`` is a :func:`sweptwing.simulate` run (the
+    first ``skip_tau`` of reduced time dropped, to hide the transient), a
+    :func:`sweptwing.harmonic_balance` solution (its orbit), or a ``(tau, states)`` pair."""
+    for name in (x, y):
+        if name not in STATES:
+            raise ValueError(f"{name!r} is not a state: give one of {', '.join(STATES)}")
+    if isinstance(result, HarmonicBalance):
+        tau, states = result.orbit(512)
+    elif isinstance(result, Simulation):
+        tau, states = result.tau, result.states
+    else:
+        tau, states = result
+    tau = np.asarray(tau)
+    states = np.asarray(states)
+    keep = tau >= tau[0] + skip_tau if len(tau) else slice(None)
+    ax = _axes(ax)
+
+    def column(name: str) -> Any:
+        v = states[keep, STATES.index(name)]
+        return np.degrees(v) if degrees and name in ("theta", "theta_rate") else v
+
+    ax.plot(column(x), column(y), **{"lw": 0.8, **style})
+    unit = " (deg)" if degrees else ""
+    ax.set_xlabel(_STATE_LABELS[x] + (unit if x in ("theta", "theta_rate") else ""))
+    ax.set_ylabel(_STATE_LABELS[y] + (unit if y in ("theta", "theta_rate") else ""))
+    return ax

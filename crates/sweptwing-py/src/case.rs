@@ -1,0 +1,522 @@
+//! `Case`: the wing plus everything a computation needs, as an immutable Python value.
+
+use crate::core_err;
+use pyo3::exceptions::{PyFileNotFoundError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyString, PyTuple};
+use std::hash::{Hash, Hasher};
+use sweptwing_core::case::{Case, LiftSlope, ModeShapes, PRESETS};
+
+/// Every case field: the keyword (the TOML key's last part) and the full TOML key, in the order
+/// of the TOML tables.
+pub const FIELDS: [(&str, &str); 24] = [
+    ("mu", "section.mu"),
+    ("a", "section.a"),
+    ("x_alpha", "section.x_alpha"),
+    ("r_alpha", "section.r_alpha"),
+    ("omega_ratio", "section.omega_ratio"),
+    ("zeta_xi", "section.zeta_xi"),
+    ("zeta_alpha", "section.zeta_alpha"),
+    ("beta_xi", "springs.beta_xi"),
+    ("gamma_xi", "springs.gamma_xi"),
+    ("beta_alpha", "springs.beta_alpha"),
+    ("gamma_alpha", "springs.gamma_alpha"),
+    ("modes", "wing.modes"),
+    ("sweep_deg", "wing.sweep_deg"),
+    ("span_ratio", "wing.span_ratio"),
+    ("bending_root", "wing.bending_root"),
+    ("lift_slope", "aero.lift_slope"),
+    ("section_lift_slope", "aero.section_lift_slope"),
+    ("aspect_ratio", "aero.aspect_ratio"),
+    ("psi1", "aero.wagner.psi1"),
+    ("psi2", "aero.wagner.psi2"),
+    ("eps1", "aero.wagner.eps1"),
+    ("eps2", "aero.wagner.eps2"),
+    ("b_omega_alpha", "reference.b_omega_alpha"),
+    ("alpha_deg", "initial.alpha_deg"),
+];
+
+/// The keyword of a field given by keyword or by full TOML key.
+pub fn field_keyword(key: &str) -> Option<&'static str> {
+    FIELDS.iter().find(|(short, full)| *short == key || *full == key).map(|(short, _)| *short)
+}
+
+/// The keywords as one comma-separated list, for error messages.
+pub fn keyword_list() -> String {
+    FIELDS.iter().map(|(s, _)| *s).collect::<Vec<_>>().join(", ")
+}
+
+/// A field's value, as Python sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Value {
+    Num(f64),
+    Str(&'static str),
+    None,
+}
+
+fn value_of(case: &Case, keyword: &str) -> Value {
+    let (s, k, w, a, g) = (&case.section, &case.springs, &case.wing, &case.aero, &case.aero.wagner);
+    Value::Num(match keyword {
+        "mu" => s.mu,
+        "a" => s.a,
+        "x_alpha" => s.x_alpha,
+        "r_alpha" => s.r_alpha,
+        "omega_ratio" => s.omega_ratio,
+        "zeta_xi" => s.zeta_xi,
+        "zeta_alpha" => s.zeta_alpha,
+        "beta_xi" => k.beta_xi,
+        "gamma_xi" => k.gamma_xi,
+        "beta_alpha" => k.beta_alpha,
+        "gamma_alpha" => k.gamma_alpha,
+        "modes" => {
+            return Value::Str(match w.modes {
+                ModeShapes::Cantilever => "cantilever",
+                ModeShapes::Section => "section",
+            });
+        }
+        "sweep_deg" => w.sweep_deg,
+        "span_ratio" => w.span_ratio,
+        "bending_root" => w.bending_root,
+        "lift_slope" => match a.lift_slope {
+            LiftSlope::TwoPi => return Value::Str("2pi"),
+            LiftSlope::ThreeD => return Value::Str("3d"),
+            LiftSlope::Value(v) => v,
+        },
+        "section_lift_slope" => a.section_lift_slope,
+        "aspect_ratio" => a.aspect_ratio,
+        "psi1" => g.psi1,
+        "psi2" => g.psi2,
+        "eps1" => g.eps1,
+        "eps2" => g.eps2,
+        "b_omega_alpha" => match case.reference.b_omega_alpha {
+            Some(v) => v,
+            None => return Value::None,
+        },
+        "alpha_deg" => case.initial.alpha_deg,
+        _ => unreachable!("value_of is only called with keywords from FIELDS"),
+    })
+}
+
+fn value_py<'py>(py: Python<'py>, v: Value) -> PyResult<Bound<'py, PyAny>> {
+    use pyo3::IntoPyObjectExt;
+    match v {
+        Value::Num(x) => x.into_bound_py_any(py),
+        Value::Str(s) => s.into_bound_py_any(py),
+        Value::None => Ok(py.None().into_bound(py)),
+    }
+}
+
+fn type_name(v: &Bound<'_, PyAny>) -> String {
+    v.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "object".into())
+}
+
+/// A number (not a bool, not a string) for field `name`.
+pub fn number(name: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let bad = || -> PyErr {
+        let shown = v.repr().map(|r| r.to_string()).unwrap_or_default();
+        PyValueError::new_err(format!("{name}: expected a number, got {} {shown}", type_name(v)))
+    };
+    if v.is_instance_of::<PyBool>() || v.is_instance_of::<PyString>() {
+        return Err(bad());
+    }
+    v.extract::<f64>().map_err(|_| bad())
+}
+
+/// `"2pi"`, `"3d"` or a number per radian (checked > 0 by validation).
+pub fn lift_slope_of(v: &Bound<'_, PyAny>) -> PyResult<LiftSlope> {
+    if let Ok(s) = v.cast::<PyString>() {
+        let s = s.to_cow()?;
+        return s.parse::<LiftSlope>().map_err(|_| {
+            PyValueError::new_err(format!("lift_slope = '{s}': must be '2pi', '3d' or a number > 0 (per radian)"))
+        });
+    }
+    number("lift_slope", v).map(LiftSlope::Value)
+}
+
+/// Sets one field by keyword or TOML key (not validated here).
+pub fn set_field(case: &mut Case, key: &str, v: &Bound<'_, PyAny>) -> PyResult<()> {
+    let Some(keyword) = field_keyword(key) else {
+        return Err(PyValueError::new_err(format!("unknown case field '{key}': expected one of {}", keyword_list())));
+    };
+    match keyword {
+        "modes" => {
+            let s: Option<String> =
+                v.cast::<PyString>().ok().map(|s| s.to_cow().map(|c| c.into_owned())).transpose()?;
+            case.wing.modes = match s.as_deref() {
+                Some("cantilever") => ModeShapes::Cantilever,
+                Some("section") => ModeShapes::Section,
+                _ => {
+                    return Err(PyValueError::new_err(format!(
+                        "modes = {}: must be 'cantilever' or 'section'",
+                        v.repr()?
+                    )));
+                }
+            };
+        }
+        "lift_slope" => case.aero.lift_slope = lift_slope_of(v)?,
+        "b_omega_alpha" => {
+            let none = v.is_none() || v.cast::<PyString>().is_ok_and(|s| s.to_cow().is_ok_and(|c| c == "none"));
+            case.reference.b_omega_alpha = if none { None } else { Some(number("b_omega_alpha", v)?) };
+        }
+        numeric => {
+            let x = number(numeric, v)?;
+            case.set(numeric, x).map_err(core_err)?;
+        }
+    }
+    Ok(())
+}
+
+fn apply(mut case: Case, fields: Option<&Bound<'_, PyDict>>) -> PyResult<Case> {
+    if let Some(d) = fields {
+        for (k, v) in d.iter() {
+            let key: String = k.extract()?;
+            set_field(&mut case, &key, &v)?;
+        }
+    }
+    case.validate().map_err(core_err)?;
+    Ok(case)
+}
+
+/// A field's value as Python source.
+fn fmt_value(v: Value) -> String {
+    match v {
+        Value::Num(x) => format!("{x:?}"),
+        Value::Str(s) => format!("'{s}'"),
+        Value::None => "None".into(),
+    }
+}
+
+/// A wing case: section, springs, wing geometry, aerodynamics, reference and initial condition
+/// (the TOML tables `[section]`, `[springs]`, `[wing]`, `[aero]`, `[reference]`, `[initial]`).
+///
+/// ``Case(**fields)`` starts from the ``eken-kaya-2015`` case and sets the given fields, by
+/// keyword (the TOML key's last part: ``mu``, ``sweep_deg``, ``gamma_alpha``, ...) or by full
+/// TOML key (``Case(**{"section.mu": 20.0})``). ``lift_slope`` is ``"2pi"``, ``"3d"`` or C_Lα
+/// per radian; ``modes`` is ``"cantilever"`` or ``"section"``; ``b_omega_alpha`` is b·ω_α in m/s
+/// or None. The case is validated: a bad value raises ``ValueError`` naming the field.
+///
+/// Cases are immutable; ``replace(**changes)`` returns a changed copy. They compare by value,
+/// hash, and pickle.
+#[pyclass(module = "sweptwing._core", name = "Case", frozen)]
+#[derive(Debug, Clone, PartialEq)]
+pub struct PyCase {
+    pub inner: Case,
+}
+
+#[pymethods]
+impl PyCase {
+    #[new]
+    #[pyo3(signature = (**fields))]
+    fn new(fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        Ok(Self { inner: apply(Case::eken_kaya_2015(), fields)? })
+    }
+
+    /// A built-in case by name: ``"eken-kaya-2015"`` (Eken & Kaya 2015, Table 1, Λ = 0, 3-D lift
+    /// slope, b·ω_α = 28.1587 m/s) or ``"lee-1997"`` (Lee, Gong & Wong 1997 typical section,
+    /// γ_α = 80).
+    #[staticmethod]
+    fn preset(name: &str) -> PyResult<Self> {
+        Case::preset(name).map(|inner| Self { inner }).ok_or_else(|| {
+            PyValueError::new_err(format!("unknown preset '{name}': give one of {}", PRESETS.join(", ")))
+        })
+    }
+
+    /// Reads a TOML case file (str or path-like). Omitted keys take the ``eken-kaya-2015``
+    /// values; unknown keys and bad values raise ``ValueError`` naming the file, line and key.
+    #[staticmethod]
+    fn from_toml(path: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let path: std::path::PathBuf = path.extract().map_err(|_| {
+            PyValueError::new_err(format!("path: expected a str or path-like, got {}", type_name(path)))
+        })?;
+        load_file(&path).map(|inner| Self { inner })
+    }
+
+    /// Parses a case from TOML text (see ``from_toml``).
+    #[staticmethod]
+    fn from_toml_str(text: &str) -> PyResult<Self> {
+        Case::from_toml_str(text).map(|inner| Self { inner }).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// The case as complete TOML (every key), as ``sweptwing case show`` prints it.
+    fn to_toml(&self) -> String {
+        self.inner.to_toml()
+    }
+
+    /// Every field by keyword, in TOML order: ``Case(**case.to_dict()) == case``.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, _) in FIELDS {
+            d.set_item(k, value_py(py, value_of(&self.inner, k))?)?;
+        }
+        Ok(d)
+    }
+
+    /// A copy with the given fields changed (same keywords as the constructor), validated.
+    #[pyo3(signature = (**changes))]
+    fn replace(&self, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        Ok(Self { inner: apply(self.inner, changes)? })
+    }
+
+    fn __repr__(&self) -> String {
+        // The nearest preset and the fields that differ from it.
+        let best = PRESETS
+            .iter()
+            .map(|name| {
+                let base = Case::preset(name).expect("listed presets exist");
+                let diff: Vec<String> = FIELDS
+                    .iter()
+                    .filter(|(k, _)| value_of(&base, k) != value_of(&self.inner, k))
+                    .map(|(k, _)| format!("{k}={}", fmt_value(value_of(&self.inner, k))))
+                    .collect();
+                (name, diff)
+            })
+            .min_by_key(|(_, d)| d.len())
+            .expect("there are presets");
+        if best.1.is_empty() {
+            format!("Case.preset('{}')", best.0)
+        } else {
+            format!("Case.preset('{}').replace({})", best.0, best.1.join(", "))
+        }
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other.cast::<PyCase>().is_ok_and(|o| o.get().inner == self.inner)
+    }
+
+    fn __hash__(&self) -> u64 {
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        for (k, _) in FIELDS {
+            match value_of(&self.inner, k) {
+                Value::Num(x) => (if x == 0.0 { 0.0f64 } else { x }).to_bits().hash(&mut h),
+                Value::Str(s) => s.hash(&mut h),
+                Value::None => 0u8.hash(&mut h),
+            }
+        }
+        h.finish()
+    }
+
+    /// Pickling: the constructor's keywords.
+    fn __getnewargs_ex__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
+        Ok((PyTuple::empty(py), self.to_dict(py)?))
+    }
+
+    /// Mass ratio μ = m/(π ρ b²).
+    #[getter]
+    fn mu(&self) -> f64 {
+        self.inner.section.mu
+    }
+    /// Elastic-axis position a, semichords aft of mid-chord.
+    #[getter]
+    fn a(&self) -> f64 {
+        self.inner.section.a
+    }
+    /// Centre of mass x_α, semichords aft of the elastic axis.
+    #[getter]
+    fn x_alpha(&self) -> f64 {
+        self.inner.section.x_alpha
+    }
+    /// Radius of gyration about the elastic axis r_α = √(I_α/(m b²)), semichords.
+    #[getter]
+    fn r_alpha(&self) -> f64 {
+        self.inner.section.r_alpha
+    }
+    /// Frequency ratio ω̄ = ω_ξ/ω_α (uncoupled plunge over pitch).
+    #[getter]
+    fn omega_ratio(&self) -> f64 {
+        self.inner.section.omega_ratio
+    }
+    /// Viscous damping ratio in plunge ζ_ξ.
+    #[getter]
+    fn zeta_xi(&self) -> f64 {
+        self.inner.section.zeta_xi
+    }
+    /// Viscous damping ratio in pitch ζ_α.
+    #[getter]
+    fn zeta_alpha(&self) -> f64 {
+        self.inner.section.zeta_alpha
+    }
+    /// Linear plunge stiffness factor β_ξ in G_ξ(ξ) = β_ξ ξ + γ_ξ ξ³.
+    #[getter]
+    fn beta_xi(&self) -> f64 {
+        self.inner.springs.beta_xi
+    }
+    /// Cubic plunge stiffness γ_ξ (positive hardens).
+    #[getter]
+    fn gamma_xi(&self) -> f64 {
+        self.inner.springs.gamma_xi
+    }
+    /// Linear pitch stiffness factor β_α in G_α(θ) = β_α θ + γ_α θ³.
+    #[getter]
+    fn beta_alpha(&self) -> f64 {
+        self.inner.springs.beta_alpha
+    }
+    /// Cubic pitch stiffness γ_α (positive hardens).
+    #[getter]
+    fn gamma_alpha(&self) -> f64 {
+        self.inner.springs.gamma_alpha
+    }
+    /// Spanwise mode shapes: ``"cantilever"`` (first bending and torsion modes) or ``"section"``
+    /// (2-D typical section).
+    #[getter]
+    fn modes(&self) -> &'static str {
+        match self.inner.wing.modes {
+            ModeShapes::Cantilever => "cantilever",
+            ModeShapes::Section => "section",
+        }
+    }
+    /// Sweep angle Λ of the elastic axis, degrees (positive swept back).
+    #[getter]
+    fn sweep_deg(&self) -> f64 {
+        self.inner.wing.sweep_deg
+    }
+    /// Span ratio l/b: span along the elastic axis over the normal semichord.
+    #[getter]
+    fn span_ratio(&self) -> f64 {
+        self.inner.wing.span_ratio
+    }
+    /// Root β₁ of the bending mode (0.5969π in the paper).
+    #[getter]
+    fn bending_root(&self) -> f64 {
+        self.inner.wing.bending_root
+    }
+    /// Lift-curve slope model: ``"2pi"``, ``"3d"`` (swept Helmbold correction) or C_Lα per radian.
+    #[getter]
+    fn lift_slope<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        value_py(py, value_of(&self.inner, "lift_slope"))
+    }
+    /// The lift slope C_Lα used in the equations at this sweep, per radian.
+    #[getter]
+    fn lift_slope_value(&self) -> f64 {
+        self.inner.lift_slope_value()
+    }
+    /// Section lift slope entering the 3-D correction, per radian (2π for thin aerofoils).
+    #[getter]
+    fn section_lift_slope(&self) -> f64 {
+        self.inner.aero.section_lift_slope
+    }
+    /// Unswept aspect ratio AR₀ of the 3-D correction (AR = AR₀ cos²Λ).
+    #[getter]
+    fn aspect_ratio(&self) -> f64 {
+        self.inner.aero.aspect_ratio
+    }
+    /// Wagner coefficient ψ₁ in φ(τ) = 1 − ψ₁e^(−ε₁τ) − ψ₂e^(−ε₂τ).
+    #[getter]
+    fn psi1(&self) -> f64 {
+        self.inner.aero.wagner.psi1
+    }
+    /// Wagner coefficient ψ₂.
+    #[getter]
+    fn psi2(&self) -> f64 {
+        self.inner.aero.wagner.psi2
+    }
+    /// Wagner exponent ε₁, per unit τ.
+    #[getter]
+    fn eps1(&self) -> f64 {
+        self.inner.aero.wagner.eps1
+    }
+    /// Wagner exponent ε₂, per unit τ.
+    #[getter]
+    fn eps2(&self) -> f64 {
+        self.inner.aero.wagner.eps2
+    }
+    /// Dimensional reference b·ω_α in m/s (V = U*·b·ω_α), or None.
+    #[getter]
+    fn b_omega_alpha(&self) -> Option<f64> {
+        self.inner.reference.b_omega_alpha
+    }
+    /// Initial pitch θ(0), degrees (every other state starts at zero).
+    #[getter]
+    fn alpha_deg(&self) -> f64 {
+        self.inner.initial.alpha_deg
+    }
+}
+
+/// Reads a case file; a missing file is `FileNotFoundError`, bad contents `ValueError`.
+fn load_file(path: &std::path::Path) -> PyResult<Case> {
+    if !path.is_file() {
+        return Err(PyFileNotFoundError::new_err(format!("{}: no such case file", path.display())));
+    }
+    let mut name = path.to_string_lossy().into_owned();
+    // `load_case` takes preset names first: make a file that happens to be called so a path.
+    if Case::preset(&name).is_some() {
+        name = format!("./{name}");
+    }
+    sweptwing_core::io::load_case(&name).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+/// The case of a function call: a `Case`, a preset name or a TOML file path, with the common
+/// overrides applied and the result validated.
+pub fn case_arg(
+    obj: &Bound<'_, PyAny>,
+    sweep_deg: Option<f64>,
+    lift_slope: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Case> {
+    let mut case = if let Ok(c) = obj.cast::<PyCase>() {
+        c.get().inner
+    } else if let Ok(s) = obj.cast::<PyString>() {
+        let s = s.to_cow()?;
+        match Case::preset(&s) {
+            Some(c) => c,
+            None if std::path::Path::new(s.as_ref()).is_file() => load_file(std::path::Path::new(s.as_ref()))?,
+            None => {
+                return Err(PyValueError::new_err(format!(
+                    "case = '{s}': neither a preset ({}) nor a TOML file",
+                    PRESETS.join(", ")
+                )));
+            }
+        }
+    } else if let Ok(p) = obj.extract::<std::path::PathBuf>() {
+        load_file(&p)?
+    } else {
+        return Err(PyValueError::new_err(format!(
+            "case: expected a sweptwing.Case, a preset name or a TOML file path, got {}",
+            type_name(obj)
+        )));
+    };
+    if sweep_deg.is_none() && lift_slope.is_none() {
+        // A Case is valid by construction; presets and files were validated when loaded.
+        return Ok(case);
+    }
+    if let Some(s) = sweep_deg {
+        case.wing.sweep_deg = s;
+    }
+    if let Some(l) = lift_slope {
+        case.aero.lift_slope = lift_slope_of(l)?;
+    }
+    case.validate().map_err(core_err)?;
+    Ok(case)
+}
+
+#[cfg(test)]
+mod tests {
+    //! Pure-Rust checks only: nothing here starts an interpreter (RUST-PYTHON.md pitfall 2); the
+    //! Python behaviour is tested by pytest against the installed module.
+    use super::*;
+
+    #[test]
+    fn every_numeric_field_of_the_core_has_a_keyword() {
+        for key in Case::NUMERIC_FIELDS {
+            let keyword = field_keyword(key).unwrap_or_else(|| panic!("{key} has no keyword"));
+            assert_eq!(Some(keyword), key.rsplit('.').next());
+            assert_eq!(field_keyword(keyword), Some(keyword));
+        }
+        assert_eq!(FIELDS.len(), Case::NUMERIC_FIELDS.len() + 2, "modes and b_omega_alpha are the non-numeric ones");
+        let mut keywords: Vec<&str> = FIELDS.iter().map(|(k, _)| *k).collect();
+        keywords.sort_unstable();
+        keywords.dedup();
+        assert_eq!(keywords.len(), FIELDS.len(), "keywords must be unambiguous");
+    }
+
+    #[test]
+    fn values_follow_the_case() {
+        let mut c = Case::lee_1997();
+        assert_eq!(value_of(&c, "lift_slope"), Value::Str("2pi"));
+        assert_eq!(value_of(&c, "b_omega_alpha"), Value::None);
+        assert_eq!(value_of(&c, "modes"), Value::Str("section"));
+        for key in Case::NUMERIC_FIELDS {
+            let keyword = field_keyword(key).unwrap();
+            c.set(key, 0.123).unwrap();
+            assert_eq!(value_of(&c, keyword), Value::Num(0.123), "{key}");
+        }
+    }
+}

@@ -1,0 +1,530 @@
+//! Result objects: small, frozen, picklable; attribute names are the CLI's JSON keys.
+//!
+//! Each class is declared once by `result_class!`, which writes the struct (every field a
+//! read-only attribute), a constructor taking every field (so that `__reduce__` can rebuild the
+//! object: pickling for Dask and multiprocessing), `__repr__`, and `to_dict()` over the class's
+//! table columns (the CLI's keys; scalar results give one row, sweeps one array per column).
+
+use num_complex::Complex64;
+use pyo3::IntoPyObjectExt;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple, PyType};
+
+/// `repr` of one attribute, arrays and long lists summarised.
+fn short_repr(v: &Bound<'_, PyAny>) -> PyResult<String> {
+    if v.hasattr("shape")? && v.hasattr("dtype")? {
+        return Ok(format!("array(shape={}, dtype={})", v.getattr("shape")?.repr()?, v.getattr("dtype")?.str()?));
+    }
+    if let Ok(l) = v.cast::<PyList>()
+        && l.len() > 6
+    {
+        return Ok(format!("[...{} items]", l.len()));
+    }
+    Ok(v.repr()?.to_string())
+}
+
+pub(crate) fn repr_of(name: &str, fields: &[&str], values: &[Bound<'_, PyAny>]) -> PyResult<String> {
+    let parts: PyResult<Vec<String>> =
+        fields.iter().zip(values).map(|(k, v)| Ok(format!("{k}={}", short_repr(v)?))).collect();
+    Ok(format!("{name}({})", parts?.join(", ")))
+}
+
+/// A dict of the named attributes of `obj`.
+fn dict_of<'py>(obj: &Bound<'py, PyAny>, keys: &[&str]) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(obj.py());
+    for k in keys {
+        d.set_item(*k, obj.getattr(*k)?)?;
+    }
+    Ok(d)
+}
+
+macro_rules! result_class {
+    (
+        $(#[doc = $doc:literal])*
+        $name:ident [$($col:literal),* $(,)?] {
+            $( $(#[doc = $fdoc:literal])* $field:ident : $ty:ty ),* $(,)?
+        }
+        methods { $($methods:tt)* }
+    ) => {
+        $(#[doc = $doc])*
+        #[pyclass(module = "sweptwing._core", frozen, get_all)]
+        pub struct $name {
+            $( $(#[doc = $fdoc])* pub $field: $ty, )*
+        }
+
+        impl $name {
+            /// Attribute names, in constructor order.
+            pub const FIELDS: &'static [&'static str] = &[$(stringify!($field)),*];
+            /// The table columns `to_dict` returns (the CLI's JSON keys).
+            pub const COLUMNS: &'static [&'static str] = &[$($col),*];
+
+            fn values<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+                Ok(vec![$( (&self.$field).into_bound_py_any(py)? ),*])
+            }
+        }
+
+        #[pymethods]
+        impl $name {
+            #[new]
+            #[pyo3(signature = ($($field),*))]
+            #[allow(clippy::too_many_arguments)]
+            fn __new__($($field: $ty),*) -> Self {
+                Self { $($field),* }
+            }
+
+            fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyType>, Bound<'py, PyTuple>)> {
+                let py = slf.py();
+                Ok((slf.get_type(), PyTuple::new(py, slf.get().values(py)?)?))
+            }
+
+            fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+                repr_of(stringify!($name), Self::FIELDS, &self.values(py)?)
+            }
+
+            $($methods)*
+        }
+    };
+}
+
+result_class! {
+    /// The linear stability boundary of a case (``sweptwing flutter``).
+    ///
+    /// Speeds are nondimensional: U* = U/(b ω_α) free-stream, U_n* = U* cos Λ normal to the
+    /// elastic axis. ``eigenvalue`` is the critical root λ of J(U_n*) per unit τ and
+    /// ``eigenvector`` its eigenvector [ξ, ξ′, θ, θ′, w1..w4] normalised to θ = 1.
+    Flutter ["kind", "speed", "speed_normal", "frequency_ratio", "velocity_m_s", "sweep_deg", "lift_slope"] {
+        /// ``"flutter"`` (a complex pair crosses), ``"divergence"`` (a real root crosses zero) or
+        /// ``"stable"`` (no crossing up to ``max_speed``; ``speed`` is then that limit).
+        kind: String,
+        /// Free-stream speed U* = U/(b ω_α) at the crossing.
+        speed: f64,
+        /// Normal speed U_n* = U* cos Λ.
+        speed_normal: f64,
+        /// ω/ω_α of the critical root (0 for divergence).
+        frequency_ratio: f64,
+        /// The speed in m/s (U*·b ω_α), or None when the case has no reference.
+        velocity_m_s: Option<f64>,
+        /// Sweep angle Λ, degrees.
+        sweep_deg: f64,
+        /// The lift slope C_Lα used, per radian.
+        lift_slope: f64,
+        /// The critical eigenvalue λ, per unit τ (positive frequency of a pair).
+        eigenvalue: Complex64,
+        /// Its eigenvector [ξ, ξ′, θ, θ′, w1, w2, w3, w4], complex, normalised to θ = 1.
+        eigenvector: Py<PyAny>,
+    }
+    methods {
+        /// The CLI's keys: kind, speed, speed_normal, frequency_ratio, velocity_m_s, sweep_deg,
+        /// lift_slope.
+        fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+            dict_of(slf.as_any(), Self::COLUMNS)
+        }
+    }
+}
+
+result_class! {
+    /// Flutter speed against sweep (``sweptwing flutter-sweep``, paper Fig. 2): one row per
+    /// sweep angle and lift-slope model, ordered by sweep angle, then by lift slope.
+    FlutterSweep ["sweep_deg", "lift_slope", "lift_slope_value", "kind", "speed", "speed_normal",
+                  "frequency_ratio", "velocity_m_s"] {
+        /// Sweep angle Λ, degrees.
+        sweep_deg: Py<PyAny>,
+        /// Lift-slope model of each row: ``"2pi"``, ``"3d"`` or the number given.
+        lift_slope: Vec<String>,
+        /// C_Lα of each row at its sweep, per radian.
+        lift_slope_value: Py<PyAny>,
+        /// ``"flutter"``, ``"divergence"`` or ``"stable"``.
+        kind: Vec<String>,
+        /// Flutter speed U* = U/(b ω_α).
+        speed: Py<PyAny>,
+        /// U_n* = U* cos Λ.
+        speed_normal: Py<PyAny>,
+        /// ω/ω_α at flutter.
+        frequency_ratio: Py<PyAny>,
+        /// Flutter speed in m/s (NaN when the case has no reference).
+        velocity_m_s: Py<PyAny>,
+    }
+    methods {
+        /// One array per column.
+        fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+            dict_of(slf.as_any(), Self::COLUMNS)
+        }
+        fn __len__(&self) -> usize {
+            self.kind.len()
+        }
+    }
+}
+
+result_class! {
+    /// Damping and frequency of every root against speed (``sweptwing vg``), the roots tracked by
+    /// continuity: arrays of shape (n, 8), one column per root, so that
+    /// ``plt.plot(r.speed, r.damping_ratio)`` draws the V-g diagram.
+    Vg ["speed", "root", "real", "imag", "growth_rate", "damping_ratio", "frequency_ratio"] {
+        /// Free-stream speeds U*, shape (n,).
+        speed: Py<PyAny>,
+        /// Root numbers 0..7, shape (8,).
+        root: Py<PyAny>,
+        /// Re λ per unit τ, shape (n, 8).
+        real: Py<PyAny>,
+        /// Im λ per unit τ, shape (n, 8).
+        imag: Py<PyAny>,
+        /// Growth rate σ/ω_α = Re λ · U_n* (positive is unstable), shape (n, 8).
+        growth_rate: Py<PyAny>,
+        /// Damping ratio ζ = −Re λ/|λ|, shape (n, 8).
+        damping_ratio: Py<PyAny>,
+        /// ω/ω_α = Im λ · U_n*, shape (n, 8).
+        frequency_ratio: Py<PyAny>,
+        /// λ per unit τ, complex, shape (n, 8).
+        eigenvalue: Py<PyAny>,
+    }
+    methods {
+        /// The CLI's rows (one per speed and root, 8n rows): speed, root, real, imag,
+        /// growth_rate, damping_ratio, frequency_ratio.
+        fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+            let np = py.import("numpy")?;
+            let n: usize = self.speed.bind(py).len()?;
+            let d = PyDict::new(py);
+            d.set_item("speed", np.call_method1("repeat", (self.speed.bind(py), 8))?)?;
+            d.set_item("root", np.call_method1("tile", (self.root.bind(py), n))?)?;
+            for (k, v) in [
+                ("real", &self.real),
+                ("imag", &self.imag),
+                ("growth_rate", &self.growth_rate),
+                ("damping_ratio", &self.damping_ratio),
+                ("frequency_ratio", &self.frequency_ratio),
+            ] {
+                d.set_item(k, v.bind(py).call_method0("ravel")?)?;
+            }
+            Ok(d)
+        }
+        fn __len__(&self, py: Python<'_>) -> PyResult<usize> {
+            self.speed.bind(py).len()
+        }
+    }
+}
+
+/// Names of the eight states, in order.
+pub const STATE_NAMES: [&str; 8] = ["xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4"];
+
+fn column<'py>(states: &Bound<'py, PyAny>, i: usize) -> PyResult<Bound<'py, PyAny>> {
+    let py = states.py();
+    states.get_item((pyo3::types::PySlice::full(py), i))
+}
+
+result_class! {
+    /// A time history by RK4 (``sweptwing simulate``): τ and the eight states
+    /// [ξ, ξ′, θ, θ′, w1, w2, w3, w4] (ξ = h/b plunge, θ tip pitch in radians, primes d/dτ,
+    /// w the Wagner lag states), every ``every``-th step.
+    Simulation ["tau", "xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4"] {
+        /// Reduced time τ = U_n t / b of each sample, shape (n,).
+        tau: Py<PyAny>,
+        /// The states, shape (n, 8), C order: row k is the state at ``tau[k]``.
+        states: Py<PyAny>,
+        /// Free-stream speed U* of the run.
+        speed: f64,
+        /// U/U_L when the run was given as a speed ratio, else None.
+        speed_ratio: Option<f64>,
+        /// Why it stopped: ``"end-time"``, ``"decayed"`` (came to rest; ``decay_stop=False``
+        /// keeps going) or ``"diverged"`` (|θ| beyond 2π or a non-finite state).
+        reason: String,
+        /// τ at the stop.
+        tau_end: f64,
+        /// RK4 steps taken.
+        steps: u64,
+    }
+    methods {
+        /// Plunge ξ = h/b, shape (n,) (a view of ``states[:, 0]``).
+        #[getter]
+        fn xi<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+            column(self.states.bind(py), 0)
+        }
+        /// Plunge rate ξ′ = dξ/dτ, shape (n,).
+        #[getter]
+        fn xi_rate<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+            column(self.states.bind(py), 1)
+        }
+        /// Pitch θ, radians, shape (n,).
+        #[getter]
+        fn theta<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+            column(self.states.bind(py), 2)
+        }
+        /// Pitch rate θ′ = dθ/dτ, radians per unit τ, shape (n,).
+        #[getter]
+        fn theta_rate<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+            column(self.states.bind(py), 3)
+        }
+        /// Wagner lag state w1, shape (n,).
+        #[getter]
+        fn w1<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+            column(self.states.bind(py), 4)
+        }
+        /// Wagner lag state w2, shape (n,).
+        #[getter]
+        fn w2<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+            column(self.states.bind(py), 5)
+        }
+        /// Wagner lag state w3, shape (n,).
+        #[getter]
+        fn w3<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+            column(self.states.bind(py), 6)
+        }
+        /// Wagner lag state w4, shape (n,).
+        #[getter]
+        fn w4<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+            column(self.states.bind(py), 7)
+        }
+        /// The CLI's columns: tau and the eight states by name (views, no copies).
+        fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+            let d = PyDict::new(py);
+            d.set_item("tau", self.tau.bind(py))?;
+            for (i, k) in STATE_NAMES.iter().enumerate() {
+                d.set_item(*k, column(self.states.bind(py), i)?)?;
+            }
+            Ok(d)
+        }
+        fn __len__(&self, py: Python<'_>) -> PyResult<usize> {
+            self.tau.bind(py).len()
+        }
+    }
+}
+
+result_class! {
+    /// The motion a time-domain run settles into (``sweptwing lco``): limit cycle, rest,
+    /// aperiodic motion or divergence, measured from the Poincaré section θ′ = 0.
+    Lco ["kind", "amplitude_deg", "mean_deg", "plunge_amplitude", "frequency_ratio", "period_k", "tau_end",
+         "converged", "speed", "speed_ratio"] {
+        /// ``"lco"``, ``"equilibrium"``, ``"aperiodic"`` or ``"divergent"``.
+        kind: String,
+        /// Half the peak-to-peak of θ, degrees (0 at rest).
+        amplitude_deg: f64,
+        /// Time-averaged θ, degrees (the shifted equilibrium of a swept wing).
+        mean_deg: f64,
+        /// Half the peak-to-peak of ξ = h/b.
+        plunge_amplitude: f64,
+        /// ω/ω_α of the oscillation (None at rest or when divergent).
+        frequency_ratio: Option<f64>,
+        /// Distinct Poincaré points (pitch maxima) per period: 1 for a period-1 LCO.
+        period_k: usize,
+        /// τ at which the run stopped.
+        tau_end: f64,
+        /// Whether the transient settled before ``tau_end``.
+        converged: bool,
+        /// Free-stream speed U*.
+        speed: f64,
+        /// U/U_L (None when given as a speed and the case has no flutter point).
+        speed_ratio: Option<f64>,
+        /// Time-averaged ξ.
+        plunge_mean: f64,
+        /// The final state [ξ, ξ′, θ, θ′, w1..w4], shape (8,).
+        state: Py<PyAny>,
+    }
+    methods {
+        /// The CLI's keys.
+        fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+            dict_of(slf.as_any(), Self::COLUMNS)
+        }
+    }
+}
+
+result_class! {
+    /// A limit cycle by Newton harmonic balance, with its Floquet stability (``sweptwing hb``).
+    ///
+    /// ξ(τ) = Σ a_k^ξ cos kωτ + b_k^ξ sin kωτ and likewise θ, phase fixed by b_1^θ = 0;
+    /// ``cos`` and ``sin`` hold a_k and b_k, row 0 plunge ξ, row 1 pitch θ (radians), column k
+    /// harmonic k. ``orbit()`` samples one period.
+    HarmonicBalance ["kind", "amplitude_deg", "mean_deg", "plunge_amplitude", "frequency_ratio", "period_k",
+                     "tau_end", "harmonics", "all_harmonics", "residual", "truncation", "stable",
+                     "leading_exponent", "speed", "speed_ratio"] {
+        /// Always ``"lco"``.
+        kind: String,
+        /// Half the peak-to-peak of θ, degrees.
+        amplitude_deg: f64,
+        /// Mean of θ (a_0^θ), degrees.
+        mean_deg: f64,
+        /// Half the peak-to-peak of ξ.
+        plunge_amplitude: f64,
+        /// ω/ω_α = ω U_n*.
+        frequency_ratio: f64,
+        /// 1.
+        period_k: usize,
+        /// None (no time marching).
+        tau_end: Option<f64>,
+        /// Highest harmonic H requested.
+        harmonics: usize,
+        /// Whether all harmonics 0..H were carried (else the odd ones only).
+        all_harmonics: bool,
+        /// Largest equation residual at the solution.
+        residual: f64,
+        /// Share of the top retained harmonic in the motion (≪ 1e-3 when H suffices).
+        truncation: f64,
+        /// Floquet-stable (Hill's method).
+        stable: bool,
+        /// Largest real part of the Floquet exponents other than the phase mode, per unit τ.
+        leading_exponent: f64,
+        /// Free-stream speed U*.
+        speed: f64,
+        /// U/U_L (None when the case has no flutter point).
+        speed_ratio: Option<f64>,
+        /// Mean of ξ.
+        plunge_mean: f64,
+        /// Frequency ω per unit τ.
+        omega: f64,
+        /// Newton iterations spent.
+        iterations: usize,
+        /// The Floquet exponents, complex, per unit τ, shape (8,).
+        exponents: Py<PyAny>,
+        /// Cosine coefficients a_k, shape (2, M + 1): row 0 ξ, row 1 θ (radians).
+        cos: Py<PyAny>,
+        /// Sine coefficients b_k, shape (2, M + 1).
+        sin: Py<PyAny>,
+        /// The case solved.
+        case: Py<crate::PyCase>,
+    }
+    methods {
+        /// The CLI's keys.
+        fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+            dict_of(slf.as_any(), Self::COLUMNS)
+        }
+        /// One period of the orbit at ``points`` equally spaced phases (both ends included):
+        /// ``(tau, states)`` with ``tau`` of shape (points,) from 0 to 2π/ω and ``states`` of shape
+        /// (points, 8), the lag states from w = x/(ikω + ε).
+        #[pyo3(signature = (points = 256))]
+        fn orbit<'py>(&self, py: Python<'py>, points: usize) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+            crate::compute::hb_orbit(py, self, points)
+        }
+    }
+}
+
+result_class! {
+    /// A continued LCO branch from the flutter (Hopf) point (``sweptwing branch``), in arclength
+    /// order, with the Floquet stability of every point and bifurcation labels.
+    Branch ["speed_ratio", "speed", "velocity_m_s", "amplitude_deg", "mean_deg", "plunge_amplitude",
+            "frequency_ratio", "stable", "leading_exponent", "label", "label_at", "truncation"] {
+        /// U/U_L.
+        speed_ratio: Py<PyAny>,
+        /// Free-stream speed U*.
+        speed: Py<PyAny>,
+        /// Speed in m/s (NaN without a reference).
+        velocity_m_s: Py<PyAny>,
+        /// Half the peak-to-peak of θ, degrees.
+        amplitude_deg: Py<PyAny>,
+        /// Mean of θ, degrees.
+        mean_deg: Py<PyAny>,
+        /// Half the peak-to-peak of ξ.
+        plunge_amplitude: Py<PyAny>,
+        /// ω/ω_α.
+        frequency_ratio: Py<PyAny>,
+        /// Floquet stability of each point (None where not computed).
+        stable: Vec<Option<bool>>,
+        /// Largest real part of the Floquet exponents besides the phase mode, per τ (NaN where
+        /// not computed).
+        leading_exponent: Py<PyAny>,
+        /// Bifurcation at each point: ``"hopf"``, ``"fold"``, ``"period-doubling"``,
+        /// ``"neimark-sacker"``, ``"branch-point"`` or None.
+        label: Vec<Option<String>>,
+        /// For a labelled stability change, the interpolated U/U_L of the crossing (else NaN).
+        label_at: Py<PyAny>,
+        /// Truncation estimate of each balance.
+        truncation: Py<PyAny>,
+        /// The flutter point the branch starts from.
+        flutter: Py<Flutter>,
+        /// ``"supercritical"`` or ``"subcritical"`` onset.
+        criticality: String,
+        /// ρ − 1 ≈ c (a₁^θ)² near the Hopf point: its sign gives the criticality.
+        hopf_coefficient: f64,
+        /// Why the continuation stopped: ``"reached"``, ``"turned-back"``, ``"step-too-small"`` or
+        /// ``"max-points"``.
+        end: String,
+    }
+    methods {
+        /// One array (or list) per CLI column.
+        fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+            dict_of(slf.as_any(), Self::COLUMNS)
+        }
+        fn __len__(&self) -> usize {
+            self.stable.len()
+        }
+    }
+}
+
+result_class! {
+    /// Jump speeds and bistable ranges (``sweptwing jumps``): read off the continued branch and
+    /// confirmed by time-domain sweeps up and down in speed. The table has one row per event.
+    Jumps ["source", "event", "speed_ratio", "speed_ratio_to"] {
+        /// ``"branch"`` or ``"time-domain"``.
+        source: Vec<String>,
+        /// ``"jump-up"``, ``"jump-down"``, ``"bistable"`` or a bifurcation label.
+        event: Vec<String>,
+        /// U/U_L of the event (the start of a bistable range).
+        speed_ratio: Py<PyAny>,
+        /// End of a bistable range (NaN otherwise).
+        speed_ratio_to: Py<PyAny>,
+        /// U/U_L where a stable branch segment ends on increasing speed.
+        branch_up: Vec<f64>,
+        /// U/U_L where a stable branch segment ends on decreasing speed.
+        branch_down: Vec<f64>,
+        /// Ranges (lo, hi) of U/U_L where two stable LCOs coexist.
+        bistable: Vec<(f64, f64)>,
+        /// Bifurcations other than folds: (label, U/U_L).
+        bifurcations: Vec<(String, f64)>,
+        /// Jumps seen in the time domain raising the speed (midpoints, U/U_L).
+        time_domain_up: Vec<f64>,
+        /// Jumps seen in the time domain lowering the speed.
+        time_domain_down: Vec<f64>,
+        /// The up sweep: dict of arrays speed_ratio, kind, amplitude_deg, mean_deg, frequency_ratio.
+        up_sweep: Py<PyAny>,
+        /// The down sweep, likewise.
+        down_sweep: Py<PyAny>,
+    }
+    methods {
+        /// The CLI's rows as columns.
+        fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+            dict_of(slf.as_any(), Self::COLUMNS)
+        }
+        fn __len__(&self) -> usize {
+            self.source.len()
+        }
+    }
+}
+
+result_class! {
+    /// A bifurcation diagram (``sweptwing bifurcation``, paper Fig. 5a): the Poincaré points
+    /// (pitch maxima after the transient) at each speed, one row per point, so that
+    /// ``plt.plot(r.speed_ratio, r.alpha_deg, ".")`` draws it.
+    Bifurcation ["speed_ratio", "direction", "alpha_deg", "kind", "mean_deg", "converged"] {
+        /// U/U_L of each point.
+        speed_ratio: Py<PyAny>,
+        /// ``"up"``, ``"down"`` or ``"from-rest"``.
+        direction: Vec<String>,
+        /// The pitch maximum θ_max, degrees (the equilibrium pitch itself at rest).
+        alpha_deg: Py<PyAny>,
+        /// What the motion settled into at that speed.
+        kind: Vec<String>,
+        /// Time-averaged pitch, degrees (NaN from a batched diagram, which does not measure it).
+        mean_deg: Py<PyAny>,
+        /// Whether the motion settled before ``tau_end`` (batched: did not diverge).
+        converged: Py<PyAny>,
+    }
+    methods {
+        /// One array (or list) per CLI column.
+        fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+            dict_of(slf.as_any(), Self::COLUMNS)
+        }
+        fn __len__(&self) -> usize {
+            self.kind.len()
+        }
+    }
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Flutter>()?;
+    m.add_class::<FlutterSweep>()?;
+    m.add_class::<Vg>()?;
+    m.add_class::<Simulation>()?;
+    m.add_class::<Lco>()?;
+    m.add_class::<HarmonicBalance>()?;
+    m.add_class::<Branch>()?;
+    m.add_class::<Jumps>()?;
+    m.add_class::<Bifurcation>()?;
+    Ok(())
+}
