@@ -172,8 +172,13 @@ def poincare_points(sol):
 
 
 def diagram():
-    """The scipy diagram: a plain loop over the speeds, each from rest."""
-    return [poincare_points(run(r)) for r in RATIOS]
+    """The scipy diagram: a plain loop over the speeds, each from rest (and its RHS calls, steps)."""
+    points, nfev, steps = [], 0, 0
+    for r in RATIOS:
+        sol = run(r)
+        points.append(poincare_points(sol))
+        nfev, steps = nfev + sol.nfev, steps + len(sol.t) - 1
+    return points, nfev, steps
 
 
 def package_diagram(batched, threads=None):
@@ -240,11 +245,12 @@ def main():
     runs = {k: [] for k in best}
     results = {}
     for i in range(repeats):
-        w, c, peer = timed(diagram)
+        w, c, (peer, nfev, steps) = timed(diagram)
         runs["scipy"].append(w)
         best["scipy"] = min(best["scipy"], (w, c))
         results["scipy"] = peer
-        print(f"  run {i + 1}/{repeats}: scipy diagram {w:.1f} s wall, {c:.1f} s CPU", flush=True)
+        print(f"  run {i + 1}/{repeats}: scipy diagram {w:.1f} s wall, {c:.1f} s CPU; {steps} RK45 steps, "
+              f"{nfev} RHS calls ({w / nfev * 1e6:.1f} us per call, all in)", flush=True)
         for _ in range(5):
             for name, (batched, threads) in variants.items():
                 w, c, bif = timed(lambda: package_diagram(batched, threads))

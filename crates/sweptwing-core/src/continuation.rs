@@ -90,7 +90,7 @@ pub struct BranchOptions {
     pub min_step: f64,
     /// Most points.
     pub max_points: usize,
-    /// Compute the stability of every point (Hill's method).
+    /// Compute the stability of every point (Hill's method, in parallel once the branch is done).
     pub stability: bool,
 }
 
@@ -315,7 +315,7 @@ pub fn branch(case: &Case, options: &BranchOptions) -> Result<Branch, Error> {
     let n = layout.unknowns();
     let c = Continuer { sys: &sys, layout, un_l: fl.speed_normal, n };
     let omega0 = fl.eigenvalue.im;
-    let a_slot = layout_slot_theta_cos1(&layout);
+    let a_slot = layout.slot(PITCH, 1, false);
 
     // First two points at fixed first-harmonic pitch amplitude.
     let mut e = [0.0; MAX_UNKNOWNS];
@@ -366,7 +366,6 @@ pub fn branch(case: &Case, options: &BranchOptions) -> Result<Branch, Error> {
     let make_point = |z: &Vector, label: Option<Label>| -> Result<BranchPoint, Error> {
         let sol = c.solution(z)?;
         let ext = sol.extent();
-        let (stable, lead) = (None, None);
         Ok(BranchPoint {
             speed_ratio: z[n],
             speed: z[n] * fl.speed,
@@ -374,8 +373,8 @@ pub fn branch(case: &Case, options: &BranchOptions) -> Result<Branch, Error> {
             mean_deg: ext.mean.to_degrees(),
             plunge_amplitude: ext.plunge_amplitude,
             frequency_ratio: sol.frequency_ratio(),
-            stable,
-            leading_exponent: lead,
+            stable: None,
+            leading_exponent: None,
             label,
             label_at: label.map(|_| z[n]),
             truncation: sol.truncation(),
@@ -482,15 +481,6 @@ fn label_stability(sys: &Aeroelastic, points: &mut [BranchPoint]) -> Result<(), 
         }
     }
     Ok(())
-}
-
-fn layout_slot_theta_cos1(layout: &Layout) -> usize {
-    // θ's first cosine: pack a unit there and find it.
-    let mut f = crate::harmonic_balance::Fourier::default();
-    f.cos[PITCH][1] = 1.0;
-    let mut u = [0.0; MAX_UNKNOWNS];
-    pack(layout, &f, 0.0, &mut u[..layout.unknowns()]);
-    u.iter().position(|&v| v == 1.0).expect("θ's first harmonic is always carried")
 }
 
 /// Locates a fold between z (tangent t) and the point at arclength ds by the Illinois method on

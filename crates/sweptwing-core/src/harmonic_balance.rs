@@ -123,9 +123,9 @@ impl Layout {
         4 * self.order() + 4
     }
 
-    /// Position of the cosine (`sine = false`) or sine coefficient of harmonic k of a degree of
-    /// freedom in the unknown vector. The slot of θ's first sine holds ω.
-    fn slot(&self, dof: usize, k: usize, sine: bool) -> usize {
+    /// Position of the cosine (`sine = false`) or sine coefficient of harmonic k (in the set) of
+    /// a degree of freedom in the unknown vector. The slot of θ's first sine holds ω.
+    pub fn slot(&self, dof: usize, k: usize, sine: bool) -> usize {
         let (base, k0) = match self.set {
             HarmonicSet::Odd => (4 * (k / 2), false),
             HarmonicSet::All if k == 0 => (0, true),
