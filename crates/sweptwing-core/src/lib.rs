@@ -5,8 +5,8 @@
 //! single-mode Galerkin projection, Wagner unsteady aerodynamics (R. T. Jones approximation,
 //! four lag states) and cubic springs.
 //!
-//! The equations follow the project's model spec (`MODEL.md`): section numbers below (§) refer
-//! to it, equation numbers (Eq.) to the paper.
+//! The equations follow the project's model spec (`docs/MODEL.md`): section numbers below (§)
+//! refer to it, equation numbers (Eq.) to the paper.
 //!
 //! Module map, one piece of physics each:
 //! - [`case`]: the wing and everything a computation needs, with validation;
@@ -21,6 +21,8 @@
 //! - [`harmonic_balance`]: periodic orbits by Newton harmonic balance;
 //! - [`floquet`]: their stability (Hill's method, monodromy matrix);
 //! - [`continuation`] (std): LCO branches through folds, bifurcation labels, jumps;
+//! - [`sweep`] (std): parallel parameter sweeps and bifurcation diagrams;
+//! - [`io`] (std): TOML case files;
 //! - [`paper`]: the published numbers we compare against.
 //!
 //! Without the default `std` feature the crate is `#![no_std]` and does not link `alloc`:
