@@ -232,6 +232,15 @@ pub fn vg(args: &CaseArgs, sweep: &SweepArg, out: &OutArgs, speeds: &str) -> Res
     emit(out.output.as_deref(), &t.render(out.format()))
 }
 
+/// U*/U*_L for a run at U*: from the boundary the speed was resolved against, else computed
+/// (`None` when the case has no flutter or divergence in the search range).
+fn ratio_of(sys: &Aeroelastic, u: f64, boundary: Option<sweptwing_core::Flutter>) -> Option<f64> {
+    boundary
+        .or_else(|| sweptwing_core::flutter::flutter_of(sys, &FlutterOptions::default()).ok())
+        .filter(|f| f.kind != sweptwing_core::FlutterKind::Stable)
+        .map(|f| u / f.speed)
+}
+
 fn speed_of(s: &SpeedArgs) -> Speed {
     match (s.speed_ratio, s.speed) {
         (Some(r), _) => Speed::Ratio(r),
@@ -379,7 +388,7 @@ pub fn lco(
     let (u, boundary) = speed_of(speed).resolve(&sys)?;
     let options = LcoOptions { dt, tau_max: tau_end, ..LcoOptions::default() };
     let m = measure(&sys.at_speed(u)?, &initial_state(&case), true, &options)?;
-    let ratio = boundary.map(|f| u / f.speed);
+    let ratio = ratio_of(&sys, u, boundary);
     let mut t = Table::new(vec![
         "kind",
         "amplitude_deg",
@@ -431,13 +440,7 @@ pub fn hb(
     let sol = sweptwing_core::harmonic_balance::solve_at(&sys, u, layout, boundary.as_ref(), &HbOptions::default())?;
     let ex = sweptwing_core::continuation::stability(&sys, &sol)?;
     let e = sol.extent();
-    let ratio = match boundary {
-        Some(f) => Some(u / f.speed),
-        None => sweptwing_core::flutter::flutter_of(&sys, &FlutterOptions::default())
-            .ok()
-            .filter(|f| f.kind != sweptwing_core::FlutterKind::Stable)
-            .map(|f| u / f.speed),
-    };
+    let ratio = ratio_of(&sys, u, boundary);
     let mut t = Table::new(vec![
         "kind",
         "amplitude_deg",
@@ -664,8 +667,18 @@ pub fn bifurcation(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    let mut t = bifurcation_table(&pts);
+    if stop.load(std::sync::atomic::Ordering::Relaxed) {
+        t.notes.push(format!("interrupted: {} of {total} speeds done", pts.len()));
+        eprintln!("interrupted: writing the {} speeds done", pts.len());
+    }
+    emit(out.output.as_deref(), &t.render(out.format()))
+}
+
+/// A bifurcation diagram as a table: one row per Poincaré point.
+pub fn bifurcation_table(pts: &[sweptwing_core::sweep::BifurcationPoint]) -> Table {
     let mut t = Table::new(vec!["speed_ratio", "direction", "alpha_deg", "kind", "mean_deg", "converged"]);
-    for p in &pts {
+    for p in pts {
         for a in &p.alpha_deg {
             t.push(vec![
                 num(p.speed_ratio),
@@ -677,9 +690,5 @@ pub fn bifurcation(
             ]);
         }
     }
-    if stop.load(std::sync::atomic::Ordering::Relaxed) {
-        t.notes.push(format!("interrupted: {} of {total} speeds done", pts.len()));
-        eprintln!("interrupted: writing the {} speeds done", pts.len());
-    }
-    emit(out.output.as_deref(), &t.render(out.format()))
+    t
 }

@@ -383,17 +383,10 @@ fn figure_5(out: &mut Out, g: &Grids) -> Result<(), CliError> {
         ..BifurcationOptions::default()
     };
     let pts = bifurcation(&case, &ratios, Direction::FromRest, &options, &Control::default())?;
-    let mut t = Table::new(vec!["speed_ratio", "direction", "alpha_deg", "kind", "mean_deg"]);
+    let t = crate::commands::bifurcation_table(&pts);
     let (mut x, mut y) = (Vec::new(), Vec::new());
     for p in &pts {
         for a in &p.alpha_deg {
-            t.push(vec![
-                num(p.speed_ratio),
-                text(p.direction.as_str()),
-                num(*a),
-                text(p.kind.as_str()),
-                opt(p.mean_deg),
-            ]);
             x.push(p.speed_ratio);
             y.push(*a);
         }
