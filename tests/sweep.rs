@@ -74,7 +74,7 @@ fn batched_diagram_is_thread_independent_and_matches_the_settled_one() {
     use sweptwing_core::sweep::bifurcation_batched;
     let case = Case::lee_1997();
     let ratios: Vec<f64> = (0..10).map(|i| 1.1 + 0.08 * i as f64).collect();
-    let run = || bifurcation_batched(&case, &ratios, 8000.0, 4000.0, 1e-4);
+    let run = || bifurcation_batched(&case, &ratios, 8000.0, 4000.0, 1e-4, &sweptwing_core::Control::NONE);
     let (one, two) = (in_pool(1, run).unwrap(), in_pool(2, run).unwrap());
     assert_eq!(one, two);
     assert_eq!(one.iter().map(|p| p.speed_ratio).collect::<Vec<_>>(), ratios);

@@ -363,7 +363,7 @@ pub fn simulate(
         StopReason::EndTime => "reached the end time".to_string(),
         StopReason::Decayed => "decayed to rest (use --no-decay-stop to keep going)".to_string(),
         StopReason::Diverged => "diverged".to_string(),
-        StopReason::Sink => "stopped".to_string(),
+        StopReason::Sink | StopReason::Interrupted => "stopped".to_string(),
     };
     eprintln!("U* = {u}: {how} at tau = {:.6}, {} rows", outcome.tau, w.rows);
     if outcome.reason == StopReason::Diverged {
@@ -660,7 +660,7 @@ pub fn bifurcation(
         if dir != Direction::FromRest {
             return Err(CliError::input("--batched needs --direction from-rest (lockstep runs are independent)"));
         }
-        sweptwing_core::sweep::bifurcation_batched(&case, &ratios, tau_end, 0.5 * tau_end, 1e-4)?
+        sweptwing_core::sweep::bifurcation_batched(&case, &ratios, tau_end, 0.5 * tau_end, 1e-4, &control)?
     } else {
         diagram(&case, &ratios, dir, &options, &control)?
     };

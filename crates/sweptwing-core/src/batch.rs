@@ -328,8 +328,8 @@ impl<const N: usize> Lanes<N> {
 }
 
 /// Settings of [`poincare_batch`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BatchOptions<const N: usize = LANES> {
+#[derive(Debug, Clone, Copy)]
+pub struct BatchOptions<'a, const N: usize = LANES> {
     /// End time τ_end (all lanes).
     pub tau_end: f64,
     /// Per lane: pitch maxima before this τ are not reported (the transient).
@@ -338,13 +338,22 @@ pub struct BatchOptions<const N: usize = LANES> {
     pub theta_bound: f64,
     /// Divergence bound on |ξ|, semichords.
     pub xi_bound: f64,
+    /// Stop flag, polled every [`crate::control::POLL_STEPS`] steps: a set flag ends every lane
+    /// with [`StopReason::Interrupted`].
+    pub stop: Option<&'a core::sync::atomic::AtomicBool>,
 }
 
-impl<const N: usize> BatchOptions<N> {
+impl<const N: usize> BatchOptions<'_, N> {
     /// Run to `tau_end`, reporting maxima from `tau_transient` on in every lane, with the
     /// divergence bounds of [`RunOptions::default`](crate::integrate::RunOptions) (|θ| ≤ 2π, |ξ| ≤ 10³).
     pub fn new(tau_end: f64, tau_transient: f64) -> Self {
-        Self { tau_end, tau_transient: [tau_transient; N], theta_bound: 2.0 * core::f64::consts::PI, xi_bound: 1e3 }
+        Self {
+            tau_end,
+            tau_transient: [tau_transient; N],
+            theta_bound: 2.0 * core::f64::consts::PI,
+            xi_bound: 1e3,
+            stop: None,
+        }
     }
 }
 
@@ -365,7 +374,7 @@ impl<const N: usize> BatchOptions<N> {
 /// Entries from [`Batch::active`] on are padding. The run ends early once every lane has stopped.
 pub fn poincare_batch<const N: usize>(
     batch: &mut Batch<N>,
-    options: &BatchOptions<N>,
+    options: &BatchOptions<'_, N>,
     mut on_max: impl FnMut(usize, f64, f64),
 ) -> Result<[Outcome; N], Error> {
     let o = options;
@@ -401,6 +410,14 @@ pub fn poincare_batch<const N: usize>(
         let tau0 = batch.tau();
         let event = batch.l.advance::<true>(dt, [tb, xb]);
         batch.steps += 1;
+        if n % crate::control::POLL_STEPS == 0 && o.stop.is_some_and(|s| s.load(core::sync::atomic::Ordering::Relaxed)) {
+            for j in 0..N {
+                if running[j] {
+                    out[j] = Outcome { reason: StopReason::Interrupted, tau: batch.tau(), steps: n, state: batch.state(j) };
+                }
+            }
+            return Ok(out);
+        }
         if !event {
             continue;
         }

@@ -1,12 +1,35 @@
 //! The core's error type: every failure says what went wrong and where.
 
+use core::fmt;
+
+/// A number as error messages show it: short (`1e308`, not 309 digits), `inf` and `NaN` as such.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shown(pub f64);
+
+impl fmt::Display for Shown {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        let a = libm::fabs(x);
+        if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&a) {
+            // Shortest round-trip form, without a trailing `.0` on whole numbers.
+            if x.is_finite() && x == libm::trunc(x) && a < 1e15 {
+                write!(f, "{}", x as i64)
+            } else {
+                write!(f, "{x}")
+            }
+        } else {
+            write!(f, "{x:e}")
+        }
+    }
+}
+
 /// Errors of the core. Input errors name the offending field (as its TOML key, e.g.
 /// `section.mu`) and the allowed range; computation errors say how far they got.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// A case field is outside its physical range.
-    #[error("{field} = {value}: {allowed}")]
+    #[error("{field} = {}: {allowed}", Shown(*.value))]
     InvalidField {
         /// TOML key of the field, `table.key`.
         field: &'static str,
@@ -31,7 +54,7 @@ pub enum Error {
         determinant: f64,
     },
     /// A run-time argument (not a case field) is outside its range.
-    #[error("{name} = {value}: {allowed}")]
+    #[error("{name} = {}: {allowed}", Shown(*.value))]
     InvalidArgument {
         /// Name of the argument as users spell it (`speed`, `dt`, ...).
         name: &'static str,
@@ -47,7 +70,7 @@ pub enum Error {
         speed_normal: f64,
     },
     /// A speed ratio needs a linear flutter speed, and the case has none in the search range.
-    #[error("no linear flutter or divergence up to U* = {up_to}: give a speed instead of a speed ratio")]
+    #[error("no linear flutter or divergence up to U* = {}: give a speed instead of a speed ratio", Shown(*.up_to))]
     NoFlutter {
         /// The search limit.
         up_to: f64,
@@ -68,4 +91,64 @@ pub enum Error {
         /// The residual reached.
         residual: f64,
     },
+    /// The step dτ lies outside RK4's region of absolute stability for the fastest linear
+    /// eigenvalue of the system (refused before the run).
+    #[error("dt = {}: RK4 is unstable for this system's fastest eigenvalue above dt = {}; use a dt below that", Shown(*.dt), Shown(*.dt_max))]
+    StepUnstable {
+        /// The step asked for.
+        dt: f64,
+        /// The largest stable step (see [`crate::integrate::stable_step`]).
+        dt_max: f64,
+    },
+    /// The step dτ is so small against the system's fastest period that rounding swamps the
+    /// integration (refused before the run).
+    #[error("dt = {}: below {} (a millionth of the fastest period of the system); use a larger dt", Shown(*.dt), Shown(*.dt_min))]
+    StepTooSmall {
+        /// The step asked for.
+        dt: f64,
+        /// The smallest accepted step.
+        dt_min: f64,
+    },
+    /// During a run, the motion reached amplitudes where the stiffening springs' local frequency
+    /// puts the step outside RK4's stability region: the growth that followed is numerical,
+    /// not physical.
+    #[error("numerical instability at tau = {}: rerun with --dt below {}", Shown(*.tau), Shown(*.dt_max))]
+    NumericalInstability {
+        /// τ where the run stopped.
+        tau: f64,
+        /// A step that is stable at the amplitude reached.
+        dt_max: f64,
+    },
+    /// A request would grow past a named cap on memory, disk or work.
+    #[error("{what} = {}: above the cap of {} ({how})", Shown(*.requested), Shown(*.cap))]
+    Cap {
+        /// What is counted, as users spell it (`rows`, `steps`, `points`, ...).
+        what: &'static str,
+        /// How many the request needs.
+        requested: f64,
+        /// The cap.
+        cap: f64,
+        /// How to raise the cap or shrink the request.
+        how: &'static str,
+    },
+    /// The computation was interrupted (Ctrl-C, `KeyboardInterrupt`) before it had a result.
+    #[error("interrupted")]
+    Interrupted,
+}
+
+impl Error {
+    /// Whether the error is the user's input (exit 2, `ValueError`) rather than a computation
+    /// that could not finish (exit 1, `RuntimeError`).
+    pub fn is_input(&self) -> bool {
+        matches!(
+            self,
+            Error::InvalidField { .. }
+                | Error::InvalidArgument { .. }
+                | Error::UnknownField { .. }
+                | Error::MassMatrixNotPositiveDefinite { .. }
+                | Error::StepUnstable { .. }
+                | Error::StepTooSmall { .. }
+                | Error::Cap { .. }
+        )
+    }
 }

@@ -188,7 +188,7 @@ impl Default for DecayStop {
 }
 
 /// Settings of [`run`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct RunOptions<'a> {
     /// Step dτ.
     pub dt: f64,
@@ -204,6 +204,9 @@ pub struct RunOptions<'a> {
     pub theta_bound: f64,
     /// Divergence bound on |ξ| in semichords.
     pub xi_bound: f64,
+    /// Stop flag, polled every [`crate::control::POLL_STEPS`] steps; a set flag ends the run with
+    /// [`StopReason::Interrupted`].
+    pub stop: Option<&'a core::sync::atomic::AtomicBool>,
 }
 
 impl Default for RunOptions<'_> {
@@ -216,6 +219,7 @@ impl Default for RunOptions<'_> {
             decay: Some(DecayStop::default()),
             theta_bound: 2.0 * core::f64::consts::PI,
             xi_bound: 1e3,
+            stop: None,
         }
     }
 }
@@ -231,6 +235,8 @@ pub enum StopReason {
     Diverged,
     /// The sink asked to stop.
     Sink,
+    /// The run's stop flag was set (Ctrl-C).
+    Interrupted,
 }
 
 /// How a run ended.
@@ -319,6 +325,11 @@ pub fn run<S: Sink + ?Sized>(
             && d.quiet(tau1, &x)
         {
             return out(StopReason::Decayed, tau1, n, x);
+        }
+        if n % crate::control::POLL_STEPS == 0
+            && o.stop.is_some_and(|s| s.load(core::sync::atomic::Ordering::Relaxed))
+        {
+            return out(StopReason::Interrupted, tau1, n, x);
         }
     }
     out(StopReason::EndTime, rk.tau(), n_steps, x)

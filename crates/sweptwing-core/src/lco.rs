@@ -25,6 +25,7 @@ use crate::error::Error;
 use crate::integrate::{Crossing, DecayStop, PoincareSection, Rk4, RunOptions, Sink, StopReason, run};
 use crate::math::abs;
 use crate::model::{Model, State, idx};
+use crate::control::Control;
 use core::ops::ControlFlow;
 
 /// Most cycles a comparison block can hold.
@@ -289,6 +290,17 @@ impl Sink for Meter {
 /// Runs the model from `x0` and measures what the motion settles into. `forced` includes the
 /// initial-value forcing of a run from rest (see [`Rk4::new`]).
 pub fn measure(model: &Model, x0: &State, forced: bool, options: &LcoOptions) -> Result<Lco, Error> {
+    measure_controlled(model, x0, forced, options, &Control::NONE)
+}
+
+/// [`measure`] under a [`Control`]: a stop ends it with [`Error::Interrupted`].
+pub fn measure_controlled(
+    model: &Model,
+    x0: &State,
+    forced: bool,
+    options: &LcoOptions,
+    control: &Control<'_>,
+) -> Result<Lco, Error> {
     let o = options;
     if !(2..=MAX_BLOCK).contains(&o.block) {
         return Err(Error::InvalidArgument { name: "block", value: o.block as f64, allowed: "must be 2..=32" });
@@ -313,6 +325,7 @@ pub fn measure(model: &Model, x0: &State, forced: bool, options: &LcoOptions) ->
         decay: Some(o.decay),
         theta_bound: o.theta_bound,
         xi_bound: 1e3,
+        stop: control.stop_flag(),
     };
     let mut meter = Meter::new(o.block, o.rel_tol, 0.0, x0);
     let out = run(&mut rk, x0, &run_options, &mut meter)?;
@@ -331,6 +344,7 @@ pub fn measure(model: &Model, x0: &State, forced: bool, options: &LcoOptions) ->
         state,
     };
     match out.reason {
+        StopReason::Interrupted => Err(Error::Interrupted),
         StopReason::Diverged => Ok(Lco {
             kind: LcoKind::Divergent,
             amplitude_deg: f64::INFINITY,

@@ -10,6 +10,7 @@
 //!
 //! Module map, one piece of physics each:
 //! - [`case`]: the wing and everything a computation needs, with validation;
+//! - [`control`]: cancellation and progress of long computations;
 //! - [`modes`]: cantilever mode shapes and the modal constants c1..c13 (§2);
 //! - [`aero`]: the Wagner function and the 3-D lift slope (§3);
 //! - [`model`]: the coefficients A1..A12, B1..B12, the 8-state right-hand side and the
@@ -37,6 +38,7 @@
 pub mod aero;
 pub mod batch;
 pub mod case;
+pub mod control;
 #[cfg(feature = "std")]
 pub mod continuation;
 mod error;
@@ -55,7 +57,8 @@ pub mod paper;
 pub mod sweep;
 
 pub use case::{Aero, Case, Initial, LiftSlope, ModeShapes, Reference, Section, Springs, Wagner, Wing};
-pub use error::Error;
+pub use control::Control;
+pub use error::{Error, Shown};
 pub use flutter::{Flutter, FlutterKind, FlutterOptions};
 pub use model::{Coefficients, Model, State};
 

@@ -226,9 +226,10 @@ fn poincare_at(
     x0: &crate::model::State,
     forced: bool,
     o: &BifurcationOptions,
+    control: &Control<'_>,
 ) -> Result<(crate::lco::Lco, Vec<f64>), Error> {
     use crate::lco::LcoKind;
-    let l = crate::lco::measure(model, x0, forced, &o.lco)?;
+    let l = crate::lco::measure_controlled(model, x0, forced, &o.lco, control)?;
     match l.kind {
         LcoKind::Equilibrium => return Ok((l, vec![l.mean_deg])),
         LcoKind::Divergent => return Ok((l, Vec::new())),
@@ -244,9 +245,12 @@ fn poincare_at(
         decay: None,
         theta_bound: o.lco.theta_bound,
         xi_bound: 1e3,
+        stop: control.stop_flag(),
     };
     let mut maxima = Maxima(Vec::new());
-    crate::integrate::run(&mut rk, &l.state, &run, &mut maxima)?;
+    if crate::integrate::run(&mut rk, &l.state, &run, &mut maxima)?.reason == crate::integrate::StopReason::Interrupted {
+        return Err(Error::Interrupted);
+    }
     let mut points = maxima.0;
     if l.kind == LcoKind::Lco {
         points.sort_by(f64::total_cmp);
@@ -285,7 +289,7 @@ pub fn bifurcation(
     }
     let point = |r: f64, x0: &crate::model::State, forced: bool, dir: Direction| -> Result<_, Error> {
         let model = sys.at_speed(r * fl.speed)?;
-        let (l, alpha_deg) = poincare_at(&model, x0, forced, options)?;
+        let (l, alpha_deg) = poincare_at(&model, x0, forced, options, control)?;
         control.tick();
         Ok((
             BifurcationPoint {
@@ -310,7 +314,10 @@ pub fn bifurcation(
             if control.stopped() {
                 break;
             }
-            let (p, mut xn) = point(r, &x, forced, dir)?;
+            let (p, mut xn) = match point(r, &x, forced, dir) {
+                Err(Error::Interrupted) => break,
+                other => other?,
+            };
             if p.kind == crate::lco::LcoKind::Equilibrium {
                 xn[crate::model::idx::THETA] += 1e-4;
             }
@@ -327,7 +334,13 @@ pub fn bifurcation(
                 speed_ratios
                     .par_iter()
                     .map(|&r| {
-                        if control.stopped() { Ok(None) } else { point(r, &x_rest, true, direction).map(|p| Some(p.0)) }
+                        if control.stopped() {
+                            return Ok(None);
+                        }
+                        match point(r, &x_rest, true, direction) {
+                            Err(Error::Interrupted) => Ok(None),
+                            other => other.map(|p| Some(p.0)),
+                        }
                     })
                     .collect::<Result<_, Error>>()?;
             Ok(done.into_iter().flatten().collect())
@@ -351,25 +364,7 @@ pub fn bifurcation(
     }
 }
 
-/// Progress reporting and cancellation of long sweeps.
-#[derive(Default)]
-pub struct Control<'a> {
-    /// Called once per finished point (from any thread).
-    pub progress: Option<&'a (dyn Fn() + Sync)>,
-    /// When set, the sweep stops starting new points and returns those done.
-    pub stop: Option<&'a core::sync::atomic::AtomicBool>,
-}
-
-impl Control<'_> {
-    fn tick(&self) {
-        if let Some(p) = self.progress {
-            p();
-        }
-    }
-    fn stopped(&self) -> bool {
-        self.stop.is_some_and(|s| s.load(core::sync::atomic::Ordering::Relaxed))
-    }
-}
+pub use crate::control::Control;
 
 /// What a grid sweep computes at each point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -461,6 +456,7 @@ pub fn bifurcation_batched(
     tau_end: f64,
     tau_transient: f64,
     distinct_tol: f64,
+    control: &Control<'_>,
 ) -> Result<Vec<BifurcationPoint>, Error> {
     use crate::batch::{Batch, BatchOptions, LANES, poincare_batch};
     use rayon::prelude::*;
@@ -484,12 +480,19 @@ pub fn bifurcation_batched(
             let speeds: Vec<f64> = ratios.iter().map(|r| r * fl.speed).collect();
             let mut batch: Batch = Batch::from_speeds(&sys, &speeds, crate::integrate::DEFAULT_DT, &x0, true)?;
             let mut maxima: Vec<Vec<f64>> = vec![Vec::new(); ratios.len()];
-            let options = BatchOptions::new(tau_end, tau_transient);
+            if control.stopped() {
+                return Ok(Vec::new());
+            }
+            let options = BatchOptions { stop: control.stop_flag(), ..BatchOptions::new(tau_end, tau_transient) };
             let outcomes = poincare_batch(&mut batch, &options, |lane, _tau, theta| {
                 if lane < maxima.len() {
                     maxima[lane].push(theta.to_degrees());
                 }
             })?;
+            if outcomes.iter().any(|o| o.reason == crate::integrate::StopReason::Interrupted) {
+                return Ok(Vec::new());
+            }
+            control.tick();
             Ok(ratios
                 .iter()
                 .enumerate()

@@ -328,7 +328,7 @@ fn simulate(
         StopReason::EndTime => "end-time",
         StopReason::Decayed => "decayed",
         StopReason::Diverged => "diverged",
-        StopReason::Sink => "stopped",
+        StopReason::Sink | StopReason::Interrupted => "stopped",
     };
     Ok(Simulation {
         tau: arr1(py, tau),
@@ -689,7 +689,7 @@ fn bifurcation(
     }
     let pts = interruptible(py, threads, move |stop| {
         if batched {
-            return sweptwing_core::sweep::bifurcation_batched(&c, &ratios, tau_end, 0.5 * tau_end, 1e-4);
+            return sweptwing_core::sweep::bifurcation_batched(&c, &ratios, tau_end, 0.5 * tau_end, 1e-4, &sweptwing_core::Control::stop_on(stop));
         }
         let control = Control { progress: None, stop: Some(stop) };
         sweptwing_core::sweep::bifurcation(&c, &ratios, dir, &options, &control)
