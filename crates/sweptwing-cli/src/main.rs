@@ -57,11 +57,7 @@ pub struct OutArgs {
 impl OutArgs {
     /// The format asked for, else the one the output file's extension names, else a table.
     pub fn format(&self) -> Format {
-        self.format.unwrap_or(match self.output.as_deref() {
-            Some(p) if p.ends_with(".csv") => Format::Csv,
-            Some(p) if p.ends_with(".json") => Format::Json,
-            _ => Format::Table,
-        })
+        self.format.or(Format::of_path(self.output.as_deref())).unwrap_or(Format::Table)
     }
 }
 
@@ -73,6 +69,7 @@ enum Command {
     #[command(subcommand)]
     Case(CaseCommand),
     /// Linear flutter (or divergence) speed and frequency.
+    #[command(allow_negative_numbers = true)]
     Flutter {
         #[command(flatten)]
         case: CaseArgs,
@@ -85,6 +82,7 @@ enum Command {
         max_speed: f64,
     },
     /// Flutter speed against sweep angle for both lift slopes (paper Fig. 2).
+    #[command(allow_negative_numbers = true)]
     FlutterSweep {
         #[command(flatten)]
         case: CaseArgs,
@@ -98,6 +96,7 @@ enum Command {
         table2: bool,
     },
     /// Damping and frequency of every root against speed (V-g / V-f data).
+    #[command(allow_negative_numbers = true)]
     Vg {
         #[command(flatten)]
         case: CaseArgs,
@@ -110,6 +109,7 @@ enum Command {
         speeds: String,
     },
     /// Time history by RK4: τ and the eight states (paper Figs. 4 and 5b).
+    #[command(allow_negative_numbers = true)]
     Simulate {
         #[command(flatten)]
         case: CaseArgs,
@@ -129,14 +129,21 @@ enum Command {
         /// Keep going after the motion has decayed to rest (by default the run stops there).
         #[arg(long)]
         no_decay_stop: bool,
-        /// Output format (CSV unless asked otherwise).
-        #[arg(long, value_enum, default_value_t = Format::Csv)]
-        format: Format,
+        /// Output format [default: csv, or json for an --output file named *.json].
+        #[arg(long, value_enum)]
+        format: Option<Format>,
         /// Write to FILE instead of stdout (`-` is stdout).
         #[arg(long, short, value_name = "FILE")]
         output: Option<String>,
+        /// Most rows written (a cap on disk and memory; raise it for longer histories).
+        #[arg(long, default_value_t = sweptwing_core::ops::limits::MAX_ROWS, value_name = "N")]
+        max_rows: u64,
+        /// Most RK4 steps.
+        #[arg(long, default_value_t = sweptwing_core::ops::limits::MAX_STEPS, value_name = "N")]
+        max_steps: u64,
     },
     /// Measure the limit cycle (or rest, or divergence) a run settles into.
+    #[command(allow_negative_numbers = true)]
     Lco {
         #[command(flatten)]
         case: CaseArgs,
@@ -152,8 +159,12 @@ enum Command {
         /// Longest run in τ (the measurement stops earlier once the transient has settled).
         #[arg(long, default_value_t = 10_000.0)]
         tau_end: f64,
+        /// Most RK4 steps.
+        #[arg(long, default_value_t = sweptwing_core::ops::limits::MAX_STEPS, value_name = "N")]
+        max_steps: u64,
     },
     /// The limit cycle by Newton harmonic balance, with its Floquet stability.
+    #[command(allow_negative_numbers = true)]
     Hb {
         #[command(flatten)]
         case: CaseArgs,
@@ -167,6 +178,7 @@ enum Command {
         out: OutArgs,
     },
     /// The LCO branch from the flutter point by continuation, with stability and bifurcations.
+    #[command(allow_negative_numbers = true)]
     Branch {
         #[command(flatten)]
         case: CaseArgs,
@@ -184,6 +196,7 @@ enum Command {
         no_stability: bool,
     },
     /// Bifurcation diagram: pitch maxima after transients against speed (paper Fig. 5a).
+    #[command(allow_negative_numbers = true)]
     Bifurcation {
         #[command(flatten)]
         case: CaseArgs,
@@ -213,6 +226,7 @@ enum Command {
         batched: bool,
     },
     /// Every table and figure of Eken & Kaya (2015): CSV data, SVG plots and report.md.
+    #[command(allow_negative_numbers = true)]
     Reproduce {
         /// Output folder.
         #[arg(long, default_value = "results/eken-kaya-2015", value_name = "DIR")]
@@ -222,6 +236,7 @@ enum Command {
         quick: bool,
     },
     /// Jump speeds and bistable ranges, from the branch and from time-domain sweeps up and down.
+    #[command(allow_negative_numbers = true)]
     Jumps {
         #[command(flatten)]
         case: CaseArgs,
@@ -288,7 +303,8 @@ enum CaseCommand {
     },
 }
 
-/// A failure with its exit code: 2 for bad input, 1 for a computation that could not finish.
+/// A failure with its exit code: 2 for bad input, 1 for a computation that could not finish,
+/// 130 after Ctrl-C.
 #[derive(Debug)]
 pub struct CliError {
     pub code: u8,
@@ -302,16 +318,31 @@ impl CliError {
     pub fn compute(message: impl Into<String>) -> Self {
         Self { code: 1, message: message.into() }
     }
+    pub fn interrupted(message: impl Into<String>) -> Self {
+        Self { code: 130, message: message.into() }
+    }
+    /// The message prefixed with where it applies (a case file's name).
+    pub fn context(mut self, prefix: &str) -> Self {
+        self.message = format!("{prefix}: {}", self.message);
+        self
+    }
+}
+
+/// Option names as users type them: `tau_end` is `--tau-end`.
+fn option_name(name: &str) -> String {
+    if name.contains('.') { name.to_string() } else { format!("--{}", name.replace('_', "-")) }
 }
 
 impl From<sweptwing_core::Error> for CliError {
     fn from(e: sweptwing_core::Error) -> Self {
         use sweptwing_core::Error as E;
         match e {
-            E::InvalidField { .. } | E::InvalidArgument { .. } | E::MassMatrixNotPositiveDefinite { .. } => {
-                Self::input(e.to_string())
+            E::Interrupted => Self::interrupted("interrupted"),
+            E::InvalidArgument { name, value, allowed } => {
+                Self::input(format!("{} = {}: {allowed}", option_name(name), sweptwing_core::Shown(value)))
             }
-            _ => Self::compute(e.to_string()),
+            e if e.is_input() => Self::input(e.to_string()),
+            e => Self::compute(e.to_string()),
         }
     }
 }
@@ -320,6 +351,21 @@ impl From<sweptwing_core::io::CaseError> for CliError {
     fn from(e: sweptwing_core::io::CaseError) -> Self {
         Self::input(e.to_string())
     }
+}
+
+/// A user-given text as messages show it: long values are cut (a 100 MB argument is not echoed).
+pub fn shorten(s: &str) -> String {
+    const KEEP: usize = 60;
+    if s.chars().count() <= KEEP {
+        return s.to_string();
+    }
+    let head: String = s.chars().take(KEEP).collect();
+    format!("{head}... ({} characters)", s.chars().count())
+}
+
+/// Each long word of a message cut as by [`shorten`].
+fn shorten_words(message: &str) -> String {
+    message.split(' ').map(shorten).collect::<Vec<_>>().join(" ")
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -331,19 +377,38 @@ fn run(cli: Cli) -> Result<(), CliError> {
             commands::flutter_sweep(&case, &out, &sweep_deg, table2)
         }
         Command::Vg { case, sweep, out, speeds } => commands::vg(&case, &sweep, &out, &speeds),
-        Command::Simulate { case, sweep, speed, dt, tau_end, every, no_decay_stop, format, output } => {
-            let run = commands::SimulateArgs { dt, tau_end, every, decay_stop: !no_decay_stop };
+        Command::Simulate {
+            case,
+            sweep,
+            speed,
+            dt,
+            tau_end,
+            every,
+            no_decay_stop,
+            format,
+            output,
+            max_rows,
+            max_steps,
+        } => {
+            let run = commands::SimulateArgs { dt, tau_end, every, decay_stop: !no_decay_stop, max_rows, max_steps };
             commands::simulate(&case, &sweep, &speed, &run, format, output.as_deref())
         }
-        Command::Lco { case, sweep, speed, out, dt, tau_end } => {
-            commands::lco(&case, &sweep, &speed, &out, dt, tau_end)
+        Command::Lco { case, sweep, speed, out, dt, tau_end, max_steps } => {
+            commands::lco(&case, &sweep, &speed, &out, dt, tau_end, max_steps)
         }
         Command::Hb { case, sweep, speed, harmonics, out } => commands::hb(&case, &sweep, &speed, &harmonics, &out),
         Command::Branch { case, sweep, harmonics, out, to, no_stability } => {
             commands::branch(&case, &sweep, &harmonics, &out, to, !no_stability)
         }
         Command::Bifurcation { case, sweep, out, from, to, points, direction, tau_end, batched } => {
-            commands::bifurcation(&case, &sweep, &out, from, to, points, direction, tau_end, batched)
+            let direction = match direction {
+                DirectionArg::Up => sweptwing_core::ops::Direction::Up,
+                DirectionArg::Down => sweptwing_core::ops::Direction::Down,
+                DirectionArg::Both => sweptwing_core::ops::Direction::Both,
+                DirectionArg::FromRest => sweptwing_core::ops::Direction::FromRest,
+            };
+            let b = commands::BifurcationArgs { from, to, points, direction, tau_end, batched };
+            commands::bifurcation(&case, &sweep, &out, &b)
         }
         Command::Reproduce { out, quick } => reproduce::run(&out, quick),
         Command::Jumps { case, sweep, harmonics, out, to, step } => {
@@ -366,14 +431,14 @@ fn main() -> ExitCode {
                 .map(str::trim)
                 .filter(|l| !l.is_empty())
                 .collect();
-            eprintln!("{} (see --help)", message.join(" "));
+            eprintln!("{} (see --help)", shorten_words(&message.join(" ")));
             return ExitCode::from(2);
         }
     };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", e.message.replace('\n', " "));
+            eprintln!("error: {}", shorten_words(&e.message.replace('\n', " ")));
             ExitCode::from(e.code)
         }
     }

@@ -1,120 +1,66 @@
-//! Results as tables for people, CSV and JSON for programs.
+//! Results for people (aligned tables) and programs (CSV, JSON), written in one place.
+//!
+//! Every command renders an [`ops::Table`](sweptwing_core::ops::Table) here and hands it to
+//! [`Destination::write`], which writes it whole, flushes, and turns write failures into exit 1
+//! (a closed pipe, as under `| head`, stays quiet). A destination file is checked before any
+//! computation starts and opened only once there is something to write, so bad input never
+//! truncates an existing file.
 
-use serde_json::{Map, Value};
+use crate::CliError;
 use std::fmt::Write as _;
 use std::io::Write;
+use std::path::Path;
+use sweptwing_core::ops::{Column, Table, Value};
 
 /// Output format of every printing command.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Format {
     /// Aligned columns for people.
     Table,
-    /// One JSON object (single results) or an array of objects (rows).
+    /// One JSON object (single results) or an array of objects (rows), keys in column order.
     Json,
     /// Comma-separated values with a header.
     Csv,
 }
 
-/// A result: named columns, one or more rows. `single` results print as one JSON object.
-pub struct Table {
-    pub columns: Vec<&'static str>,
-    pub rows: Vec<Vec<Value>>,
-    pub single: bool,
-    /// Lines printed above a people's table (never in CSV or JSON).
-    pub notes: Vec<String>,
-}
-
-impl Table {
-    pub fn new(columns: Vec<&'static str>) -> Self {
-        Self { columns, rows: Vec::new(), single: false, notes: Vec::new() }
-    }
-
-    pub fn push(&mut self, row: Vec<Value>) {
-        debug_assert_eq!(row.len(), self.columns.len());
-        self.rows.push(row);
-    }
-
-    pub fn render(&self, format: Format) -> String {
-        match format {
-            Format::Json => self.json(),
-            Format::Csv => self.csv(),
-            Format::Table if self.single => self.key_value(),
-            Format::Table => self.aligned(),
+impl Format {
+    /// The format an output file's extension names.
+    pub fn of_path(path: Option<&str>) -> Option<Format> {
+        match path {
+            Some(p) if p.ends_with(".csv") => Some(Format::Csv),
+            Some(p) if p.ends_with(".json") => Some(Format::Json),
+            _ => None,
         }
-    }
-
-    fn objects(&self) -> Vec<Value> {
-        self.rows
-            .iter()
-            .map(|r| {
-                let m: Map<String, Value> =
-                    self.columns.iter().zip(r).map(|(k, v)| ((*k).to_string(), v.clone())).collect();
-                Value::Object(m)
-            })
-            .collect()
-    }
-
-    fn json(&self) -> String {
-        let mut objs = self.objects();
-        let v = if self.single && objs.len() == 1 { objs.remove(0) } else { Value::Array(objs) };
-        let mut s = serde_json::to_string_pretty(&v).expect("JSON values serialise");
-        s.push('\n');
-        s
-    }
-
-    fn csv(&self) -> String {
-        let mut s = self.columns.join(",");
-        s.push('\n');
-        for r in &self.rows {
-            let cells: Vec<String> = r.iter().map(csv_cell).collect();
-            s.push_str(&cells.join(","));
-            s.push('\n');
-        }
-        s
-    }
-
-    fn aligned(&self) -> String {
-        let cells: Vec<Vec<String>> = self.rows.iter().map(|r| r.iter().map(human).collect()).collect();
-        let mut widths: Vec<usize> = self.columns.iter().map(|c| c.len()).collect();
-        for r in &cells {
-            for (w, c) in widths.iter_mut().zip(r) {
-                *w = (*w).max(c.len());
-            }
-        }
-        let mut s = String::new();
-        for n in &self.notes {
-            let _ = writeln!(s, "{n}");
-        }
-        let head: Vec<String> = self.columns.iter().zip(&widths).map(|(c, w)| format!("{c:>w$}")).collect();
-        let _ = writeln!(s, "{}", head.join("  "));
-        for r in &cells {
-            let line: Vec<String> = r.iter().zip(&widths).map(|(c, w)| format!("{c:>w$}")).collect();
-            let _ = writeln!(s, "{}", line.join("  "));
-        }
-        s
-    }
-
-    fn key_value(&self) -> String {
-        let w = self.columns.iter().map(|c| c.len()).max().unwrap_or(0);
-        let mut s = String::new();
-        for n in &self.notes {
-            let _ = writeln!(s, "{n}");
-        }
-        for r in &self.rows {
-            for (k, v) in self.columns.iter().zip(r) {
-                let _ = writeln!(s, "{k:<w$}  {}", human(v));
-            }
-        }
-        s
     }
 }
 
-fn csv_cell(v: &Value) -> String {
+/// A number in its shortest form that reads back to the same bits (`1e-300`, not 300 zeros).
+pub fn number(x: f64) -> String {
+    serde_json::Number::from_f64(x).map_or_else(|| "null".into(), |n| n.to_string())
+}
+
+/// A number for a time-history row: whole numbers without a trailing `.0` (`10`, `0`), others
+/// in their shortest round-trip form.
+pub fn row_number(x: f64) -> String {
+    if x.is_finite() && x == x.trunc() && x.abs() < 1e15 { format!("{}", x as i64) } else { number(x) }
+}
+
+fn json_value(v: &Value) -> String {
+    match v {
+        Value::Float(x) => number(*x),
+        Value::Int(n) => n.to_string(),
+        Value::Bool(b) => b.to_string(),
+        Value::Text(s) => serde_json::Value::String(s.to_string()).to_string(),
+        Value::Null => "null".into(),
+    }
+}
+
+fn csv_value(v: &Value) -> String {
     match v {
         Value::Null => String::new(),
-        Value::String(s) if s.contains([',', '"', '\n']) => format!("\"{}\"", s.replace('"', "\"\"")),
-        Value::String(s) => s.clone(),
-        other => other.to_string(),
+        Value::Text(s) if s.contains([',', '"', '\n', '\r']) => format!("\"{}\"", s.replace('"', "\"\"")),
+        Value::Text(s) => s.to_string(),
+        other => json_value(other),
     }
 }
 
@@ -122,12 +68,9 @@ fn csv_cell(v: &Value) -> String {
 fn human(v: &Value) -> String {
     match v {
         Value::Null => "-".into(),
-        Value::String(s) => s.clone(),
-        Value::Number(n) => match n.as_f64() {
-            Some(x) if n.is_f64() => sig(x, 7),
-            _ => n.to_string(),
-        },
-        other => other.to_string(),
+        Value::Text(s) => s.to_string(),
+        Value::Float(x) => sig(*x, 7),
+        other => json_value(other),
     }
 }
 
@@ -136,7 +79,7 @@ fn sig(x: f64, digits: usize) -> String {
         return format!("{x}");
     }
     // Short numbers (30, 0.165) print as they are; long ones are rounded.
-    let shortest = format!("{x}");
+    let shortest = number(x);
     if shortest.trim_start_matches('-').len() <= digits + 1 {
         return shortest;
     }
@@ -148,28 +91,132 @@ fn sig(x: f64, digits: usize) -> String {
     format!("{x:.decimals$}")
 }
 
-/// A number, or null when absent or not finite (JSON has no NaN).
-pub fn num(x: f64) -> Value {
-    serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
+/// One JSON object, keys in column order.
+fn json_object(columns: &[Column], row: &[Value], indent: &str) -> String {
+    let mut s = String::from("{");
+    for (i, (c, v)) in columns.iter().zip(row).enumerate() {
+        let sep = if i == 0 { "" } else { "," };
+        let _ = write!(s, "{sep}\n{indent}  \"{}\": {}", c.name, json_value(v));
+    }
+    let _ = write!(s, "\n{indent}}}");
+    s
 }
 
-pub fn opt(x: Option<f64>) -> Value {
-    x.map_or(Value::Null, num)
-}
-
-pub fn text(s: impl Into<String>) -> Value {
-    Value::String(s.into())
-}
-
-/// Writes to the file or, for `-` or none, to stdout.
-pub fn emit(path: Option<&str>, content: &str) -> Result<(), crate::CliError> {
-    match path {
-        None | Some("-") => {
-            let mut out = std::io::stdout().lock();
-            // A closed pipe (e.g. `| head`) is not an error of ours.
-            let _ = out.write_all(content.as_bytes()).and_then(|_| out.flush());
-            Ok(())
+/// The table rendered in `format`.
+pub fn render(t: &Table, format: Format) -> String {
+    match format {
+        Format::Json => {
+            let mut s = if t.single && t.rows.len() == 1 {
+                json_object(t.columns, &t.rows[0], "")
+            } else if t.rows.is_empty() {
+                "[]".into()
+            } else {
+                let objs: Vec<String> =
+                    t.rows.iter().map(|r| format!("  {}", json_object(t.columns, r, "  "))).collect();
+                format!("[\n{}\n]", objs.join(",\n"))
+            };
+            s.push('\n');
+            s
         }
-        Some(p) => std::fs::write(p, content).map_err(|e| crate::CliError::input(format!("{p}: cannot write: {e}"))),
+        Format::Csv => {
+            let mut s = t.columns.iter().map(|c| c.name).collect::<Vec<_>>().join(",");
+            s.push('\n');
+            for r in &t.rows {
+                s.push_str(&r.iter().map(csv_value).collect::<Vec<_>>().join(","));
+                s.push('\n');
+            }
+            s
+        }
+        Format::Table if t.single => {
+            let w = t.columns.iter().map(|c| c.name.len()).max().unwrap_or(0);
+            let mut s = String::new();
+            for n in &t.notes {
+                let _ = writeln!(s, "{n}");
+            }
+            for r in &t.rows {
+                for (c, v) in t.columns.iter().zip(r) {
+                    let _ = writeln!(s, "{:<w$}  {}", c.name, human(v));
+                }
+            }
+            s
+        }
+        Format::Table => {
+            let cells: Vec<Vec<String>> = t.rows.iter().map(|r| r.iter().map(human).collect()).collect();
+            let mut widths: Vec<usize> = t.columns.iter().map(|c| c.name.len()).collect();
+            for r in &cells {
+                for (w, c) in widths.iter_mut().zip(r) {
+                    *w = (*w).max(c.chars().count());
+                }
+            }
+            let mut s = String::new();
+            for n in &t.notes {
+                let _ = writeln!(s, "{n}");
+            }
+            let head: Vec<String> = t.columns.iter().zip(&widths).map(|(c, w)| format!("{:>w$}", c.name)).collect();
+            let _ = writeln!(s, "{}", head.join("  "));
+            for r in &cells {
+                let line: Vec<String> = r.iter().zip(&widths).map(|(c, w)| format!("{c:>w$}")).collect();
+                let _ = writeln!(s, "{}", line.join("  "));
+            }
+            s
+        }
+    }
+}
+
+/// Where a command's output goes: stdout, or a file checked up front and opened only to write.
+#[derive(Debug, Clone)]
+pub struct Destination {
+    path: Option<String>,
+}
+
+impl Destination {
+    /// `None` or `-` is stdout. A file path is checked now (its folder exists, it is not a
+    /// folder itself) without opening it, so a mistyped path fails before the computation.
+    pub fn new(path: Option<&str>) -> Result<Self, CliError> {
+        let path = path.filter(|p| *p != "-").map(str::to_string);
+        if let Some(p) = &path {
+            let shown = crate::shorten(p);
+            let file = Path::new(p);
+            if file.is_dir() {
+                return Err(CliError::input(format!("--output {shown}: is a directory")));
+            }
+            let parent = file.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+            if !parent.is_dir() {
+                return Err(CliError::input(format!("--output {shown}: no such directory {}", parent.display())));
+            }
+        }
+        Ok(Self { path })
+    }
+
+    /// The file path, when not stdout.
+    pub fn path(&self) -> Option<&str> {
+        self.path.as_deref()
+    }
+
+    /// Opens the destination for writing (a buffered writer on stdout or the created file).
+    pub fn open(&self) -> Result<Box<dyn Write>, CliError> {
+        Ok(match &self.path {
+            None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
+            Some(p) => Box::new(std::io::BufWriter::new(
+                std::fs::File::create(p)
+                    .map_err(|e| CliError::compute(format!("cannot write {}: {e}", crate::shorten(p))))?,
+            )),
+        })
+    }
+
+    /// Writes `content` whole and flushes it.
+    pub fn write(&self, content: &str) -> Result<(), CliError> {
+        let mut out = self.open()?;
+        out.write_all(content.as_bytes()).and_then(|_| out.flush()).or_else(|e| self.failed(e))
+    }
+
+    /// A write error as the command's outcome: quiet for a closed pipe on stdout, exit 1 with
+    /// the reason otherwise.
+    pub fn failed(&self, e: std::io::Error) -> Result<(), CliError> {
+        if self.path.is_none() && e.kind() == std::io::ErrorKind::BrokenPipe {
+            return Ok(());
+        }
+        let what = self.path.as_deref().map_or_else(|| "stdout".to_string(), crate::shorten);
+        Err(CliError::compute(format!("writing {what} failed: {e}")))
     }
 }

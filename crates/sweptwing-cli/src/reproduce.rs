@@ -2,22 +2,33 @@
 //! built-in case, as CSV data, SVG plots and a report that says what matches and what does not.
 
 use crate::CliError;
-use crate::output::{Format, Table, num, opt, text};
+use crate::output::{Format, render};
 use crate::plot::{Figure, Marker, Series, Style, line_plot, panels, scatter_plot};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use sweptwing_core::continuation::{BranchOptions, Label, branch};
-use sweptwing_core::flutter::{FlutterOptions, Speed};
-use sweptwing_core::harmonic_balance::HarmonicSet;
-use sweptwing_core::integrate::{Rk4, RunOptions, initial_state, simulate};
-use sweptwing_core::lco::{LcoKind, LcoOptions, measure};
-use sweptwing_core::model::{Aeroelastic, idx};
+use sweptwing_core::continuation::Label;
+use sweptwing_core::lco::LcoKind;
+use sweptwing_core::model::idx;
+use sweptwing_core::ops::schema::{Kind, col};
+use sweptwing_core::ops::{self, Column, Control, Record, Speed, Table, Value};
 use sweptwing_core::paper::TABLE2;
-use sweptwing_core::sweep::{
-    BifurcationOptions, Control, Direction, SweepPoint, bifurcation, flutter_sweep, sweep_jumps, table2,
-};
 use sweptwing_core::{Case, LiftSlope};
+
+/// A table of reproduce's own figure data (columns stated here, rows from the records).
+fn figure_table(columns: &'static [Column], rows: Vec<Vec<Value>>) -> Table {
+    Table { columns, single: false, rows, notes: Vec::new(), warnings: Vec::new() }
+}
+
+/// Runs an operation, stopping on Ctrl-C (a stopped `reproduce` exits 130 with the files done).
+fn op<T>(f: impl FnOnce(&Control<'_>) -> sweptwing_core::Result<T>) -> Result<T, CliError> {
+    let control = Control::stop_on(crate::commands::interrupt_flag());
+    let out = f(&control)?;
+    if control.stopped() {
+        return Err(CliError::interrupted("interrupted: the files written so far are kept"));
+    }
+    Ok(out)
+}
 
 /// Grid resolutions of a run.
 struct Grids {
@@ -55,7 +66,8 @@ impl Out {
 
     fn table(&mut self, name: &str, t: &Table, format: Format) -> Result<(), CliError> {
         let p = self.path(name);
-        std::fs::write(&p, t.render(format)).map_err(|e| CliError::input(format!("{}: cannot write: {e}", p.display())))
+        std::fs::write(&p, render(t, format))
+            .map_err(|e| CliError::compute(format!("{}: cannot write: {e}", p.display())))
     }
 
     fn figure(&mut self, name: &str, result: Result<(), String>) -> Result<(), CliError> {
@@ -91,21 +103,21 @@ pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
 }
 
 fn table_2(out: &mut Out, case: &Case) -> Result<(), CliError> {
-    let rows = table2(case, &FlutterOptions::default())?;
-    let t = crate::commands::table2_table(&rows);
-    let pct = |a: Option<f64>, b: f64| sweptwing_core::sweep::Table2Comparison::percent(a, b);
-    let worst = rows.iter().fold(0.0f64, |m, r| {
-        let a = pct(r.two_pi.velocity_m_s, r.paper.two_pi_m_s).unwrap_or(0.0).abs();
-        let b = pct(r.three_d.velocity_m_s, r.paper.three_d_m_s).unwrap_or(0.0).abs();
+    let record = op(|c| ops::table2(case, &ops::FlutterRequest::default(), c))?;
+    let t = record.table();
+    let pct = ops::percent;
+    let rows: Vec<_> = record.rows.iter().map(|(paper, two_pi, three_d)| (*paper, *two_pi, *three_d)).collect();
+    let worst = rows.iter().fold(0.0f64, |m, (p, two_pi, three_d)| {
+        let a = pct(two_pi.velocity_m_s, p.two_pi_m_s).unwrap_or(0.0).abs();
+        let b = pct(three_d.velocity_m_s, p.three_d_m_s).unwrap_or(0.0).abs();
         m.max(a).max(b)
     });
     out.table("table2.csv", &t, Format::Csv)?;
     let mut md = String::from(
         "| Λ (°) | Barmby (m/s) | paper 2π | ours 2π | Δ (%) | paper 3-D | ours 3-D | Δ (%) |\n|---|---|---|---|---|---|---|---|\n",
     );
-    for r in &rows {
-        let p = &r.paper;
-        let (a, b) = (r.two_pi.velocity_m_s.unwrap_or(f64::NAN), r.three_d.velocity_m_s.unwrap_or(f64::NAN));
+    for (p, two_pi, three_d) in &rows {
+        let (a, b) = (two_pi.velocity_m_s.unwrap_or(f64::NAN), three_d.velocity_m_s.unwrap_or(f64::NAN));
         let _ = writeln!(
             md,
             "| {} | {:.3} | {:.3} | {:.3} | {:+.2} | {:.3} | {:.3} | {:+.2} |",
@@ -120,7 +132,7 @@ fn table_2(out: &mut Out, case: &Case) -> Result<(), CliError> {
         );
     }
     let p = out.path("table2.md");
-    std::fs::write(&p, &md).map_err(|e| CliError::input(format!("{}: cannot write: {e}", p.display())))?;
+    std::fs::write(&p, &md).map_err(|e| CliError::compute(format!("{}: cannot write: {e}", p.display())))?;
     out.find(
         "Table 2: linear flutter speeds (0, 30, 45, 60°; 2π and 3-D)",
         "95.74 … 156.06 m/s".into(),
@@ -133,18 +145,16 @@ fn table_2(out: &mut Out, case: &Case) -> Result<(), CliError> {
 fn figure_2(out: &mut Out, case: &Case, g: &Grids) -> Result<(), CliError> {
     let n = (60.0 / g.fig2_step_deg).round() as usize;
     let sweeps: Vec<f64> = (0..=n).map(|i| i as f64 * g.fig2_step_deg).collect();
-    let rows = flutter_sweep(case, &sweeps, &[LiftSlope::TwoPi, LiftSlope::ThreeD], &FlutterOptions::default())?;
-    let mut t = Table::new(vec!["sweep_deg", "lift_slope", "speed", "velocity_m_s", "frequency_ratio"]);
+    let request = ops::FlutterSweepRequest {
+        sweep_deg: sweeps,
+        lift_slopes: vec![LiftSlope::TwoPi, LiftSlope::ThreeD],
+        ..Default::default()
+    };
+    let record = op(|c| ops::flutter_sweep(case, &request, c))?;
+    let t = record.table();
     let (mut two, mut three) = (Vec::new(), Vec::new());
-    for r in &rows {
-        let v = r.flutter.velocity_m_s.unwrap_or(f64::NAN);
-        t.push(vec![
-            num(r.sweep_deg),
-            text(r.lift_slope.to_string()),
-            num(r.flutter.speed),
-            num(v),
-            num(r.flutter.frequency_ratio),
-        ]);
+    for r in &record.rows {
+        let v = r.flutter.and_then(|f| f.velocity_m_s).unwrap_or(f64::NAN);
         if r.lift_slope == LiftSlope::TwoPi { two.push((r.sweep_deg, v)) } else { three.push((r.sweep_deg, v)) }
     }
     out.table("fig2_flutter_vs_sweep.csv", &t, Format::Csv)?;
@@ -184,67 +194,61 @@ fn figure_2(out: &mut Out, case: &Case, g: &Grids) -> Result<(), CliError> {
     Ok(())
 }
 
+const FIG3_COLUMNS: &[Column] = &[
+    col("sweep_deg", "deg", Kind::Float, "sweep angle Λ"),
+    col("method", "", Kind::Text, "rk4 (from rest) or hb (the continued branch)"),
+    col("speed_ratio", "", Kind::Float, "U/U_L"),
+    col("frequency_ratio", "", Kind::OptFloat, "ω/ω_α"),
+    col("amplitude_deg", "deg", Kind::OptFloat, "half the peak-to-peak of θ"),
+    col("mean_deg", "deg", Kind::OptFloat, "mean of θ"),
+    col("stable", "", Kind::OptBool, "Floquet stability (hb)"),
+    col("label", "", Kind::OptText, "bifurcation label (hb)"),
+];
+
 fn figure_3(out: &mut Out, g: &Grids) -> Result<(), CliError> {
     let n = ((2.0 - 1.02) / g.fig3_step).round() as usize;
     let ratios: Vec<f64> = (0..=n).map(|i| 1.02 + (2.0 - 1.02) * i as f64 / n as f64).collect();
-    let mut t = Table::new(vec![
-        "sweep_deg",
-        "method",
-        "speed_ratio",
-        "frequency_ratio",
-        "amplitude_deg",
-        "mean_deg",
-        "stable",
-        "label",
-    ]);
+    let mut rows = Vec::new();
     let mut figs = Vec::new();
     let mut at_15 = Vec::new();
     for (k, &sweep) in SWEEPS.iter().enumerate() {
         let case = eken(sweep);
         // RK4 from rest at every speed, in parallel.
-        let sys = Aeroelastic::new(&case)?;
-        let ul = sweptwing_core::flutter::flutter_of(&sys, &FlutterOptions::default())?.speed;
-        let rk: Vec<SweepPoint> = {
-            use rayon::prelude::*;
-            ratios
-                .par_iter()
-                .map(|&r| {
-                    let m = sys.at_speed(r * ul)?;
-                    let l = measure(&m, &initial_state(&case), true, &LcoOptions::default())?;
-                    Ok(SweepPoint { speed_ratio: r, lco: l })
-                })
-                .collect::<Result<_, sweptwing_core::Error>>()?
-        };
-        for p in &rk {
-            t.push(vec![
-                num(sweep),
-                text("rk4"),
-                num(p.speed_ratio),
-                opt(p.lco.frequency_ratio),
-                num(p.lco.amplitude_deg),
-                num(p.lco.mean_deg),
-                serde_json::Value::Null,
-                serde_json::Value::Null,
+        let sweep_record = op(|c| ops::lco_sweep(&case, &ops::LcoSweepRequest::at(ratios.clone()), c))?;
+        let rk = &sweep_record.points;
+        for p in rk {
+            rows.push(vec![
+                Value::float(sweep),
+                Value::text("rk4"),
+                Value::float(p.speed_ratio),
+                Value::opt(p.lco.frequency_ratio),
+                Value::float(p.lco.amplitude_deg),
+                Value::float(p.lco.mean_deg),
+                Value::Null,
+                Value::Null,
             ]);
         }
         if let Some(p) = rk.iter().min_by(|a, b| (a.speed_ratio - 1.5).abs().total_cmp(&(b.speed_ratio - 1.5).abs())) {
             at_15.push((sweep, p.lco.frequency_ratio.unwrap_or(f64::NAN)));
         }
-        let options =
-            BranchOptions { harmonics: g.harmonics, set: HarmonicSet::All, to: 2.0, ..BranchOptions::default() };
-        let b = branch(&case, &options)?;
+        let request = ops::BranchRequest {
+            to: 2.0,
+            harmonics: ops::Harmonics { harmonics: g.harmonics, all: true },
+            stability: true,
+        };
+        let b = op(|c| ops::branch(&case, &request, c))?.branch;
         let (mut stable_x, mut stable_y, mut unstable_x, mut unstable_y) = (vec![], vec![], vec![], vec![]);
         let mut markers = Vec::new();
         for p in b.points.iter().filter(|p| p.speed_ratio >= 1.0) {
-            t.push(vec![
-                num(sweep),
-                text("hb"),
-                num(p.speed_ratio),
-                num(p.frequency_ratio),
-                num(p.amplitude_deg),
-                num(p.mean_deg),
-                p.stable.map_or(serde_json::Value::Null, serde_json::Value::from),
-                p.label.map_or(serde_json::Value::Null, |l| text(l.as_str())),
+            rows.push(vec![
+                Value::float(sweep),
+                Value::text("hb"),
+                Value::float(p.speed_ratio),
+                Value::float(p.frequency_ratio),
+                Value::float(p.amplitude_deg),
+                Value::float(p.mean_deg),
+                Value::opt_bool(p.stable),
+                p.label.map_or(Value::Null, |l| Value::text(l.as_str())),
             ]);
             match p.stable {
                 Some(false) => {
@@ -264,13 +268,13 @@ fn figure_3(out: &mut Out, g: &Grids) -> Result<(), CliError> {
                 markers.push(Marker { x: p.label_at.unwrap_or(p.speed_ratio), label: format!("{} (HB)", l.as_str()) });
             }
         }
-        for j in sweep_jumps(&rk, 0.05) {
+        for j in sweep_record.jumps() {
             markers.push(Marker { x: j, label: "RK4 jump".into() });
         }
         if sweep == 60.0 {
             let bp: Vec<f64> =
                 b.points.iter().filter(|p| p.label == Some(Label::BranchPoint)).filter_map(|p| p.label_at).collect();
-            let jumps = sweep_jumps(&rk, 0.05);
+            let jumps = sweep_record.jumps();
             out.find(
                 "Fig. 3b: jump phenomena at 60°",
                 "jumps at U/U_L = 1.55 and 1.75".into(),
@@ -306,7 +310,7 @@ fn figure_3(out: &mut Out, g: &Grids) -> Result<(), CliError> {
             markers,
         });
     }
-    out.table("fig3_lco_frequency.csv", &t, Format::Csv)?;
+    out.table("fig3_lco_frequency.csv", &figure_table(FIG3_COLUMNS, rows), Format::Csv)?;
     let p = out.dir.join("fig3a_lco_frequency_0deg.svg");
     out.figure("fig3a_lco_frequency_0deg.svg", line_plot(&figs[0], &p))?;
     let p = out.dir.join("fig3b_lco_frequency_swept.svg");
@@ -321,31 +325,45 @@ fn figure_3(out: &mut Out, g: &Grids) -> Result<(), CliError> {
     Ok(())
 }
 
+const FIG4_COLUMNS: &[Column] = &[
+    col("sweep_deg", "deg", Kind::Float, "sweep angle Λ"),
+    col("speed_ratio", "", Kind::Float, "U/U_L"),
+    col("tau", "τ", Kind::Float, "reduced time"),
+    col("theta_deg", "deg", Kind::Float, "pitch θ"),
+    col("theta_rate_deg", "deg/τ", Kind::Float, "pitch rate dθ/dτ"),
+];
+
 fn figure_4(out: &mut Out) -> Result<(), CliError> {
     let ratios = [1.02, 1.5, 2.0, 2.5];
-    let mut t = Table::new(vec!["sweep_deg", "speed_ratio", "tau", "theta_deg", "theta_rate_deg"]);
+    let mut rows = Vec::new();
     let mut figs = Vec::new();
     let mut asym = Vec::new();
     for &sweep in &SWEEPS {
         let case = eken(sweep);
-        let sys = Aeroelastic::new(&case)?;
         let mut series = Vec::new();
         for (k, &r) in ratios.iter().enumerate() {
-            let (u, _) = Speed::Ratio(r).resolve(&sys)?;
-            let m = sys.at_speed(u)?;
-            let l = measure(&m, &initial_state(&case), true, &LcoOptions::default())?;
+            let request = ops::LcoRequest { speed: Speed::Ratio(r), ..Default::default() };
+            let lr = op(|c| ops::lco(&case, &request, c))?;
+            let l = lr.lco;
             if l.kind == LcoKind::Lco && l.mean_deg.abs() > 0.01 * l.amplitude_deg {
                 asym.push((sweep, r, l.mean_deg));
             }
-            let period = l.frequency_ratio.map_or(100.0, |w| 2.0 * std::f64::consts::PI * m.speed_normal() / w);
-            let mut rk = Rk4::new(m, 0.05, &l.state, false)?;
-            let o =
-                RunOptions { tau_end: 1.02 * period * l.period_k.max(1) as f64, decay: None, ..RunOptions::default() };
-            let (h, _) = simulate(&mut rk, &l.state, &o)?;
+            let speed_normal = lr.speed.speed * case.cos_sweep();
+            let period = l.frequency_ratio.map_or(100.0, |w| 2.0 * std::f64::consts::PI * speed_normal / w);
+            // One period (and a little) of the settled motion, continued from where it settled.
+            let request = ops::SimulateRequest {
+                speed: Speed::Free(lr.speed.speed),
+                tau_end: 1.02 * period * l.period_k.max(1) as f64,
+                decay_stop: false,
+                start: Some(l.state),
+                ..Default::default()
+            };
+            let mut h = ops::History::default();
+            op(|c| ops::simulate(&case, &request, c, &mut h))?;
             let (mut x, mut y) = (Vec::new(), Vec::new());
-            for (tau, s) in h.tau.iter().zip(&h.states) {
+            for (tau, s) in h.rows() {
                 let (th, rate) = (s[idx::THETA].to_degrees(), s[idx::THETA_RATE].to_degrees());
-                t.push(vec![num(sweep), num(r), num(*tau), num(th), num(rate)]);
+                rows.push([sweep, r, tau, th, rate].map(Value::float).to_vec());
                 x.push(th);
                 y.push(rate);
             }
@@ -359,7 +377,7 @@ fn figure_4(out: &mut Out) -> Result<(), CliError> {
             markers: Vec::new(),
         });
     }
-    out.table("fig4_phase_portraits.csv", &t, Format::Csv)?;
+    out.table("fig4_phase_portraits.csv", &figure_table(FIG4_COLUMNS, rows), Format::Csv)?;
     let p = out.dir.join("fig4_phase_portraits.svg");
     out.figure("fig4_phase_portraits.svg", panels(&figs, 2, &p))?;
     out.find(
@@ -374,18 +392,27 @@ fn figure_4(out: &mut Out) -> Result<(), CliError> {
     Ok(())
 }
 
+const FIG5B_COLUMNS: &[Column] = &[
+    col("speed_ratio", "", Kind::Float, "U/U_L"),
+    col("tau", "τ", Kind::Float, "reduced time"),
+    col("theta_deg", "deg", Kind::Float, "pitch θ"),
+];
+
 fn figure_5(out: &mut Out, g: &Grids) -> Result<(), CliError> {
     let case = eken(60.0);
     let n = g.fig5_points;
     let ratios: Vec<f64> = (0..n).map(|i| 1.0 + 3.0 * (i as f64 + 0.5) / n as f64).collect();
-    let options = BifurcationOptions {
-        lco: LcoOptions { tau_max: g.fig5_tau, ..LcoOptions::default() },
-        ..BifurcationOptions::default()
+    let request = ops::BifurcationRequest {
+        speed_ratios: ratios,
+        direction: ops::Direction::FromRest,
+        tau_end: g.fig5_tau,
+        batched: false,
     };
-    let pts = bifurcation(&case, &ratios, Direction::FromRest, &options, &Control::default())?;
-    let t = crate::commands::bifurcation_table(&pts);
+    let record = op(|c| ops::bifurcation(&case, &request, c))?;
+    let t = record.table();
+    let pts = &record.points;
     let (mut x, mut y) = (Vec::new(), Vec::new());
-    for p in &pts {
+    for p in pts {
         for a in &p.alpha_deg {
             x.push(p.speed_ratio);
             y.push(*a);
@@ -405,18 +432,21 @@ fn figure_5(out: &mut Out, g: &Grids) -> Result<(), CliError> {
     out.figure("fig5a_bifurcation_60deg.svg", scatter_plot(&fig, &p))?;
     // Time histories either side of the shift.
     let s = shift.unwrap_or(3.7);
-    let sys = Aeroelastic::new(&case)?;
     let mut series = Vec::new();
-    let mut th_t = Table::new(vec!["speed_ratio", "tau", "theta_deg"]);
+    let mut th_rows = Vec::new();
     for (k, r) in [s - 0.1, s + 0.1].into_iter().enumerate() {
-        let (u, _) = Speed::Ratio(r).resolve(&sys)?;
-        let x0 = initial_state(&case);
-        let mut rk = Rk4::new(sys.at_speed(u)?, 0.05, &x0, true)?;
-        let o = RunOptions { tau_end: 1500.0, every: 4, decay: None, ..RunOptions::default() };
-        let (h, _) = simulate(&mut rk, &x0, &o)?;
-        let ys: Vec<f64> = h.states.iter().map(|s| s[idx::THETA].to_degrees()).collect();
+        let request = ops::SimulateRequest {
+            speed: Speed::Ratio(r),
+            tau_end: 1500.0,
+            every: 4,
+            decay_stop: false,
+            ..Default::default()
+        };
+        let mut h = ops::History::default();
+        op(|c| ops::simulate(&case, &request, c, &mut h))?;
+        let ys: Vec<f64> = h.rows().map(|(_, s)| s[idx::THETA].to_degrees()).collect();
         for (tau, th) in h.tau.iter().zip(&ys) {
-            th_t.push(vec![num(r), num(*tau), num(*th)]);
+            th_rows.push(vec![Value::float(r), Value::float(*tau), Value::float(*th)]);
         }
         series.push(Series {
             label: format!("U/U_L = {r:.3}"),
@@ -426,6 +456,7 @@ fn figure_5(out: &mut Out, g: &Grids) -> Result<(), CliError> {
             colour: k,
         });
     }
+    let th_t = figure_table(FIG5B_COLUMNS, th_rows);
     out.table("fig5b_time_histories_60deg.csv", &th_t, Format::Csv)?;
     let fig = Figure {
         title: "Pitch time histories either side of the shift, Λ = 60° (paper Fig. 5b)".into(),
@@ -470,5 +501,5 @@ fn report(out: &mut Out, case: &Case, quick: bool, seconds: f64) -> Result<(), C
     }
     let _ = writeln!(md, "\n## Parameters\n\n```toml\n{}```", case.to_toml());
     let p = out.path("report.md");
-    std::fs::write(&p, md).map_err(|e| CliError::input(format!("{}: cannot write: {e}", p.display())))
+    std::fs::write(&p, md).map_err(|e| CliError::compute(format!("{}: cannot write: {e}", p.display())))
 }

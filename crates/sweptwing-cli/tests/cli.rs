@@ -176,7 +176,7 @@ fn time_domain_bad_input_exits_2() {
     assert_bad_input(&["simulate", "--case", "lee-1997", "--speed", "3", "--speed-ratio", "2"], "cannot be used");
     assert_bad_input(&["simulate", "--case", "lee-1997", "--speed", "-3"], "speed");
     assert_bad_input(&["simulate", "--case", "lee-1997", "--speed", "3", "--dt", "0"], "dt");
-    assert_bad_input(&["lco", "--case", "lee-1997", "--speed-ratio", "0"], "speed_ratio");
+    assert_bad_input(&["lco", "--case", "lee-1997", "--speed-ratio", "0"], "--speed-ratio");
     assert_bad_input(&["simulate", "--case", "lee-1997", "--speed", "3", "--every", "0"], "every");
 }
 

@@ -410,10 +410,12 @@ pub fn poincare_batch<const N: usize>(
         let tau0 = batch.tau();
         let event = batch.l.advance::<true>(dt, [tb, xb]);
         batch.steps += 1;
-        if n % crate::control::POLL_STEPS == 0 && o.stop.is_some_and(|s| s.load(core::sync::atomic::Ordering::Relaxed)) {
+        if n % crate::control::POLL_STEPS == 0 && o.stop.is_some_and(|s| s.load(core::sync::atomic::Ordering::Relaxed))
+        {
             for j in 0..N {
                 if running[j] {
-                    out[j] = Outcome { reason: StopReason::Interrupted, tau: batch.tau(), steps: n, state: batch.state(j) };
+                    out[j] =
+                        Outcome { reason: StopReason::Interrupted, tau: batch.tau(), steps: n, state: batch.state(j) };
                 }
             }
             return Ok(out);

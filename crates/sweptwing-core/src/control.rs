@@ -51,9 +51,6 @@ impl<'a> Control<'a> {
 
 impl core::fmt::Debug for Control<'_> {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.debug_struct("Control")
-            .field("progress", &self.progress.is_some())
-            .field("stopped", &self.stopped())
-            .finish()
+        f.debug_struct("Control").field("progress", &self.progress.is_some()).field("stopped", &self.stopped()).finish()
     }
 }

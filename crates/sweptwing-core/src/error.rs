@@ -12,11 +12,7 @@ impl fmt::Display for Shown {
         let a = libm::fabs(x);
         if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&a) {
             // Shortest round-trip form, without a trailing `.0` on whole numbers.
-            if x.is_finite() && x == libm::trunc(x) && a < 1e15 {
-                write!(f, "{}", x as i64)
-            } else {
-                write!(f, "{x}")
-            }
+            if x.is_finite() && x == libm::trunc(x) && a < 1e15 { write!(f, "{}", x as i64) } else { write!(f, "{x}") }
         } else {
             write!(f, "{x:e}")
         }

@@ -70,6 +70,12 @@ pub fn phase_mode(exponents: &[Complex64; 8]) -> usize {
     best
 }
 
+/// Largest real part of a Floquet exponent (per unit τ, besides the phase mode) that still
+/// counts as stable: the phase mode's neighbours are zero only to the accuracy of the orbit and
+/// of the stability method, so a strict `< 0` would flicker at neutral points. Every stability
+/// label of `branch`, `hb` and `jumps` is computed with this one value.
+pub const STABILITY_TOL: f64 = 1e-7;
+
 /// Whether an orbit with these exponents (per τ) is stable: every exponent but the phase mode
 /// has a real part below `-tol`... or at most `tol` (a tolerance for the phase mode's neighbours
 /// at bifurcations).

@@ -326,8 +326,7 @@ pub fn run<S: Sink + ?Sized>(
         {
             return out(StopReason::Decayed, tau1, n, x);
         }
-        if n % crate::control::POLL_STEPS == 0
-            && o.stop.is_some_and(|s| s.load(core::sync::atomic::Ordering::Relaxed))
+        if n % crate::control::POLL_STEPS == 0 && o.stop.is_some_and(|s| s.load(core::sync::atomic::Ordering::Relaxed))
         {
             return out(StopReason::Interrupted, tau1, n, x);
         }

@@ -21,11 +21,11 @@
 //! `rel_tol` when converged or to `distinct_tol` when the run ended first), `aperiodic` (no such
 //! period), `divergent` (left the bounds).
 
+use crate::control::Control;
 use crate::error::Error;
 use crate::integrate::{Crossing, DecayStop, PoincareSection, Rk4, RunOptions, Sink, StopReason, run};
 use crate::math::abs;
 use crate::model::{Model, State, idx};
-use crate::control::Control;
 use core::ops::ControlFlow;
 
 /// Most cycles a comparison block can hold.

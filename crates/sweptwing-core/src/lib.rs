@@ -24,6 +24,8 @@
 //! - [`continuation`] (std): LCO branches through folds, bifurcation labels, jumps;
 //! - [`sweep`] (std): parallel parameter sweeps and bifurcation diagrams;
 //! - [`io`] (std): TOML case files;
+//! - [`ops`] (std): the operations layer under the CLI, Python and `reproduce`: one request,
+//!   one function and one record per computation, with caps and cancellation;
 //! - [`paper`]: the published numbers we compare against.
 //!
 //! Without the default `std` feature the crate is `#![no_std]` and does not link `alloc`:
@@ -38,9 +40,9 @@
 pub mod aero;
 pub mod batch;
 pub mod case;
-pub mod control;
 #[cfg(feature = "std")]
 pub mod continuation;
+pub mod control;
 mod error;
 pub mod floquet;
 pub mod flutter;
@@ -52,6 +54,8 @@ pub mod lco;
 mod math;
 pub mod model;
 pub mod modes;
+#[cfg(feature = "std")]
+pub mod ops;
 pub mod paper;
 #[cfg(feature = "std")]
 pub mod sweep;

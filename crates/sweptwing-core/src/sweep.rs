@@ -248,7 +248,8 @@ fn poincare_at(
         stop: control.stop_flag(),
     };
     let mut maxima = Maxima(Vec::new());
-    if crate::integrate::run(&mut rk, &l.state, &run, &mut maxima)?.reason == crate::integrate::StopReason::Interrupted {
+    if crate::integrate::run(&mut rk, &l.state, &run, &mut maxima)?.reason == crate::integrate::StopReason::Interrupted
+    {
         return Err(Error::Interrupted);
     }
     let mut points = maxima.0;
@@ -330,19 +331,18 @@ pub fn bifurcation(
     match direction {
         Direction::FromRest => {
             use rayon::prelude::*;
-            let done: Vec<Option<BifurcationPoint>> =
-                speed_ratios
-                    .par_iter()
-                    .map(|&r| {
-                        if control.stopped() {
-                            return Ok(None);
-                        }
-                        match point(r, &x_rest, true, direction) {
-                            Err(Error::Interrupted) => Ok(None),
-                            other => other.map(|p| Some(p.0)),
-                        }
-                    })
-                    .collect::<Result<_, Error>>()?;
+            let done: Vec<Option<BifurcationPoint>> = speed_ratios
+                .par_iter()
+                .map(|&r| {
+                    if control.stopped() {
+                        return Ok(None);
+                    }
+                    match point(r, &x_rest, true, direction) {
+                        Err(Error::Interrupted) => Ok(None),
+                        other => other.map(|p| Some(p.0)),
+                    }
+                })
+                .collect::<Result<_, Error>>()?;
             Ok(done.into_iter().flatten().collect())
         }
         Direction::Up => Ok(continued(speed_ratios, Direction::Up, None)?.0),

@@ -689,7 +689,14 @@ fn bifurcation(
     }
     let pts = interruptible(py, threads, move |stop| {
         if batched {
-            return sweptwing_core::sweep::bifurcation_batched(&c, &ratios, tau_end, 0.5 * tau_end, 1e-4, &sweptwing_core::Control::stop_on(stop));
+            return sweptwing_core::sweep::bifurcation_batched(
+                &c,
+                &ratios,
+                tau_end,
+                0.5 * tau_end,
+                1e-4,
+                &sweptwing_core::Control::stop_on(stop),
+            );
         }
         let control = Control { progress: None, stop: Some(stop) };
         sweptwing_core::sweep::bifurcation(&c, &ratios, dir, &options, &control)

@@ -1,0 +1,53 @@
+//! The operations layer: one path per computation for the CLI, Python and `reproduce`.
+//!
+//! Each operation is a function `(&Case, &Request, &Control) -> Result<Record>`:
+//! - the **request** type holds every setting of the operation and is validated here, in one
+//!   place, with the caps of [`limits`] named in their messages;
+//! - the **record** type owns the derived quantities (speed ratio and speed, stability with its
+//!   tolerance, labels) and states its columns once ([`schema::Record`]);
+//! - the [`Control`] carries cancellation and progress into every loop.
+//!
+//! Front ends only convert their input into a request and present the record: the CLI renders
+//! [`schema::Table`] as a table, CSV or JSON, Python turns it into attributes and arrays.
+//!
+//! | operation | request | record |
+//! |---|---|---|
+//! | [`flutter()`] | [`FlutterRequest`] | [`FlutterRecord`] |
+//! | [`flutter_sweep()`] | [`FlutterSweepRequest`] | [`FlutterSweepRecord`] |
+//! | [`table2()`] | [`FlutterRequest`] | [`Table2Record`] |
+//! | [`vg()`] | [`VgRequest`] | [`VgRecord`] |
+//! | [`simulate()`] | [`SimulateRequest`] | [`SimulateRecord`] (rows streamed to a [`RowSink`]) |
+//! | [`lco()`] | [`LcoRequest`] | [`LcoRecord`] |
+//! | [`lco_sweep()`] | [`LcoSweepRequest`] | [`LcoSweepRecord`] |
+//! | [`hb()`] | [`HbRequest`] | [`HbRecord`] |
+//! | [`branch()`] | [`BranchRequest`] | [`BranchRecord`] |
+//! | [`jumps()`] | [`JumpsRequest`] | [`JumpsRecord`] |
+//! | [`bifurcation()`] | [`BifurcationRequest`] | [`BifurcationRecord`] |
+
+pub mod limits;
+pub mod schema;
+
+mod case;
+mod diagram;
+mod linear;
+mod periodic;
+mod speed;
+mod time_domain;
+
+pub use crate::control::Control;
+pub use case::{Overrides, PresetsRecord, prepare, preset_description, presets};
+pub use diagram::{BifurcationRecord, BifurcationRequest, Direction, bifurcation};
+pub use linear::{
+    FlutterRecord, FlutterRequest, FlutterSweepRecord, FlutterSweepRequest, FlutterSweepRow, Table2Record, VgRecord,
+    VgRequest, flutter, flutter_sweep, percent, table2, vg,
+};
+pub use periodic::{
+    BranchRecord, BranchRequest, Harmonics, HbRecord, HbRequest, JumpEvent, JumpsRecord, JumpsRequest, STABILITY_TOL,
+    branch, hb, jumps,
+};
+pub use schema::{Column, Kind, Record, Table, Value};
+pub use speed::{Speed, SpeedPoint, resolve_speed};
+pub use time_domain::{
+    History, LcoRecord, LcoRequest, LcoSweepRecord, LcoSweepRequest, RowSink, STATE_COLUMNS, SimulateRecord,
+    SimulateRequest, SimulateStop, lco, lco_sweep, simulate,
+};

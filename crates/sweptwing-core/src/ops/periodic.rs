@@ -1,0 +1,373 @@
+//! Periodic-orbit operations: one limit cycle by harmonic balance, the continued branch, and
+//! the jumps it implies.
+
+use super::schema::{Column, Kind::*, Record, Value, col};
+use super::speed::{Speed, SpeedPoint, resolve_speed};
+use super::time_domain::MOTION_COLUMNS;
+use crate::case::Case;
+use crate::continuation::{Branch, BranchEnd, BranchOptions, JumpOptions, Jumps, Label};
+use crate::control::Control;
+use crate::error::{Error, Shown};
+use crate::harmonic_balance::{HarmonicBalance, HarmonicSet, HbOptions, Layout};
+use crate::model::Aeroelastic;
+use num_complex::Complex64;
+use std::borrow::Cow;
+use std::format;
+use std::string::String;
+use std::vec;
+use std::vec::Vec;
+
+pub use crate::floquet::STABILITY_TOL;
+
+/// Share of the top retained harmonic in the motion above which a balance is flagged as not
+/// converged in H: the error of a truncated Fourier series is of the order of its first dropped
+/// term, and the top retained one bounds it for the geometric decay of smooth orbits.
+pub const TRUNCATION_WARN: f64 = 1e-3;
+
+/// The harmonics a balance carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Harmonics {
+    /// Highest harmonic H (1..=25).
+    pub harmonics: usize,
+    /// Every harmonic 0..=H (the constant and even terms: asymmetric LCOs), not only the odd
+    /// ones.
+    pub all: bool,
+}
+
+impl Default for Harmonics {
+    fn default() -> Self {
+        Self { harmonics: 9, all: false }
+    }
+}
+
+impl Harmonics {
+    /// The harmonic set.
+    pub fn set(&self) -> HarmonicSet {
+        if self.all { HarmonicSet::All } else { HarmonicSet::Odd }
+    }
+    /// The validated layout.
+    pub fn layout(&self) -> Result<Layout, Error> {
+        Layout::new(self.set(), self.harmonics).map_err(|_| Error::InvalidArgument {
+            name: "harmonics",
+            value: self.harmonics as f64,
+            allowed: "must be 1..=25",
+        })
+    }
+}
+
+/// One limit cycle by Newton harmonic balance.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct HbRequest {
+    /// The speed.
+    pub speed: Speed,
+    /// The harmonics.
+    pub harmonics: Harmonics,
+}
+
+/// A limit cycle by harmonic balance, with its Floquet stability.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HbRecord {
+    /// The speed.
+    pub speed: SpeedPoint,
+    /// The harmonics asked for.
+    pub harmonics: Harmonics,
+    /// The balance.
+    pub solution: HarmonicBalance,
+    /// Floquet exponents per unit τ.
+    pub exponents: [Complex64; 8],
+    /// Stable within [`STABILITY_TOL`].
+    pub stable: bool,
+    /// Largest real part of the exponents besides the phase mode.
+    pub leading_exponent: f64,
+}
+
+impl Record for HbRecord {
+    const COLUMNS: &'static [Column] = &[
+        MOTION_COLUMNS[0],
+        MOTION_COLUMNS[1],
+        MOTION_COLUMNS[2],
+        MOTION_COLUMNS[3],
+        MOTION_COLUMNS[4],
+        MOTION_COLUMNS[5],
+        MOTION_COLUMNS[6],
+        col("harmonics", "", Int, "highest harmonic H"),
+        col("all_harmonics", "", Bool, "all harmonics 0..H carried (else the odd ones)"),
+        col("residual", "", Float, "largest equation residual at the solution"),
+        col("truncation", "", Float, "share of the top retained harmonic in the motion"),
+        col("stable", "", Bool, "Floquet-stable"),
+        col("leading_exponent", "1/τ", Float, "largest real part of the Floquet exponents besides the phase mode"),
+        col("speed", "U*", Float, "free-stream speed U/(b ω_α)"),
+        col("speed_ratio", "", OptFloat, "U/U_L (null when the case has no flutter point)"),
+    ];
+    const SINGLE: bool = true;
+    fn rows(&self) -> Vec<Vec<Value>> {
+        let s = &self.solution;
+        let e = s.extent();
+        vec![vec![
+            Value::text("lco"),
+            Value::float(e.amplitude.to_degrees()),
+            Value::float(e.mean.to_degrees()),
+            Value::float(e.plunge_amplitude),
+            Value::float(s.frequency_ratio()),
+            Value::Int(1),
+            Value::Null,
+            Value::int(self.harmonics.harmonics),
+            Value::Bool(self.harmonics.all),
+            Value::float(s.residual),
+            Value::float(s.truncation()),
+            Value::Bool(self.stable),
+            Value::float(self.leading_exponent),
+            Value::float(self.speed.speed),
+            Value::opt(self.speed.speed_ratio),
+        ]]
+    }
+    fn notes(&self) -> Vec<String> {
+        let t = self.solution.truncation();
+        if t > TRUNCATION_WARN {
+            return vec![format!(
+                "the top harmonic carries {t:.1e} of the motion: raise --harmonics for a converged answer"
+            )];
+        }
+        Vec::new()
+    }
+}
+
+/// The limit cycle at one speed, started from the motion a time-domain run settles into, with
+/// its Floquet stability.
+pub fn hb(case: &Case, request: &HbRequest, _control: &Control<'_>) -> Result<HbRecord, Error> {
+    let layout = request.harmonics.layout()?;
+    let sys = Aeroelastic::new(case)?;
+    let speed = resolve_speed(&sys, request.speed)?;
+    let solution =
+        crate::harmonic_balance::solve_at(&sys, speed.speed, layout, speed.flutter.as_ref(), &HbOptions::default())?;
+    let exponents = crate::continuation::stability(&sys, &solution)?;
+    Ok(HbRecord {
+        speed,
+        harmonics: request.harmonics,
+        stable: crate::floquet::is_stable(&exponents, STABILITY_TOL),
+        leading_exponent: crate::floquet::leading_real_part(&exponents),
+        solution,
+        exponents,
+    })
+}
+
+/// The LCO branch from the flutter point by continuation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BranchRequest {
+    /// Continue up to this speed ratio U/U_L.
+    pub to: f64,
+    /// The harmonics.
+    pub harmonics: Harmonics,
+    /// Compute the Floquet stability of every point.
+    pub stability: bool,
+}
+
+impl Default for BranchRequest {
+    fn default() -> Self {
+        Self { to: BranchOptions::default().to, harmonics: Harmonics::default(), stability: true }
+    }
+}
+
+impl BranchRequest {
+    fn options(&self) -> Result<BranchOptions, Error> {
+        let layout = self.harmonics.layout()?;
+        if !(self.to.is_finite() && self.to > 1.0) {
+            return Err(Error::InvalidArgument { name: "to", value: self.to, allowed: "must be a speed ratio > 1" });
+        }
+        Ok(BranchOptions {
+            harmonics: self.harmonics.harmonics,
+            set: layout.set(),
+            to: self.to,
+            stability: self.stability,
+            ..BranchOptions::default()
+        })
+    }
+}
+
+/// The name users see for why a continuation stopped.
+pub fn branch_end_name(end: BranchEnd) -> &'static str {
+    match end {
+        BranchEnd::Reached => "reached",
+        BranchEnd::TurnedBack => "turned-back",
+        BranchEnd::StepTooSmall => "step-too-small",
+        BranchEnd::MaxPoints => "max-points",
+    }
+}
+
+fn branch_end_sentence(end: BranchEnd) -> &'static str {
+    match end {
+        BranchEnd::Reached => "reached the requested speed",
+        BranchEnd::TurnedBack => "stopped: the branch turned back below flutter",
+        BranchEnd::StepTooSmall => "stopped: the step fell below its minimum",
+        BranchEnd::MaxPoints => "stopped at the point limit",
+    }
+}
+
+/// A continued branch and the case it belongs to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BranchRecord {
+    /// The branch.
+    pub branch: Branch,
+    /// The case (for speeds in m/s).
+    pub case: Case,
+}
+
+impl BranchRecord {
+    /// Why the continuation stopped, as users see it.
+    pub fn end(&self) -> &'static str {
+        branch_end_name(self.branch.end)
+    }
+}
+
+impl Record for BranchRecord {
+    const COLUMNS: &'static [Column] = &[
+        col("speed_ratio", "", Float, "U/U_L"),
+        col("speed", "U*", Float, "free-stream speed U/(b ω_α)"),
+        col("velocity_m_s", "m/s", OptFloat, "the speed in m/s (null without a reference)"),
+        col("amplitude_deg", "deg", Float, "half the peak-to-peak of θ"),
+        col("mean_deg", "deg", Float, "mean of θ"),
+        col("plunge_amplitude", "b", Float, "half the peak-to-peak of ξ"),
+        col("frequency_ratio", "", Float, "ω/ω_α"),
+        col("stable", "", OptBool, "Floquet stability (null where not computed)"),
+        col("leading_exponent", "1/τ", OptFloat, "largest real part of the Floquet exponents besides the phase mode"),
+        col("label", "", OptText, "hopf, fold, period-doubling, neimark-sacker, branch-point"),
+        col("label_at", "", OptFloat, "for a labelled stability change, the interpolated U/U_L of the crossing"),
+        col("truncation", "", Float, "share of the top retained harmonic"),
+    ];
+    fn rows(&self) -> Vec<Vec<Value>> {
+        self.branch
+            .points
+            .iter()
+            .map(|p| {
+                vec![
+                    Value::float(p.speed_ratio),
+                    Value::float(p.speed),
+                    Value::opt(self.case.velocity_m_s(p.speed)),
+                    Value::float(p.amplitude_deg),
+                    Value::float(p.mean_deg),
+                    Value::float(p.plunge_amplitude),
+                    Value::float(p.frequency_ratio),
+                    Value::opt_bool(p.stable),
+                    Value::opt(p.leading_exponent),
+                    p.label.map_or(Value::Null, |l| Value::text(l.as_str())),
+                    Value::opt(p.label_at),
+                    Value::float(p.truncation),
+                ]
+            })
+            .collect()
+    }
+    fn notes(&self) -> Vec<String> {
+        let b = &self.branch;
+        vec![format!(
+            "{} onset at U*_L = {} (hopf coefficient {:.4}); continuation {}",
+            b.criticality.as_str(),
+            Shown(b.flutter.speed),
+            b.hopf_coefficient,
+            branch_end_sentence(b.end)
+        )]
+    }
+}
+
+/// The LCO branch from the flutter point up to `request.to`.
+pub fn branch(case: &Case, request: &BranchRequest, _control: &Control<'_>) -> Result<BranchRecord, Error> {
+    let options = request.options()?;
+    Ok(BranchRecord { branch: crate::continuation::branch(case, &options)?, case: *case })
+}
+
+/// Jumps and bistable ranges.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JumpsRequest {
+    /// Sweep up to this speed ratio U/U_L.
+    pub to: f64,
+    /// Speed-ratio step of the time-domain sweeps.
+    pub step: f64,
+    /// The harmonics of the branch.
+    pub harmonics: Harmonics,
+}
+
+impl Default for JumpsRequest {
+    fn default() -> Self {
+        let o = JumpOptions::default();
+        Self { to: o.branch.to, step: o.step, harmonics: Harmonics::default() }
+    }
+}
+
+/// One event: a jump, a bistable range or a bifurcation, from the branch or the time domain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JumpEvent {
+    /// `branch` or `time-domain`.
+    pub source: &'static str,
+    /// `jump-up`, `jump-down`, `bistable` or a bifurcation label.
+    pub event: &'static str,
+    /// U/U_L of the event (the start of a bistable range).
+    pub speed_ratio: f64,
+    /// The end of a bistable range.
+    pub speed_ratio_to: Option<f64>,
+}
+
+/// Jumps of a case, with the sweeps behind them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JumpsRecord {
+    /// Everything found.
+    pub jumps: Jumps,
+    /// The sweep's upper end.
+    pub to: f64,
+}
+
+impl JumpsRecord {
+    /// The events, one per row.
+    pub fn events(&self) -> Vec<JumpEvent> {
+        let j = &self.jumps;
+        let ev = |source, event, speed_ratio, speed_ratio_to| JumpEvent { source, event, speed_ratio, speed_ratio_to };
+        let mut out = Vec::new();
+        out.extend(j.branch.up.iter().map(|&u| ev("branch", "jump-up", u, None)));
+        out.extend(j.branch.down.iter().map(|&d| ev("branch", "jump-down", d, None)));
+        out.extend(j.branch.bistable.iter().map(|&(a, b)| ev("branch", "bistable", a, Some(b))));
+        out.extend(j.bifurcations.iter().map(|(l, at): &(Label, f64)| ev("branch", l.as_str(), *at, None)));
+        out.extend(j.up.iter().map(|&u| ev("time-domain", "jump-up", u, None)));
+        out.extend(j.down.iter().map(|&d| ev("time-domain", "jump-down", d, None)));
+        out
+    }
+}
+
+impl Record for JumpsRecord {
+    const COLUMNS: &'static [Column] = &[
+        col("source", "", Text, "branch or time-domain"),
+        col("event", "", Text, "jump-up, jump-down, bistable or a bifurcation label"),
+        col("speed_ratio", "", Float, "U/U_L of the event (the start of a bistable range)"),
+        col("speed_ratio_to", "", OptFloat, "the end of a bistable range"),
+    ];
+    fn rows(&self) -> Vec<Vec<Value>> {
+        self.events()
+            .into_iter()
+            .map(|e| {
+                vec![
+                    Value::Text(Cow::Borrowed(e.source)),
+                    Value::Text(Cow::Borrowed(e.event)),
+                    Value::float(e.speed_ratio),
+                    Value::opt(e.speed_ratio_to),
+                ]
+            })
+            .collect()
+    }
+    fn notes(&self) -> Vec<String> {
+        if self.events().is_empty() {
+            return vec![format!("no jumps and no bistable range up to U/U_L = {}", Shown(self.to))];
+        }
+        Vec::new()
+    }
+}
+
+/// Jump speeds and bistable ranges from the branch and from time-domain sweeps up and down.
+pub fn jumps(case: &Case, request: &JumpsRequest, _control: &Control<'_>) -> Result<JumpsRecord, Error> {
+    let branch = BranchRequest { to: request.to, harmonics: request.harmonics, stability: true }.options()?;
+    if !(request.step.is_finite() && request.step > 0.0 && request.step < request.to) {
+        return Err(Error::InvalidArgument {
+            name: "step",
+            value: request.step,
+            allowed: "must be > 0 and below --to",
+        });
+    }
+    let options = JumpOptions { branch, step: request.step, ..JumpOptions::default() };
+    Ok(JumpsRecord { jumps: crate::continuation::jumps(case, &options)?, to: request.to })
+}

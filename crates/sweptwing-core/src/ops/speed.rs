@@ -1,0 +1,41 @@
+//! A speed as users give it, resolved once: U* and U/U_L, each from the other.
+
+use crate::Error;
+use crate::flutter::{Flutter, FlutterKind, FlutterOptions, flutter_of};
+use crate::model::Aeroelastic;
+
+pub use crate::flutter::Speed;
+
+/// A resolved speed: free-stream U* = U/(b ω_α), the ratio U/U_L to the linear flutter (or
+/// divergence) speed of the case when it has one, and that boundary.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpeedPoint {
+    /// Free-stream U*.
+    pub speed: f64,
+    /// U*/U*_L (`None` when given as U* and the case has no crossing in the search range).
+    pub speed_ratio: Option<f64>,
+    /// The linear boundary the ratio refers to.
+    pub flutter: Option<Flutter>,
+}
+
+/// Resolves `speed` for `sys`: a ratio needs the flutter speed (an error when there is none);
+/// a free-stream speed gets its ratio when the case has a boundary.
+pub fn resolve_speed(sys: &Aeroelastic, speed: Speed) -> Result<SpeedPoint, Error> {
+    let (u, boundary) = speed.resolve(sys)?;
+    let flutter = match boundary {
+        Some(f) => Some(f),
+        None => flutter_of(sys, &FlutterOptions::default()).ok().filter(|f| f.kind != FlutterKind::Stable),
+    };
+    let speed_ratio = match speed {
+        Speed::Ratio(r) => Some(r),
+        Speed::Free(_) => flutter.map(|f| u / f.speed),
+    };
+    Ok(SpeedPoint { speed: u, speed_ratio, flutter })
+}
+
+impl Default for Speed {
+    /// The flutter speed itself.
+    fn default() -> Self {
+        Speed::Ratio(1.0)
+    }
+}
