@@ -341,6 +341,10 @@ pub fn simulate(
     let written = w.finish();
     let r = result?;
     written?;
+    if r.stop == SimulateStop::Stopped {
+        // The reader went away (a closed pipe): nothing more to say.
+        return Ok(());
+    }
     for n in r.notes() {
         eprintln!("{n}");
     }

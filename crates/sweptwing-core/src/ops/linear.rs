@@ -200,12 +200,6 @@ pub fn flutter_sweep(
     check("points", total as f64, MAX_SWEEP_POINTS as f64, "sweep fewer angles")?;
     let points: Vec<(f64, LiftSlope)> =
         request.sweep_deg.iter().flat_map(|&s| slopes.iter().map(move |&l| (s, l))).collect();
-    for &(s, l) in &points {
-        let mut c = *case;
-        c.wing.sweep_deg = s;
-        c.aero.lift_slope = l;
-        c.validate()?;
-    }
     let rows: Vec<Option<FlutterSweepRow>> = points
         .par_iter()
         .map(|&(sweep_deg, lift_slope)| {
