@@ -181,5 +181,5 @@ def test_functions_take_presets_files_and_overrides(tmp_path: pathlib.Path, eken
         sw.flutter(eken, sweep_deg=90.0)
     with pytest.raises(ValueError, match="lift_slope"):
         sw.flutter(eken, lift_slope="flat")
-    with pytest.raises(TypeError, match="sweep_deg"):
+    with pytest.raises(ValueError, match="sweep_deg: expected a number, got str 'thirty'"):
         sw.flutter(eken, sweep_deg="thirty")  # type: ignore[arg-type]

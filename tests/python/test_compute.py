@@ -113,7 +113,7 @@ def test_flutter_sweep_takes_any_1d_numbers(eken):
 def test_flutter_sweep_errors(eken):
     with pytest.raises(ValueError, match=r"sweep_deg: expected a 1-D array, got shape \(2, 2\)"):
         sw.flutter_sweep(eken, np.zeros((2, 2)))
-    with pytest.raises(ValueError, match="sweep_deg: expected an array of numbers, got a str"):
+    with pytest.raises(ValueError, match="sweep_deg: expected a 1-D array of numbers, got str '0:60:1'"):
         sw.flutter_sweep(eken, "0:60:1")
     with pytest.raises(ValueError, match="sweep_deg"):
         sw.flutter_sweep(eken, ["a", "b"])
@@ -219,7 +219,7 @@ def test_simulate_errors(lee):
         sw.simulate(lee, 1.5, tau_end=float("nan"))
     with pytest.raises(ValueError, match="every"):
         sw.simulate(lee, 1.5, every=0)
-    with pytest.raises(TypeError, match="dt"):
+    with pytest.raises(ValueError, match="dt: expected a number, got str 'small'"):
         sw.simulate(lee, 1.5, dt="small")  # type: ignore[arg-type]
     with pytest.raises(RuntimeError, match="no linear flutter"):
         sw.simulate(sw.Case.preset("lee-1997"), 1.5, tau_end=10.0, sweep_deg=0.0, lift_slope=0.01)
@@ -273,7 +273,7 @@ def test_harmonic_balance_errors(lee):
         sw.harmonic_balance(lee, 1.5, harmonics=0)
     with pytest.raises(ValueError, match="harmonics"):
         sw.harmonic_balance(lee, 1.5, harmonics=40)
-    with pytest.raises(OverflowError):
+    with pytest.raises(ValueError, match="harmonics = -1"):
         sw.harmonic_balance(lee, 1.5, harmonics=-1)
     with pytest.raises(ValueError, match="speed_ratio"):
         sw.harmonic_balance(lee)

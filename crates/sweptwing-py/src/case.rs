@@ -1,9 +1,10 @@
 //! `Case`: the wing plus everything a computation needs, as an immutable Python value.
 
+use crate::convert::{lift_slope_of, real, type_name};
 use crate::core_err;
-use pyo3::exceptions::{PyFileNotFoundError, PyValueError};
+use pyo3::exceptions::{PyFileNotFoundError, PyIsADirectoryError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyString, PyTuple};
+use pyo3::types::{PyDict, PyString, PyTuple};
 use std::hash::{Hash, Hasher};
 use sweptwing_core::case::{Case, LiftSlope, ModeShapes, PRESETS};
 
@@ -106,33 +107,6 @@ fn value_py<'py>(py: Python<'py>, v: Value) -> PyResult<Bound<'py, PyAny>> {
     }
 }
 
-fn type_name(v: &Bound<'_, PyAny>) -> String {
-    v.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "object".into())
-}
-
-/// A number (not a bool, not a string) for field `name`.
-pub fn number(name: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
-    let bad = || -> PyErr {
-        let shown = v.repr().map(|r| r.to_string()).unwrap_or_default();
-        PyValueError::new_err(format!("{name}: expected a number, got {} {shown}", type_name(v)))
-    };
-    if v.is_instance_of::<PyBool>() || v.is_instance_of::<PyString>() {
-        return Err(bad());
-    }
-    v.extract::<f64>().map_err(|_| bad())
-}
-
-/// `"2pi"`, `"3d"` or a number per radian (checked > 0 by validation).
-pub fn lift_slope_of(v: &Bound<'_, PyAny>) -> PyResult<LiftSlope> {
-    if let Ok(s) = v.cast::<PyString>() {
-        let s = s.to_cow()?;
-        return s.parse::<LiftSlope>().map_err(|_| {
-            PyValueError::new_err(format!("lift_slope = '{s}': must be '2pi', '3d' or a number > 0 (per radian)"))
-        });
-    }
-    number("lift_slope", v).map(LiftSlope::Value)
-}
-
 /// Sets one field by keyword or TOML key (not validated here).
 pub fn set_field(case: &mut Case, key: &str, v: &Bound<'_, PyAny>) -> PyResult<()> {
     let Some(keyword) = field_keyword(key) else {
@@ -156,10 +130,10 @@ pub fn set_field(case: &mut Case, key: &str, v: &Bound<'_, PyAny>) -> PyResult<(
         "lift_slope" => case.aero.lift_slope = lift_slope_of(v)?,
         "b_omega_alpha" => {
             let none = v.is_none() || v.cast::<PyString>().is_ok_and(|s| s.to_cow().is_ok_and(|c| c == "none"));
-            case.reference.b_omega_alpha = if none { None } else { Some(number("b_omega_alpha", v)?) };
+            case.reference.b_omega_alpha = if none { None } else { Some(real("b_omega_alpha", v)?) };
         }
         numeric => {
-            let x = number(numeric, v)?;
+            let x = real(numeric, v)?;
             case.set(numeric, x).map_err(core_err)?;
         }
     }
@@ -295,9 +269,15 @@ impl PyCase {
         h.finish()
     }
 
-    /// Pickling: the constructor's keywords.
-    fn __getnewargs_ex__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-        Ok((PyTuple::empty(py), self.to_dict(py)?))
+    /// Pickling, at every protocol: ``copyreg.__newobj_ex__(Case, (), self.to_dict())``, that is
+    /// ``Case(**self.to_dict())``. (``__getnewargs_ex__`` alone served protocols 2 to 5 only:
+    /// for 0 and 1 ``copyreg._reduce_ex`` finds no Python base class to rebuild a native class
+    /// without ``__dict__`` from, and refuses.)
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        let newobj_ex = py.import("copyreg")?.getattr("__newobj_ex__")?;
+        let args = (slf.get_type(), PyTuple::empty(py), slf.get().to_dict(py)?);
+        Ok((newobj_ex, args.into_pyobject(py)?))
     }
 
     /// Mass ratio μ = m/(π ρ b²).
@@ -433,6 +413,9 @@ impl PyCase {
 
 /// Reads a case file; a missing file is `FileNotFoundError`, bad contents `ValueError`.
 fn load_file(path: &std::path::Path) -> PyResult<Case> {
+    if path.is_dir() {
+        return Err(PyIsADirectoryError::new_err(format!("{}: a directory, not a case file", path.display())));
+    }
     if !path.is_file() {
         return Err(PyFileNotFoundError::new_err(format!("{}: no such case file", path.display())));
     }
@@ -458,6 +441,12 @@ pub fn case_arg(
         match Case::preset(&s) {
             Some(c) => c,
             None if std::path::Path::new(s.as_ref()).is_file() => load_file(std::path::Path::new(s.as_ref()))?,
+            None if std::path::Path::new(s.as_ref()).is_dir() => {
+                return Err(PyValueError::new_err(format!(
+                    "case = '{s}': a directory, neither a preset ({}) nor a TOML file",
+                    PRESETS.join(", ")
+                )));
+            }
             None => {
                 return Err(PyValueError::new_err(format!(
                     "case = '{s}': neither a preset ({}) nor a TOML file",

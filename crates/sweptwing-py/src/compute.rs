@@ -1,11 +1,12 @@
 //! The computations, composed as the CLI composes them (`crates/sweptwing-cli/src/commands.rs`).
 
-use crate::case::{case_arg, field_keyword, lift_slope_of};
+use crate::case::{case_arg, field_keyword};
+use crate::convert::{arg, check_rows, float_array, lift_slope_of, py_shape};
 use crate::results::{Bifurcation, Branch, Flutter, FlutterSweep, HarmonicBalance, Jumps, Lco, Simulation, Vg};
 use crate::{PyCase, core_err, interruptible};
 use num_complex::Complex64;
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
@@ -21,43 +22,6 @@ use sweptwing_core::{Error, FlutterKind};
 
 // ---------------------------------------------------------------------------------------------
 // Conversions
-
-/// A 1-D float array argument: numpy float64 arrays are read directly (strided views copied);
-/// anything else numpy can turn into floats (lists, int arrays, a scalar) is converted. Wrong
-/// types and shapes raise `ValueError` naming the argument.
-pub fn float_array(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
-    if let Ok(a) = obj.extract::<PyReadonlyArray1<'_, f64>>() {
-        return Ok(match a.as_slice() {
-            Ok(s) => s.to_vec(),
-            Err(_) => a.as_array().iter().copied().collect(),
-        });
-    }
-    if obj.is_instance_of::<PyString>() {
-        return Err(PyValueError::new_err(format!("{name}: expected an array of numbers, got a str")));
-    }
-    let py = obj.py();
-    let np = py.import("numpy")?;
-    let kwargs = PyDict::new(py);
-    kwargs.set_item("dtype", "float64")?;
-    let arr = np
-        .call_method("asarray", (obj,), Some(&kwargs))
-        .map_err(|e| PyValueError::new_err(format!("{name}: expected a 1-D array of numbers ({})", e.value(py))))?;
-    let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
-    if shape.len() > 1 {
-        return Err(PyValueError::new_err(format!("{name}: expected a 1-D array, got shape {}", py_shape(&shape))));
-    }
-    let arr = np.call_method1("atleast_1d", (arr,))?;
-    let a: PyReadonlyArray1<'_, f64> = arr.extract()?;
-    Ok(a.as_array().iter().copied().collect())
-}
-
-/// A shape as Python prints it: `(5,)`, `(2, 3)`.
-fn py_shape(shape: &[usize]) -> String {
-    match shape {
-        [n] => format!("({n},)"),
-        _ => format!("({})", shape.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", ")),
-    }
-}
 
 fn arr1(py: Python<'_>, v: Vec<f64>) -> Py<PyAny> {
     PyArray1::from_vec(py, v).into_any().unbind()
@@ -118,9 +82,9 @@ fn flutter_result(py: Python<'_>, case: &Case, f: &sweptwing_core::Flutter) -> F
 fn flutter(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
-    sweep_deg: Option<f64>,
+    #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
-    max_speed: f64,
+    #[pyo3(from_py_with = arg::max_speed)] max_speed: f64,
 ) -> PyResult<Flutter> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
     let options = FlutterOptions { max_speed, ..FlutterOptions::default() };
@@ -132,7 +96,12 @@ fn flutter(
 /// timed inside Rust, in seconds: for measuring the Python call overhead of ``flutter``.
 #[pyfunction]
 #[pyo3(signature = (case, repeat = 1, *, max_speed = 100.0))]
-fn _flutter_timed(py: Python<'_>, case: &Bound<'_, PyAny>, repeat: usize, max_speed: f64) -> PyResult<f64> {
+fn _flutter_timed(
+    py: Python<'_>,
+    case: &Bound<'_, PyAny>,
+    #[pyo3(from_py_with = arg::repeat)] repeat: usize,
+    #[pyo3(from_py_with = arg::max_speed)] max_speed: f64,
+) -> PyResult<f64> {
     let c = case_arg(case, None, None)?;
     let options = FlutterOptions { max_speed, ..FlutterOptions::default() };
     py.detach(|| {
@@ -176,8 +145,8 @@ fn flutter_sweep(
     case: &Bound<'_, PyAny>,
     sweep_deg: &Bound<'_, PyAny>,
     lift_slope: Option<&Bound<'_, PyAny>>,
-    max_speed: f64,
-    threads: Option<usize>,
+    #[pyo3(from_py_with = arg::max_speed)] max_speed: f64,
+    #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
 ) -> PyResult<FlutterSweep> {
     let c = case_arg(case, None, None)?;
     let angles = float_array("sweep_deg", sweep_deg)?;
@@ -223,7 +192,7 @@ fn vg(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
     speeds: &Bound<'_, PyAny>,
-    sweep_deg: Option<f64>,
+    #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Vg> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
@@ -286,25 +255,29 @@ impl Sink for FlatSink<'_> {
 ///
 /// The speed is ``speed_ratio`` = U/U_L (to the case's linear flutter speed) or ``speed`` = U*.
 /// ``tau_end`` and ``dt`` are in reduced time τ = U_n t/b; every ``every``-th step is kept.
-/// With ``decay_stop`` the run ends once the motion has come to rest. Returns numpy arrays
-/// ``tau`` (n,) and ``states`` (n, 8). Releases the GIL; Ctrl-C stops it.
+/// With ``decay_stop`` the run ends once the motion has come to rest. Every kept row stays in
+/// memory: a run that would keep more than ``max_rows`` rows (τ_end/dτ/every) is refused before
+/// it starts. Returns numpy arrays ``tau`` (n,) and ``states`` (n, 8). Releases the GIL; Ctrl-C
+/// stops it.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, *, speed = None, tau_end = 1000.0, dt = 0.05, every = 1,
-                    decay_stop = true, sweep_deg = None, lift_slope = None))]
+                    decay_stop = true, sweep_deg = None, lift_slope = None, max_rows = 10_000_000))]
 #[allow(clippy::too_many_arguments)]
 fn simulate(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
-    speed_ratio: Option<f64>,
-    speed: Option<f64>,
-    tau_end: f64,
-    dt: f64,
-    every: u64,
-    decay_stop: bool,
-    sweep_deg: Option<f64>,
+    #[pyo3(from_py_with = arg::speed_ratio)] speed_ratio: Option<f64>,
+    #[pyo3(from_py_with = arg::speed)] speed: Option<f64>,
+    #[pyo3(from_py_with = arg::tau_end)] tau_end: f64,
+    #[pyo3(from_py_with = arg::dt)] dt: f64,
+    #[pyo3(from_py_with = arg::every)] every: u64,
+    #[pyo3(from_py_with = arg::decay_stop)] decay_stop: bool,
+    #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
+    #[pyo3(from_py_with = arg::max_rows)] max_rows: usize,
 ) -> PyResult<Simulation> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
+    check_rows(tau_end, dt, every, max_rows)?;
     let sp = speed_of(speed_ratio, speed)?;
     if every == 0 {
         return Err(PyValueError::new_err("every = 0: must be >= 1"));
@@ -352,11 +325,11 @@ fn simulate(
 fn lco(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
-    speed_ratio: Option<f64>,
-    speed: Option<f64>,
-    dt: f64,
-    tau_end: f64,
-    sweep_deg: Option<f64>,
+    #[pyo3(from_py_with = arg::speed_ratio)] speed_ratio: Option<f64>,
+    #[pyo3(from_py_with = arg::speed)] speed: Option<f64>,
+    #[pyo3(from_py_with = arg::dt)] dt: f64,
+    #[pyo3(from_py_with = arg::tau_end)] tau_end: f64,
+    #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Lco> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
@@ -400,11 +373,11 @@ fn lco(
 fn harmonic_balance(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
-    speed_ratio: Option<f64>,
-    harmonics: usize,
-    all_harmonics: bool,
-    speed: Option<f64>,
-    sweep_deg: Option<f64>,
+    #[pyo3(from_py_with = arg::speed_ratio)] speed_ratio: Option<f64>,
+    #[pyo3(from_py_with = arg::harmonics)] harmonics: usize,
+    #[pyo3(from_py_with = arg::all_harmonics)] all_harmonics: bool,
+    #[pyo3(from_py_with = arg::speed)] speed: Option<f64>,
+    #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<HarmonicBalance> {
     use sweptwing_core::harmonic_balance::HbOptions;
@@ -521,11 +494,11 @@ pub(crate) fn hb_orbit<'py>(
 fn branch(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
-    to: f64,
-    harmonics: usize,
-    all_harmonics: bool,
-    stability: bool,
-    sweep_deg: Option<f64>,
+    #[pyo3(from_py_with = arg::to)] to: f64,
+    #[pyo3(from_py_with = arg::harmonics)] harmonics: usize,
+    #[pyo3(from_py_with = arg::all_harmonics)] all_harmonics: bool,
+    #[pyo3(from_py_with = arg::stability)] stability: bool,
+    #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Branch> {
     use sweptwing_core::continuation::{BranchEnd, BranchOptions};
@@ -581,11 +554,11 @@ fn sweep_dict(py: Python<'_>, pts: &[sweptwing_core::sweep::SweepPoint]) -> PyRe
 fn jumps(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
-    to: f64,
-    harmonics: usize,
-    all_harmonics: bool,
-    step: f64,
-    sweep_deg: Option<f64>,
+    #[pyo3(from_py_with = arg::to)] to: f64,
+    #[pyo3(from_py_with = arg::harmonics)] harmonics: usize,
+    #[pyo3(from_py_with = arg::all_harmonics)] all_harmonics: bool,
+    #[pyo3(from_py_with = arg::step)] step: f64,
+    #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Jumps> {
     use sweptwing_core::continuation::{BranchOptions, JumpOptions};
@@ -657,11 +630,11 @@ fn bifurcation(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
     speed_ratios: &Bound<'_, PyAny>,
-    direction: &str,
-    tau_end: f64,
-    threads: Option<usize>,
-    batched: bool,
-    sweep_deg: Option<f64>,
+    #[pyo3(from_py_with = arg::direction)] direction: &str,
+    #[pyo3(from_py_with = arg::tau_end)] tau_end: f64,
+    #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
+    #[pyo3(from_py_with = arg::batched)] batched: bool,
+    #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Bifurcation> {
     use sweptwing_core::sweep::{BifurcationOptions, Control, Direction};
@@ -689,7 +662,14 @@ fn bifurcation(
     }
     let pts = interruptible(py, threads, move |stop| {
         if batched {
-            return sweptwing_core::sweep::bifurcation_batched(&c, &ratios, tau_end, 0.5 * tau_end, 1e-4, &sweptwing_core::Control::stop_on(stop));
+            return sweptwing_core::sweep::bifurcation_batched(
+                &c,
+                &ratios,
+                tau_end,
+                0.5 * tau_end,
+                1e-4,
+                &sweptwing_core::Control::stop_on(stop),
+            );
         }
         let control = Control { progress: None, stop: Some(stop) };
         sweptwing_core::sweep::bifurcation(&c, &ratios, dir, &options, &control)
@@ -722,9 +702,9 @@ fn grid_sweep<'py>(
     py: Python<'py>,
     case: &Bound<'py, PyAny>,
     axes: &Bound<'py, PyAny>,
-    what: &str,
-    threads: Option<usize>,
-    speed_ratio: Option<f64>,
+    #[pyo3(from_py_with = arg::what)] what: &str,
+    #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
+    #[pyo3(from_py_with = arg::speed_ratio)] speed_ratio: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     use sweptwing_core::sweep::{Control, Quantity};
     let c = case_arg(case, None, None)?;

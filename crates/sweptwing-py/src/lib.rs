@@ -7,8 +7,10 @@
 //! Conventions:
 //! - a case argument is a `Case`, a preset name or a TOML file path, with the common overrides
 //!   `sweep_deg=` and `lift_slope=`;
-//! - bad input raises `ValueError` naming the field or argument; a computation that cannot finish
-//!   (non-convergence, no flutter point where one is needed) raises `RuntimeError`;
+//! - bad input raises `ValueError` naming the field or argument (every argument's rule is in
+//!   `convert`: ints only for counts, real numbers not bools or strings, real 1-D arrays, thread
+//!   counts up to the cores available, caps on what would not fit in memory); a computation that
+//!   cannot finish (non-convergence, no flutter point where one is needed) raises `RuntimeError`;
 //! - long computations run on a worker thread with the GIL released while the calling thread
 //!   polls for Ctrl-C (`KeyboardInterrupt`) every 20 ms; sweeps stop between points;
 //! - arrays in are any 1-D sequence of numbers (strided views are copied), arrays out are numpy
@@ -17,6 +19,7 @@
 
 mod case;
 mod compute;
+mod convert;
 mod results;
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -27,17 +30,10 @@ use std::time::Duration;
 
 pub use case::PyCase;
 
-/// The core's errors as Python exceptions: input errors are `ValueError`, the rest
-/// `RuntimeError`.
+/// The core's errors as Python exceptions: input errors (`Error::is_input`: bad fields and
+/// arguments, unusable steps, caps) are `ValueError`, the rest `RuntimeError`.
 pub(crate) fn core_err(e: sweptwing_core::Error) -> PyErr {
-    use sweptwing_core::Error as E;
-    match e {
-        E::InvalidField { .. }
-        | E::InvalidArgument { .. }
-        | E::MassMatrixNotPositiveDefinite { .. }
-        | E::UnknownField { .. } => PyValueError::new_err(e.to_string()),
-        _ => PyRuntimeError::new_err(e.to_string()),
-    }
+    if e.is_input() { PyValueError::new_err(e.to_string()) } else { PyRuntimeError::new_err(e.to_string()) }
 }
 
 /// A local rayon pool of `n` threads (pitfall 11: a Dask worker must not start a pool as wide as

@@ -389,7 +389,11 @@ result_class! {
         /// ``(tau, states)`` with ``tau`` of shape (points,) from 0 to 2π/ω and ``states`` of shape
         /// (points, 8), the lag states from w = x/(ikω + ε).
         #[pyo3(signature = (points = 256))]
-        fn orbit<'py>(&self, py: Python<'py>, points: usize) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        fn orbit<'py>(
+            &self,
+            py: Python<'py>,
+            #[pyo3(from_py_with = crate::convert::arg::points)] points: usize,
+        ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
             crate::compute::hb_orbit(py, self, points)
         }
     }
