@@ -196,7 +196,8 @@ def test_simulate_every_speed_and_decay(lee):
     assert b.states.shape == (201, 8)
     np.testing.assert_array_equal(b.states, a.states[::10])
     u = sw.simulate(lee, speed=a.speed, tau_end=100.0)
-    assert u.speed_ratio is None
+    # Given as U*, the run still reports U/U_L, as the CLI does.
+    assert u.speed_ratio == a.speed / sw.flutter(lee).speed
     np.testing.assert_array_equal(u.states, a.states)
     rest = sw.simulate(lee, 0.5, tau_end=20000.0, every=100)
     assert rest.reason == "decayed" and rest.tau_end < 20000.0

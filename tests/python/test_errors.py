@@ -147,10 +147,10 @@ def test_arrays_are_real_and_one_dimensional(call, message):
 
 def test_simulate_refuses_more_rows_than_max_rows(lee):
     # τ to 2e6 at dτ = 0.05 keeps 4e7 rows (2.6 GB of states): refused up front, not run.
-    with pytest.raises(ValueError, match=r"tau_end = 2000000 .*every = 1 keeps 40000001 rows.*max_rows = 10000000"):
+    with pytest.raises(ValueError, match=r"rows = 40000001: above the cap of 10000000 .*max_rows="):
         sw.simulate(lee, 1.5, tau_end=2e6)
     assert sw.simulate(lee, 1.5, tau_end=100.0, max_rows=2001).states.shape == (2001, 8)
-    with pytest.raises(ValueError, match=r"keeps 2001 rows: above the cap of max_rows = 2000"):
+    with pytest.raises(ValueError, match=r"rows = 2001: above the cap of 2000 "):
         sw.simulate(lee, 1.5, tau_end=100.0, max_rows=2000)
     assert sw.simulate(lee, 1.5, tau_end=100.0, every=10, max_rows=201).states.shape == (201, 8)
     with pytest.raises(ValueError, match="max_rows = 0: must be >= 1"):

@@ -434,7 +434,7 @@ pub fn case_arg(
     sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Case> {
-    let mut case = if let Ok(c) = obj.cast::<PyCase>() {
+    let case = if let Ok(c) = obj.cast::<PyCase>() {
         c.get().inner
     } else if let Ok(s) = obj.cast::<PyString>() {
         let s = s.to_cow()?;
@@ -462,18 +462,9 @@ pub fn case_arg(
             type_name(obj)
         )));
     };
-    if sweep_deg.is_none() && lift_slope.is_none() {
-        // A Case is valid by construction; presets and files were validated when loaded.
-        return Ok(case);
-    }
-    if let Some(s) = sweep_deg {
-        case.wing.sweep_deg = s;
-    }
-    if let Some(l) = lift_slope {
-        case.aero.lift_slope = lift_slope_of(l)?;
-    }
-    case.validate().map_err(core_err)?;
-    Ok(case)
+    let overrides =
+        sweptwing_core::ops::Overrides { sweep_deg, lift_slope: lift_slope.map(lift_slope_of).transpose()? };
+    sweptwing_core::ops::prepare(case, &overrides).map_err(core_err)
 }
 
 #[cfg(test)]

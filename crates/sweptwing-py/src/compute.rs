@@ -1,8 +1,12 @@
-//! The computations, composed as the CLI composes them (`crates/sweptwing-cli/src/commands.rs`).
+//! The computations: each function converts its arguments into an operation's request, runs
+//! the operation of `sweptwing_core::ops` with the GIL released, and builds the result object
+//! from the operation's record (its columns as stated in the record's schema).
 
 use crate::case::{case_arg, field_keyword};
-use crate::convert::{arg, check_rows, float_array, lift_slope_of, py_shape};
-use crate::results::{Bifurcation, Branch, Flutter, FlutterSweep, HarmonicBalance, Jumps, Lco, Simulation, Vg};
+use crate::convert::{arg, float_array, lift_slope_of, py_shape};
+use crate::results::{
+    Bifurcation, Branch, Flutter, FlutterSweep, HarmonicBalance, Jumps, Lco, Simulation, Vg, table_dict,
+};
 use crate::{PyCase, core_err, interruptible};
 use num_complex::Complex64;
 use numpy::ndarray::Array2;
@@ -10,15 +14,8 @@ use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
-use rayon::prelude::*;
-use std::ops::ControlFlow;
-use std::sync::atomic::{AtomicBool, Ordering};
 use sweptwing_core::case::{Case, LiftSlope};
-use sweptwing_core::flutter::{FlutterOptions, Speed};
-use sweptwing_core::integrate::{DecayStop, Rk4, RunOptions, Sink, StopReason, initial_state, run};
-use sweptwing_core::lco::{LcoOptions, measure};
-use sweptwing_core::model::{Aeroelastic, State};
-use sweptwing_core::{Error, FlutterKind};
+use sweptwing_core::ops::{self, Control, Record, Speed};
 
 // ---------------------------------------------------------------------------------------------
 // Conversions
@@ -34,10 +31,6 @@ fn arr2<T: numpy::Element>(py: Python<'_>, flat: Vec<T>, cols: usize) -> PyResul
     Ok(a.into_pyarray(py).into_any().unbind())
 }
 
-fn nan(v: Option<f64>) -> f64 {
-    v.unwrap_or(f64::NAN)
-}
-
 fn speed_of(speed_ratio: Option<f64>, speed: Option<f64>) -> PyResult<Speed> {
     match (speed_ratio, speed) {
         (Some(r), None) => Ok(Speed::Ratio(r)),
@@ -47,28 +40,49 @@ fn speed_of(speed_ratio: Option<f64>, speed: Option<f64>) -> PyResult<Speed> {
     }
 }
 
-fn layout_of(harmonics: usize, all: bool) -> PyResult<sweptwing_core::harmonic_balance::Layout> {
-    use sweptwing_core::harmonic_balance::{HarmonicSet, Layout};
-    let set = if all { HarmonicSet::All } else { HarmonicSet::Odd };
-    Layout::new(set, harmonics).map_err(core_err)
+/// Runs an operation on a worker thread with the GIL released, Ctrl-C reaching it through its
+/// control (see [`interruptible`]).
+fn run_op<T: Send + 'static>(
+    py: Python<'_>,
+    threads: Option<usize>,
+    op: impl FnOnce(&Control<'_>) -> sweptwing_core::Result<T> + Send + 'static,
+) -> PyResult<T> {
+    interruptible(py, threads, move |stop| op(&Control::stop_on(stop)))?.map_err(core_err)
+}
+
+/// Warnings of a record as Python warnings (`UserWarning`).
+fn warn(py: Python<'_>, record: &impl Record) -> PyResult<()> {
+    for w in record.warnings() {
+        PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyUserWarning>(), &std::ffi::CString::new(w)?, 1)?;
+    }
+    Ok(())
+}
+
+/// The result object of a record: its columns from the schema, plus `extras`.
+fn result<'py, T>(
+    py: Python<'py>,
+    record: &impl Record,
+    extras: &[(&str, Bound<'py, PyAny>)],
+    build: impl FnOnce(&Bound<'py, PyDict>) -> PyResult<T>,
+) -> PyResult<T> {
+    warn(py, record)?;
+    let d = table_dict(py, &record.table())?;
+    for (k, v) in extras {
+        d.set_item(*k, v)?;
+    }
+    build(&d)
+}
+
+fn flutter_of(py: Python<'_>, r: &ops::FlutterRecord) -> PyResult<Flutter> {
+    let extras = [
+        ("eigenvalue", r.flutter.eigenvalue.into_pyobject(py)?.into_any()),
+        ("eigenvector", PyArray1::from_slice(py, &r.flutter.eigenvector).into_any()),
+    ];
+    result(py, r, &extras, Flutter::from_dict)
 }
 
 // ---------------------------------------------------------------------------------------------
 // Flutter
-
-fn flutter_result(py: Python<'_>, case: &Case, f: &sweptwing_core::Flutter) -> Flutter {
-    Flutter {
-        kind: f.kind.as_str().to_string(),
-        speed: f.speed,
-        speed_normal: f.speed_normal,
-        frequency_ratio: f.frequency_ratio,
-        velocity_m_s: f.velocity_m_s,
-        sweep_deg: case.wing.sweep_deg,
-        lift_slope: case.lift_slope_value(),
-        eigenvalue: f.eigenvalue,
-        eigenvector: PyArray1::from_slice(py, &f.eigenvector).into_any().unbind(),
-    }
-}
 
 /// The linear flutter (or divergence) point of a case: the lowest free-stream speed U* at which
 /// an eigenvalue of J(U_n*) crosses into the right half plane (``sweptwing flutter``).
@@ -87,9 +101,8 @@ fn flutter(
     #[pyo3(from_py_with = arg::max_speed)] max_speed: f64,
 ) -> PyResult<Flutter> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let options = FlutterOptions { max_speed, ..FlutterOptions::default() };
-    let f = py.detach(|| sweptwing_core::flutter::flutter(&c, &options)).map_err(core_err)?;
-    Ok(flutter_result(py, &c, &f))
+    let r = py.detach(|| ops::flutter(&c, &ops::FlutterRequest { max_speed }, &Control::NONE)).map_err(core_err)?;
+    flutter_of(py, &r)
 }
 
 /// The fastest of ``repeat`` flutter solves of ``case`` (with ``max_speed`` as in ``flutter``)
@@ -103,13 +116,12 @@ fn _flutter_timed(
     #[pyo3(from_py_with = arg::max_speed)] max_speed: f64,
 ) -> PyResult<f64> {
     let c = case_arg(case, None, None)?;
-    let options = FlutterOptions { max_speed, ..FlutterOptions::default() };
+    let request = ops::FlutterRequest { max_speed };
     py.detach(|| {
         let mut best = f64::INFINITY;
         for _ in 0..repeat.max(1) {
             let t = std::time::Instant::now();
-            let f = sweptwing_core::flutter::flutter(&c, &options)?;
-            std::hint::black_box(f);
+            std::hint::black_box(ops::flutter(&c, &request, &Control::NONE)?);
             best = best.min(t.elapsed().as_secs_f64());
         }
         Ok(best)
@@ -117,11 +129,8 @@ fn _flutter_timed(
     .map_err(core_err)
 }
 
-/// One row of a flutter sweep: sweep angle, lift-slope model, its value, the flutter point.
-type SweepRow = (f64, LiftSlope, f64, sweptwing_core::Flutter);
-
 fn slopes_of(lift_slope: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<LiftSlope>> {
-    let Some(l) = lift_slope else { return Ok(vec![LiftSlope::TwoPi, LiftSlope::ThreeD]) };
+    let Some(l) = lift_slope else { return Ok(Vec::new()) };
     if l.is_instance_of::<PyString>() || l.extract::<f64>().is_ok() {
         return Ok(vec![lift_slope_of(l)?]);
     }
@@ -135,9 +144,10 @@ fn slopes_of(lift_slope: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<LiftSlope>> 
 /// angle in ``sweep_deg`` (Λ, degrees; any 1-D array) and lift-slope model, in parallel.
 ///
 /// ``lift_slope`` is one model (``"2pi"``, ``"3d"`` or C_Lα per radian), a sequence of them, or
-/// None for both ``"2pi"`` and ``"3d"`` as the CLI does. ``threads`` runs the sweep on a local
-/// pool of that many threads (None: all cores). Releases the GIL; Ctrl-C stops it between
-/// points.
+/// None for both ``"2pi"`` and ``"3d"`` as the CLI does. Angles where the search finds no
+/// crossing (the wing is unstable from the lowest speed on) have kind ``"not-found"`` and NaN
+/// speeds, with a warning. ``threads`` runs the sweep on a local pool of that many threads
+/// (None: all cores). Releases the GIL; Ctrl-C stops it between points.
 #[pyfunction]
 #[pyo3(signature = (case, sweep_deg, lift_slope = None, *, max_speed = 100.0, threads = None))]
 fn flutter_sweep(
@@ -149,38 +159,13 @@ fn flutter_sweep(
     #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
 ) -> PyResult<FlutterSweep> {
     let c = case_arg(case, None, None)?;
-    let angles = float_array("sweep_deg", sweep_deg)?;
-    let slopes = slopes_of(lift_slope)?;
-    let options = FlutterOptions { max_speed, ..FlutterOptions::default() };
-    let points: Vec<(f64, LiftSlope)> = angles.iter().flat_map(|&s| slopes.iter().map(move |&l| (s, l))).collect();
-    let rows = interruptible(py, threads, move |stop| {
-        points
-            .par_iter()
-            .map(|&(s, l)| {
-                if stop.load(Ordering::Relaxed) {
-                    return Ok(None);
-                }
-                let mut cc = c;
-                cc.wing.sweep_deg = s;
-                cc.aero.lift_slope = l;
-                let f = sweptwing_core::flutter::flutter(&cc, &options)?;
-                Ok(Some((s, l, cc.lift_slope_value(), f)))
-            })
-            .collect::<Result<Vec<_>, Error>>()
-    })?
-    .map_err(core_err)?;
-    let rows: Vec<_> = rows.into_iter().flatten().collect();
-    let col = |f: &dyn Fn(&SweepRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
-    Ok(FlutterSweep {
-        sweep_deg: arr1(py, col(&|r| r.0)),
-        lift_slope: rows.iter().map(|r| r.1.to_string()).collect(),
-        lift_slope_value: arr1(py, col(&|r| r.2)),
-        kind: rows.iter().map(|r| r.3.kind.as_str().to_string()).collect(),
-        speed: arr1(py, col(&|r| r.3.speed)),
-        speed_normal: arr1(py, col(&|r| r.3.speed_normal)),
-        frequency_ratio: arr1(py, col(&|r| r.3.frequency_ratio)),
-        velocity_m_s: arr1(py, col(&|r| nan(r.3.velocity_m_s))),
-    })
+    let request = ops::FlutterSweepRequest {
+        sweep_deg: float_array("sweep_deg", sweep_deg)?,
+        lift_slopes: slopes_of(lift_slope)?,
+        flutter: ops::FlutterRequest { max_speed },
+    };
+    let r = run_op(py, threads, move |control| ops::flutter_sweep(&c, &request, control))?;
+    result(py, &r, &[], FlutterSweep::from_dict)
 }
 
 /// Damping and frequency of every root of J against free-stream speed (``sweptwing vg``; V-g
@@ -196,30 +181,22 @@ fn vg(
     lift_slope: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Vg> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let speeds = float_array("speeds", speeds)?;
-    let pts = interruptible(py, None, move |_| sweptwing_core::flutter::vg(&c, &speeds))?.map_err(core_err)?;
-    let n = pts.len();
-    let mut cols: [Vec<f64>; 5] = std::array::from_fn(|_| Vec::with_capacity(8 * n));
-    let mut eig: Vec<Complex64> = Vec::with_capacity(8 * n);
-    for p in &pts {
-        for r in &p.roots {
-            cols[0].push(r.eigenvalue.re);
-            cols[1].push(r.eigenvalue.im);
-            cols[2].push(r.growth_rate);
-            cols[3].push(r.damping_ratio);
-            cols[4].push(r.frequency_ratio);
-            eig.push(r.eigenvalue);
-        }
-    }
-    let [real, imag, growth, damping, freq] = cols;
+    let request = ops::VgRequest { speeds: float_array("speeds", speeds)? };
+    let r = run_op(py, None, move |control| ops::vg(&c, &request, control))?;
+    // One row of the record per (speed, root): the (n, 8) arrays are its columns reshaped.
+    let t = r.table();
+    let column = |name: &str| -> Vec<f64> {
+        t.column(name).map(|c| c.map(|v| v.as_f64().unwrap_or(f64::NAN)).collect()).unwrap_or_default()
+    };
+    let eig: Vec<Complex64> = r.points.iter().flat_map(|p| p.roots.iter().map(|x| x.eigenvalue)).collect();
     Ok(Vg {
-        speed: arr1(py, pts.iter().map(|p| p.speed).collect()),
+        speed: arr1(py, r.points.iter().map(|p| p.speed).collect()),
         root: PyArray1::from_vec(py, (0..8i64).collect()).into_any().unbind(),
-        real: arr2(py, real, 8)?,
-        imag: arr2(py, imag, 8)?,
-        growth_rate: arr2(py, growth, 8)?,
-        damping_ratio: arr2(py, damping, 8)?,
-        frequency_ratio: arr2(py, freq, 8)?,
+        real: arr2(py, column("real"), 8)?,
+        imag: arr2(py, column("imag"), 8)?,
+        growth_rate: arr2(py, column("growth_rate"), 8)?,
+        damping_ratio: arr2(py, column("damping_ratio"), 8)?,
+        frequency_ratio: arr2(py, column("frequency_ratio"), 8)?,
         eigenvalue: arr2(py, eig, 8)?,
     })
 }
@@ -227,41 +204,19 @@ fn vg(
 // ---------------------------------------------------------------------------------------------
 // Time domain
 
-/// Keeps every sampled state in one flat buffer (8 per row) and stops when asked.
-struct FlatSink<'a> {
-    tau: Vec<f64>,
-    states: Vec<f64>,
-    stop: &'a AtomicBool,
-    steps: u64,
-}
-
-impl Sink for FlatSink<'_> {
-    fn sample(&mut self, tau: f64, x: &State) -> ControlFlow<()> {
-        self.tau.push(tau);
-        self.states.extend_from_slice(x);
-        ControlFlow::Continue(())
-    }
-    fn step(&mut self, _tau: f64, _x: &State) -> ControlFlow<()> {
-        self.steps += 1;
-        if self.steps.is_multiple_of(4096) && self.stop.load(Ordering::Relaxed) {
-            return ControlFlow::Break(());
-        }
-        ControlFlow::Continue(())
-    }
-}
-
 /// A time history by fixed-step RK4 from the case's initial condition (θ(0) = ``alpha_deg``,
 /// the rest zero, with the initial-value forcing), as ``sweptwing simulate``.
 ///
 /// The speed is ``speed_ratio`` = U/U_L (to the case's linear flutter speed) or ``speed`` = U*.
 /// ``tau_end`` and ``dt`` are in reduced time τ = U_n t/b; every ``every``-th step is kept.
 /// With ``decay_stop`` the run ends once the motion has come to rest. Every kept row stays in
-/// memory: a run that would keep more than ``max_rows`` rows (τ_end/dτ/every) is refused before
-/// it starts. Returns numpy arrays ``tau`` (n,) and ``states`` (n, 8). Releases the GIL; Ctrl-C
-/// stops it.
+/// memory: a run that would keep more than ``max_rows`` rows (τ_end/dτ/every) or take more than
+/// ``max_steps`` steps is refused before it starts. Returns numpy arrays ``tau`` (n,) and
+/// ``states`` (n, 8). Releases the GIL; Ctrl-C stops it.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, *, speed = None, tau_end = 1000.0, dt = 0.05, every = 1,
-                    decay_stop = true, sweep_deg = None, lift_slope = None, max_rows = 10_000_000))]
+                    decay_stop = true, sweep_deg = None, lift_slope = None, max_rows = 10_000_000,
+                    max_steps = 10_000_000_000))]
 #[allow(clippy::too_many_arguments)]
 fn simulate(
     py: Python<'_>,
@@ -275,52 +230,40 @@ fn simulate(
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = arg::max_rows)] max_rows: usize,
+    #[pyo3(from_py_with = arg::max_steps)] max_steps: u64,
 ) -> PyResult<Simulation> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    check_rows(tau_end, dt, every, max_rows)?;
-    let sp = speed_of(speed_ratio, speed)?;
-    if every == 0 {
-        return Err(PyValueError::new_err("every = 0: must be >= 1"));
-    }
-    let out = interruptible(py, None, move |stop| -> Result<_, Error> {
-        let sys = Aeroelastic::new(&c)?;
-        let (u, boundary) = sp.resolve(&sys)?;
-        let x0 = initial_state(&c);
-        let mut rk = Rk4::new(sys.at_speed(u)?, dt, &x0, true)?;
-        let options =
-            RunOptions { dt, tau_end, every, decay: decay_stop.then(DecayStop::default), ..RunOptions::default() };
-        let expected = (tau_end / dt / every as f64).clamp(0.0, 1e7) as usize + 2;
-        let mut sink =
-            FlatSink { tau: Vec::with_capacity(expected), states: Vec::with_capacity(8 * expected), stop, steps: 0 };
-        let outcome = run(&mut rk, &x0, &options, &mut sink)?;
-        Ok((u, boundary.map(|f| u / f.speed), sink.tau, sink.states, outcome))
-    })?
-    .map_err(core_err)?;
-    let (u, ratio, tau, states, outcome) = out;
-    let reason = match outcome.reason {
-        StopReason::EndTime => "end-time",
-        StopReason::Decayed => "decayed",
-        StopReason::Diverged => "diverged",
-        StopReason::Sink | StopReason::Interrupted => "stopped",
+    let request = ops::SimulateRequest {
+        speed: speed_of(speed_ratio, speed)?,
+        dt,
+        tau_end,
+        every,
+        decay_stop,
+        max_rows: max_rows as u64,
+        max_steps,
+        start: None,
     };
-    Ok(Simulation {
-        tau: arr1(py, tau),
-        states: arr2(py, states, 8)?,
-        speed: u,
-        speed_ratio: ratio,
-        reason: reason.to_string(),
-        tau_end: outcome.tau,
-        steps: outcome.steps,
-    })
+    let (_, rows) = request.size().map_err(core_err)?;
+    let (r, h) = run_op(py, None, move |control| {
+        // Room for every row the request can produce: the cap bounds it.
+        let mut h = ops::History::with_capacity(rows as usize);
+        let r = ops::simulate(&c, &request, control, &mut h)?;
+        Ok((r, h))
+    })?;
+    let extras = [
+        ("tau", arr1(py, h.tau).into_bound(py)),
+        ("states", arr2(py, h.states, 8)?.into_bound(py)),
+    ];
+    result(py, &r, &extras, Simulation::from_dict)
 }
 
 /// The motion a run from the case's initial condition settles into (``sweptwing lco``): kind,
 /// θ amplitude and mean in degrees, ξ amplitude, ω/ω_α, period, measured once the transient has
 /// settled (or at ``tau_end``, in τ). The speed is ``speed_ratio`` = U/U_L or ``speed`` = U*.
-/// Releases the GIL.
+/// A divergent motion has None for its amplitudes and mean. Releases the GIL; Ctrl-C stops it.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, *, speed = None, dt = 0.05, tau_end = 10000.0,
-                    sweep_deg = None, lift_slope = None))]
+                    sweep_deg = None, lift_slope = None, max_steps = 10_000_000_000))]
 #[allow(clippy::too_many_arguments)]
 fn lco(
     py: Python<'_>,
@@ -331,31 +274,16 @@ fn lco(
     #[pyo3(from_py_with = arg::tau_end)] tau_end: f64,
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
+    #[pyo3(from_py_with = arg::max_steps)] max_steps: u64,
 ) -> PyResult<Lco> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let sp = speed_of(speed_ratio, speed)?;
-    let (u, ratio, m) = interruptible(py, None, move |_| -> Result<_, Error> {
-        let sys = Aeroelastic::new(&c)?;
-        let (u, boundary) = sp.resolve(&sys)?;
-        let options = LcoOptions { dt, tau_max: tau_end, ..LcoOptions::default() };
-        let m = measure(&sys.at_speed(u)?, &initial_state(&c), true, &options)?;
-        Ok((u, boundary.map(|f| u / f.speed), m))
-    })?
-    .map_err(core_err)?;
-    Ok(Lco {
-        kind: m.kind.as_str().to_string(),
-        amplitude_deg: m.amplitude_deg,
-        mean_deg: m.mean_deg,
-        plunge_amplitude: m.plunge_amplitude,
-        frequency_ratio: m.frequency_ratio,
-        period_k: m.period_k,
-        tau_end: m.tau_end,
-        converged: m.converged,
-        speed: u,
-        speed_ratio: ratio,
-        plunge_mean: m.plunge_mean,
-        state: PyArray1::from_slice(py, &m.state).into_any().unbind(),
-    })
+    let request = ops::LcoRequest { speed: speed_of(speed_ratio, speed)?, dt, tau_end, max_steps };
+    let r = run_op(py, None, move |control| ops::lco(&c, &request, control))?;
+    let extras = [
+        ("plunge_mean", r.lco.plunge_mean.into_pyobject(py)?.into_any()),
+        ("state", PyArray1::from_slice(py, &r.lco.state).into_any()),
+    ];
+    result(py, &r, &extras, Lco::from_dict)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -380,26 +308,13 @@ fn harmonic_balance(
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<HarmonicBalance> {
-    use sweptwing_core::harmonic_balance::HbOptions;
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let sp = speed_of(speed_ratio, speed)?;
-    let layout = layout_of(harmonics, all_harmonics)?;
-    let (u, ratio, sol, ex) = interruptible(py, None, move |_| -> Result<_, Error> {
-        let sys = Aeroelastic::new(&c)?;
-        let (u, boundary) = sp.resolve(&sys)?;
-        let sol =
-            sweptwing_core::harmonic_balance::solve_at(&sys, u, layout, boundary.as_ref(), &HbOptions::default())?;
-        let ex = sweptwing_core::continuation::stability(&sys, &sol)?;
-        let ratio = match boundary {
-            Some(f) => Some(u / f.speed),
-            None => sweptwing_core::flutter::flutter_of(&sys, &FlutterOptions::default())
-                .ok()
-                .filter(|f| f.kind != FlutterKind::Stable)
-                .map(|f| u / f.speed),
-        };
-        Ok((u, ratio, sol, ex))
-    })?
-    .map_err(core_err)?;
+    let request = ops::HbRequest {
+        speed: speed_of(speed_ratio, speed)?,
+        harmonics: ops::Harmonics { harmonics, all: all_harmonics },
+    };
+    let r = run_op(py, None, move |control| ops::hb(&c, &request, control))?;
+    let sol = &r.solution;
     let e = sol.extent();
     let m = sol.layout.order();
     let mut cos = Vec::with_capacity(2 * (m + 1));
@@ -408,30 +323,16 @@ fn harmonic_balance(
         cos.extend_from_slice(&sol.fourier.cos[d][..=m]);
         sin.extend_from_slice(&sol.fourier.sin[d][..=m]);
     }
-    Ok(HarmonicBalance {
-        kind: "lco".to_string(),
-        amplitude_deg: e.amplitude.to_degrees(),
-        mean_deg: e.mean.to_degrees(),
-        plunge_amplitude: e.plunge_amplitude,
-        frequency_ratio: sol.frequency_ratio(),
-        period_k: 1,
-        tau_end: None,
-        harmonics,
-        all_harmonics,
-        residual: sol.residual,
-        truncation: sol.truncation(),
-        stable: sweptwing_core::floquet::is_stable(&ex, 1e-7),
-        leading_exponent: sweptwing_core::floquet::leading_real_part(&ex),
-        speed: u,
-        speed_ratio: ratio,
-        plunge_mean: e.plunge_mean,
-        omega: sol.omega,
-        iterations: sol.iterations,
-        exponents: PyArray1::from_slice(py, &ex).into_any().unbind(),
-        cos: arr2(py, cos, m + 1)?,
-        sin: arr2(py, sin, m + 1)?,
-        case: Py::new(py, PyCase { inner: c })?,
-    })
+    let extras = [
+        ("plunge_mean", e.plunge_mean.into_pyobject(py)?.into_any()),
+        ("omega", sol.omega.into_pyobject(py)?.into_any()),
+        ("iterations", sol.iterations.into_pyobject(py)?.into_any()),
+        ("exponents", PyArray1::from_slice(py, &r.exponents).into_any()),
+        ("cos", arr2(py, cos, m + 1)?.into_bound(py)),
+        ("sin", arr2(py, sin, m + 1)?.into_bound(py)),
+        ("case", Bound::new(py, PyCase { inner: c })?.into_any()),
+    ];
+    result(py, &r, &extras, HarmonicBalance::from_dict)
 }
 
 /// `HarmonicBalance.orbit`: one period sampled from the stored coefficients.
@@ -441,12 +342,8 @@ pub(crate) fn hb_orbit<'py>(
     points: usize,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     use sweptwing_core::harmonic_balance::{Fourier, HarmonicBalance as Hb, MAX_ORDER};
-    if points < 2 {
-        return Err(PyValueError::new_err(format!("points = {points}: must be >= 2")));
-    }
     let case = hb.case.get().inner;
-    let model = Aeroelastic::new(&case).and_then(|s| s.at_speed(hb.speed)).map_err(core_err)?;
-    let layout = layout_of(hb.harmonics, hb.all_harmonics)?;
+    let layout = ops::Harmonics { harmonics: hb.harmonics, all: hb.all_harmonics }.layout().map_err(core_err)?;
     let mut fourier = Fourier::default();
     for (src, dst) in [(&hb.cos, &mut fourier.cos), (&hb.sin, &mut fourier.sin)] {
         let a: PyReadonlyArray2<'_, f64> = src
@@ -469,18 +366,12 @@ pub(crate) fn hb_orbit<'py>(
         layout,
         fourier,
         omega: hb.omega,
-        speed_normal: model.speed_normal(),
+        speed_normal: hb.speed * case.cos_sweep(),
         residual: hb.residual,
         iterations: hb.iterations,
     };
-    let mut tau = Vec::with_capacity(points);
-    let mut states = Vec::with_capacity(8 * points);
-    for i in 0..points {
-        let phase = 2.0 * std::f64::consts::PI * i as f64 / (points - 1) as f64;
-        tau.push(phase / hb.omega);
-        states.extend_from_slice(&sol.state_at(&model, phase));
-    }
-    Ok((arr1(py, tau).into_bound(py), arr2(py, states, 8)?.into_bound(py)))
+    let h = py.detach(|| ops::orbit(&case, &sol, points)).map_err(core_err)?;
+    Ok((arr1(py, h.tau).into_bound(py), arr2(py, h.states, 8)?.into_bound(py)))
 }
 
 /// The LCO branch from the flutter (Hopf) point by pseudo-arclength continuation of the
@@ -501,47 +392,30 @@ fn branch(
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Branch> {
-    use sweptwing_core::continuation::{BranchEnd, BranchOptions};
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let layout = layout_of(harmonics, all_harmonics)?;
-    let options = BranchOptions { harmonics, set: layout.set(), to, stability, ..BranchOptions::default() };
-    let b = interruptible(py, None, move |_| sweptwing_core::continuation::branch(&c, &options))?.map_err(core_err)?;
-    let col =
-        |f: &dyn Fn(&sweptwing_core::continuation::BranchPoint) -> f64| arr1(py, b.points.iter().map(f).collect());
-    Ok(Branch {
-        speed_ratio: col(&|p| p.speed_ratio),
-        speed: col(&|p| p.speed),
-        velocity_m_s: col(&|p| nan(c.velocity_m_s(p.speed))),
-        amplitude_deg: col(&|p| p.amplitude_deg),
-        mean_deg: col(&|p| p.mean_deg),
-        plunge_amplitude: col(&|p| p.plunge_amplitude),
-        frequency_ratio: col(&|p| p.frequency_ratio),
-        stable: b.points.iter().map(|p| p.stable).collect(),
-        leading_exponent: col(&|p| nan(p.leading_exponent)),
-        label: b.points.iter().map(|p| p.label.map(|l| l.as_str().to_string())).collect(),
-        label_at: col(&|p| nan(p.label_at)),
-        truncation: col(&|p| p.truncation),
-        flutter: Py::new(py, flutter_result(py, &c, &b.flutter))?,
-        criticality: b.criticality.as_str().to_string(),
-        hopf_coefficient: b.hopf_coefficient,
-        end: match b.end {
-            BranchEnd::Reached => "reached",
-            BranchEnd::TurnedBack => "turned-back",
-            BranchEnd::StepTooSmall => "step-too-small",
-            BranchEnd::MaxPoints => "max-points",
-        }
-        .to_string(),
-    })
+    let request = ops::BranchRequest { to, harmonics: ops::Harmonics { harmonics, all: all_harmonics }, stability };
+    let r = run_op(py, None, move |control| ops::branch(&c, &request, control))?;
+    let b = &r.branch;
+    let f = ops::FlutterRecord { flutter: b.flutter, sweep_deg: c.wing.sweep_deg, lift_slope: c.lift_slope_value() };
+    let extras = [
+        ("flutter", Bound::new(py, flutter_of(py, &f)?)?.into_any()),
+        ("criticality", b.criticality.as_str().into_pyobject(py)?.into_any()),
+        ("hopf_coefficient", b.hopf_coefficient.into_pyobject(py)?.into_any()),
+        ("end", r.end().into_pyobject(py)?.into_any()),
+    ];
+    result(py, &r, &extras, Branch::from_dict)
 }
 
-fn sweep_dict(py: Python<'_>, pts: &[sweptwing_core::sweep::SweepPoint]) -> PyResult<Py<PyAny>> {
+/// A continued time-domain sweep as a dict of arrays: speed_ratio, kind, amplitude_deg,
+/// mean_deg, frequency_ratio (NaN where there is none).
+fn sweep_dict<'py>(py: Python<'py>, pts: &[sweptwing_core::sweep::SweepPoint]) -> PyResult<Bound<'py, PyAny>> {
     let d = PyDict::new(py);
     d.set_item("speed_ratio", arr1(py, pts.iter().map(|p| p.speed_ratio).collect()))?;
     d.set_item("kind", pts.iter().map(|p| p.lco.kind.as_str()).collect::<Vec<_>>())?;
     d.set_item("amplitude_deg", arr1(py, pts.iter().map(|p| p.lco.amplitude_deg).collect()))?;
     d.set_item("mean_deg", arr1(py, pts.iter().map(|p| p.lco.mean_deg).collect()))?;
-    d.set_item("frequency_ratio", arr1(py, pts.iter().map(|p| nan(p.lco.frequency_ratio)).collect()))?;
-    Ok(d.into_any().unbind())
+    d.set_item("frequency_ratio", arr1(py, pts.iter().map(|p| p.lco.frequency_ratio.unwrap_or(f64::NAN)).collect()))?;
+    Ok(d.into_any())
 }
 
 /// Jump speeds and bistable ranges up to U/U_L = ``to`` (``sweptwing jumps``): read off the
@@ -561,55 +435,26 @@ fn jumps(
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Jumps> {
-    use sweptwing_core::continuation::{BranchOptions, JumpOptions};
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let layout = layout_of(harmonics, all_harmonics)?;
-    if !(step.is_finite() && step > 0.0 && step < to) {
-        return Err(PyValueError::new_err(format!("step = {step}: must be > 0 and below to = {to}")));
-    }
-    let options = JumpOptions {
-        branch: BranchOptions { harmonics, set: layout.set(), to, ..BranchOptions::default() },
-        step,
-        ..JumpOptions::default()
-    };
-    let j = interruptible(py, None, move |_| sweptwing_core::continuation::jumps(&c, &options))?.map_err(core_err)?;
-    let mut rows: Vec<(&str, String, f64, f64)> = Vec::new();
-    for &u in &j.branch.up {
-        rows.push(("branch", "jump-up".into(), u, f64::NAN));
-    }
-    for &d in &j.branch.down {
-        rows.push(("branch", "jump-down".into(), d, f64::NAN));
-    }
-    for &(a, b) in &j.branch.bistable {
-        rows.push(("branch", "bistable".into(), a, b));
-    }
-    for (label, at) in &j.bifurcations {
-        rows.push(("branch", label.as_str().into(), *at, f64::NAN));
-    }
-    for &u in &j.up {
-        rows.push(("time-domain", "jump-up".into(), u, f64::NAN));
-    }
-    for &d in &j.down {
-        rows.push(("time-domain", "jump-down".into(), d, f64::NAN));
-    }
-    Ok(Jumps {
-        source: rows.iter().map(|r| r.0.to_string()).collect(),
-        event: rows.iter().map(|r| r.1.clone()).collect(),
-        speed_ratio: arr1(py, rows.iter().map(|r| r.2).collect()),
-        speed_ratio_to: arr1(py, rows.iter().map(|r| r.3).collect()),
-        branch_up: j.branch.up.clone(),
-        branch_down: j.branch.down.clone(),
-        bistable: j.branch.bistable.clone(),
-        bifurcations: j.bifurcations.iter().map(|(l, a)| (l.as_str().to_string(), *a)).collect(),
-        time_domain_up: j.up.clone(),
-        time_domain_down: j.down.clone(),
-        up_sweep: sweep_dict(py, &j.up_sweep)?,
-        down_sweep: sweep_dict(py, &j.down_sweep)?,
-    })
+    let request = ops::JumpsRequest { to, step, harmonics: ops::Harmonics { harmonics, all: all_harmonics } };
+    let r = run_op(py, None, move |control| ops::jumps(&c, &request, control))?;
+    let j = &r.jumps;
+    let labelled: Vec<(String, f64)> = j.bifurcations.iter().map(|(l, a)| (l.as_str().to_string(), *a)).collect();
+    let extras = [
+        ("branch_up", j.branch.up.clone().into_pyobject(py)?.into_any()),
+        ("branch_down", j.branch.down.clone().into_pyobject(py)?.into_any()),
+        ("bistable", j.branch.bistable.clone().into_pyobject(py)?.into_any()),
+        ("bifurcations", labelled.into_pyobject(py)?.into_any()),
+        ("time_domain_up", j.up.clone().into_pyobject(py)?.into_any()),
+        ("time_domain_down", j.down.clone().into_pyobject(py)?.into_any()),
+        ("up_sweep", sweep_dict(py, &j.up_sweep)?),
+        ("down_sweep", sweep_dict(py, &j.down_sweep)?),
+    ];
+    result(py, &r, &extras, Jumps::from_dict)
 }
 
 // ---------------------------------------------------------------------------------------------
-// Sweeps with stop control
+// Sweeps
 
 /// A bifurcation diagram (``sweptwing bifurcation``, paper Fig. 5a): the Poincaré points of θ
 /// (pitch maxima after the transient, degrees) at each speed ratio U/U_L in ``speed_ratios``.
@@ -621,7 +466,7 @@ fn jumps(
 /// (from rest only) the speeds run in lockstep batches of 8 on the vectorised integrator, each
 /// to ``tau_end``, and the maxima after τ_end/2 are the points (a fixed length instead of the
 /// settling test: faster for dense diagrams; ``mean_deg`` is then NaN). Releases the GIL;
-/// Ctrl-C stops it between speeds.
+/// Ctrl-C stops it, keeping the speeds done (with a warning).
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratios, direction = "up", *, tau_end = 10000.0, threads = None,
                     batched = false, sweep_deg = None, lift_slope = None))]
@@ -637,54 +482,15 @@ fn bifurcation(
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Bifurcation> {
-    use sweptwing_core::sweep::{BifurcationOptions, Control, Direction};
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let ratios = float_array("speed_ratios", speed_ratios)?;
-    let dir = match direction {
-        "up" => Direction::Up,
-        "down" => Direction::Down,
-        "both" => Direction::Both,
-        "from-rest" | "from_rest" => Direction::FromRest,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "direction = '{other}': must be 'up', 'down', 'both' or 'from-rest'"
-            )));
-        }
+    let request = ops::BifurcationRequest {
+        speed_ratios: float_array("speed_ratios", speed_ratios)?,
+        direction: direction.parse().map_err(core_err)?,
+        tau_end,
+        batched,
     };
-    let options = BifurcationOptions {
-        lco: LcoOptions { tau_max: tau_end, ..LcoOptions::default() },
-        ..BifurcationOptions::default()
-    };
-    if batched && dir != Direction::FromRest {
-        return Err(PyValueError::new_err(
-            "batched=True needs direction='from-rest' (the lockstep runs are independent)",
-        ));
-    }
-    let pts = interruptible(py, threads, move |stop| {
-        if batched {
-            return sweptwing_core::sweep::bifurcation_batched(
-                &c,
-                &ratios,
-                tau_end,
-                0.5 * tau_end,
-                1e-4,
-                &sweptwing_core::Control::stop_on(stop),
-            );
-        }
-        let control = Control { progress: None, stop: Some(stop) };
-        sweptwing_core::sweep::bifurcation(&c, &ratios, dir, &options, &control)
-    })?
-    .map_err(core_err)?;
-    let rows: Vec<(&sweptwing_core::sweep::BifurcationPoint, f64)> =
-        pts.iter().flat_map(|p| p.alpha_deg.iter().map(move |&a| (p, a))).collect();
-    Ok(Bifurcation {
-        speed_ratio: arr1(py, rows.iter().map(|r| r.0.speed_ratio).collect()),
-        direction: rows.iter().map(|r| r.0.direction.as_str().to_string()).collect(),
-        alpha_deg: arr1(py, rows.iter().map(|r| r.1).collect()),
-        kind: rows.iter().map(|r| r.0.kind.as_str().to_string()).collect(),
-        mean_deg: arr1(py, rows.iter().map(|r| nan(r.0.mean_deg)).collect()),
-        converged: PyArray1::from_vec(py, rows.iter().map(|r| r.0.converged).collect()).into_any().unbind(),
-    })
+    let r = run_op(py, threads, move |control| ops::bifurcation(&c, &request, control))?;
+    result(py, &r, &[], Bifurcation::from_dict)
 }
 
 /// A parallel sweep over the Cartesian product of case-field axes (C order: the last axis varies
@@ -706,7 +512,7 @@ fn grid_sweep<'py>(
     #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
     #[pyo3(from_py_with = arg::speed_ratio)] speed_ratio: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    use sweptwing_core::sweep::{Control, Quantity};
+    use sweptwing_core::sweep::Quantity;
     let c = case_arg(case, None, None)?;
     let pairs: Vec<Bound<'py, PyAny>> = if let Ok(d) = axes.cast::<PyDict>() {
         d.items().iter().collect()
@@ -741,11 +547,11 @@ fn grid_sweep<'py>(
         }
     };
     let axes_owned = named.clone();
-    let rows = interruptible(py, threads, move |stop| {
+    let rows = run_op(py, threads, move |control| {
         let axes: Vec<(&str, &[f64])> = axes_owned.iter().map(|(n, v)| (n.as_str(), v.as_slice())).collect();
-        sweptwing_core::sweep::grid_sweep(&c, &axes, quantity, &Control { progress: None, stop: Some(stop) })
-    })?
-    .map_err(core_err)?;
+        sweptwing_core::sweep::grid_sweep(&c, &axes, quantity, control)
+    })?;
+    let nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
     let out = PyDict::new(py);
     for (k, (name, _)) in named.iter().enumerate() {
         out.set_item(name, arr1(py, rows.iter().map(|r| r.values[k]).collect()))?;

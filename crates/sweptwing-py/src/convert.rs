@@ -13,11 +13,9 @@ use numpy::{PyReadonlyArray1, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyOverflowError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyComplex, PyDict, PyFloat, PyInt, PyString};
-use sweptwing_core::Shown;
 use sweptwing_core::case::LiftSlope;
 
-/// Most points `HarmonicBalance.orbit` samples (8 states each: 640 MB of floats at the cap).
-pub const MAX_ORBIT_POINTS: usize = 10_000_000;
+pub use sweptwing_core::ops::limits::MAX_ORBIT_POINTS;
 
 fn bad(msg: String) -> PyErr {
     PyValueError::new_err(msg)
@@ -192,7 +190,7 @@ pub fn float_array(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
 /// The cores a local pool may use: `std::thread::available_parallelism()` (which honours CPU
 /// affinity and cgroup quotas).
 pub fn available_threads() -> usize {
-    std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+    sweptwing_core::ops::limits::max_threads()
 }
 
 /// A thread count: `None` (all cores) or 1 up to the cores available. More threads than cores
@@ -222,29 +220,6 @@ pub fn lift_slope_of(v: &Bound<'_, PyAny>) -> PyResult<LiftSlope> {
             .map_err(|_| bad(format!("lift_slope = '{s}': must be '2pi', '3d' or a number > 0 (per radian)")));
     }
     real("lift_slope", v).map(LiftSlope::Value)
-}
-
-/// Refuses, before it starts, a time history that would keep more than `max_rows` rows
-/// (`tau_end / dt / every` plus the initial state; all kept in memory). `max_rows` is
-/// `simulate`'s `max_rows=` (default 10^7 rows, 640 MB of states; the CLI's `--max-rows`). Bad
-/// `tau_end`, `dt` and `every` are left to their own checks.
-pub fn check_rows(tau_end: f64, dt: f64, every: u64, max_rows: usize) -> PyResult<()> {
-    if !(tau_end.is_finite() && tau_end >= 0.0 && dt.is_finite() && dt > 0.0 && every > 0) {
-        return Ok(());
-    }
-    // As `integrate::run` counts: ceil(τ_end/dτ) steps, the start and every `every`-th step kept.
-    let steps = (tau_end / dt - 1e-9).ceil().max(0.0);
-    let rows = (steps / every as f64).floor() + 1.0;
-    if rows > max_rows as f64 {
-        return Err(bad(format!(
-            "tau_end = {} with dt = {} and every = {every} keeps {} rows: above the cap of max_rows = {max_rows}; \
-             raise every, shorten tau_end or pass a larger max_rows=",
-            Shown(tau_end),
-            Shown(dt),
-            Shown(rows)
-        )));
-    }
-    Ok(())
 }
 
 /// One converter per argument name, for `#[pyo3(from_py_with = convert::arg::NAME)]`: the rule
@@ -298,6 +273,11 @@ pub mod arg {
         direction -> &'static str = choice(&["up", "down", "both", "from-rest", "from_rest"]);
         /// What a grid sweep computes.
         what -> &'static str = choice(&["flutter", "lco"]);
+    }
+
+    /// Steps a run may take.
+    pub fn max_steps(obj: &Bound<'_, PyAny>) -> PyResult<u64> {
+        count("max_steps", obj, 1, usize::MAX).map(|n| n as u64)
     }
 
     /// Keep every `every`-th step (>= 1).

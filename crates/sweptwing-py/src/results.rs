@@ -6,9 +6,12 @@
 //! table columns (the CLI's keys; scalar results give one row, sweeps one array per column).
 
 use num_complex::Complex64;
+use numpy::PyArray1;
 use pyo3::IntoPyObjectExt;
+use pyo3::exceptions::{PyKeyError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple, PyType};
+use sweptwing_core::ops::{self, Column, Kind, Record, Table, Value};
 
 /// `repr` of one attribute, arrays and long lists summarised.
 fn short_repr(v: &Bound<'_, PyAny>) -> PyResult<String> {
@@ -29,11 +32,65 @@ pub(crate) fn repr_of(name: &str, fields: &[&str], values: &[Bound<'_, PyAny>]) 
     Ok(format!("{name}({})", parts?.join(", ")))
 }
 
-/// A dict of the named attributes of `obj`.
-fn dict_of<'py>(obj: &Bound<'py, PyAny>, keys: &[&str]) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(obj.py());
-    for k in keys {
-        d.set_item(*k, obj.getattr(*k)?)?;
+/// One attribute from a dict of attributes.
+fn field<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, name: &str) -> PyResult<T> {
+    let v = d.get_item(name)?.ok_or_else(|| PyKeyError::new_err(format!("no value for {name}")))?;
+    v.extract().map_err(|e| PyValueError::new_err(format!("{name}: {}", Into::<PyErr>::into(e))))
+}
+
+/// A record's table as attributes: for a one-row record each column's value (None for null);
+/// for a table, numbers as numpy arrays (float columns with NaN where the table has null, so
+/// that they plot), counts as int64 and flags as bool arrays, names and optional flags as lists.
+pub(crate) fn table_dict<'py>(py: Python<'py>, t: &Table) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (i, c) in t.columns.iter().enumerate() {
+        let cells = t.rows.iter().map(|r| &r[i]);
+        let v: Bound<'py, PyAny> = if t.single {
+            cell(py, t.rows.first().map_or(&Value::Null, |r| &r[i]))?
+        } else {
+            match c.kind {
+                Kind::Float | Kind::OptFloat => {
+                    PyArray1::from_vec(py, cells.map(|v| v.as_f64().unwrap_or(f64::NAN)).collect()).into_any()
+                }
+                Kind::Int => PyArray1::from_vec(py, cells.map(|v| v.as_f64().map_or(0, |x| x as i64)).collect()).into_any(),
+                Kind::Bool => {
+                    PyArray1::from_vec(py, cells.map(|v| matches!(v, Value::Bool(true))).collect()).into_any()
+                }
+                Kind::OptBool | Kind::Text | Kind::OptText => {
+                    PyList::new(py, cells.map(|v| cell(py, v)).collect::<PyResult<Vec<_>>>()?)?.into_any()
+                }
+            }
+        };
+        d.set_item(c.name, v)?;
+    }
+    Ok(d)
+}
+
+fn cell<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
+    match v {
+        Value::Float(x) => x.into_bound_py_any(py),
+        Value::Int(n) => n.into_bound_py_any(py),
+        Value::Bool(b) => b.into_bound_py_any(py),
+        Value::Text(s) => s.as_ref().into_bound_py_any(py),
+        Value::Null => Ok(py.None().into_bound(py)),
+    }
+}
+
+/// `to_dict()`: the record's columns, as the CLI's JSON has them: a one-row record's values
+/// (None for null); a table's columns, numbers as numpy arrays except optional ones, which are
+/// lists with None where the JSON has null (never NaN).
+fn schema_dict<'py>(obj: &Bound<'py, PyAny>, schema: &[Column], single: bool) -> PyResult<Bound<'py, PyDict>> {
+    let py = obj.py();
+    let d = PyDict::new(py);
+    for c in schema {
+        let v = obj.getattr(c.name)?;
+        let v = if !single && c.kind == Kind::OptFloat {
+            let xs: Vec<f64> = v.extract()?;
+            PyList::new(py, xs.into_iter().map(|x| if x.is_finite() { Some(x) } else { None }))?.into_any()
+        } else {
+            v
+        };
+        d.set_item(c.name, v)?;
     }
     Ok(d)
 }
@@ -41,7 +98,7 @@ fn dict_of<'py>(obj: &Bound<'py, PyAny>, keys: &[&str]) -> PyResult<Bound<'py, P
 macro_rules! result_class {
     (
         $(#[doc = $doc:literal])*
-        $name:ident [$($col:literal),* $(,)?] {
+        $name:ident <$record:ty> {
             $( $(#[doc = $fdoc:literal])* $field:ident : $ty:ty ),* $(,)?
         }
         methods { $($methods:tt)* }
@@ -55,8 +112,16 @@ macro_rules! result_class {
         impl $name {
             /// Attribute names, in constructor order.
             pub const FIELDS: &'static [&'static str] = &[$(stringify!($field)),*];
-            /// The table columns `to_dict` returns (the CLI's JSON keys).
-            pub const COLUMNS: &'static [&'static str] = &[$($col),*];
+            /// The record whose columns `to_dict` returns (the CLI's JSON keys).
+            pub const SCHEMA: &'static [Column] = <$record as Record>::COLUMNS;
+            /// One row (scalars) rather than rows (arrays).
+            pub const SINGLE: bool = <$record as Record>::SINGLE;
+
+            /// Builds the object from a dict holding every attribute by name (the record's
+            /// columns as [`table_dict`] gives them, and the extras).
+            pub fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {
+                Ok(Self { $( $field: field(d, stringify!($field))?, )* })
+            }
 
             fn values<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyAny>>> {
                 Ok(vec![$( (&self.$field).into_bound_py_any(py)? ),*])
@@ -92,7 +157,7 @@ result_class! {
     /// Speeds are nondimensional: U* = U/(b ω_α) free-stream, U_n* = U* cos Λ normal to the
     /// elastic axis. ``eigenvalue`` is the critical root λ of J(U_n*) per unit τ and
     /// ``eigenvector`` its eigenvector [ξ, ξ′, θ, θ′, w1..w4] normalised to θ = 1.
-    Flutter ["kind", "speed", "speed_normal", "frequency_ratio", "velocity_m_s", "sweep_deg", "lift_slope"] {
+    Flutter <ops::FlutterRecord> {
         /// ``"flutter"`` (a complex pair crosses), ``"divergence"`` (a real root crosses zero) or
         /// ``"stable"`` (no crossing up to ``max_speed``; ``speed`` is then that limit).
         kind: String,
@@ -117,7 +182,7 @@ result_class! {
         /// The CLI's keys: kind, speed, speed_normal, frequency_ratio, velocity_m_s, sweep_deg,
         /// lift_slope.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
-            dict_of(slf.as_any(), Self::COLUMNS)
+            schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
     }
 }
@@ -125,8 +190,7 @@ result_class! {
 result_class! {
     /// Flutter speed against sweep (``sweptwing flutter-sweep``, paper Fig. 2): one row per
     /// sweep angle and lift-slope model, ordered by sweep angle, then by lift slope.
-    FlutterSweep ["sweep_deg", "lift_slope", "lift_slope_value", "kind", "speed", "speed_normal",
-                  "frequency_ratio", "velocity_m_s"] {
+    FlutterSweep <ops::FlutterSweepRecord> {
         /// Sweep angle Λ, degrees.
         sweep_deg: Py<PyAny>,
         /// Lift-slope model of each row: ``"2pi"``, ``"3d"`` or the number given.
@@ -147,7 +211,7 @@ result_class! {
     methods {
         /// One array per column.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
-            dict_of(slf.as_any(), Self::COLUMNS)
+            schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
         fn __len__(&self) -> usize {
             self.kind.len()
@@ -159,7 +223,7 @@ result_class! {
     /// Damping and frequency of every root against speed (``sweptwing vg``), the roots tracked by
     /// continuity: arrays of shape (n, 8), one column per root, so that
     /// ``plt.plot(r.speed, r.damping_ratio)`` draws the V-g diagram.
-    Vg ["speed", "root", "real", "imag", "growth_rate", "damping_ratio", "frequency_ratio"] {
+    Vg <ops::VgRecord> {
         /// Free-stream speeds U*, shape (n,).
         speed: Py<PyAny>,
         /// Root numbers 0..7, shape (8,).
@@ -203,8 +267,6 @@ result_class! {
     }
 }
 
-/// Names of the eight states, in order.
-pub const STATE_NAMES: [&str; 8] = ["xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4"];
 
 fn column<'py>(states: &Bound<'py, PyAny>, i: usize) -> PyResult<Bound<'py, PyAny>> {
     let py = states.py();
@@ -215,7 +277,7 @@ result_class! {
     /// A time history by RK4 (``sweptwing simulate``): τ and the eight states
     /// [ξ, ξ′, θ, θ′, w1, w2, w3, w4] (ξ = h/b plunge, θ tip pitch in radians, primes d/dτ,
     /// w the Wagner lag states), every ``every``-th step.
-    Simulation ["tau", "xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4"] {
+    Simulation <ops::SimulateRecord> {
         /// Reduced time τ = U_n t / b of each sample, shape (n,).
         tau: Py<PyAny>,
         /// The states, shape (n, 8), C order: row k is the state at ``tau[k]``.
@@ -277,8 +339,8 @@ result_class! {
         fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
             let d = PyDict::new(py);
             d.set_item("tau", self.tau.bind(py))?;
-            for (i, k) in STATE_NAMES.iter().enumerate() {
-                d.set_item(*k, column(self.states.bind(py), i)?)?;
+            for (i, c) in ops::STATE_COLUMNS[1..].iter().enumerate() {
+                d.set_item(c.name, column(self.states.bind(py), i)?)?;
             }
             Ok(d)
         }
@@ -291,16 +353,16 @@ result_class! {
 result_class! {
     /// The motion a time-domain run settles into (``sweptwing lco``): limit cycle, rest,
     /// aperiodic motion or divergence, measured from the Poincaré section θ′ = 0.
-    Lco ["kind", "amplitude_deg", "mean_deg", "plunge_amplitude", "frequency_ratio", "period_k", "tau_end",
-         "converged", "speed", "speed_ratio"] {
+    Lco <ops::LcoRecord> {
         /// ``"lco"``, ``"equilibrium"``, ``"aperiodic"`` or ``"divergent"``.
         kind: String,
-        /// Half the peak-to-peak of θ, degrees (0 at rest).
-        amplitude_deg: f64,
-        /// Time-averaged θ, degrees (the shifted equilibrium of a swept wing).
-        mean_deg: f64,
-        /// Half the peak-to-peak of ξ = h/b.
-        plunge_amplitude: f64,
+        /// Half the peak-to-peak of θ, degrees (0 at rest, None when divergent).
+        amplitude_deg: Option<f64>,
+        /// Time-averaged θ, degrees (the shifted equilibrium of a swept wing; None when
+        /// divergent).
+        mean_deg: Option<f64>,
+        /// Half the peak-to-peak of ξ = h/b (None when divergent).
+        plunge_amplitude: Option<f64>,
         /// ω/ω_α of the oscillation (None at rest or when divergent).
         frequency_ratio: Option<f64>,
         /// Distinct Poincaré points (pitch maxima) per period: 1 for a period-1 LCO.
@@ -321,7 +383,7 @@ result_class! {
     methods {
         /// The CLI's keys.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
-            dict_of(slf.as_any(), Self::COLUMNS)
+            schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
     }
 }
@@ -332,9 +394,7 @@ result_class! {
     /// ξ(τ) = Σ a_k^ξ cos kωτ + b_k^ξ sin kωτ and likewise θ, phase fixed by b_1^θ = 0;
     /// ``cos`` and ``sin`` hold a_k and b_k, row 0 plunge ξ, row 1 pitch θ (radians), column k
     /// harmonic k. ``orbit()`` samples one period.
-    HarmonicBalance ["kind", "amplitude_deg", "mean_deg", "plunge_amplitude", "frequency_ratio", "period_k",
-                     "tau_end", "harmonics", "all_harmonics", "residual", "truncation", "stable",
-                     "leading_exponent", "speed", "speed_ratio"] {
+    HarmonicBalance <ops::HbRecord> {
         /// Always ``"lco"``.
         kind: String,
         /// Half the peak-to-peak of θ, degrees.
@@ -383,7 +443,7 @@ result_class! {
     methods {
         /// The CLI's keys.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
-            dict_of(slf.as_any(), Self::COLUMNS)
+            schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
         /// One period of the orbit at ``points`` equally spaced phases (both ends included):
         /// ``(tau, states)`` with ``tau`` of shape (points,) from 0 to 2π/ω and ``states`` of shape
@@ -402,8 +462,7 @@ result_class! {
 result_class! {
     /// A continued LCO branch from the flutter (Hopf) point (``sweptwing branch``), in arclength
     /// order, with the Floquet stability of every point and bifurcation labels.
-    Branch ["speed_ratio", "speed", "velocity_m_s", "amplitude_deg", "mean_deg", "plunge_amplitude",
-            "frequency_ratio", "stable", "leading_exponent", "label", "label_at", "truncation"] {
+    Branch <ops::BranchRecord> {
         /// U/U_L.
         speed_ratio: Py<PyAny>,
         /// Free-stream speed U*.
@@ -443,7 +502,7 @@ result_class! {
     methods {
         /// One array (or list) per CLI column.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
-            dict_of(slf.as_any(), Self::COLUMNS)
+            schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
         fn __len__(&self) -> usize {
             self.stable.len()
@@ -454,7 +513,7 @@ result_class! {
 result_class! {
     /// Jump speeds and bistable ranges (``sweptwing jumps``): read off the continued branch and
     /// confirmed by time-domain sweeps up and down in speed. The table has one row per event.
-    Jumps ["source", "event", "speed_ratio", "speed_ratio_to"] {
+    Jumps <ops::JumpsRecord> {
         /// ``"branch"`` or ``"time-domain"``.
         source: Vec<String>,
         /// ``"jump-up"``, ``"jump-down"``, ``"bistable"`` or a bifurcation label.
@@ -483,7 +542,7 @@ result_class! {
     methods {
         /// The CLI's rows as columns.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
-            dict_of(slf.as_any(), Self::COLUMNS)
+            schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
         fn __len__(&self) -> usize {
             self.source.len()
@@ -495,7 +554,7 @@ result_class! {
     /// A bifurcation diagram (``sweptwing bifurcation``, paper Fig. 5a): the Poincaré points
     /// (pitch maxima after the transient) at each speed, one row per point, so that
     /// ``plt.plot(r.speed_ratio, r.alpha_deg, ".")`` draws it.
-    Bifurcation ["speed_ratio", "direction", "alpha_deg", "kind", "mean_deg", "converged"] {
+    Bifurcation <ops::BifurcationRecord> {
         /// U/U_L of each point.
         speed_ratio: Py<PyAny>,
         /// ``"up"``, ``"down"`` or ``"from-rest"``.
@@ -512,7 +571,7 @@ result_class! {
     methods {
         /// One array (or list) per CLI column.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
-            dict_of(slf.as_any(), Self::COLUMNS)
+            schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
         fn __len__(&self) -> usize {
             self.kind.len()

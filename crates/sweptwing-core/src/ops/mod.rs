@@ -43,7 +43,7 @@ pub use linear::{
 };
 pub use periodic::{
     BranchRecord, BranchRequest, Harmonics, HbRecord, HbRequest, JumpEvent, JumpsRecord, JumpsRequest, STABILITY_TOL,
-    branch, hb, jumps,
+    branch, hb, jumps, orbit,
 };
 pub use schema::{Column, Kind, Record, Table, Value};
 pub use speed::{Speed, SpeedPoint, resolve_speed};

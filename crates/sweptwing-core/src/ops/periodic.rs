@@ -371,3 +371,21 @@ pub fn jumps(case: &Case, request: &JumpsRequest, _control: &Control<'_>) -> Res
     let options = JumpOptions { branch, step: request.step, ..JumpOptions::default() };
     Ok(JumpsRecord { jumps: crate::continuation::jumps(case, &options)?, to: request.to })
 }
+
+/// One period of a balanced orbit sampled at `points` equally spaced phases, both ends
+/// included: τ from 0 to 2π/ω and the eight states, the lag states from w = x/(ikω + ε).
+pub fn orbit(case: &Case, solution: &HarmonicBalance, points: usize) -> Result<super::History, Error> {
+    use super::limits::MAX_ORBIT_POINTS;
+    super::limits::check("points", points as f64, MAX_ORBIT_POINTS as f64, "sample fewer points")?;
+    if points < 2 {
+        return Err(Error::InvalidArgument { name: "points", value: points as f64, allowed: "must be >= 2" });
+    }
+    let model = Aeroelastic::new(case)?.at_speed_normal(solution.speed_normal)?;
+    let mut h = super::History::with_capacity(points);
+    for i in 0..points {
+        let phase = 2.0 * core::f64::consts::PI * i as f64 / (points - 1) as f64;
+        h.tau.push(phase / solution.omega);
+        h.states.extend_from_slice(&solution.state_at(&model, phase));
+    }
+    Ok(h)
+}

@@ -297,9 +297,9 @@ class Lco:
     def __new__(
         cls,
         kind: str,
-        amplitude_deg: float,
-        mean_deg: float,
-        plunge_amplitude: float,
+        amplitude_deg: Optional[float],
+        mean_deg: Optional[float],
+        plunge_amplitude: Optional[float],
         frequency_ratio: Optional[float],
         period_k: int,
         tau_end: float,
@@ -314,11 +314,11 @@ class Lco:
     @property
     def kind(self) -> str: ...
     @property
-    def amplitude_deg(self) -> float: ...
+    def amplitude_deg(self) -> Optional[float]: ...
     @property
-    def mean_deg(self) -> float: ...
+    def mean_deg(self) -> Optional[float]: ...
     @property
-    def plunge_amplitude(self) -> float: ...
+    def plunge_amplitude(self) -> Optional[float]: ...
     @property
     def frequency_ratio(self) -> Optional[float]: ...
     @property
@@ -583,6 +583,7 @@ def simulate(
     sweep_deg: Optional[float] = None,
     lift_slope: Optional[_LiftSlopeLike] = None,
     max_rows: int = 10000000,
+    max_steps: int = 10000000000,
 ) -> Simulation: ...
 def lco(
     case: _CaseLike,
@@ -593,6 +594,7 @@ def lco(
     tau_end: float = 10000.0,
     sweep_deg: Optional[float] = None,
     lift_slope: Optional[_LiftSlopeLike] = None,
+    max_steps: int = 10000000000,
 ) -> Lco: ...
 def harmonic_balance(
     case: _CaseLike,
