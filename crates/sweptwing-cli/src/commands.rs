@@ -88,8 +88,7 @@ pub fn parse_linspace(option: &str, s: &str) -> Result<Vec<f64>, CliError> {
     if n > MAX_POINTS as u64 {
         return Err(CliError::input(format!("{option} {}: N = {n}: above the cap of {MAX_POINTS} points", shorten(s))));
     }
-    let n = n as usize;
-    Ok((0..n).map(|i| a + (b - a) * i as f64 / (n - 1) as f64).collect())
+    Ok(ops::linspace(a, b, n as usize))
 }
 
 fn speed_of(s: &SpeedArgs) -> Speed {
@@ -438,7 +437,7 @@ pub fn bifurcation(args: &CaseArgs, sweep: &SweepArg, out: &OutArgs, b: &Bifurca
         return Err(CliError::input(format!("--points {}: must be 2..={MAX_POINTS}", b.points)));
     }
     let request = ops::BifurcationRequest {
-        speed_ratios: (0..b.points).map(|i| b.from + (b.to - b.from) * i as f64 / (b.points - 1) as f64).collect(),
+        speed_ratios: ops::linspace(b.from, b.to, b.points),
         direction: b.direction,
         tau_end: b.tau_end,
         batched: b.batched,

@@ -245,15 +245,13 @@ fn simulate(
     };
     let (_, rows) = request.size().map_err(core_err)?;
     let (r, h) = run_op(py, None, move |control| {
-        // Room for every row the request can produce: the cap bounds it.
-        let mut h = ops::History::with_capacity(rows as usize);
+        // Room for the rows up front only as far as a run that stops early (at rest, on Ctrl-C)
+        // would still use; past that the buffers grow with the rows actually produced.
+        let mut h = ops::History::with_capacity(rows.min(ops::limits::PREALLOCATED_ROWS) as usize);
         let r = ops::simulate(&c, &request, control, &mut h)?;
         Ok((r, h))
     })?;
-    let extras = [
-        ("tau", arr1(py, h.tau).into_bound(py)),
-        ("states", arr2(py, h.states, 8)?.into_bound(py)),
-    ];
+    let extras = [("tau", arr1(py, h.tau).into_bound(py)), ("states", arr2(py, h.states, 8)?.into_bound(py))];
     result(py, &r, &extras, Simulation::from_dict)
 }
 
@@ -341,9 +339,10 @@ pub(crate) fn hb_orbit<'py>(
     hb: &HarmonicBalance,
     points: usize,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-    use sweptwing_core::harmonic_balance::{Fourier, HarmonicBalance as Hb, MAX_ORDER};
+    use sweptwing_core::harmonic_balance::{Fourier, MAX_ORDER};
     let case = hb.case.get().inner;
-    let layout = ops::Harmonics { harmonics: hb.harmonics, all: hb.all_harmonics }.layout().map_err(core_err)?;
+    let harmonics = ops::Harmonics { harmonics: hb.harmonics, all: hb.all_harmonics };
+    let order = harmonics.layout().map_err(core_err)?.order();
     let mut fourier = Fourier::default();
     for (src, dst) in [(&hb.cos, &mut fourier.cos), (&hb.sin, &mut fourier.sin)] {
         let a: PyReadonlyArray2<'_, f64> = src
@@ -351,10 +350,10 @@ pub(crate) fn hb_orbit<'py>(
             .extract()
             .map_err(|_| PyValueError::new_err("cos, sin: expected float arrays of shape (2, M + 1)"))?;
         let shape = a.shape();
-        if shape[0] != 2 || shape[1] != layout.order() + 1 || shape[1] > MAX_ORDER + 1 {
+        if shape[0] != 2 || shape[1] != order + 1 || shape[1] > MAX_ORDER + 1 {
             return Err(PyValueError::new_err(format!(
                 "cos, sin: expected shape (2, {}), got {}",
-                layout.order() + 1,
+                order + 1,
                 py_shape(shape)
             )));
         }
@@ -362,15 +361,8 @@ pub(crate) fn hb_orbit<'py>(
             dst[d][k] = *v;
         }
     }
-    let sol = Hb {
-        layout,
-        fourier,
-        omega: hb.omega,
-        speed_normal: hb.speed * case.cos_sweep(),
-        residual: hb.residual,
-        iterations: hb.iterations,
-    };
-    let h = py.detach(|| ops::orbit(&case, &sol, points)).map_err(core_err)?;
+    let request = ops::OrbitRequest { speed: hb.speed, harmonics, fourier, omega: hb.omega, points };
+    let h = py.detach(|| ops::orbit(&case, &request)).map_err(core_err)?;
     Ok((arr1(py, h.tau).into_bound(py), arr2(py, h.states, 8)?.into_bound(py)))
 }
 

@@ -52,7 +52,9 @@ pub(crate) fn table_dict<'py>(py: Python<'py>, t: &Table) -> PyResult<Bound<'py,
                 Kind::Float | Kind::OptFloat => {
                     PyArray1::from_vec(py, cells.map(|v| v.as_f64().unwrap_or(f64::NAN)).collect()).into_any()
                 }
-                Kind::Int => PyArray1::from_vec(py, cells.map(|v| v.as_f64().map_or(0, |x| x as i64)).collect()).into_any(),
+                Kind::Int => {
+                    PyArray1::from_vec(py, cells.map(|v| v.as_f64().map_or(0, |x| x as i64)).collect()).into_any()
+                }
                 Kind::Bool => {
                     PyArray1::from_vec(py, cells.map(|v| matches!(v, Value::Bool(true))).collect()).into_any()
                 }
@@ -266,7 +268,6 @@ result_class! {
         }
     }
 }
-
 
 fn column<'py>(states: &Bound<'py, PyAny>, i: usize) -> PyResult<Bound<'py, PyAny>> {
     let py = states.py();

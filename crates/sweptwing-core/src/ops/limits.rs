@@ -8,6 +8,11 @@
 /// are about 1.5 GB of CSV or 720 MB in memory.
 pub const MAX_ROWS: u64 = 10_000_000;
 
+/// Rows reserved up front for a kept time history (4.7 MB of states): beyond this the buffers
+/// grow with the rows actually produced, so a run that stops early never holds memory for rows
+/// it did not make.
+pub const PREALLOCATED_ROWS: u64 = 65_536;
+
 /// Points of one sweep (speeds, angles, grid points): each is at least one eigen-solve or one
 /// run, and each keeps a row.
 pub const MAX_SWEEP_POINTS: usize = 1_000_000;

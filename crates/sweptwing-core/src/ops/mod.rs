@@ -42,8 +42,8 @@ pub use linear::{
     VgRequest, flutter, flutter_sweep, percent, table2, vg,
 };
 pub use periodic::{
-    BranchRecord, BranchRequest, Harmonics, HbRecord, HbRequest, JumpEvent, JumpsRecord, JumpsRequest, STABILITY_TOL,
-    branch, hb, jumps, orbit,
+    BranchRecord, BranchRequest, Harmonics, HbRecord, HbRequest, JumpEvent, JumpsRecord, JumpsRequest, OrbitRequest,
+    STABILITY_TOL, branch, hb, jumps, orbit,
 };
 pub use schema::{Column, Kind, Record, Table, Value};
 pub use speed::{Speed, SpeedPoint, resolve_speed};
@@ -51,3 +51,12 @@ pub use time_domain::{
     History, LcoRecord, LcoRequest, LcoSweepRecord, LcoSweepRequest, RowSink, STATE_COLUMNS, SimulateRecord,
     SimulateRequest, SimulateStop, lco, lco_sweep, simulate,
 };
+
+/// `n` points from `a` to `b`, both included (`a + (b − a) i/(n − 1)`); one point is `a`.
+pub fn linspace(a: f64, b: f64, n: usize) -> std::vec::Vec<f64> {
+    match n {
+        0 => std::vec::Vec::new(),
+        1 => std::vec![a],
+        _ => (0..n).map(|i| a + (b - a) * i as f64 / (n - 1) as f64).collect(),
+    }
+}

@@ -372,15 +372,43 @@ pub fn jumps(case: &Case, request: &JumpsRequest, _control: &Control<'_>) -> Res
     Ok(JumpsRecord { jumps: crate::continuation::jumps(case, &options)?, to: request.to })
 }
 
+/// A balanced orbit to sample, as a result object stores it: the speed, the harmonics, the
+/// Fourier coefficients and the frequency.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitRequest {
+    /// Free-stream U* of the balance.
+    pub speed: f64,
+    /// The harmonics it carries.
+    pub harmonics: Harmonics,
+    /// Its Fourier coefficients.
+    pub fourier: crate::harmonic_balance::Fourier,
+    /// Its frequency ω per unit τ.
+    pub omega: f64,
+    /// Phases to sample (2..=[`MAX_ORBIT_POINTS`](super::limits::MAX_ORBIT_POINTS)).
+    pub points: usize,
+}
+
 /// One period of a balanced orbit sampled at `points` equally spaced phases, both ends
 /// included: τ from 0 to 2π/ω and the eight states, the lag states from w = x/(ikω + ε).
-pub fn orbit(case: &Case, solution: &HarmonicBalance, points: usize) -> Result<super::History, Error> {
+pub fn orbit(case: &Case, request: &OrbitRequest) -> Result<super::History, Error> {
     use super::limits::MAX_ORBIT_POINTS;
+    let points = request.points;
     super::limits::check("points", points as f64, MAX_ORBIT_POINTS as f64, "sample fewer points")?;
     if points < 2 {
         return Err(Error::InvalidArgument { name: "points", value: points as f64, allowed: "must be >= 2" });
     }
-    let model = Aeroelastic::new(case)?.at_speed_normal(solution.speed_normal)?;
+    if !(request.omega.is_finite() && request.omega > 0.0) {
+        return Err(Error::InvalidArgument { name: "omega", value: request.omega, allowed: "must be > 0" });
+    }
+    let model = Aeroelastic::new(case)?.at_speed(request.speed)?;
+    let solution = HarmonicBalance {
+        layout: request.harmonics.layout()?,
+        fourier: request.fourier,
+        omega: request.omega,
+        speed_normal: model.speed_normal(),
+        residual: 0.0,
+        iterations: 0,
+    };
     let mut h = super::History::with_capacity(points);
     for i in 0..points {
         let phase = 2.0 * core::f64::consts::PI * i as f64 / (points - 1) as f64;

@@ -97,7 +97,12 @@ impl SimulateRequest {
             "raise the cap with --max-steps / max_steps=, or end sooner, or take a larger step",
         )?;
         let rows = libm::floor(steps / self.every as f64) + 1.0;
-        check("rows", rows, self.max_rows as f64, "raise the cap with --max-rows / max_rows=, or keep every k-th row, or end sooner")?;
+        check(
+            "rows",
+            rows,
+            self.max_rows as f64,
+            "raise the cap with --max-rows / max_rows=, or keep every k-th row, or end sooner",
+        )?;
         Ok((steps as u64, rows as u64))
     }
 }

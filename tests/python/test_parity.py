@@ -1,0 +1,167 @@
+"""The CLI and Python give the same numbers: for every operation, on a preset, on a swept TOML
+case and (where the operation takes a speed) at an absolute speed, the CLI's ``--format json``
+equals ``to_dict()`` key by key, values bit for bit, null as None (never NaN or inf).
+
+The CLI binary is the one ``cargo test`` builds (``target/debug/sweptwing``), or
+``$SWEPTWING_BIN``.
+"""
+
+import json
+import math
+import os
+import struct
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import sweptwing as sw
+
+ROOT = Path(__file__).resolve().parents[2]
+BIN = Path(os.environ.get("SWEPTWING_BIN", ROOT / "target" / "debug" / "sweptwing"))
+
+pytestmark = pytest.mark.skipif(not BIN.is_file(), reason=f"no CLI binary at {BIN} (run cargo build first)")
+
+SWEPT = """
+[section]
+mu = 37.8
+[springs]
+gamma_alpha = 40.0
+gamma_xi = 2.0
+[wing]
+sweep_deg = 45.0
+[aero]
+lift_slope = "3d"
+"""
+
+
+@pytest.fixture(scope="module")
+def swept(tmp_path_factory) -> str:
+    p = tmp_path_factory.mktemp("parity") / "swept.toml"
+    p.write_text(SWEPT)
+    return str(p)
+
+
+def cli(*args: str):
+    r = subprocess.run([str(BIN), *args, "--format", "json"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    return json.loads(r.stdout)
+
+
+def bits(x: float) -> bytes:
+    return struct.pack("<d", float(x))
+
+
+def same(a, b, where: str) -> None:
+    """One JSON value against one Python value, exactly."""
+    if a is None:
+        assert b is None, f"{where}: JSON null, Python {b!r}"
+        return
+    assert b is not None, f"{where}: JSON {a!r}, Python None"
+    if isinstance(a, bool) or isinstance(b, (bool, np.bool_)):
+        assert bool(a) == bool(b) and isinstance(a, bool), f"{where}: {a!r} != {b!r}"
+    elif isinstance(a, str):
+        assert a == b, f"{where}: {a!r} != {b!r}"
+    elif isinstance(a, int) and isinstance(b, (int, np.integer)):
+        assert a == int(b), f"{where}: {a!r} != {b!r}"
+    else:
+        assert math.isfinite(float(b)), f"{where}: Python {b!r} is not finite"
+        assert bits(a) == bits(b), f"{where}: JSON {a!r} != Python {float(b)!r}"
+
+
+def assert_parity(json_value, py_dict: dict, what: str) -> None:
+    if isinstance(json_value, dict):
+        assert list(json_value) == list(py_dict), f"{what}: keys {list(json_value)} != {list(py_dict)}"
+        for k, v in json_value.items():
+            same(v, py_dict[k], f"{what}.{k}")
+        return
+    keys = list(py_dict)
+    for row in json_value:
+        assert list(row) == keys, f"{what}: keys {list(row)} != {keys}"
+    for k in keys:
+        col = list(py_dict[k])
+        assert len(col) == len(json_value), f"{what}.{k}: {len(col)} values, {len(json_value)} rows"
+        for i, (row, v) in enumerate(zip(json_value, col)):
+            same(row[k], v, f"{what}[{i}].{k}")
+
+
+def test_flutter(swept):
+    for case in ["lee-1997", swept]:
+        assert_parity(cli("flutter", "--case", case), sw.flutter(case).to_dict(), f"flutter {case}")
+    # A case that is stable up to the search limit.
+    assert_parity(
+        cli("flutter", "--case", "lee-1997", "--max-speed", "2"),
+        sw.flutter("lee-1997", max_speed=2.0).to_dict(),
+        "flutter stable",
+    )
+
+
+def test_flutter_sweep(swept):
+    for case in ["lee-1997", swept]:
+        assert_parity(
+            cli("flutter-sweep", "--case", case, "--sweep-deg=-30:60:15"),
+            sw.flutter_sweep(case, np.arange(-30.0, 61.0, 15.0)).to_dict(),
+            f"flutter-sweep {case}",
+        )
+
+
+def test_vg(swept):
+    for case in ["lee-1997", swept]:
+        assert_parity(
+            cli("vg", "--case", case, "--speeds", "0.5:8:6"),
+            sw.vg(case, np.linspace(0.5, 8.0, 6)).to_dict(),
+            f"vg {case}",
+        )
+
+
+def test_simulate(swept):
+    for case, speed in [("lee-1997", ["--speed-ratio", "1.5"]), (swept, ["--speed-ratio", "1.2"]), ("lee-1997", ["--speed", "7.5"])]:
+        kw = {"speed_ratio": float(speed[1])} if speed[0] == "--speed-ratio" else {"speed": float(speed[1])}
+        j = cli("simulate", "--case", case, *speed, "--tau-end", "20", "--every", "7")
+        assert_parity(j, sw.simulate(case, tau_end=20.0, every=7, **kw).to_dict(), f"simulate {case} {speed}")
+
+
+def test_lco(swept):
+    for case, speed in [("lee-1997", ["--speed-ratio", "1.5"]), (swept, ["--speed-ratio", "1.2"]), ("lee-1997", ["--speed", "7.5"])]:
+        kw = {"speed_ratio": float(speed[1])} if speed[0] == "--speed-ratio" else {"speed": float(speed[1])}
+        assert_parity(cli("lco", "--case", case, *speed), sw.lco(case, **kw).to_dict(), f"lco {case} {speed}")
+    # A divergent run: nulls, not inf.
+    lin = {"gamma_alpha": 0.0, "gamma_xi": 0.0}
+    case = sw.Case.preset("lee-1997").replace(**lin)
+    d = case.to_toml()
+    p = Path(swept).with_name("linear.toml")
+    p.write_text(d)
+    assert_parity(cli("lco", "--case", str(p), "--speed-ratio", "1.2"), sw.lco(case, 1.2).to_dict(), "lco divergent")
+
+
+def test_hb(swept):
+    for case, speed in [("lee-1997", ["--speed-ratio", "1.5"]), (swept, ["--speed-ratio", "1.2"]), ("lee-1997", ["--speed", "7.5"])]:
+        kw = {"speed_ratio": float(speed[1])} if speed[0] == "--speed-ratio" else {"speed": float(speed[1])}
+        j = cli("hb", "--case", case, *speed, "--harmonics", "5", "--all-harmonics")
+        py = sw.harmonic_balance(case, harmonics=5, all_harmonics=True, **kw).to_dict()
+        assert_parity(j, py, f"hb {case} {speed}")
+
+
+def test_branch(swept):
+    for case in ["lee-1997", swept]:
+        j = cli("branch", "--case", case, "--to", "1.4", "--harmonics", "5")
+        assert_parity(j, sw.branch(case, to=1.4, harmonics=5).to_dict(), f"branch {case}")
+
+
+def test_jumps(swept):
+    for case in ["lee-1997", swept]:
+        j = cli("jumps", "--case", case, "--to", "1.3", "--step", "0.1", "--harmonics", "5")
+        assert_parity(j, sw.jumps(case, to=1.3, step=0.1, harmonics=5).to_dict(), f"jumps {case}")
+
+
+def test_bifurcation(swept):
+    ratios = np.linspace(1.1, 1.3, 3)
+    for case in ["lee-1997", swept]:
+        for direction in ["up", "from-rest"]:
+            j = cli(
+                "bifurcation", "--case", case, "--from", "1.1", "--to", "1.3", "--points", "3",
+                "--direction", direction, "--tau-end", "600",
+            )
+            py = sw.bifurcation(case, ratios, direction, tau_end=600.0).to_dict()
+            assert_parity(j, py, f"bifurcation {case} {direction}")
