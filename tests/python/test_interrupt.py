@@ -1,0 +1,67 @@
+"""Ctrl-C (KeyboardInterrupt) stops the Rust work itself, not only the Python call: over the 2 s
+after the interrupt the process spends under 0.2 s of CPU, and a second interrupted call leaves
+no more threads than the first.
+
+Each call runs in a fresh interpreter, so that nothing else in the process uses the CPU.
+"""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+SCRIPT = r"""
+import _thread, json, os, threading, time
+import numpy as np
+import sweptwing as sw
+
+def threads():
+    return len(os.listdir("/proc/self/task"))
+
+call = eval("lambda: " + CALL)
+
+def once():
+    threading.Timer(0.5, _thread.interrupt_main).start()
+    try:
+        call()
+        outcome = "finished"
+    except KeyboardInterrupt:
+        outcome = "interrupted"
+    c0 = time.process_time()
+    time.sleep(2.0)
+    return outcome, time.process_time() - c0, threads()
+
+# Twice: the first call may start a pool that stays (rayon's, as wide as the machine); the
+# second must not add threads.
+first = once()
+second = once()
+print(json.dumps({"outcome": [first[0], second[0]], "cpu": max(first[1], second[1]), "before": first[2], "after": second[2]}))
+"""
+
+# Each of these runs for many seconds if nothing stops it.
+CALLS = {
+    "simulate": "sw.simulate('lee-1997', 1.5, tau_end=4e6, every=1000, decay_stop=False)",
+    "lco": "sw.lco('lee-1997', 1.0001, dt=0.01, tau_end=1e6)",
+    "vg": "sw.vg('lee-1997', np.linspace(0.5, 8.0, 400000))",
+    "branch": "sw.branch('lee-1997', to=3.0, harmonics=21)",
+    "jumps": "sw.jumps('lee-1997', to=3.0, step=0.001)",
+    "flutter_sweep": "sw.flutter_sweep('eken-kaya-2015', np.linspace(0.0, 60.0, 400000))",
+    "bifurcation": "sw.bifurcation('lee-1997', [0.9999], tau_end=1e7)",
+    "bifurcation_batched": "sw.bifurcation('lee-1997', [1.2, 1.3], 'from-rest', tau_end=1e7, batched=True)",
+}
+
+
+@pytest.mark.parametrize("name", sorted(CALLS))
+def test_keyboard_interrupt_stops_the_rust_work(name):
+    r = subprocess.run(
+        [sys.executable, "-c", f"CALL = {CALLS[name]!r}\n" + SCRIPT],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout.strip().splitlines()[-1])
+    assert out["outcome"] == ["interrupted", "interrupted"], out
+    assert out["cpu"] < 0.2, f"{name}: {out['cpu']:.3f} s of CPU in the 2 s after the interrupt"
+    assert out["after"] <= out["before"], f"{name}: threads {out['before']} after one call, {out['after']} after two"
