@@ -15,7 +15,9 @@
 //! - [`aero`]: the Wagner function and the 3-D lift slope (§3);
 //! - [`model`]: the coefficients A1..A12, B1..B12, the 8-state right-hand side and the
 //!   linear matrix J(U_n*) (§4);
-//! - [`integrate`]: fixed-step RK4 on the 8-state system, stop conditions, Poincaré sections;
+//! - [`integrate`]: fixed-step RK4 on the 8-state system, stop conditions, Poincaré sections,
+//!   step-size checks;
+//! - [`stability_region`]: RK4's region of absolute stability and the largest stable step;
 //! - [`batch`]: several trajectories stepped in lockstep (vectorised across them), pitch maxima per lane;
 //! - [`lco`]: limit-cycle measurement and classification from a run;
 //! - [`flutter`]: linear flutter and divergence, root tracking for V-g data;
@@ -53,6 +55,7 @@ mod math;
 pub mod model;
 pub mod modes;
 pub mod paper;
+pub mod stability_region;
 #[cfg(feature = "std")]
 pub mod sweep;
 
