@@ -259,3 +259,30 @@ fn diverging_lanes_stop_and_the_others_go_on() {
     // The padding lanes copy the last one.
     assert_eq!(out[7].reason, out[3].reason);
 }
+
+#[test]
+fn every_lane_s_step_is_checked_at_construction() {
+    // eken-kaya-2015 with β_α = 10⁶: at U* = 50 the pitch mode is too fast for dτ = 0.05, at
+    // U* = 500 it is not. One bad lane refuses the batch, naming its limit.
+    let mut stiff = Case::eken_kaya_2015();
+    stiff.springs.beta_alpha = 1e6;
+    let sys = Aeroelastic::new(&stiff).unwrap();
+    let x0 = integrate::initial_state(&stiff);
+    let at_50 = integrate::step_range(&sys.at_speed(50.0).unwrap()).unwrap().1;
+    let err = Batch::<8>::from_speeds(&sys, &[500.0, 50.0, 400.0], DEFAULT_DT, &x0, true).unwrap_err();
+    assert_eq!(err, sweptwing_core::Error::StepUnstable { dt: DEFAULT_DT, dt_max: at_50 });
+    Batch::<8>::from_speeds(&sys, &[500.0, 400.0], DEFAULT_DT, &x0, true).unwrap();
+    let models = [sys.at_speed(500.0).unwrap()];
+    assert!(matches!(Batch::<4>::new(&models, 1e-12, &[x0], &[true]), Err(sweptwing_core::Error::StepTooSmall { .. })));
+    // The batched bifurcation diagram refuses a speed its default step cannot resolve.
+    let err = sweptwing_core::sweep::bifurcation_batched(
+        &Case::lee_1997(),
+        &[1.5, 1e-6],
+        100.0,
+        50.0,
+        1e-4,
+        &sweptwing_core::Control::NONE,
+    )
+    .unwrap_err();
+    assert!(matches!(err, sweptwing_core::Error::StepUnstable { .. }), "{err:?}");
+}

@@ -5,13 +5,14 @@
 use nalgebra::{Complex, SMatrix, SVector};
 use num_complex::Complex64;
 use std::ops::ControlFlow;
-use sweptwing_core::Case;
 use sweptwing_core::flutter::{Speed, eigenvalues, eigenvector, polish_eigenvalue};
 use sweptwing_core::integrate::{
-    Crossing, DecayStop, PoincareSection, Rk4, RunOptions, Sink, StopReason, initial_state, run,
+    Crossing, DEFAULT_DT, DecayStop, PoincareSection, Rk4, RunOptions, STEP_SAFETY, Sink, StopReason, check_step,
+    initial_state, run, stable_step, stable_step_at, step_range,
 };
 use sweptwing_core::lco::{LcoKind, LcoOptions, measure};
 use sweptwing_core::model::{Aeroelastic, Model, State, idx};
+use sweptwing_core::{Case, Error};
 use sweptwing_tests::dopri5;
 
 fn model_at_ratio(case: &Case, ratio: f64) -> Model {
@@ -290,4 +291,172 @@ fn poincare_crossings_are_located_inside_the_step() {
         let (max, min) = if w[0].rising { (w[1], w[0]) } else { (w[0], w[1]) };
         assert!(max.state[idx::THETA] > min.state[idx::THETA]);
     }
+}
+
+// ---- Step-size safety: RK4's stability region before and during a run. ----
+
+/// `eken-kaya-2015` with a pitch spring a million times stiffer (β_α = 10⁶).
+fn stiff_pitch() -> Case {
+    let mut c = Case::eken_kaya_2015();
+    c.springs.beta_alpha = 1e6;
+    c
+}
+
+/// `eken-kaya-2015` with a very hard cubic pitch spring (γ_α = 10⁹) at 1.3 × its flutter speed.
+fn hard_cubic() -> (Case, Model) {
+    let mut c = Case::eken_kaya_2015();
+    c.springs.gamma_alpha = 1e9;
+    let sys = Aeroelastic::new(&c).unwrap();
+    let f = sweptwing_core::flutter::flutter(&c, &sweptwing_core::FlutterOptions::default()).unwrap();
+    (c, sys.at_speed(1.3 * f.speed).unwrap())
+}
+
+fn measure_dt(case: &Case, model: &Model, dt: f64) -> Result<sweptwing_core::lco::Lco, Error> {
+    measure(model, &initial_state(case), true, &LcoOptions { dt, ..LcoOptions::default() })
+}
+
+#[test]
+fn steps_outside_the_stability_region_or_below_rounding_are_refused_before_the_run() {
+    let case = Case::lee_1997();
+    let model = model_at_ratio(&case, 1.5);
+    // dt_max is the safety fraction of the stability limit of J's fastest eigenvalue.
+    let limit = STEP_SAFETY * stable_step(&eigenvalues(&model).unwrap());
+    let (dt_min, dt_max) = step_range(&model).unwrap();
+    assert_eq!(dt_max, limit);
+    assert!(dt_max > 1.0 && dt_max < 10.0, "{dt_max}");
+    for dt in [10.0, 1e300] {
+        assert_eq!(check_step(&model, dt), Err(Error::StepUnstable { dt, dt_max }));
+        assert_eq!(measure_dt(&case, &model, dt).unwrap_err(), Error::StepUnstable { dt, dt_max });
+        assert!(Rk4::checked(model, dt, &initial_state(&case), true).is_err());
+        let msg = Error::StepUnstable { dt, dt_max }.to_string();
+        assert!(msg.contains(&format!("{}", sweptwing_core::Shown(dt_max))), "{msg}");
+    }
+    // A millionth of the fastest time scale (the Wagner lag 1/ε₂ = 3.3 here).
+    assert!((dt_min / (1e-6 / 0.3) - 1.0).abs() < 1e-9, "{dt_min}");
+    assert_eq!(check_step(&model, 1e-12), Err(Error::StepTooSmall { dt: 1e-12, dt_min }));
+    assert!(matches!(measure_dt(&case, &model, 1e-12), Err(Error::StepTooSmall { .. })));
+    for dt in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+        assert!(matches!(check_step(&model, dt), Err(Error::InvalidArgument { name: "dt", .. })), "{dt}");
+    }
+    check_step(&model, 0.05).unwrap();
+    check_step(&model, 0.9 * dt_max).unwrap();
+    Rk4::checked(model, 0.05, &initial_state(&case), true).unwrap();
+}
+
+#[test]
+fn a_vanishing_speed_is_refused_not_at_rest_after_zero_steps() {
+    // U* = 1e-300 U_L: the eigenvalues per unit τ (∝ 1/U_n*) are beyond any step.
+    let case = Case::lee_1997();
+    let model = model_at_ratio(&case, 1e-300);
+    assert!(matches!(measure_dt(&case, &model, 0.05), Err(Error::StepUnstable { dt_max, .. }) if dt_max == 0.0));
+    // Merely tiny: finite, huge eigenvalues and a correspondingly tiny dt_max.
+    let model = model_at_ratio(&case, 1e-30);
+    match measure_dt(&case, &model, 0.05) {
+        Err(Error::StepUnstable { dt_max, .. }) => assert!(dt_max > 0.0 && dt_max < 1e-20, "{dt_max}"),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn a_stiff_pitch_spring_refuses_the_default_step() {
+    let case = stiff_pitch();
+    case.validate().unwrap();
+    let model = Aeroelastic::new(&case).unwrap().at_speed(50.0).unwrap();
+    // The pitch mode at |λ| ≈ 20 per τ: dτ = 0.05 is inside RK4's region (dτ|λ| ≈ 1) but does
+    // not resolve it (six steps a period), and the measurement came out "aperiodic" at an
+    // amplitude 40 times that of a resolved run.
+    let fastest = eigenvalues(&model).unwrap().iter().map(|l| l.norm()).fold(0.0, f64::max);
+    assert!((19.0..22.0).contains(&fastest), "{fastest}");
+    match measure_dt(&case, &model, DEFAULT_DT) {
+        Err(Error::StepUnstable { dt, dt_max }) => {
+            assert_eq!(dt, DEFAULT_DT);
+            assert!(dt_max < DEFAULT_DT && dt_max > 0.02, "{dt_max}");
+            // The step it names is accepted.
+            measure_dt(&case, &model, 0.99 * dt_max).unwrap();
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn the_default_step_is_accepted_on_both_presets_at_their_usual_speeds() {
+    for preset in ["eken-kaya-2015", "lee-1997"] {
+        for sweep in [0.0, 15.0, 30.0, 45.0, 60.0] {
+            let mut case = Case::preset(preset).unwrap();
+            case.wing.sweep_deg = sweep;
+            let sys = Aeroelastic::new(&case).unwrap();
+            let (u_l, _) = Speed::Ratio(1.0).resolve(&sys).unwrap();
+            for ratio in [0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0] {
+                let model = sys.at_speed(ratio * u_l).unwrap();
+                let (dt_min, dt_max) = step_range(&model).unwrap();
+                assert!(
+                    dt_min < DEFAULT_DT && DEFAULT_DT <= dt_max,
+                    "{preset}, Λ = {sweep}°, U/U_L = {ratio}: {dt_min} .. {dt_max}"
+                );
+                check_step(&model, DEFAULT_DT).unwrap();
+            }
+        }
+    }
+}
+
+#[test]
+fn a_blow_up_of_the_stiffened_motion_is_numerical_instability() {
+    // γ_α = 10⁹: at the initial 1° the local pitch frequency is ~10³ times the linear one and
+    // dτ = 0.05 is far outside RK4's region there, though the linear system (at rest) accepts it.
+    let (case, model) = hard_cubic();
+    check_step(&model, DEFAULT_DT).unwrap();
+    let x0 = initial_state(&case);
+    let mut rk = Rk4::checked(model, DEFAULT_DT, &x0, true).unwrap();
+    let out = run(&mut rk, &x0, &RunOptions::default(), &mut ()).unwrap();
+    let StopReason::NumericalInstability { dt_max } = out.reason else { panic!("{out:?}") };
+    assert!(dt_max > 0.0 && dt_max < 0.01, "{dt_max}");
+    assert_eq!(dt_max, STEP_SAFETY * stable_step_at(&model, &x0));
+    let err = measure_dt(&case, &model, DEFAULT_DT).unwrap_err();
+    assert_eq!(err, Error::NumericalInstability { tau: out.tau, dt_max });
+    assert!(err.to_string().contains("rerun with --dt below"), "{err}");
+    // Below the step it names, the motion settles into the small physical LCO, converged in dτ.
+    let at = |dt: f64| {
+        let l = measure_dt(&case, &model, dt).unwrap();
+        assert_eq!((l.kind, l.period_k), (LcoKind::Lco, 1), "dτ = {dt}: {l:?}");
+        assert!(l.converged);
+        l
+    };
+    let (coarse, fine) = (at(0.002), at(0.001));
+    let named = at(0.9 * dt_max);
+    assert!((coarse.amplitude_deg / fine.amplitude_deg - 1.0).abs() < 1e-6, "{coarse:?} vs {fine:?}");
+    assert!((named.amplitude_deg / fine.amplitude_deg - 1.0).abs() < 1e-6, "{named:?} vs {fine:?}");
+    assert!((1e-3..3e-3).contains(&fine.amplitude_deg), "{fine:?}");
+}
+
+#[test]
+fn a_cycle_the_step_does_not_resolve_is_refused() {
+    // The same wing at dτ = 0.01: no blow-up, but the 1° start is sustained as a spurious cycle at
+    // ~500 ω_α, where the step is 3/4 of RK4's limit. Resolved steps (0.008, 0.012) agree on the
+    // physical 0.0018° LCO at 0.65 ω_α.
+    let (case, model) = hard_cubic();
+    match measure_dt(&case, &model, 0.01) {
+        Err(Error::NumericalInstability { dt_max, .. }) => assert!(dt_max < 0.005, "{dt_max}"),
+        other => panic!("{other:?}"),
+    }
+    for dt in [0.008, 0.012] {
+        let l = measure_dt(&case, &model, dt).unwrap();
+        assert_eq!(l.kind, LcoKind::Lco);
+        assert!((l.frequency_ratio.unwrap() - 0.6514).abs() < 1e-3, "{l:?}");
+    }
+}
+
+#[test]
+fn a_physical_divergence_stays_divergent_without_a_mean() {
+    // The linear lee-1997 wing above flutter grows slowly with a well-resolved step.
+    let mut lin = Case::lee_1997();
+    lin.springs.gamma_alpha = 0.0;
+    let model = model_at_ratio(&lin, 1.2);
+    let x0 = initial_state(&lin);
+    let mut rk = Rk4::checked(model, DEFAULT_DT, &x0, true).unwrap();
+    let out = run(&mut rk, &x0, &RunOptions { tau_end: 1e6, ..RunOptions::default() }, &mut ()).unwrap();
+    assert_eq!(out.reason, StopReason::Diverged);
+    let l = measure_dt(&lin, &model, DEFAULT_DT).unwrap();
+    assert_eq!(l.kind, LcoKind::Divergent);
+    assert_eq!(l.amplitude_deg, f64::INFINITY);
+    assert!(l.mean_deg.is_nan() && l.plunge_mean.is_nan(), "{l:?}");
 }

@@ -362,11 +362,11 @@ pub fn simulate(
     let how = match outcome.reason {
         StopReason::EndTime => "reached the end time".to_string(),
         StopReason::Decayed => "decayed to rest (use --no-decay-stop to keep going)".to_string(),
-        StopReason::Diverged => "diverged".to_string(),
+        StopReason::Diverged | StopReason::NumericalInstability { .. } => "diverged".to_string(),
         StopReason::Sink | StopReason::Interrupted => "stopped".to_string(),
     };
     eprintln!("U* = {u}: {how} at tau = {:.6}, {} rows", outcome.tau, w.rows);
-    if outcome.reason == StopReason::Diverged {
+    if matches!(outcome.reason, StopReason::Diverged | StopReason::NumericalInstability { .. }) {
         return Err(CliError::compute(format!(
             "the response diverged at tau = {:.6} (|theta| beyond 2 pi or a non-finite state)",
             outcome.tau

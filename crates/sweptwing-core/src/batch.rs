@@ -78,8 +78,10 @@ struct Lanes<const N: usize> {
 }
 
 impl<const N: usize> Batch<N> {
-    /// A batch of `models.len()` trajectories (1 ≤ len ≤ N) with step `dt` (> 0) starting at
-    /// τ = 0. Lane `k` runs `models[k]` from `x0s[k]`, with the initial-value forcing when
+    /// A batch of `models.len()` trajectories (1 ≤ len ≤ N) with step `dt` starting at
+    /// τ = 0, checked for every model with [`check_step`](crate::integrate::check_step)
+    /// ([`Error::StepUnstable`], [`Error::StepTooSmall`], or [`Error::InvalidArgument`] naming
+    /// `dt`). Lane `k` runs `models[k]` from `x0s[k]`, with the initial-value forcing when
     /// `forced[k]` (exactly as [`Rk4::new`](crate::integrate::Rk4::new)). `x0s` and `forced`
     /// hold either one entry per model or a single entry used for every lane. Lanes from
     /// `models.len()` to `N` are padded with copies of the last trajectory.
@@ -106,8 +108,9 @@ impl<const N: usize> Batch<N> {
                 allowed: "one forcing flag per model, or a single one for all",
             });
         }
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(Error::InvalidArgument { name: "dt", value: dt, allowed: "must be a finite number > 0" });
+        // Every lane's step, as `Rk4::checked` (an eigenvalue decomposition per model: not a hot path).
+        for m in models {
+            crate::integrate::check_step(m, dt)?;
         }
         let src = |lane: usize, len: usize| if len == 1 { 0 } else { lane.min(n - 1) };
         let models: [Model; N] = core::array::from_fn(|j| models[j.min(n - 1)]);

@@ -111,7 +111,8 @@ pub enum Error {
     },
     /// During a run, the motion reached amplitudes where the stiffening springs' local frequency
     /// puts the step outside RK4's stability region: the growth that followed is numerical,
-    /// not physical.
+    /// not physical. (Also a measured cycle too fast for the step to resolve, see
+    /// [`crate::lco::measure_controlled`].)
     #[error("numerical instability at tau = {}: rerun with --dt below {}", Shown(*.tau), Shown(*.dt_max))]
     NumericalInstability {
         /// τ where the run stopped.

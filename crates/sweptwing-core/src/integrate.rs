@@ -9,6 +9,17 @@
 //!   once the motion has decayed to an equilibrium, when it diverges, or when the sink asks.
 //! - Crossings are located inside the step by cubic Hermite interpolation between the step's end
 //!   points and slopes, which is O(dτ⁴) accurate like the step itself.
+//!
+//! Step-size safety (RK4's stability region, see [`crate::stability_region`]):
+//! - before a run, [`check_step`] (and [`Rk4::checked`], which every user-given dτ goes through)
+//!   refuses a step outside [`STEP_SAFETY`] × the stability limit of the linear system's fastest
+//!   eigenvalue ([`Error::StepUnstable`]) or below [`MIN_STEP_FRACTION`] of its fastest period
+//!   ([`Error::StepTooSmall`]);
+//! - during a run, cubic springs stiffen with amplitude: when a run leaves its bounds, [`run`]
+//!   looks at the eigenvalues of the local Jacobian at the last state before, and reports
+//!   [`StopReason::NumericalInstability`] instead of [`StopReason::Diverged`] when dτ lies outside
+//!   RK4's region there. [`lco::measure`](crate::lco::measure) turns it into
+//!   [`Error::NumericalInstability`]; a front end that drives [`run`] itself should do the same.
 
 use crate::error::Error;
 use crate::math::{abs, exp};
@@ -21,6 +32,64 @@ const FORCING_FLUSH: f64 = 1e-290;
 
 /// Default step dτ (see the convergence study in BENCHMARKS.md and the tests).
 pub const DEFAULT_DT: f64 = 0.05;
+
+pub use crate::stability_region::stable_step;
+
+/// The accepted step is at most this fraction of RK4's stability limit for the fastest
+/// eigenvalue of the linear system (at rest). Two reasons: (1) the hardening cubic springs make
+/// the motion's local frequencies faster than the ones at rest, and with a quarter of the limit
+/// the step stays stable until the fastest local frequency has grown fourfold (3γθ² = 15β);
+/// (2) at the limit itself RK4 is stable but no longer resolves the fastest mode: a lightly
+/// damped mode at dτ|λ| ≈ 1 (a third of the limit, six steps a period) gets a numerical damping
+/// ratio of ≈ 0.007 — for `eken-kaya-2015` with β_α = 10⁶ at U* = 50 and dτ = 0.05, nine times
+/// its aerodynamic damping, and the measured motion is 40 times too large — while at a quarter
+/// (≥ 8.9 steps a period) the added damping ratio is ≤ 0.0012 and the frequency error ≤ 0.2 %.
+pub const STEP_SAFETY: f64 = 0.25;
+
+/// The smallest accepted step as a fraction of the system's fastest period: below it a run
+/// takes more than a million steps per period, each changing the state by less than a few
+/// thousand ulps, so rounding (not the method, whose error is then ~1e-26 per step) sets the
+/// accuracy and a run of useful length takes hours. Such a step is a typing error.
+pub const MIN_STEP_FRACTION: f64 = 1e-6;
+
+/// The range of steps [`check_step`] accepts for `model`: `(dt_min, dt_max)` with
+/// dt_max = [`STEP_SAFETY`] × [`stable_step`] of the eigenvalues of J (the linear system at
+/// rest, [`crate::flutter::eigenvalues`]) and dt_min = [`MIN_STEP_FRACTION`] × the fastest
+/// period, the smallest of 2π/|Im λ| over the oscillatory eigenvalues and 1/|λ| over the real
+/// ones. A model whose J is not finite (a speed so small that 1/U_n*² overflows) has
+/// eigenvalues beyond any step: `(0, 0)`.
+pub fn step_range(model: &Model) -> Result<(f64, f64), Error> {
+    if !model.linear_matrix().iter().all(|v| v.is_finite()) {
+        return Ok((0.0, 0.0));
+    }
+    let ev = crate::flutter::eigenvalues(model)?;
+    let dt_max = STEP_SAFETY * stable_step(&ev);
+    let mut period = f64::INFINITY;
+    for l in &ev {
+        let t = if l.im != 0.0 { 2.0 * core::f64::consts::PI / abs(l.im) } else { 1.0 / abs(l.re) };
+        period = period.min(t);
+    }
+    let dt_min = if period.is_finite() { MIN_STEP_FRACTION * period } else { 0.0 };
+    Ok((dt_min, dt_max))
+}
+
+/// Checks a user-given step dτ for `model` before a run: a finite number > 0
+/// ([`Error::InvalidArgument`] naming `dt`), at most dt_max ([`Error::StepUnstable`]) and at
+/// least dt_min ([`Error::StepTooSmall`]) of [`step_range`]. Costs one 8×8 eigenvalue
+/// decomposition (~10 µs).
+pub fn check_step(model: &Model, dt: f64) -> Result<(), Error> {
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(Error::InvalidArgument { name: "dt", value: dt, allowed: "must be a finite number > 0" });
+    }
+    let (dt_min, dt_max) = step_range(model)?;
+    if dt > dt_max {
+        return Err(Error::StepUnstable { dt, dt_max });
+    }
+    if dt < dt_min {
+        return Err(Error::StepTooSmall { dt, dt_min });
+    }
+    Ok(())
+}
 
 /// A classical RK4 stepper for one model at one speed.
 #[derive(Debug, Clone, Copy)]
@@ -46,6 +115,14 @@ impl Rk4 {
         let amp = if forced { model.initial_forcing(x0[idx::XI], x0[idx::THETA]) } else { [0.0, 0.0] };
         let lag = if forced && amp != [0.0, 0.0] { [w.psi1 * w.eps1, w.psi2 * w.eps2] } else { [0.0, 0.0] };
         Ok(Self { model, dt, steps: 0, amp, lag, half: [exp(-0.5 * w.eps1 * dt), exp(-0.5 * w.eps2 * dt)] })
+    }
+
+    /// [`Rk4::new`] for a step the user chose: the step is first checked with [`check_step`]
+    /// (one eigenvalue decomposition). Internal users whose step is derived from a resolved
+    /// period (Floquet, harmonic-balance starts) or already checked use [`Rk4::new`].
+    pub fn checked(model: Model, dt: f64, x0: &State, forced: bool) -> Result<Self, Error> {
+        check_step(&model, dt)?;
+        Self::new(model, dt, x0, forced)
     }
 
     /// The model.
@@ -225,14 +302,25 @@ impl Default for RunOptions<'_> {
 }
 
 /// Why a run stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StopReason {
     /// τ_end reached.
     EndTime,
     /// The motion decayed to an equilibrium (see [`DecayStop`]).
     Decayed,
-    /// A state became non-finite or left the bounds.
+    /// A state became non-finite or left the bounds, with the step inside RK4's stability region
+    /// for the local Jacobian at the last state before: a physical divergence.
     Diverged,
+    /// A state became non-finite or left the bounds, and the step lies outside RK4's stability
+    /// region for the eigenvalues of the local Jacobian ([`Model::jacobian`]) at the last state
+    /// before (the cubic springs had stiffened the motion past what the step resolves): the
+    /// growth is numerical, not physical. Report it as [`Error::NumericalInstability`] with the
+    /// outcome's τ.
+    NumericalInstability {
+        /// A step stable at the amplitude reached: [`STEP_SAFETY`] × [`stable_step`] of the
+        /// local Jacobian's eigenvalues.
+        dt_max: f64,
+    },
     /// The sink asked to stop.
     Sink,
     /// The run's stop flag was set (Ctrl-C).
@@ -291,18 +379,22 @@ pub fn run<S: Sink + ?Sized>(
     let dt = rk.dt();
     let n_steps = libm::ceil((o.tau_end - rk.tau()) / dt - 1e-9).max(0.0) as u64;
     let mut x = *x0;
-    let out = |reason, tau, steps, state| Ok(Outcome { reason, tau, steps, state });
     if sink.sample(rk.tau(), &x).is_break() {
-        return out(StopReason::Sink, rk.tau(), 0, x);
+        return Ok(Outcome { reason: StopReason::Sink, tau: rk.tau(), steps: 0, state: x });
     }
+    // The loop only records why and where it stops (`x` the state then, or on a divergence the
+    // last one inside the bounds and `blown` the one outside); the outcome is built after it.
+    let (mut reason, mut steps, mut blown) = (StopReason::EndTime, n_steps, x);
     for n in 1..=n_steps {
         let tau0 = rk.tau();
         let (x1, f0) = rk.step_with_slope(&x);
         let tau1 = rk.tau();
         if !(abs(x1[idx::THETA]) <= o.theta_bound && abs(x1[idx::XI]) <= o.xi_bound && x1.iter().all(|v| v.is_finite()))
         {
-            return out(StopReason::Diverged, tau1, n, x1);
+            (reason, steps, blown) = (StopReason::Diverged, n, x1);
+            break;
         }
+        let mut crossed_stop = false;
         for (si, s) in o.sections.iter().enumerate() {
             let (a, b) = (x[s.component] - s.level, x1[s.component] - s.level);
             // A crossing: strictly one side before, the other side (or on the level) after.
@@ -310,29 +402,63 @@ pub fn run<S: Sink + ?Sized>(
                 let f1 = rk.slope(&x1);
                 let c = locate(&x, &x1, &f0, &f1, dt, tau0, s, si, a < 0.0);
                 if sink.crossing(&c).is_break() {
-                    return out(StopReason::Sink, tau1, n, x1);
+                    crossed_stop = true;
+                    break;
                 }
             }
         }
         x = x1;
-        if sink.step(tau1, &x).is_break() {
-            return out(StopReason::Sink, tau1, n, x);
-        }
-        if n % o.every == 0 && sink.sample(tau1, &x).is_break() {
-            return out(StopReason::Sink, tau1, n, x);
+        if crossed_stop || sink.step(tau1, &x).is_break() || (n % o.every == 0 && sink.sample(tau1, &x).is_break()) {
+            (reason, steps) = (StopReason::Sink, n);
+            break;
         }
         if let Some(d) = decay.as_mut()
             && d.quiet(tau1, &x)
         {
-            return out(StopReason::Decayed, tau1, n, x);
+            (reason, steps) = (StopReason::Decayed, n);
+            break;
         }
-        if n % crate::control::POLL_STEPS == 0
-            && o.stop.is_some_and(|s| s.load(core::sync::atomic::Ordering::Relaxed))
+        if n % crate::control::POLL_STEPS == 0 && o.stop.is_some_and(|s| s.load(core::sync::atomic::Ordering::Relaxed))
         {
-            return out(StopReason::Interrupted, tau1, n, x);
+            (reason, steps) = (StopReason::Interrupted, n);
+            break;
         }
     }
-    out(StopReason::EndTime, rk.tau(), n_steps, x)
+    if reason == StopReason::Diverged {
+        // `x` is the last state inside the bounds.
+        reason = divergence(rk.model(), dt, x);
+        x = blown;
+    }
+    Ok(Outcome { reason, tau: rk.tau(), steps, state: x })
+}
+
+/// RK4's stability limit for the motion at state `x`: [`stable_step`] of the eigenvalues of the
+/// local Jacobian [`Model::jacobian`] (the cubic springs linearised about `x`), which only depends
+/// on ξ and θ. 0 when the Jacobian is not finite; `f64::INFINITY` (no claim) when its
+/// eigenvalues cannot be computed or `x` is not finite. The step [`check_step`] would accept at
+/// that amplitude is [`STEP_SAFETY`] times this.
+pub fn stable_step_at(model: &Model, x: &State) -> f64 {
+    if !(x[idx::XI].is_finite() && x[idx::THETA].is_finite()) {
+        return f64::INFINITY;
+    }
+    let j = model.jacobian(x);
+    if !j.iter().all(|v| v.is_finite()) {
+        return 0.0;
+    }
+    crate::stability_region::eigenvalues_of(&j).map_or(f64::INFINITY, |ev| stable_step(&ev))
+}
+
+/// Why a run left its bounds after the in-bounds state `last`: numerical instability when the
+/// step lies outside RK4's region for the local Jacobian there, physical divergence otherwise.
+/// Only called after the step loop has ended, so it costs the loop nothing.
+#[cold]
+#[inline(never)]
+fn divergence(model: &Model, dt: f64, last: State) -> StopReason {
+    if !last.iter().all(|v| v.is_finite()) {
+        return StopReason::Diverged;
+    }
+    let limit = stable_step_at(model, &last);
+    if dt > limit { StopReason::NumericalInstability { dt_max: STEP_SAFETY * limit } } else { StopReason::Diverged }
 }
 
 /// Watches the peak-to-peak range of ξ and θ over consecutive windows.

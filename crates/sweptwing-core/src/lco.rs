@@ -19,13 +19,14 @@
 //!
 //! Classification: `equilibrium` (the run decayed to rest), `lco` (periodic with k ≤ block/2, to
 //! `rel_tol` when converged or to `distinct_tol` when the run ended first), `aperiodic` (no such
-//! period), `divergent` (left the bounds).
+//! period), `divergent` (left the bounds with a stable step: a physical divergence; a blow-up
+//! of the step itself is [`Error::NumericalInstability`]).
 
+use crate::control::Control;
 use crate::error::Error;
-use crate::integrate::{Crossing, DecayStop, PoincareSection, Rk4, RunOptions, Sink, StopReason, run};
+use crate::integrate::{Crossing, DecayStop, PoincareSection, Rk4, RunOptions, STEP_SAFETY, Sink, StopReason, run};
 use crate::math::abs;
 use crate::model::{Model, State, idx};
-use crate::control::Control;
 use core::ops::ControlFlow;
 
 /// Most cycles a comparison block can hold.
@@ -98,13 +99,14 @@ impl Default for LcoOptions {
 pub struct Lco {
     /// Classification.
     pub kind: LcoKind,
-    /// Half the peak-to-peak of θ, degrees (0 at an equilibrium).
+    /// Half the peak-to-peak of θ, degrees (0 at an equilibrium, +∞ when divergent).
     pub amplitude_deg: f64,
-    /// Time-averaged θ, degrees (the equilibrium itself when at rest).
+    /// Time-averaged θ, degrees (the equilibrium itself when at rest); NaN when divergent, where
+    /// no average exists (the front ends show NaN as null / `None`).
     pub mean_deg: f64,
-    /// Half the peak-to-peak of ξ = h/b.
+    /// Half the peak-to-peak of ξ = h/b (+∞ when divergent).
     pub plunge_amplitude: f64,
-    /// Time-averaged ξ.
+    /// Time-averaged ξ; NaN when divergent, like `mean_deg`.
     pub plunge_mean: f64,
     /// ω/ω_α of the oscillation (`None` at rest or when divergent).
     pub frequency_ratio: Option<f64>,
@@ -294,6 +296,12 @@ pub fn measure(model: &Model, x0: &State, forced: bool, options: &LcoOptions) ->
 }
 
 /// [`measure`] under a [`Control`]: a stop ends it with [`Error::Interrupted`].
+///
+/// The step is checked first ([`crate::integrate::check_step`]: [`Error::StepUnstable`],
+/// [`Error::StepTooSmall`]). [`Error::NumericalInstability`] is a run that blew up because the
+/// stiffened motion left RK4's stability region (not a divergent motion), or a measured cycle
+/// or aperiodic motion whose extremes (|mean| + amplitude in ξ and θ together) the step does
+/// not resolve: dτ above [`STEP_SAFETY`] × [`crate::integrate::stable_step_at`] there.
 pub fn measure_controlled(
     model: &Model,
     x0: &State,
@@ -315,7 +323,7 @@ pub fn measure_controlled(
             allowed: "must be a finite number > 0",
         });
     }
-    let mut rk = Rk4::new(*model, o.dt, x0, forced)?;
+    let mut rk = Rk4::checked(*model, o.dt, x0, forced)?;
     let sections = [PoincareSection::PITCH_EXTREMA, PoincareSection::PLUNGE_EXTREMA];
     let run_options = RunOptions {
         dt: o.dt,
@@ -345,12 +353,13 @@ pub fn measure_controlled(
     };
     match out.reason {
         StopReason::Interrupted => Err(Error::Interrupted),
+        StopReason::NumericalInstability { dt_max } => Err(Error::NumericalInstability { tau: out.tau, dt_max }),
         StopReason::Diverged => Ok(Lco {
             kind: LcoKind::Divergent,
             amplitude_deg: f64::INFINITY,
-            mean_deg: state[idx::THETA].to_degrees(),
+            mean_deg: f64::NAN,
             plunge_amplitude: f64::INFINITY,
-            plunge_mean: state[idx::XI],
+            plunge_mean: f64::NAN,
             frequency_ratio: None,
             period_k: 0,
             converged: true,
@@ -368,6 +377,16 @@ pub fn measure_controlled(
             let n = k.map_or(o.block, |k| k * (o.block / k));
             let s = meter.stats(n);
             let period = k.map_or(s.cycle, |k| k as f64 * s.cycle);
+            // The step must resolve the motion it measured, as `check_step` asks of the system at
+            // rest: a hardening spring's cycle is faster than the linear system, and a step too
+            // coarse for it can sustain a spurious, numerical cycle.
+            let mut extreme = [0.0; 8];
+            extreme[idx::XI] = abs(s.xi_mean) + s.xi_amplitude;
+            extreme[idx::THETA] = abs(s.mean) + s.amplitude;
+            let limit = crate::integrate::stable_step_at(model, &extreme);
+            if o.dt > STEP_SAFETY * limit {
+                return Err(Error::NumericalInstability { tau: out.tau, dt_max: STEP_SAFETY * limit });
+            }
             Ok(Lco {
                 kind: if k.is_some() { LcoKind::Lco } else { LcoKind::Aperiodic },
                 amplitude_deg: s.amplitude.to_degrees(),

@@ -205,7 +205,8 @@ pub struct BifurcationPoint {
     /// Pitch maxima after the transient, degrees (distinct values for periodic motion; all of
     /// them for aperiodic motion; the equilibrium pitch itself at rest).
     pub alpha_deg: Vec<f64>,
-    /// Time-averaged pitch, degrees (not measured by [`bifurcation_batched`]).
+    /// Time-averaged pitch, degrees (`None` when divergent, and not measured by
+    /// [`bifurcation_batched`]).
     pub mean_deg: Option<f64>,
 }
 
@@ -248,8 +249,13 @@ fn poincare_at(
         stop: control.stop_flag(),
     };
     let mut maxima = Maxima(Vec::new());
-    if crate::integrate::run(&mut rk, &l.state, &run, &mut maxima)?.reason == crate::integrate::StopReason::Interrupted {
-        return Err(Error::Interrupted);
+    let out = crate::integrate::run(&mut rk, &l.state, &run, &mut maxima)?;
+    match out.reason {
+        crate::integrate::StopReason::Interrupted => return Err(Error::Interrupted),
+        crate::integrate::StopReason::NumericalInstability { dt_max } => {
+            return Err(Error::NumericalInstability { tau: l.tau_end + out.tau, dt_max });
+        }
+        _ => {}
     }
     let mut points = maxima.0;
     if l.kind == LcoKind::Lco {
@@ -298,7 +304,7 @@ pub fn bifurcation(
                 kind: l.kind,
                 converged: l.converged,
                 alpha_deg,
-                mean_deg: Some(l.mean_deg),
+                mean_deg: Some(l.mean_deg).filter(|m| !m.is_nan()),
             },
             l.state,
         ))

@@ -327,7 +327,7 @@ fn simulate(
     let reason = match outcome.reason {
         StopReason::EndTime => "end-time",
         StopReason::Decayed => "decayed",
-        StopReason::Diverged => "diverged",
+        StopReason::Diverged | StopReason::NumericalInstability { .. } => "diverged",
         StopReason::Sink | StopReason::Interrupted => "stopped",
     };
     Ok(Simulation {
