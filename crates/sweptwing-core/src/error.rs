@@ -87,9 +87,10 @@ pub enum Error {
         /// The residual reached.
         residual: f64,
     },
-    /// The step dτ lies outside RK4's region of absolute stability for the fastest linear
-    /// eigenvalue of the system (refused before the run).
-    #[error("dt = {}: RK4 is unstable for this system's fastest eigenvalue above dt = {}; use a dt below that", Shown(*.dt), Shown(*.dt_max))]
+    /// The step dτ lies beyond the safe fraction of RK4's region of absolute stability for the
+    /// fastest linear eigenvalue of the system (refused before the run; see
+    /// [`crate::integrate::STEP_SAFETY`]).
+    #[error("dt = {}: above {}, the largest step that keeps RK4 stable and resolves this system's fastest mode; use a dt below that", Shown(*.dt), Shown(*.dt_max))]
     StepUnstable {
         /// The step asked for.
         dt: f64,
@@ -107,7 +108,8 @@ pub enum Error {
     },
     /// During a run, the motion reached amplitudes where the stiffening springs' local frequency
     /// puts the step outside RK4's stability region: the growth that followed is numerical,
-    /// not physical.
+    /// not physical. (Also a measured cycle too fast for the step to resolve, see
+    /// [`crate::lco::measure_controlled`].)
     #[error("numerical instability at tau = {}: rerun with --dt below {}", Shown(*.tau), Shown(*.dt_max))]
     NumericalInstability {
         /// τ where the run stopped.

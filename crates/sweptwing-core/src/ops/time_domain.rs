@@ -240,7 +240,7 @@ pub fn simulate(
         Some(x) => (x, false),
         None => (initial_state(case), true),
     };
-    let mut rk = Rk4::new(sys.at_speed(speed.speed)?, request.dt, &x0, forced)?;
+    let mut rk = Rk4::checked(sys.at_speed(speed.speed)?, request.dt, &x0, forced)?;
     let options = RunOptions {
         dt: request.dt,
         tau_end: request.tau_end,
@@ -257,6 +257,9 @@ pub fn simulate(
         StopReason::Diverged => SimulateStop::Diverged,
         StopReason::Interrupted => SimulateStop::Interrupted,
         StopReason::Sink => SimulateStop::Stopped,
+        StopReason::NumericalInstability { dt_max } => {
+            return Err(Error::NumericalInstability { tau: outcome.tau, dt_max });
+        }
     };
     Ok(SimulateRecord { speed, stop, tau_end: outcome.tau, steps: outcome.steps, rows: rows.rows })
 }
