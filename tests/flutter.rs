@@ -189,3 +189,79 @@ fn vg_tracks_the_flutter_mode_through_the_crossing() {
         assert!((a.frequency_ratio - b.frequency_ratio).abs() < 0.1, "jump at U* = {}", w[1].speed);
     }
 }
+
+fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+    (0..n).map(|i| a + (b - a) * i as f64 / (n - 1) as f64).collect()
+}
+
+/// V-g tracking through coalescences of roots (the flutter pair meeting on the real axis above
+/// U_L), which used to march on at 2⁻³⁰ of the interval forever: it ends within a bounded number
+/// of eigen-solves, and the flutter root keeps its identity (its growth rate changes sign once,
+/// across the linear flutter speed).
+#[test]
+fn vg_through_coalescences_ends_and_keeps_the_flutter_root() {
+    use sweptwing_core::Control;
+    use sweptwing_core::flutter::{VG_MAX_HALVINGS, VG_MAX_SOLVES_PER_INTERVAL, vg_tracked};
+    let runs = [
+        (Case::eken_kaya_2015(), linspace(0.5, 8.0, 3)),
+        (Case::eken_kaya_2015(), linspace(0.5, 8.0, 76)),
+        (Case::lee_1997(), linspace(0.1, 10.0, 2)),
+    ];
+    for (case, speeds) in runs {
+        let f = flutter(&case, &opts()).unwrap();
+        let t = vg_tracked(&case, &speeds, &Control::NONE).unwrap();
+        let n = speeds.len();
+        assert_eq!(t.points.iter().map(|p| p.speed).collect::<Vec<_>>(), speeds);
+        // Bounded by the caps, and in practice a few dozen solves per coalescence.
+        assert!(t.eigen_solves <= 1 + (n - 1) * (VG_MAX_SOLVES_PER_INTERVAL + VG_MAX_HALVINGS as usize + 1));
+        assert!(t.eigen_solves < 400 + n, "{n} speeds: {} eigen-solves", t.eigen_solves);
+        let pts = &t.points;
+        let sign_changes = |r: usize| {
+            pts.windows(2).filter(|w| (w[0].roots[r].growth_rate < 0.0) != (w[1].roots[r].growth_rate < 0.0)).count()
+        };
+        // Of the roots with a positive frequency at the lowest speed, exactly one destabilises.
+        let flutter_roots: Vec<usize> =
+            (0..8).filter(|&r| pts[0].roots[r].frequency_ratio > 0.0 && sign_changes(r) > 0).collect();
+        assert_eq!(flutter_roots.len(), 1, "{n} speeds: {flutter_roots:?}");
+        let r = flutter_roots[0];
+        assert_eq!(sign_changes(r), 1, "{n} speeds");
+        let w = pts.windows(2).find(|w| w[0].roots[r].growth_rate < 0.0 && w[1].roots[r].growth_rate >= 0.0).unwrap();
+        assert!(
+            w[0].speed < f.speed && f.speed <= w[1].speed,
+            "{n} speeds: crossing in [{}, {}]",
+            w[0].speed,
+            w[1].speed
+        );
+        // Below the coalescence the tracked frequency stays on its side of the real axis.
+        for p in pts.iter().filter(|p| p.speed <= f.speed * 1.3) {
+            assert!(p.roots[r].frequency_ratio > 0.0, "{n} speeds: frequency sign flipped at U* = {}", p.speed);
+        }
+    }
+}
+
+/// Where the step-by-step tracking was already clear (the CLI's default grid below the
+/// coalescence at U* ≈ 5.67, the 40-point Lee grid) it still gives the order it always gave,
+/// without an ambiguous step, and that order is the one a ten times finer grid tracks.
+#[test]
+fn vg_on_clear_grids_agrees_with_a_finer_grid() {
+    use sweptwing_core::Control;
+    use sweptwing_core::flutter::vg_tracked;
+    let default_grid = linspace(0.5, 8.0, 76);
+    for (case, speeds) in
+        [(Case::eken_kaya_2015(), default_grid[..52].to_vec()), (Case::lee_1997(), linspace(0.2, 8.0, 40))]
+    {
+        let n = speeds.len();
+        let t = vg_tracked(&case, &speeds, &Control::NONE).unwrap();
+        assert_eq!(t.unresolved, 0);
+        assert_eq!(t.points, vg(&case, &speeds).unwrap());
+        let fine = vg(&case, &linspace(speeds[0], speeds[n - 1], 10 * (n - 1) + 1)).unwrap();
+        for (k, p) in t.points.iter().enumerate() {
+            let q = &fine[10 * k];
+            assert!((p.speed - q.speed).abs() < 1e-12);
+            for r in 0..8 {
+                let (a, b) = (p.roots[r].eigenvalue, q.roots[r].eigenvalue);
+                assert!((a - b).norm() < 1e-9 * (1.0 + a.norm()), "U* = {}: root {r} is {a} coarse, {b} fine", p.speed);
+            }
+        }
+    }
+}

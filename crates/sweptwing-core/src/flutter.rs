@@ -332,9 +332,36 @@ pub fn match_roots(predicted: &[Complex64; 8], new: &[Complex64; 8]) -> ([Comple
     (out, ambiguity)
 }
 
+/// Ambiguity of a root match (see [`match_roots`]) above which a V-g step is retried at half
+/// the size: every root must lie at most half as far from its prediction as from the
+/// next-nearest candidate, so that the nearest candidate is its continuation.
+pub const VG_AMBIGUITY: f64 = 0.5;
+
+/// Most halvings of a V-g step below the interval between two requested speeds: the smallest
+/// step is 2⁻³⁰ (~1e-9) of the interval. There the linear prediction errs by ~(step)², at rounding
+/// level, so a match that is still ambiguous is a genuine coalescence of two roots (a double
+/// root), across which either assignment is continuous: it is accepted.
+pub const VG_MAX_HALVINGS: i32 = 30;
+
+/// Largest V-g step relative to the speed: the eigenvalues per unit τ of the structural modes
+/// vary as 1/U*, so a linear prediction over a step h errs by about 2(h/U*)² of their size
+/// (1/8 at a quarter), well inside half the distance to their complex conjugates.
+pub const VG_MAX_RELATIVE_STEP: f64 = 0.25;
+
+/// Most eigen-solves spent between two requested speeds. Crossing a coalescence of roots costs
+/// about 2·[`VG_MAX_HALVINGS`] solves, so this allows some thirty of them; once it is spent, the
+/// interval's remaining steps take the best match found (the nearest candidates) instead of
+/// retrying, and count as unresolved.
+pub const VG_MAX_SOLVES_PER_INTERVAL: usize = 1000;
+
+/// Most eigen-solves of a whole V-g analysis beyond one per requested speed (about a second of
+/// 8×8 Schur decompositions); once spent, every remaining step takes its best match.
+pub const VG_MAX_SOLVES: usize = 100_000;
+
 #[cfg(feature = "std")]
 mod vg_table {
     use super::*;
+    use crate::control::Control;
     use std::vec::Vec;
 
     /// The tracked roots at one speed of a V-g / V-f analysis.
@@ -346,30 +373,87 @@ mod vg_table {
         pub roots: [Root; 8],
     }
 
+    /// A V-g analysis with the work it took.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct VgTable {
+        /// One point per requested speed, in the order given.
+        pub points: Vec<VgPoint>,
+        /// Eigenvalue problems solved (requested and intermediate speeds).
+        pub eigen_solves: usize,
+        /// Steps whose match was still ambiguous when taken: at coalescences of roots (where
+        /// either order is continuous) or once [`VG_MAX_SOLVES_PER_INTERVAL`] or
+        /// [`VG_MAX_SOLVES`] was spent.
+        pub unresolved: usize,
+    }
+
     /// Damping and frequency of every root at the given free-stream speeds (ascending or
     /// descending, > 0), each root followed by continuity: between two requested speeds the
-    /// step is halved until every root's match is unambiguous (linear prediction from the two
-    /// previous points, greedy nearest assignment).
+    /// roots are predicted linearly from the two previous points and matched greedily to the
+    /// nearest new ones; an ambiguous match (above [`VG_AMBIGUITY`]) is retried at half the
+    /// step, and after each accepted match the step doubles again (up to the remaining
+    /// interval and [`VG_MAX_RELATIVE_STEP`] of the speed).
     pub fn vg(case: &Case, speeds: &[f64]) -> Result<Vec<VgPoint>, Error> {
+        Ok(vg_tracked(case, speeds, &Control::NONE)?.points)
+    }
+
+    /// [`vg`] with its work counted, under a [`Control`] (polled at every eigen-solve; a stop
+    /// returns [`Error::Interrupted`]).
+    pub fn vg_tracked(case: &Case, speeds: &[f64], control: &Control<'_>) -> Result<VgTable, Error> {
         let sys = Aeroelastic::new(case)?;
+        crate::sweep::check_points(speeds.len() as f64, "give fewer speeds")?;
         for &s in speeds {
             if !(s.is_finite() && s > 0.0) {
                 return Err(Error::InvalidArgument { name: "speeds", value: s, allowed: "every speed must be > 0" });
             }
         }
         let cos = case.cos_sweep();
-        let at = |u: f64| -> Result<[Complex64; 8], Error> { eigenvalues(&sys.at_speed(u)?) };
+        let at = |u: f64| -> Result<[Complex64; 8], Error> {
+            if control.stopped() {
+                return Err(Error::Interrupted);
+            }
+            eigenvalues(&sys.at_speed(u)?)
+        };
+        let (tracked, eigen_solves, unresolved) = track(speeds, at)?;
+        let points = tracked
+            .into_iter()
+            .map(|(speed, roots)| VgPoint { speed, roots: roots.map(|l| Root::new(l, speed * cos)) })
+            .collect();
+        Ok(VgTable { points, eigen_solves, unresolved })
+    }
+
+    /// The roots at every requested speed, the eigen-solves spent and the steps left unresolved.
+    pub(super) type Tracked = (Vec<(f64, [Complex64; 8])>, usize, usize);
+
+    /// The tracking of [`vg`] on any spectrum `at(u)`: the roots at every requested speed, the
+    /// eigen-solves spent and the steps taken unresolved.
+    pub(super) fn track(
+        speeds: &[f64],
+        mut at: impl FnMut(f64) -> Result<[Complex64; 8], Error>,
+    ) -> Result<Tracked, Error> {
         let mut out = Vec::with_capacity(speeds.len());
-        let Some(&first) = speeds.first() else { return Ok(out) };
+        let Some(&first) = speeds.first() else { return Ok((out, 0, 0)) };
         let mut cur = sort_for_start(at(first)?);
+        let mut solves = 1;
+        let mut unresolved = 0;
+        let budget = speeds.len().saturating_add(VG_MAX_SOLVES);
         let mut history: Option<(f64, [Complex64; 8])> = None;
         let mut u_cur = first;
-        out.push(VgPoint { speed: first, roots: cur.map(|l| Root::new(l, first * cos)) });
+        out.push((first, cur));
         for &target in &speeds[1..] {
-            let mut step = target - u_cur;
-            let mut depth = 0;
+            let span = target - u_cur;
+            // The smallest step: 2^-30 of the interval, and never below rounding of the speed.
+            let min_step = (libm::ldexp(abs(span), -VG_MAX_HALVINGS)).max(4.0 * f64::EPSILON * abs(target));
+            let mut step = span;
+            let mut here = 0;
             while u_cur != target {
-                let u_next = if (target - u_cur).abs() <= step.abs() { target } else { u_cur + step };
+                let remaining = target - u_cur;
+                let limit = abs(step).min(VG_MAX_RELATIVE_STEP * abs(u_cur)).max(min_step);
+                let (h, u_next) = if abs(remaining) <= limit {
+                    (remaining, target)
+                } else {
+                    let h = libm::copysign(limit, span);
+                    (h, u_cur + h)
+                };
                 let predicted = match history {
                     Some((u_prev, prev)) if u_prev != u_cur => {
                         let t = (u_next - u_cur) / (u_cur - u_prev);
@@ -378,18 +462,24 @@ mod vg_table {
                     _ => cur,
                 };
                 let (matched, amb) = match_roots(&predicted, &at(u_next)?);
-                if amb > 0.5 && depth < 30 {
-                    step *= 0.5;
-                    depth += 1;
-                    continue;
+                solves += 1;
+                here += 1;
+                if amb > VG_AMBIGUITY {
+                    let may_retry = 0.5 * abs(h) >= min_step && here < VG_MAX_SOLVES_PER_INTERVAL && solves < budget;
+                    if may_retry {
+                        step = 0.5 * h;
+                        continue;
+                    }
+                    unresolved += 1;
                 }
                 history = Some((u_cur, cur));
                 cur = matched;
                 u_cur = u_next;
+                step = 2.0 * h;
             }
-            out.push(VgPoint { speed: target, roots: cur.map(|l| Root::new(l, target * cos)) });
+            out.push((target, cur));
         }
-        Ok(out)
+        Ok((out, solves, unresolved))
     }
 
     /// A stable starting order: by frequency, then real part.
@@ -399,7 +489,7 @@ mod vg_table {
     }
 }
 #[cfg(feature = "std")]
-pub use vg_table::{VgPoint, vg};
+pub use vg_table::{VgPoint, VgTable, vg, vg_tracked};
 
 #[cfg(test)]
 mod tests {
@@ -422,6 +512,48 @@ mod tests {
             let r = jc * vv - vv * lam;
             assert!(r.norm() < 1e-9 * vv.norm() * (1.0 + lam.norm()), "λ = {lam}: residual {}", r.norm());
         }
+    }
+
+    /// A spectrum with no continuity at all: eight pseudo-random roots per speed, so that every
+    /// match is ambiguous at every step size.
+    #[cfg(feature = "std")]
+    fn scrambled(u: f64) -> Result<[Complex64; 8], Error> {
+        let mut z = u.to_bits();
+        Ok(core::array::from_fn(|_| {
+            let mut next = || {
+                z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+                let mut x = z;
+                x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+                x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+                (x ^ (x >> 31)) as f64 / u64::MAX as f64
+            };
+            Complex64::new(next(), next())
+        }))
+    }
+
+    #[cfg(feature = "std")]
+    #[test]
+    fn vg_tracking_of_a_hopeless_spectrum_stops_at_the_interval_cap() {
+        let speeds = [1.0, 1.1, 1.2];
+        let (points, solves, unresolved) = vg_table::track(&speeds, scrambled).unwrap();
+        assert_eq!(points.iter().map(|p| p.0).collect::<std::vec::Vec<_>>(), speeds);
+        // Each interval spends its cap, then climbs back to the interval by doubling.
+        let per_interval = VG_MAX_SOLVES_PER_INTERVAL + VG_MAX_HALVINGS as usize + 1;
+        assert!(solves > 2 * VG_MAX_SOLVES_PER_INTERVAL, "{solves} solves");
+        assert!(solves <= 1 + 2 * per_interval, "{solves} solves");
+        assert!(unresolved > 0);
+    }
+
+    #[cfg(feature = "std")]
+    #[test]
+    fn vg_tracking_of_a_hopeless_spectrum_stops_at_the_overall_cap() {
+        let speeds: std::vec::Vec<f64> = (0..150).map(|i| 1.0 + 0.01 * i as f64).collect();
+        let (points, solves, _) = vg_table::track(&speeds, scrambled).unwrap();
+        assert_eq!(points.len(), speeds.len());
+        let n = speeds.len();
+        // Without the overall cap the intervals would spend ~149 000 solves.
+        assert!(solves >= VG_MAX_SOLVES, "{solves} solves");
+        assert!(solves <= n + VG_MAX_SOLVES + (n - 1) * (VG_MAX_HALVINGS as usize + 1), "{solves} solves");
     }
 
     #[test]

@@ -8,6 +8,20 @@ use crate::paper::{TABLE2, Table2Row};
 use rayon::prelude::*;
 use std::vec::Vec;
 
+/// Most points of any sweep (speeds, speed ratios, sweep angles, grid points): 10⁶ points is
+/// about 100 MB of results and, at a millisecond a point, a quarter of an hour on one core.
+pub const MAX_SWEEP_POINTS: usize = 1_000_000;
+
+/// Refuses a sweep of `requested` points above [`MAX_SWEEP_POINTS`] (before anything is
+/// allocated); `how` tells the user how to shrink it.
+pub fn check_points(requested: f64, how: &'static str) -> Result<(), Error> {
+    let cap = MAX_SWEEP_POINTS as f64;
+    if requested.is_nan() || requested > cap {
+        return Err(Error::Cap { what: "points", requested, cap, how });
+    }
+    Ok(())
+}
+
 /// One point of a flutter-speed-against-sweep curve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlutterSweepRow {
