@@ -592,3 +592,63 @@ fn lee_1997_time_domain_jumps_sit_at_the_folds() {
     assert!((j.up[0] - upper).abs() < 0.02, "up jump {} vs fold {upper}", j.up[0]);
     assert!((j.down[0] - lower).abs() < 0.02, "down jump {} vs fold {lower}", j.down[0]);
 }
+
+// ---------------------------------------------------------------------------------------------
+// 7. Limits: settings that used to loop or allocate without bound.
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn a_linear_case_has_no_branch_and_says_so() {
+    // Linear springs: at U_L the amplitude is unbounded; the continuation used to climb the
+    // vertical "branch" at ρ = 1 up to the point limit (thousands of degrees).
+    let mut case = Case::lee_1997();
+    case.springs.gamma_alpha = 0.0;
+    case.springs.gamma_xi = 0.0;
+    let e = branch(&case, &BranchOptions::default()).unwrap_err();
+    assert!(matches!(e, sweptwing_core::Error::NoHopf { what } if what.contains("linear")), "{e}");
+    let e = jumps(&case, &JumpOptions::default()).unwrap_err();
+    assert!(matches!(e, sweptwing_core::Error::NoHopf { .. }), "{e}");
+    // One cubic spring is enough for a branch.
+    case.springs.gamma_xi = 300.0;
+    let o = BranchOptions { harmonics: 3, max_points: 5, stability: false, ..BranchOptions::default() };
+    assert!(branch(&case, &o).is_ok());
+}
+
+#[test]
+fn branch_settings_that_would_not_end_are_refused() {
+    use sweptwing_core::Error;
+    let case = Case::lee_1997();
+    let d = BranchOptions::default();
+    let bad: [(&str, BranchOptions); 9] = [
+        ("min_step", BranchOptions { min_step: 0.0, ..d }),
+        ("step", BranchOptions { step: f64::NAN, ..d }),
+        ("step", BranchOptions { step: 1.0, ..d }),
+        ("max_step", BranchOptions { max_step: f64::INFINITY, ..d }),
+        ("start_amplitude", BranchOptions { start_amplitude: 0.0, ..d }),
+        ("start_amplitude", BranchOptions { start_amplitude: 10.0, ..d }),
+        ("to", BranchOptions { to: f64::NAN, ..d }),
+        ("to", BranchOptions { to: 1e6, ..d }),
+        ("max_points", BranchOptions { max_points: 2, ..d }),
+    ];
+    for (name, o) in bad {
+        match branch(&case, &o) {
+            Err(Error::InvalidArgument { name: n, .. }) => assert_eq!(n, name),
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+    let o = BranchOptions { max_points: usize::MAX, ..d };
+    assert!(matches!(branch(&case, &o), Err(Error::Cap { what: "points", .. })));
+}
+
+#[test]
+fn a_stopped_branch_returns_interrupted() {
+    use std::sync::atomic::AtomicBool;
+    use sweptwing_core::Control;
+    let stop = AtomicBool::new(true);
+    let r = sweptwing_core::continuation::branch_with(
+        &Case::lee_1997(),
+        &BranchOptions::default(),
+        &Control::stop_on(&stop),
+    );
+    assert_eq!(r.unwrap_err(), sweptwing_core::Error::Interrupted);
+}

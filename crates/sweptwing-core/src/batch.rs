@@ -350,8 +350,8 @@ impl<const N: usize> BatchOptions<'_, N> {
         Self {
             tau_end,
             tau_transient: [tau_transient; N],
-            theta_bound: 2.0 * core::f64::consts::PI,
-            xi_bound: 1e3,
+            theta_bound: crate::integrate::THETA_BOUND,
+            xi_bound: crate::integrate::XI_BOUND,
             stop: None,
         }
     }

@@ -13,6 +13,7 @@
 //! Im σ = ω/2 (multiplier −1: period doubling), otherwise Neimark-Sacker (torus).
 
 use crate::case::Case;
+use crate::control::Control;
 use crate::error::Error;
 use crate::floquet::{hill_exponents, is_stable, leading_real_part, phase_mode};
 use crate::flutter::{Flutter, FlutterKind, FlutterOptions, flutter_of};
@@ -20,6 +21,7 @@ use crate::harmonic_balance::{
     HarmonicBalance, HarmonicSet, Layout, MAX_UNKNOWNS, PITCH, guess_from_mode, jacobian, lu_solve, pack, residual,
     unpack,
 };
+use crate::math::brent;
 use crate::model::Aeroelastic;
 use num_complex::Complex64;
 use std::vec::Vec;
@@ -179,6 +181,73 @@ struct Continuer<'a> {
 type Vector = [f64; MAX_UNKNOWNS];
 type Matrix = [[f64; MAX_UNKNOWNS]; MAX_UNKNOWNS];
 
+/// Highest speed ratio U/U_L a branch or a jump sweep may reach. The model is incompressible
+/// strip theory with a linear aerodynamic lag (Wagner): flutter speeds of real wings are
+/// O(100 m/s), so a hundred times that is far beyond the Mach ~0.3 where incompressible flow
+/// holds, and leaves a wide margin for nondimensional studies.
+pub const MAX_SPEED_RATIO: f64 = 100.0;
+
+/// Most Newton iterations of the continuation corrector: from a predictor a fraction of the
+/// local radius of curvature away, Newton converges quadratically in a handful; a dozen failing
+/// means the step was too long (it is then halved).
+pub const CORRECTOR_MAX_ITERATIONS: usize = 12;
+
+/// The corrector has converged when its Newton step falls below this fraction of the size of
+/// the unknowns: three orders above rounding of the 2 + 4H balance equations.
+pub const CORRECTOR_STEP_TOL: f64 = 1e-11;
+
+/// Relative step of the central difference for ∂R/∂ρ: about the cube root of the machine
+/// epsilon, which balances truncation (∝ h²) against rounding (∝ ε/h).
+pub const SPEED_DERIVATIVE_STEP: f64 = 1e-6;
+
+/// A step is rejected when the new tangent makes an angle with the old one whose cosine is
+/// below this (about 37°): the predictor jumped to another part of the branch or the corrector
+/// crossed a fold unnoticed.
+pub const MIN_TANGENT_COSINE: f64 = 0.8;
+
+/// A corrector that converged in at most this many iterations lengthens the next step by
+/// [`STEP_GROWTH`] (the predictor was close: the branch is nearly straight there).
+pub const FAST_CORRECTOR_ITERATIONS: usize = 3;
+
+/// A corrector that needed at least this many iterations shortens the next step by
+/// [`STEP_SHRINK`] (the branch bends: keep the predictor inside Newton's basin).
+pub const SLOW_CORRECTOR_ITERATIONS: usize = 7;
+
+/// Growth of the arclength step after a fast corrector.
+pub const STEP_GROWTH: f64 = 1.5;
+
+/// Shrink of the arclength step after a slow corrector.
+pub const STEP_SHRINK: f64 = 0.6;
+
+/// The branch is reported as turned back once its speed ratio falls below this: half the
+/// flutter speed is well below any fold of a subcritical branch that still matters.
+pub const TURNED_BACK_RATIO: f64 = 0.5;
+
+/// A fold is located when the ρ-component of the unit tangent is below this: ten digits of
+/// the tangent, so the fold speed is exact to ~1e-10 relative.
+pub const FOLD_TANGENT_TOL: f64 = 1e-10;
+
+/// The fold search also ends when its arclength bracket is below this fraction of the step.
+pub const FOLD_ARCLENGTH_TOL: f64 = 1e-12;
+
+/// Most root-finding iterations locating one fold (each costs a corrector and a tangent);
+/// Brent's method converges superlinearly and needs ~10.
+pub const FOLD_MAX_ITERATIONS: usize = 30;
+
+/// Floquet exponents (per τ, other than the phase mode) with real parts below this count as
+/// stable: Hill's method resolves the exponents of a converged balance to ~1e-9, and the
+/// phase mode sits at zero to that accuracy.
+pub const STABILITY_TOL: f64 = 1e-7;
+
+/// A stability change within this many points of a fold is the fold itself (a real multiplier
+/// passes +1 there, and the exponents are least accurate next to it).
+pub const NEAR_FOLD_POINTS: usize = 3;
+
+/// The crossing exponent of a stability change is real (a branch point) when its imaginary part
+/// is below this fraction of ω, and half of ω (period doubling, multiplier −1) when within this
+/// fraction of ω/2; else a torus bifurcation. Hill's method resolves Im σ to well within 5 %.
+pub const CLASSIFY_FREQUENCY_TOL: f64 = 0.05;
+
 impl Continuer<'_> {
     fn model(&self, rho: f64) -> Result<crate::model::Model, Error> {
         self.sys.at_speed_normal(rho * self.un_l)
@@ -197,7 +266,7 @@ impl Continuer<'_> {
         let rho = z[n];
         let model = self.model(rho)?;
         jacobian(&model, &self.layout, &z[..n], jac);
-        let h = 1e-6 * rho;
+        let h = SPEED_DERIVATIVE_STEP * rho;
         let (mut rp, mut rm) = ([0.0; MAX_UNKNOWNS], [0.0; MAX_UNKNOWNS]);
         residual(&self.model(rho + h)?, &self.layout, &z[..n], &mut rp[..n]);
         residual(&self.model(rho - h)?, &self.layout, &z[..n], &mut rm[..n]);
@@ -212,7 +281,7 @@ impl Continuer<'_> {
         let n = self.n;
         let mut r = [0.0; MAX_UNKNOWNS];
         let mut jac = Box::new([[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS]);
-        for it in 1..=12 {
+        for it in 1..=CORRECTOR_MAX_ITERATIONS {
             self.residual(z, &mut r)?;
             r[n] = dot(c, z, n + 1) - value;
             self.jacobian(z, &mut jac)?;
@@ -232,11 +301,15 @@ impl Continuer<'_> {
             if !z[..=n].iter().all(|v| v.is_finite()) {
                 break;
             }
-            if norm(&step, n + 1) <= 1e-11 * (1.0 + norm(z, n + 1)) {
+            if norm(&step, n + 1) <= CORRECTOR_STEP_TOL * (1.0 + norm(z, n + 1)) {
                 return Ok(it);
             }
         }
-        Err(Error::NoConvergence { what: "continuation corrector", iterations: 12, residual: norm(&r, n + 1) })
+        Err(Error::NoConvergence {
+            what: "continuation corrector",
+            iterations: CORRECTOR_MAX_ITERATIONS,
+            residual: norm(&r, n + 1),
+        })
     }
 
     /// The unit tangent at z, oriented along `previous`.
@@ -298,12 +371,76 @@ pub fn hill_harmonics(order: usize) -> usize {
 
 /// Continues the LCO branch of `case` from its flutter (Hopf) point up to `options.to`.
 pub fn branch(case: &Case, options: &BranchOptions) -> Result<Branch, Error> {
+    branch_with(case, options, &Control::NONE)
+}
+
+/// Checks the settings of a branch: every loop of the continuation is bounded by them
+/// (`max_points` points, each after at most log₂(`max_step`/`min_step`) halvings).
+fn check_branch_options(o: &BranchOptions) -> Result<(), Error> {
+    check_to(o.to)?;
+    let positive = |name: &'static str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(Error::InvalidArgument { name, value: v, allowed: "must be a finite number > 0" })
+        }
+    };
+    positive("start_amplitude", o.start_amplitude)?;
+    if o.start_amplitude > crate::integrate::THETA_BOUND {
+        return Err(Error::InvalidArgument {
+            name: "start_amplitude",
+            value: o.start_amplitude,
+            allowed: "must be a pitch amplitude <= 2 pi rad (small: the branch starts at the Hopf point)",
+        });
+    }
+    positive("step", o.step)?;
+    positive("min_step", o.min_step)?;
+    positive("max_step", o.max_step)?;
+    if !(o.min_step <= o.step && o.step <= o.max_step) {
+        return Err(Error::InvalidArgument {
+            name: "step",
+            value: o.step,
+            allowed: "must lie within min_step <= step <= max_step",
+        });
+    }
+    if o.max_points < 3 {
+        return Err(Error::InvalidArgument {
+            name: "max_points",
+            value: o.max_points as f64,
+            allowed: "must be >= 3 (the Hopf point and the two starting points)",
+        });
+    }
+    crate::sweep::check_points(o.max_points as f64, "lower max_points")
+}
+
+/// A speed ratio to continue or sweep up to: finite, above 1 and at most [`MAX_SPEED_RATIO`].
+fn check_to(to: f64) -> Result<(), Error> {
+    if !(to.is_finite() && to > 1.0) {
+        return Err(Error::InvalidArgument { name: "to", value: to, allowed: "must be a finite speed ratio > 1" });
+    }
+    if to > MAX_SPEED_RATIO {
+        return Err(Error::InvalidArgument {
+            name: "to",
+            value: to,
+            allowed: "must be a speed ratio <= 100: far above flutter the incompressible strip model means nothing",
+        });
+    }
+    Ok(())
+}
+
+/// [`branch`] under a [`Control`]: the stop flag is polled before every continuation step and
+/// every stability point; a stop returns [`Error::Interrupted`].
+pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) -> Result<Branch, Error> {
     let sys = Aeroelastic::new(case)?;
     let o = options;
-    if !(o.to.is_finite() && o.to > 1.0) {
-        return Err(Error::InvalidArgument { name: "to", value: o.to, allowed: "must be a speed ratio > 1" });
-    }
+    check_branch_options(o)?;
     let layout = Layout::new(o.set, o.harmonics)?;
+    if case.springs.gamma_alpha == 0.0 && case.springs.gamma_xi == 0.0 {
+        return Err(Error::NoHopf {
+            what: "the springs are linear (gamma_alpha = gamma_xi = 0): at the flutter speed the amplitude is \
+                   unbounded and no limit cycle exists; give a cubic stiffness",
+        });
+    }
     let fl = flutter_of(&sys, &FlutterOptions::default())?;
     match fl.kind {
         FlutterKind::Flutter => {}
@@ -394,6 +531,9 @@ pub fn branch(case: &Case, options: &BranchOptions) -> Result<Branch, Error> {
     let mut z = z1;
     let mut ds = o.step;
     let end = loop {
+        if control.stopped() {
+            return Err(Error::Interrupted);
+        }
         if points.len() >= o.max_points {
             break BranchEnd::MaxPoints;
         }
@@ -407,7 +547,7 @@ pub fn branch(case: &Case, options: &BranchOptions) -> Result<Branch, Error> {
             let sol_ok = zn[layout.omega_slot()] > 0.0;
             let tn = c.tangent(&zn, &t)?;
             // Reject steps that turn the tangent by more than ~35°: the predictor jumped.
-            if !sol_ok || dot(&tn, &t, n + 1) < 0.8 {
+            if !sol_ok || dot(&tn, &t, n + 1) < MIN_TANGENT_COSINE {
                 return Err(Error::NoConvergence { what: "continuation step", iterations: it, residual: f64::NAN });
             }
             Ok((it, tn))
@@ -427,39 +567,44 @@ pub fn branch(case: &Case, options: &BranchOptions) -> Result<Branch, Error> {
                 points.push(make_point(&zn, None)?);
                 z = zn;
                 t = tn;
-                ds = if it <= 3 {
-                    (ds * 1.5).min(o.max_step)
-                } else if it >= 7 {
-                    ds * 0.6
+                ds = if it <= FAST_CORRECTOR_ITERATIONS {
+                    (ds * STEP_GROWTH).min(o.max_step)
+                } else if it >= SLOW_CORRECTOR_ITERATIONS {
+                    ds * STEP_SHRINK
                 } else {
                     ds
                 };
                 if z[n] >= o.to {
                     break BranchEnd::Reached;
                 }
-                if z[n] < 0.5 {
+                if z[n] < TURNED_BACK_RATIO {
                     break BranchEnd::TurnedBack;
                 }
             }
         }
     };
     if o.stability {
-        label_stability(&sys, &mut points)?;
+        label_stability(&sys, &mut points, control)?;
     }
     Ok(Branch { flutter: fl, criticality, hopf_coefficient, points, end })
 }
 
 /// Floquet exponents of every point (in parallel: each point is independent), then labels
 /// where the stability changes away from a fold.
-fn label_stability(sys: &Aeroelastic, points: &mut [BranchPoint]) -> Result<(), Error> {
+fn label_stability(sys: &Aeroelastic, points: &mut [BranchPoint], control: &Control<'_>) -> Result<(), Error> {
     use rayon::prelude::*;
     let exponents: Vec<Option<[Complex64; 8]>> = points
         .par_iter()
-        .map(|p| p.solution.as_ref().map(|s| stability(sys, s)).transpose())
+        .map(|p| {
+            if control.stopped() {
+                return Err(Error::Interrupted);
+            }
+            p.solution.as_ref().map(|s| stability(sys, s)).transpose()
+        })
         .collect::<Result<_, Error>>()?;
     for (p, ex) in points.iter_mut().zip(&exponents) {
         if let Some(ex) = ex {
-            p.stable = Some(is_stable(ex, 1e-7));
+            p.stable = Some(is_stable(ex, STABILITY_TOL));
             p.leading_exponent = Some(leading_real_part(ex));
         }
     }
@@ -468,8 +613,9 @@ fn label_stability(sys: &Aeroelastic, points: &mut [BranchPoint]) -> Result<(), 
         if let (Some(a), Some(b), Some(ex)) = (prev, now, exponents[i].as_ref()) {
             // A real multiplier passes +1 at every fold: a stability change within three points of
             // one is the fold itself (the exponents are least accurate there).
-            let near_fold =
-                points[i.saturating_sub(3)..(i + 3).min(points.len())].iter().any(|q| q.label == Some(Label::Fold));
+            let near_fold = points[i.saturating_sub(NEAR_FOLD_POINTS)..(i + NEAR_FOLD_POINTS).min(points.len())]
+                .iter()
+                .any(|q| q.label == Some(Label::Fold));
             if a != b && !near_fold && points[i].label.is_none() {
                 let w = points[i].solution.as_ref().map_or(0.0, |s| s.omega);
                 points[i].label = Some(classify(ex, w));
@@ -483,8 +629,9 @@ fn label_stability(sys: &Aeroelastic, points: &mut [BranchPoint]) -> Result<(), 
     Ok(())
 }
 
-/// Locates a fold between z (tangent t) and the point at arclength ds by the Illinois method on
-/// the ρ-component of the tangent.
+/// Locates a fold between z (tangent t) and the point at arclength ds: Brent's method on the
+/// ρ-component of the tangent against the arclength (flushed to zero below [`FOLD_TANGENT_TOL`],
+/// which ends the search there).
 fn locate_fold(c: &Continuer<'_>, z: &Vector, t: &Vector, ds: f64) -> Result<Vector, Error> {
     let n = c.n;
     let at = |s: f64| -> Result<(Vector, f64), Error> {
@@ -498,34 +645,22 @@ fn locate_fold(c: &Continuer<'_>, z: &Vector, t: &Vector, ds: f64) -> Result<Vec
         let tc = c.tangent(&zc, t)?;
         Ok((zc, tc[n]))
     };
-    let (mut a, mut fa) = (0.0, t[n]);
-    let (mut b, mut fb) = (ds, at(ds)?.1);
-    let mut best = at(ds)?.0;
-    let mut side = 0;
-    for _ in 0..30 {
-        let s = (a * fb - b * fa) / (fb - fa);
-        let (zs, fs) = at(s)?;
-        best = zs;
-        if fs.abs() < 1e-10 || (b - a).abs() < 1e-12 * ds.abs().max(1e-300) {
-            break;
-        }
-        if (fs > 0.0) == (fb > 0.0) {
-            b = s;
-            fb = fs;
-            if side == -1 {
-                fa *= 0.5;
-            }
-            side = -1;
-        } else {
-            a = s;
-            fa = fs;
-            if side == 1 {
-                fb *= 0.5;
-            }
-            side = 1;
-        }
+    let flushed = |v: f64| if v.abs() < FOLD_TANGENT_TOL { 0.0 } else { v };
+    let (z_end, t_end) = at(ds)?;
+    let root = brent(
+        |s| Ok::<_, Error>(flushed(at(s)?.1)),
+        0.0,
+        ds,
+        flushed(t[n]),
+        flushed(t_end),
+        FOLD_ARCLENGTH_TOL * ds.abs(),
+        FOLD_MAX_ITERATIONS,
+    )?;
+    match root {
+        Some(s) if s == ds => Ok(z_end),
+        Some(s) => Ok(at(s)?.0),
+        None => Ok(z_end),
     }
-    Ok(best)
 }
 
 /// Classifies a stability change by the crossing exponent (the leading one besides the phase
@@ -539,9 +674,9 @@ fn classify(ex: &[Complex64; 8], w: f64) -> Label {
         .max_by(|a, b| a.1.re.total_cmp(&b.1.re))
         .expect("eight exponents");
     let im = lead.im.abs();
-    if im < 0.05 * w {
+    if im < CLASSIFY_FREQUENCY_TOL * w {
         Label::BranchPoint
-    } else if (im - 0.5 * w).abs() < 0.05 * w {
+    } else if (im - 0.5 * w).abs() < CLASSIFY_FREQUENCY_TOL * w {
         Label::PeriodDoubling
     } else {
         Label::NeimarkSacker

@@ -22,6 +22,14 @@ const FORCING_FLUSH: f64 = 1e-290;
 /// Default step dτ (see the convergence study in BENCHMARKS.md and the tests).
 pub const DEFAULT_DT: f64 = 0.05;
 
+/// Divergence bound on |θ|, radians: a full turn. The small-angle aerodynamics and the cubic
+/// springs stopped meaning anything long before; a motion that gets there has diverged.
+pub const THETA_BOUND: f64 = 2.0 * core::f64::consts::PI;
+
+/// Divergence bound on |ξ|, semichords: a thousand semichords of plunge (LCO plunge amplitudes
+/// are O(1)); a motion that gets there has diverged.
+pub const XI_BOUND: f64 = 1e3;
+
 /// A classical RK4 stepper for one model at one speed.
 #[derive(Debug, Clone, Copy)]
 pub struct Rk4 {
@@ -217,8 +225,8 @@ impl Default for RunOptions<'_> {
             every: 1,
             sections: &[],
             decay: Some(DecayStop::default()),
-            theta_bound: 2.0 * core::f64::consts::PI,
-            xi_bound: 1e3,
+            theta_bound: THETA_BOUND,
+            xi_bound: XI_BOUND,
             stop: None,
         }
     }

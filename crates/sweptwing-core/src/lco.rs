@@ -88,7 +88,7 @@ impl Default for LcoOptions {
             block: 16,
             distinct_tol: 1e-3,
             decay: DecayStop::default(),
-            theta_bound: 2.0 * core::f64::consts::PI,
+            theta_bound: crate::integrate::THETA_BOUND,
         }
     }
 }
@@ -324,7 +324,7 @@ pub fn measure_controlled(
         sections: &sections,
         decay: Some(o.decay),
         theta_bound: o.theta_bound,
-        xi_bound: 1e3,
+        xi_bound: crate::integrate::XI_BOUND,
         stop: control.stop_flag(),
     };
     let mut meter = Meter::new(o.block, o.rel_tol, 0.0, x0);

@@ -258,7 +258,7 @@ fn poincare_at(
         sections: &sections,
         decay: None,
         theta_bound: o.lco.theta_bound,
-        xi_bound: 1e3,
+        xi_bound: crate::integrate::XI_BOUND,
         stop: control.stop_flag(),
     };
     let mut maxima = Maxima(Vec::new());
