@@ -652,3 +652,42 @@ fn a_stopped_branch_returns_interrupted() {
     );
     assert_eq!(r.unwrap_err(), sweptwing_core::Error::Interrupted);
 }
+
+#[test]
+fn jump_sweeps_too_large_to_run_are_refused_before_they_start() {
+    use sweptwing_core::Error;
+    use sweptwing_core::sweep::{MAX_SWEEP_POINTS, MAX_SWEEP_STEPS};
+    let case = Case::lee_1997();
+    let with = |to: f64, step: f64| JumpOptions {
+        branch: BranchOptions { to, ..BranchOptions::default() },
+        step,
+        ..JumpOptions::default()
+    };
+    // 0.18/1e-9 = 1.8e8 speeds (26 GB of sweep points) and 1e6/0.01 = 1e8: the point cap.
+    for (to, step, want) in [(1.2, 1e-9, 0.18 / 1e-9), (1e6, 0.01, (1e6 - 1.02) / 0.01)] {
+        match jumps(&case, &with(to, step)) {
+            Err(Error::Cap { what, requested, cap, how }) => {
+                assert_eq!((what, cap, how), ("points", MAX_SWEEP_POINTS as f64, "raise --step or lower --to"));
+                assert!((requested / want - 1.0).abs() < 1e-6, "{requested} vs {want}");
+            }
+            other => panic!("to {to}, step {step}: {other:?}"),
+        }
+    }
+    assert_eq!(MAX_SWEEP_POINTS, 1_000_000);
+    // 2e5 speeds pass the point cap but two sweeps of runs up to τ = 10⁴ would take ~7e10 steps.
+    match jumps(&case, &with(1.2, 1e-6)) {
+        Err(Error::Cap { what: "time steps", requested, cap, .. }) => {
+            assert_eq!(cap, MAX_SWEEP_STEPS);
+            assert!(requested > MAX_SWEEP_STEPS);
+        }
+        other => panic!("{other:?}"),
+    }
+    // Under both caps but beyond where the model means anything.
+    assert!(matches!(jumps(&case, &with(150.0, 1.0)), Err(Error::InvalidArgument { name: "to", .. })));
+    for step in [0.0, -0.01, f64::NAN, f64::INFINITY] {
+        assert!(matches!(jumps(&case, &with(3.0, step)), Err(Error::InvalidArgument { name: "step", .. })), "{step}");
+    }
+    for to in [1.0, 0.5, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        assert!(matches!(jumps(&case, &with(to, 0.01)), Err(Error::InvalidArgument { name: "to", .. })), "{to}");
+    }
+}

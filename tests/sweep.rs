@@ -86,3 +86,23 @@ fn batched_diagram_is_thread_independent_and_matches_the_settled_one() {
         assert!((b.alpha_deg[0] - s.alpha_deg[0]).abs() < 1e-6 * s.alpha_deg[0], "U/U_L = {}", b.speed_ratio);
     }
 }
+
+#[test]
+fn every_sweep_refuses_more_than_the_point_cap() {
+    use sweptwing_core::Error;
+    use sweptwing_core::sweep::{MAX_SWEEP_POINTS, bifurcation_batched, continued_sweep, flutter_sweep};
+    let case = Case::lee_1997();
+    let too_many: Vec<f64> = (0..=MAX_SWEEP_POINTS).map(|i| 1.0 + i as f64 * 1e-6).collect();
+    let is_cap = |r: Result<(), Error>| matches!(r, Err(Error::Cap { what: "points", .. }));
+    let c = Control::default();
+    assert!(is_cap(bifurcation(&case, &too_many, Direction::Up, &BifurcationOptions::default(), &c).map(drop)));
+    assert!(is_cap(bifurcation_batched(&case, &too_many, 10.0, 5.0, 1e-4, &c).map(drop)));
+    assert!(is_cap(continued_sweep(&case, &too_many, &Default::default(), None).map(drop)));
+    assert!(is_cap(sweptwing_core::flutter::vg(&case, &too_many).map(drop)));
+    let slopes = [sweptwing_core::LiftSlope::TwoPi; 2];
+    assert!(is_cap(
+        flutter_sweep(&case, &too_many[..MAX_SWEEP_POINTS / 2 + 1], &slopes, &Default::default()).map(drop)
+    ));
+    let axis: Vec<f64> = vec![20.0; 1001];
+    assert!(is_cap(grid_sweep(&case, &[("mu", &axis), ("mu", &axis)], Quantity::Flutter, &c).map(drop)));
+}

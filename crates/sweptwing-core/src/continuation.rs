@@ -785,13 +785,41 @@ impl Default for JumpOptions {
 
 /// Finds the jump speeds and bistable ranges of a case from its continued branch, and confirms
 /// them with time-domain sweeps up to `options.branch.to` and back down.
+///
+/// The sweeps' size is checked before anything runs: at most
+/// [`MAX_SWEEP_POINTS`](crate::sweep::MAX_SWEEP_POINTS) speeds, `to` at most
+/// [`MAX_SPEED_RATIO`], and at most [`MAX_SWEEP_STEPS`](crate::sweep::MAX_SWEEP_STEPS) RK4 steps
+/// over both sweeps.
 pub fn jumps(case: &Case, options: &JumpOptions) -> Result<Jumps, Error> {
     let o = options;
+    let to = o.branch.to;
     if !(o.step.is_finite() && o.step > 0.0) {
-        return Err(Error::InvalidArgument { name: "step", value: o.step, allowed: "must be > 0" });
+        return Err(Error::InvalidArgument { name: "step", value: o.step, allowed: "must be a finite number > 0" });
     }
+    if !(to.is_finite() && to > 1.0) {
+        return Err(Error::InvalidArgument { name: "to", value: to, allowed: "must be a finite speed ratio > 1" });
+    }
+    if !(o.from.is_finite() && o.from > 0.0 && o.from < to) {
+        return Err(Error::InvalidArgument {
+            name: "from",
+            value: o.from,
+            allowed: "must be a speed ratio > 0 below to",
+        });
+    }
+    if !(o.threshold.is_finite() && o.threshold > 0.0) {
+        return Err(Error::InvalidArgument {
+            name: "threshold",
+            value: o.threshold,
+            allowed: "must be a finite number > 0",
+        });
+    }
+    let how = "raise --step or lower --to";
+    let intervals = ((to - o.from) / o.step).round().max(1.0);
+    crate::sweep::check_points(intervals + 1.0, how)?;
+    check_to(to)?;
+    crate::sweep::check_steps(2.0 * (intervals + 1.0), &o.lco, how)?;
     let b = branch(case, &o.branch)?;
-    let read = jumps_of(&b, o.branch.to);
+    let read = jumps_of(&b, to);
     let bifurcations = b
         .points
         .iter()
@@ -801,8 +829,8 @@ pub fn jumps(case: &Case, options: &JumpOptions) -> Result<Jumps, Error> {
                 .map(|l| (l, p.label_at.unwrap_or(p.speed_ratio)))
         })
         .collect();
-    let n = ((o.branch.to - o.from) / o.step).round().max(1.0) as usize;
-    let ratios: Vec<f64> = (0..=n).map(|i| o.from + (o.branch.to - o.from) * i as f64 / n as f64).collect();
+    let n = intervals as usize;
+    let ratios: Vec<f64> = (0..=n).map(|i| o.from + (to - o.from) * i as f64 / n as f64).collect();
     let up_sweep = crate::sweep::continued_sweep(case, &ratios, &o.lco, None)?;
     let top = up_sweep.last().map(|p| p.lco.state);
     let down_ratios: Vec<f64> = ratios.iter().rev().copied().collect();

@@ -12,6 +12,24 @@ use std::vec::Vec;
 /// about 100 MB of results and, at a millisecond a point, a quarter of an hour on one core.
 pub const MAX_SWEEP_POINTS: usize = 1_000_000;
 
+/// Most RK4 steps a sweep of time-domain runs may need (points × τ_max/dτ, the worst case of
+/// runs that never settle): 10¹⁰ steps is about ten minutes of one core at ~50 ns a step.
+pub const MAX_SWEEP_STEPS: f64 = 1e10;
+
+/// Refuses a sweep of time-domain runs that could take more than [`MAX_SWEEP_STEPS`] steps.
+/// (Bad `dt` or `tau_max` are left to the runs, which name them.)
+pub fn check_steps(runs: f64, options: &crate::lco::LcoOptions, how: &'static str) -> Result<(), Error> {
+    let (dt, tau) = (options.dt, options.tau_max);
+    if !(dt.is_finite() && dt > 0.0 && tau.is_finite() && tau > 0.0) {
+        return Ok(());
+    }
+    let requested = runs * (tau / dt);
+    if requested.is_nan() || requested > MAX_SWEEP_STEPS {
+        return Err(Error::Cap { what: "time steps", requested, cap: MAX_SWEEP_STEPS, how });
+    }
+    Ok(())
+}
+
 /// Refuses a sweep of `requested` points above [`MAX_SWEEP_POINTS`] (before anything is
 /// allocated); `how` tells the user how to shrink it.
 pub fn check_points(requested: f64, how: &'static str) -> Result<(), Error> {
@@ -43,6 +61,7 @@ pub fn flutter_sweep(
     slopes: &[LiftSlope],
     options: &FlutterOptions,
 ) -> Result<Vec<FlutterSweepRow>, Error> {
+    check_points(sweeps_deg.len() as f64 * slopes.len() as f64, "give fewer sweep angles")?;
     let points: Vec<(f64, LiftSlope)> = sweeps_deg.iter().flat_map(|&s| slopes.iter().map(move |&l| (s, l))).collect();
     points
         .par_iter()
@@ -104,6 +123,8 @@ pub fn continued_sweep(
     start: Option<crate::model::State>,
 ) -> Result<Vec<SweepPoint>, Error> {
     let sys = crate::model::Aeroelastic::new(case)?;
+    check_points(speed_ratios.len() as f64, "give fewer speed ratios")?;
+    check_steps(speed_ratios.len() as f64, options, "give fewer speed ratios or a shorter tau_max")?;
     let fl = crate::flutter::flutter_of(&sys, &FlutterOptions::default())?;
     if fl.kind == crate::flutter::FlutterKind::Stable {
         return Err(Error::NoFlutter { up_to: fl.speed });
@@ -289,6 +310,7 @@ pub fn bifurcation(
     control: &Control<'_>,
 ) -> Result<Vec<BifurcationPoint>, Error> {
     let sys = crate::model::Aeroelastic::new(case)?;
+    check_points(speed_ratios.len() as f64, "give fewer speed ratios")?;
     let fl = crate::flutter::flutter_of(&sys, &FlutterOptions::default())?;
     if fl.kind == crate::flutter::FlutterKind::Stable {
         return Err(Error::NoFlutter { up_to: fl.speed });
@@ -417,6 +439,7 @@ pub fn grid_sweep(
         let mut probe = *case;
         probe.set(name, 0.0)?;
     }
+    check_points(axes.iter().map(|(_, v)| v.len() as f64).product(), "give fewer values per axis")?;
     let total: usize = axes.iter().map(|(_, v)| v.len()).product();
     let point = |i: usize| -> Result<Option<GridRow>, Error> {
         if control.stopped() {
@@ -482,6 +505,7 @@ pub fn bifurcation_batched(
         });
     }
     let sys = crate::model::Aeroelastic::new(case)?;
+    check_points(speed_ratios.len() as f64, "give fewer speed ratios")?;
     let fl = crate::flutter::flutter_of(&sys, &FlutterOptions::default())?;
     if fl.kind == crate::flutter::FlutterKind::Stable {
         return Err(Error::NoFlutter { up_to: fl.speed });
