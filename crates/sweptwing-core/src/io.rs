@@ -2,15 +2,27 @@
 
 use crate::case::{Case, PRESETS};
 use crate::error::Error;
+use std::io::Read;
 use std::path::Path;
 use std::string::String;
+
+/// Largest case file read, in bytes: a complete case (every key) is under 1 KiB of TOML, so
+/// 1 MiB leaves a thousandfold margin for comments while refusing endless inputs (`/dev/zero`)
+/// before they exhaust memory.
+pub const MAX_CASE_FILE_BYTES: u64 = 1 << 20;
 
 /// Why a case could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum CaseError {
-    /// Neither a built-in name nor a readable file.
-    #[error("unknown case `{0}`: give a built-in case ({list}) or a TOML file", list = PRESETS.join(", "))]
+    /// Neither a built-in name nor an existing file.
+    #[error("no such case file or preset `{0}`: give a built-in case ({list}) or a TOML file", list = PRESETS.join(", "))]
     Unknown(String),
+    /// The path names a directory.
+    #[error("{0}: is a directory, not a case file")]
+    Directory(String),
+    /// The file is larger than [`MAX_CASE_FILE_BYTES`].
+    #[error("{0}: larger than the 1 MiB cap for case files")]
+    TooLarge(String),
     /// The file could not be read.
     #[error("{path}: cannot read: {reason}")]
     Read {
@@ -82,14 +94,67 @@ pub fn load_case(name_or_path: &str) -> Result<Case, CaseError> {
     if !path.exists() {
         return Err(CaseError::Unknown(name_or_path.into()));
     }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CaseError::Read { path: name_or_path.into(), reason: e.to_string() })?;
+    if path.is_dir() {
+        return Err(CaseError::Directory(name_or_path.into()));
+    }
+    let read_error = |e: std::io::Error| CaseError::Read { path: name_or_path.into(), reason: e.to_string() };
+    let file = std::fs::File::open(path).map_err(read_error)?;
+    // One byte past the cap tells a file at the cap from a larger one (or an endless device).
+    let mut bytes = std::vec::Vec::new();
+    file.take(MAX_CASE_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(read_error)?;
+    if bytes.len() as u64 > MAX_CASE_FILE_BYTES {
+        return Err(CaseError::TooLarge(name_or_path.into()));
+    }
+    let text = String::from_utf8(bytes).map_err(|e| CaseError::Read {
+        path: name_or_path.into(),
+        reason: format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()),
+    })?;
     parse(&text, name_or_path)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn endless_and_oversized_files_are_refused_at_the_cap() {
+        #[cfg(unix)]
+        {
+            let msg = load_case("/dev/zero").unwrap_err().to_string();
+            assert!(msg.contains("larger than the 1 MiB cap for case files"), "{msg}");
+        }
+        assert_eq!(MAX_CASE_FILE_BYTES, 1 << 20, "the message says 1 MiB");
+        let dir = std::env::temp_dir().join(format!("sweptwing-io-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // A valid case padded with comments to just over the cap, and to exactly the cap.
+        let case = Case::lee_1997().to_toml();
+        let pad = |to: u64| {
+            let mut t = case.clone();
+            while (t.len() as u64) < to {
+                t.push_str("\n# padding");
+            }
+            t.truncate(to as usize);
+            t
+        };
+        let big = dir.join("big.toml");
+        std::fs::write(&big, pad(MAX_CASE_FILE_BYTES + 1)).unwrap();
+        assert!(matches!(load_case(big.to_str().unwrap()), Err(CaseError::TooLarge(_))));
+        let at_cap = dir.join("at-cap.toml");
+        let mut text = pad(MAX_CASE_FILE_BYTES - 1);
+        text.push('\n');
+        std::fs::write(&at_cap, &text).unwrap();
+        assert_eq!(load_case(at_cap.to_str().unwrap()).unwrap(), Case::lee_1997());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn directories_and_missing_files_say_what_they_are() {
+        let dir = std::env::temp_dir();
+        let msg = load_case(dir.to_str().unwrap()).unwrap_err().to_string();
+        assert!(msg.contains("is a directory, not a case file"), "{msg}");
+        let msg = load_case("no/such/case.toml").unwrap_err().to_string();
+        assert!(msg.contains("no such case file or preset") && msg.contains("no/such/case.toml"), "{msg}");
+    }
 
     #[test]
     fn presets_round_trip_through_toml() {
