@@ -16,6 +16,68 @@ pub const BENDING_ROOT_PAPER: f64 = 0.5969 * PI;
 /// Exact first root of 1 + cos β cosh β = 0.
 pub const BENDING_ROOT_EXACT: f64 = 1.875_104_068_711_961;
 
+// Physical ranges of the case fields (checked by `Case::validate`). Each bound says where the
+// model stops describing a wing; within them every coefficient of the equations is finite.
+
+/// Smallest mass ratio μ = m/(πρb²): at μ = 1 the section weighs as much as the air in the
+/// cylinder around its chord; a hundredfold lighter is a membrane, not a wing.
+pub const MIN_MASS_RATIO: f64 = 0.01;
+/// Largest mass ratio: a solid steel section at 20 km altitude has μ ≈ 5·10³; twenty times that.
+pub const MAX_MASS_RATIO: f64 = 1e5;
+/// Largest |a|, semichords from mid-chord: the elastic axis lies within the chord.
+pub const MAX_ELASTIC_AXIS: f64 = 1.0;
+/// Largest |x_α|, semichords from the elastic axis: the centre of mass lies within a chord of it.
+pub const MAX_CENTRE_OF_MASS: f64 = 2.0;
+/// Smallest radius of gyration r_α, semichords: a hundredth of the semichord is a point mass
+/// on the elastic axis (no pitch inertia).
+pub const MIN_RADIUS_OF_GYRATION: f64 = 0.01;
+/// Largest r_α: a uniform plate about mid-chord has r_α = 0.58; five semichords would put the
+/// mass far outside the chord.
+pub const MAX_RADIUS_OF_GYRATION: f64 = 5.0;
+/// Smallest ω_h/ω_α: a thousandfold lower plunge frequency is a wing free in plunge.
+pub const MIN_FREQUENCY_RATIO: f64 = 1e-3;
+/// Largest ω_h/ω_α: a hundredfold higher plunge frequency is a wing clamped in plunge.
+pub const MAX_FREQUENCY_RATIO: f64 = 100.0;
+/// Largest viscous damping ratio: ten times critical (structural damping is 0.01-0.05).
+pub const MAX_DAMPING_RATIO: f64 = 10.0;
+/// Smallest linear stiffness factor β: the factors scale the springs that set ω_h and ω_α
+/// (1 by definition); a thousandfold change is another wing (change the frequencies instead).
+pub const MIN_LINEAR_STIFFNESS: f64 = 1e-3;
+/// Largest linear stiffness factor β (see [`MIN_LINEAR_STIFFNESS`]).
+pub const MAX_LINEAR_STIFFNESS: f64 = 1e3;
+/// Largest |γ| of the cubic springs: the cubic term matches the linear one at 1/√γ, 1 mrad
+/// (0.06°) at 10⁶, so limit cycles would be far below any measurable motion.
+pub const MAX_CUBIC_STIFFNESS: f64 = 1e6;
+/// Sweep |Λ| must stay below this, degrees: at 90° no flow is normal to the elastic axis.
+pub const MAX_SWEEP_DEG: f64 = 90.0;
+/// Smallest span ratio l/b: a span of a twentieth of the chord is no strip.
+pub const MIN_SPAN_RATIO: f64 = 0.1;
+/// Largest span ratio l/b: sailplanes reach l/b ≈ 50; a thousand semichords is a tether.
+pub const MAX_SPAN_RATIO: f64 = 1e3;
+/// Smallest bending root β₁: the first cantilever root is 1.8751; below 1 the shape is no
+/// cantilever mode, and at 0 it vanishes (zero modal mass).
+pub const MIN_BENDING_ROOT: f64 = 1.0;
+/// Largest bending root: beyond the sixth cantilever root (17.28). Above it the shape
+/// s(cos − cosh) + sinh − sin loses log₁₀ cosh β₁ (8 at 20) of its 16 digits to cancellation.
+pub const MAX_BENDING_ROOT: f64 = 20.0;
+/// Largest lift slope, per radian (equation slope and section slope): twice thin-aerofoil
+/// theory's 2π; measured section slopes stay below about 1.1 × 2π.
+pub const MAX_LIFT_SLOPE: f64 = 4.0 * PI;
+/// Smallest unswept aspect ratio AR₀ of the 3-D correction: the slender-wing slope π AR/2 is
+/// then 0.016 per radian, no lift to speak of.
+pub const MIN_ASPECT_RATIO: f64 = 0.01;
+/// Largest AR₀: the 3-D slope then equals the section slope to 2·10⁻⁶ (a two-dimensional wing).
+pub const MAX_ASPECT_RATIO: f64 = 1e6;
+/// Largest Wagner lag rate ε, per unit τ (R. T. Jones: 0.0455 and 0.3): a lag over a hundredth
+/// of a semichord of travel is instantaneous.
+pub const MAX_WAGNER_RATE: f64 = 100.0;
+/// Largest reference b·ω_α, m/s: a 1 m semichord at 100 Hz in pitch gives 630 m/s; 10⁴ m/s is
+/// thirty times the speed of sound.
+pub const MAX_REFERENCE_SPEED: f64 = 1e4;
+/// The initial pitch |θ(0)| must stay below this, degrees: a quarter turn puts the wing
+/// edge-on to the flow.
+pub const MAX_INITIAL_PITCH_DEG: f64 = 90.0;
+
 /// Section properties, normal to the elastic axis (MODEL.md §1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -278,48 +340,95 @@ impl Case {
         deg2rad(self.initial.alpha_deg)
     }
 
-    /// Checks every field against its physical range; the error names the field.
+    /// Checks every field against its physical range (see the `MIN_`/`MAX_` constants of this
+    /// module); the error names the field. Within the ranges every coefficient of the model is
+    /// finite.
     pub fn validate(&self) -> Result<(), Error> {
         let s = &self.section;
-        positive("section.mu", s.mu)?;
-        within("section.a", s.a, -1.0, 1.0, "must be within the chord, -1 <= a <= 1")?;
-        within("section.x_alpha", s.x_alpha, -2.0, 2.0, "must be finite with |x_alpha| <= 2 semichords")?;
-        positive("section.r_alpha", s.r_alpha)?;
-        positive("section.omega_ratio", s.omega_ratio)?;
-        non_negative("section.zeta_xi", s.zeta_xi)?;
-        non_negative("section.zeta_alpha", s.zeta_alpha)?;
+        within("section.mu", s.mu, MIN_MASS_RATIO, MAX_MASS_RATIO, "must be within 0.01 <= mu <= 1e5")?;
+        within("section.a", s.a, -MAX_ELASTIC_AXIS, MAX_ELASTIC_AXIS, "must be within the chord, -1 <= a <= 1")?;
+        within(
+            "section.x_alpha",
+            s.x_alpha,
+            -MAX_CENTRE_OF_MASS,
+            MAX_CENTRE_OF_MASS,
+            "must be finite with |x_alpha| <= 2 semichords",
+        )?;
+        within(
+            "section.r_alpha",
+            s.r_alpha,
+            MIN_RADIUS_OF_GYRATION,
+            MAX_RADIUS_OF_GYRATION,
+            "must be within 0.01 <= r_alpha <= 5 semichords",
+        )?;
+        within(
+            "section.omega_ratio",
+            s.omega_ratio,
+            MIN_FREQUENCY_RATIO,
+            MAX_FREQUENCY_RATIO,
+            "must be within 0.001 <= omega_ratio <= 100",
+        )?;
+        within("section.zeta_xi", s.zeta_xi, 0.0, MAX_DAMPING_RATIO, "must be within 0 <= zeta_xi <= 10")?;
+        within("section.zeta_alpha", s.zeta_alpha, 0.0, MAX_DAMPING_RATIO, "must be within 0 <= zeta_alpha <= 10")?;
         let k = &self.springs;
-        positive("springs.beta_xi", k.beta_xi)?;
-        finite("springs.gamma_xi", k.gamma_xi)?;
-        positive("springs.beta_alpha", k.beta_alpha)?;
-        finite("springs.gamma_alpha", k.gamma_alpha)?;
+        let linear = "must be within 0.001 <= beta <= 1000 (a factor on the spring that sets the frequency)";
+        within("springs.beta_xi", k.beta_xi, MIN_LINEAR_STIFFNESS, MAX_LINEAR_STIFFNESS, linear)?;
+        within("springs.beta_alpha", k.beta_alpha, MIN_LINEAR_STIFFNESS, MAX_LINEAR_STIFFNESS, linear)?;
+        let cubic = "must be finite with |gamma| <= 1e6";
+        within("springs.gamma_xi", k.gamma_xi, -MAX_CUBIC_STIFFNESS, MAX_CUBIC_STIFFNESS, cubic)?;
+        within("springs.gamma_alpha", k.gamma_alpha, -MAX_CUBIC_STIFFNESS, MAX_CUBIC_STIFFNESS, cubic)?;
         let w = &self.wing;
-        if !(w.sweep_deg.is_finite() && w.sweep_deg.abs() < 90.0) {
+        if !(w.sweep_deg.is_finite() && w.sweep_deg.abs() < MAX_SWEEP_DEG) {
             return Err(invalid("wing.sweep_deg", w.sweep_deg, "must be finite with |sweep_deg| < 90"));
         }
-        positive("wing.span_ratio", w.span_ratio)?;
-        positive("wing.bending_root", w.bending_root)?;
+        within(
+            "wing.span_ratio",
+            w.span_ratio,
+            MIN_SPAN_RATIO,
+            MAX_SPAN_RATIO,
+            "must be within 0.1 <= span_ratio <= 1000",
+        )?;
+        within(
+            "wing.bending_root",
+            w.bending_root,
+            MIN_BENDING_ROOT,
+            MAX_BENDING_ROOT,
+            "must be within 1 <= bending_root <= 20 (the first root is 1.8751)",
+        )?;
         let a = &self.aero;
         if let LiftSlope::Value(c) = a.lift_slope {
-            positive("aero.lift_slope", c)?;
+            slope("aero.lift_slope", c, "must be within 0 < lift_slope <= 4 pi per rad")?;
         }
-        positive("aero.section_lift_slope", a.section_lift_slope)?;
-        positive("aero.aspect_ratio", a.aspect_ratio)?;
+        slope(
+            "aero.section_lift_slope",
+            a.section_lift_slope,
+            "must be within 0 < section_lift_slope <= 4 pi per rad",
+        )?;
+        within(
+            "aero.aspect_ratio",
+            a.aspect_ratio,
+            MIN_ASPECT_RATIO,
+            MAX_ASPECT_RATIO,
+            "must be within 0.01 <= aspect_ratio <= 1e6",
+        )?;
         let wg = &a.wagner;
         within("aero.wagner.psi1", wg.psi1, 0.0, 1.0, "must be within 0 <= psi1 <= 1")?;
         within("aero.wagner.psi2", wg.psi2, 0.0, 1.0, "must be within 0 <= psi2 <= 1")?;
         if wg.psi1 + wg.psi2 >= 1.0 {
             return Err(invalid("aero.wagner.psi2", wg.psi2, "psi1 + psi2 must be < 1 (phi(0) > 0)"));
         }
-        positive("aero.wagner.eps1", wg.eps1)?;
-        positive("aero.wagner.eps2", wg.eps2)?;
+        let rate = "must be within 0 < eps <= 100 per unit tau";
+        rate_within("aero.wagner.eps1", wg.eps1, rate)?;
+        rate_within("aero.wagner.eps2", wg.eps2, rate)?;
         if wg.eps1 == wg.eps2 {
             return Err(invalid("aero.wagner.eps2", wg.eps2, "must differ from eps1"));
         }
-        if let Some(v) = self.reference.b_omega_alpha {
-            positive("reference.b_omega_alpha", v)?;
+        if let Some(v) = self.reference.b_omega_alpha
+            && !(v.is_finite() && v > 0.0 && v <= MAX_REFERENCE_SPEED)
+        {
+            return Err(invalid("reference.b_omega_alpha", v, "must be within 0 < b_omega_alpha <= 1e4 m/s"));
         }
-        if !(self.initial.alpha_deg.is_finite() && self.initial.alpha_deg.abs() < 90.0) {
+        if !(self.initial.alpha_deg.is_finite() && self.initial.alpha_deg.abs() < MAX_INITIAL_PITCH_DEG) {
             return Err(invalid("initial.alpha_deg", self.initial.alpha_deg, "must be finite with |alpha_deg| < 90"));
         }
         self.check_mass_matrix(&ModalConstants::new(self))
@@ -423,17 +532,16 @@ impl Case {
 fn invalid(field: &'static str, value: f64, allowed: &'static str) -> Error {
     Error::InvalidField { field, value, allowed }
 }
-fn finite(field: &'static str, v: f64) -> Result<(), Error> {
-    if v.is_finite() { Ok(()) } else { Err(invalid(field, v, "must be a finite number")) }
-}
-fn positive(field: &'static str, v: f64) -> Result<(), Error> {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(field, v, "must be a finite number > 0")) }
-}
-fn non_negative(field: &'static str, v: f64) -> Result<(), Error> {
-    if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(invalid(field, v, "must be a finite number >= 0")) }
-}
 fn within(field: &'static str, v: f64, lo: f64, hi: f64, allowed: &'static str) -> Result<(), Error> {
     if v.is_finite() && v >= lo && v <= hi { Ok(()) } else { Err(invalid(field, v, allowed)) }
+}
+/// A lift slope: above zero, at most [`MAX_LIFT_SLOPE`].
+fn slope(field: &'static str, v: f64, allowed: &'static str) -> Result<(), Error> {
+    if v.is_finite() && v > 0.0 && v <= MAX_LIFT_SLOPE { Ok(()) } else { Err(invalid(field, v, allowed)) }
+}
+/// A Wagner lag rate: above zero, at most [`MAX_WAGNER_RATE`].
+fn rate_within(field: &'static str, v: f64, allowed: &'static str) -> Result<(), Error> {
+    if v.is_finite() && v > 0.0 && v <= MAX_WAGNER_RATE { Ok(()) } else { Err(invalid(field, v, allowed)) }
 }
 
 impl core::str::FromStr for LiftSlope {
@@ -588,5 +696,78 @@ mod serde_impls {
         fn default_for_files() -> Self {
             super::Case::eken_kaya_2015().reference
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Aeroelastic;
+
+    /// Every numeric field at every extreme either validates, and then the model's coefficients
+    /// and linear matrix are finite at speeds across the range, or is refused naming that field
+    /// (never a mass-matrix error with determinant NaN).
+    #[test]
+    fn every_field_at_an_extreme_is_finite_or_named() {
+        let extremes = [1e308, -1e308, 1e-308, -1e-308, 0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+        let mut swept = Case::eken_kaya_2015();
+        swept.wing.sweep_deg = 45.0;
+        for base in [Case::eken_kaya_2015(), swept, Case::lee_1997()] {
+            for field in Case::NUMERIC_FIELDS {
+                for v in extremes {
+                    let mut c = base;
+                    c.set(field, v).unwrap();
+                    match Aeroelastic::new(&c) {
+                        Ok(sys) => {
+                            assert!(sys.lift_slope().is_finite(), "{field} = {v}");
+                            for u in [0.05, 1.0, 10.0, 100.0] {
+                                let m = sys.at_speed(u).unwrap();
+                                let co = m.coefficients;
+                                let all = co.a.iter().chain(&co.b).chain(&co.a12).chain(&co.b12);
+                                assert!(all.clone().all(|x| x.is_finite()), "{field} = {v}, U* = {u}: {co:?}");
+                                assert!(m.linear_matrix().iter().all(|x| x.is_finite()), "{field} = {v}, U* = {u}");
+                            }
+                        }
+                        Err(Error::InvalidField { field: f, .. }) => assert_eq!(f, field, "{field} = {v}"),
+                        Err(e) => panic!("{field} = {v}: {e}"),
+                    }
+                }
+            }
+        }
+    }
+
+    /// The bounds the messages state are the constants.
+    #[test]
+    fn messages_state_the_bounds() {
+        let cases: [(&str, f64, f64); 9] = [
+            ("section.mu", 1e308, MAX_MASS_RATIO),
+            ("section.r_alpha", 1e308, MAX_RADIUS_OF_GYRATION),
+            ("section.omega_ratio", 1e308, MAX_FREQUENCY_RATIO),
+            ("springs.gamma_alpha", 1e308, MAX_CUBIC_STIFFNESS),
+            ("wing.span_ratio", 1e308, MAX_SPAN_RATIO),
+            ("wing.bending_root", 1e308, MAX_BENDING_ROOT),
+            ("aero.section_lift_slope", 1e308, MAX_LIFT_SLOPE),
+            ("aero.aspect_ratio", 1e308, MAX_ASPECT_RATIO),
+            ("aero.wagner.eps1", 1e308, MAX_WAGNER_RATE),
+        ];
+        for (field, v, bound) in cases {
+            let mut c = Case::eken_kaya_2015();
+            c.set(field, v).unwrap();
+            let msg = c.validate().unwrap_err().to_string();
+            assert!(msg.starts_with(&format!("{field} = 1e308: must be")), "{msg}");
+            // The number after "<=", with "pi" read as π.
+            let after = msg.rsplit("<= ").next().unwrap();
+            let word: Vec<&str> = after.split(' ').take(2).collect();
+            let stated = match word[..] {
+                [n, "pi", ..] => n.parse::<f64>().unwrap() * PI,
+                [n, ..] => n.trim_end_matches(',').parse::<f64>().unwrap(),
+                _ => unreachable!(),
+            };
+            assert_eq!(stated, bound, "{msg}");
+        }
+        let mut c = Case::eken_kaya_2015();
+        c.reference.b_omega_alpha = Some(1e308);
+        assert!(c.validate().unwrap_err().to_string().contains("<= 1e4 m/s"));
+        assert_eq!(MAX_REFERENCE_SPEED, 1e4);
     }
 }
