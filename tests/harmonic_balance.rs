@@ -691,3 +691,26 @@ fn jump_sweeps_too_large_to_run_are_refused_before_they_start() {
         assert!(matches!(jumps(&case, &with(to, 0.01)), Err(Error::InvalidArgument { name: "to", .. })), "{to}");
     }
 }
+
+#[test]
+fn harmonic_balance_far_above_flutter_says_it_fell_onto_the_equilibrium() {
+    // At 1000 U_L the time domain diverges, Newton starts from the flutter mode at 0.1 rad and
+    // halves the motion step after step; it used to "converge" on a 2e-9° orbit (the
+    // equilibrium, with a positive Floquet exponent).
+    use sweptwing_core::Error;
+    use sweptwing_core::harmonic_balance::{
+        EQUILIBRIUM_FRACTION, FELL_ONTO_EQUILIBRIUM, MODE_START_AMPLITUDE, solve_at,
+    };
+    let sys = Aeroelastic::new(&Case::eken_kaya_2015()).unwrap();
+    let f = sweptwing_core::flutter::flutter_of(&sys, &Default::default()).unwrap();
+    for h in [1, 9] {
+        let layout = Layout::new(HarmonicSet::Odd, h).unwrap();
+        match solve_at(&sys, 1000.0 * f.speed, layout, Some(&f), &HbOptions::default()) {
+            Err(Error::NoConvergence { what, .. }) => assert_eq!(what, FELL_ONTO_EQUILIBRIUM),
+            other => panic!("H = {h}: {other:?}"),
+        }
+        // Where there is an orbit, solve_at still finds it, far above the threshold.
+        let sol = solve_at(&sys, 1.5 * f.speed, layout, Some(&f), &HbOptions::default()).unwrap();
+        assert!(sol.extent().amplitude > 1e3 * EQUILIBRIUM_FRACTION * MODE_START_AMPLITUDE);
+    }
+}

@@ -29,7 +29,7 @@
 //! triple convolution, is simpler to differentiate, and extends to other nonlinearities unchanged.
 
 use crate::error::Error;
-use crate::math::{abs, cos, sin, sqrt};
+use crate::math::{abs, brent, cos, sin, sqrt};
 use crate::model::{Model, State, idx};
 use core::f64::consts::PI;
 use num_complex::Complex64;
@@ -38,6 +38,65 @@ use num_complex::Complex64;
 pub const MAX_ORDER: usize = 25;
 /// Most unknowns of the balance (full set: 2 + 4H) plus one continuation parameter.
 pub const MAX_UNKNOWNS: usize = 2 * (2 * MAX_ORDER + 1) + 1;
+
+/// Default convergence test of the Newton solve: the step below this fraction of the size of
+/// the solution, ~4500 ulp, where quadratic convergence has reached rounding.
+pub const DEFAULT_STEP_TOL: f64 = 1e-12;
+
+/// Default iteration limit of the Newton solve: from a time-domain start it converges in a
+/// handful; fifty leaves room for the damped steps from a linear-mode start.
+pub const DEFAULT_MAX_ITERATIONS: usize = 50;
+
+/// Most halvings of a damped Newton step (down to 2⁻¹² of the full step) before the direction
+/// is given up.
+pub const LINE_SEARCH_HALVINGS: usize = 12;
+
+/// A damped step must keep at least this share of the motion's size: the equilibrium (all
+/// coefficients zero) also solves the balance, and a step that more than halves the motion is
+/// heading for it.
+pub const MIN_MOTION_KEPT: f64 = 0.5;
+
+/// After the iteration limit, a residual below this fraction of the solution's size still counts
+/// as converged (the steps stalled at rounding, not the residual).
+pub const RESIDUAL_TOL: f64 = 1e-10;
+
+/// An unconverged solve whose motion shrank below this share of its start slid towards the
+/// equilibrium (and says so).
+pub const SLIDE_FRACTION: f64 = 0.01;
+
+/// A converged motion below this share of its start is the equilibrium, not a limit cycle: the
+/// residual tests are relative to the motion's size, so a motion that has shrunk a millionfold
+/// (cubic terms 10¹² times weaker) satisfies them trivially. Genuine small orbits near the Hopf
+/// point are found by the continuation, not from a large start.
+pub const EQUILIBRIUM_FRACTION: f64 = 1e-6;
+
+/// A converged first harmonic below this (radians, semichords) in both pitch and plunge is the
+/// equilibrium whatever the start: rounding noise on zero.
+pub const EQUILIBRIUM_AMPLITUDE: f64 = 1e-12;
+
+/// The `what` of the [`Error::NoConvergence`] a solve returns when Newton converged onto the
+/// equilibrium (see [`EQUILIBRIUM_FRACTION`]).
+pub const FELL_ONTO_EQUILIBRIUM: &str = "harmonic balance fell onto the equilibrium (no limit cycle found)";
+
+/// Pitch amplitude (radians) of the linear-mode start of [`solve_at`] where the time domain
+/// settles on no limit cycle: 0.1 rad (6°), the size of the LCOs of the presets a little above
+/// flutter, so Newton starts on the cubic springs' scale rather than near the equilibrium.
+pub const MODE_START_AMPLITUDE: f64 = 0.1;
+
+/// RK4 steps over the one period integrated by [`guess_from_state`]: its Fourier coefficients
+/// need only be a start for Newton, and 1024 steps resolve harmonics up to 25 to ~1e-6.
+pub const GUESS_STEPS: usize = 1024;
+
+/// Samples per period of the highest harmonic with which [`HarmonicBalance::extent`] brackets
+/// each extremum before refining it: the derivative then changes sign once between neighbours.
+pub const EXTENT_SAMPLES_PER_PERIOD: usize = 16;
+
+/// Phase tolerance (radians) of an extremum in [`HarmonicBalance::extent`]: the value there
+/// errs by the square of it, far below rounding.
+pub const EXTENT_PHASE_TOL: f64 = 1e-14;
+
+/// Most Brent iterations locating one extremum (it needs about ten).
+pub const EXTENT_MAX_ITERATIONS: usize = 100;
 
 /// Which harmonics the series carry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -202,7 +261,7 @@ pub struct HbOptions {
 
 impl Default for HbOptions {
     fn default() -> Self {
-        Self { step_tol: 1e-12, max_iterations: 50 }
+        Self { step_tol: DEFAULT_STEP_TOL, max_iterations: DEFAULT_MAX_ITERATIONS }
     }
 }
 
@@ -242,14 +301,16 @@ impl HarmonicBalance {
         self.omega * self.speed_normal
     }
 
-    /// Peak-to-peak extent of θ and ξ, by sampling the series finely (16 points per period of
-    /// the highest harmonic) and polishing each extremum with Newton steps on the derivative.
+    /// Peak-to-peak extent of θ and ξ, by sampling the series finely
+    /// ([`EXTENT_SAMPLES_PER_PERIOD`] points per period of the highest harmonic) and locating
+    /// each extremum as the root of the derivative by Brent's method between the neighbouring
+    /// samples.
     pub fn extent(&self) -> Extent {
         let m = self.layout.order();
         let f = &self.fourier;
         let mut out = [(0.0, 0.0); 2];
         for (d, slot) in out.iter_mut().enumerate() {
-            let n = 16 * m + 16;
+            let n = EXTENT_SAMPLES_PER_PERIOD * (m + 1);
             let (mut hi, mut lo) = ((f64::NEG_INFINITY, 0.0), (f64::INFINITY, 0.0));
             for i in 0..n {
                 let p = 2.0 * PI * i as f64 / n as f64;
@@ -261,23 +322,17 @@ impl HarmonicBalance {
                     lo = (v, p);
                 }
             }
-            let polish = |mut p: f64| {
-                for _ in 0..4 {
-                    let h = 1e-4;
-                    let d1 = f.slope(d, p, m);
-                    let d2 = (f.slope(d, p + h, m) - f.slope(d, p - h, m)) / (2.0 * h);
-                    if d2 == 0.0 {
-                        break;
-                    }
-                    let step = d1 / d2;
-                    if abs(step) > PI / (2 * m) as f64 {
-                        break;
-                    }
-                    p -= step;
+            // The extremum lies within one sample of the sampled one, where the slope changes sign.
+            let spacing = 2.0 * PI / n as f64;
+            let refine = |p: f64, sampled: f64| {
+                let (a, b) = (p - spacing, p + spacing);
+                let slope = |x: f64| Ok::<_, ()>(f.slope(d, x, m));
+                match brent(slope, a, b, f.slope(d, a, m), f.slope(d, b, m), EXTENT_PHASE_TOL, EXTENT_MAX_ITERATIONS) {
+                    Ok(Some(x)) => f.value(d, x, m),
+                    _ => sampled,
                 }
-                f.value(d, p, m)
             };
-            let (vmax, vmin) = (polish(hi.1).max(hi.0), polish(lo.1).min(lo.0));
+            let (vmax, vmin) = (refine(hi.1, hi.0).max(hi.0), refine(lo.1, lo.0).min(lo.0));
             *slot = (0.5 * (vmax - vmin), f.cos[d][0]);
         }
         Extent { amplitude: out[1].0, mean: out[1].1, plunge_amplitude: out[0].0, plunge_mean: out[0].1 }
@@ -599,13 +654,13 @@ pub fn solve(model: &Model, guess: &HarmonicBalance, options: &HbOptions) -> Res
         let mut trial = [0.0; MAX_UNKNOWNS];
         let mut rt = [0.0; MAX_UNKNOWNS];
         let mut accepted = false;
-        for _ in 0..12 {
+        for _ in 0..LINE_SEARCH_HALVINGS {
             for i in 0..n {
                 trial[i] = u[i] + alpha * step[i];
             }
             residual(model, &layout, &trial[..n], &mut rt[..n]);
             let nt = max_abs(&rt[..n]);
-            let keeps_motion = motion_size(&layout, &trial[..n]) >= 0.5 * size_now;
+            let keeps_motion = motion_size(&layout, &trial[..n]) >= MIN_MOTION_KEPT * size_now;
             if nt.is_finite() && keeps_motion && (nt < norm || nt <= f64::EPSILON * max_abs(&trial[..n])) {
                 accepted = true;
                 break;
@@ -624,14 +679,14 @@ pub fn solve(model: &Model, guess: &HarmonicBalance, options: &HbOptions) -> Res
         norm = max_abs(&r[..n]);
         let size = max_abs(&u[..n]);
         if alpha * max_abs(&step[..n]) <= options.step_tol * size {
-            return finish(model, &layout, &u, norm, it);
+            return finish(model, &layout, &u[..n], norm, it, start_size);
         }
     }
     let size = max_abs(&u[..n]);
-    if norm <= 1e-10 * size {
-        return finish(model, &layout, &u, norm, options.max_iterations);
+    if norm <= RESIDUAL_TOL * size {
+        return finish(model, &layout, &u[..n], norm, options.max_iterations, start_size);
     }
-    let what = if motion_size(&layout, &u[..n]) < 0.01 * start_size {
+    let what = if motion_size(&layout, &u[..n]) < SLIDE_FRACTION * start_size {
         "harmonic balance (Newton slid towards the equilibrium: start from a larger amplitude, a \
          time-domain run, or use the continuation near the flutter speed)"
     } else {
@@ -640,12 +695,15 @@ pub fn solve(model: &Model, guess: &HarmonicBalance, options: &HbOptions) -> Res
     Err(Error::NoConvergence { what, iterations: options.max_iterations, residual: norm })
 }
 
+/// A converged balance is an orbit, unless it is (nearly) the equilibrium: refuses motions below
+/// [`EQUILIBRIUM_AMPLITUDE`] or below [`EQUILIBRIUM_FRACTION`] of the start's size `start_size`.
 fn finish(
     model: &Model,
     layout: &Layout,
     u: &[f64],
     residual: f64,
     iterations: usize,
+    start_size: f64,
 ) -> Result<HarmonicBalance, Error> {
     let (fourier, omega) = unpack(layout, u);
     if !(omega.is_finite() && omega > 0.0) {
@@ -653,12 +711,11 @@ fn finish(
     }
     let sol =
         HarmonicBalance { layout: *layout, fourier, omega, speed_normal: model.speed_normal(), residual, iterations };
-    if sol.fourier.cos[PITCH][1].abs() < 1e-12 && sol.fourier.cos[PLUNGE][1].abs() < 1e-12 {
-        return Err(Error::NoConvergence {
-            what: "harmonic balance (fell onto the equilibrium, not a limit cycle)",
-            iterations,
-            residual,
-        });
+    let size = motion_size(layout, u);
+    let flat = sol.fourier.cos[PITCH][1].abs() < EQUILIBRIUM_AMPLITUDE
+        && sol.fourier.cos[PLUNGE][1].abs() < EQUILIBRIUM_AMPLITUDE;
+    if flat || size < EQUILIBRIUM_FRACTION * start_size {
+        return Err(Error::NoConvergence { what: FELL_ONTO_EQUILIBRIUM, iterations, residual });
     }
     Ok(sol)
 }
@@ -686,7 +743,7 @@ pub fn guess_from_state(model: &Model, layout: Layout, x: &State, omega_guess: f
     if !(omega_guess.is_finite() && omega_guess > 0.0) {
         return Err(Error::InvalidArgument { name: "omega", value: omega_guess, allowed: "must be > 0" });
     }
-    let steps = 1024;
+    let steps = GUESS_STEPS;
     let period = 2.0 * PI / omega_guess;
     let dt = period / steps as f64;
     let mut rk = crate::integrate::Rk4::new(*model, dt, x, false)?;
@@ -731,8 +788,10 @@ pub fn guess_from_state(model: &Model, layout: Layout, x: &State, omega_guess: f
 
 /// The limit cycle of a case at free-stream speed U* by harmonic balance, started from the
 /// motion a time-domain run from the case's initial condition settles into; where it settles on
-/// no limit cycle (below flutter, or divergent), from the linear flutter mode with 0.1 rad of
-/// pitch. `flutter` is the case's linear boundary when the caller has it (it is computed
+/// no limit cycle (below flutter, or divergent), from the linear flutter mode with
+/// [`MODE_START_AMPLITUDE`] of pitch. A solve that converges onto the equilibrium (far above
+/// flutter, where no limit cycle exists) is an [`Error::NoConvergence`] with `what` =
+/// [`FELL_ONTO_EQUILIBRIUM`]. `flutter` is the case's linear boundary when the caller has it (it is computed
 /// otherwise, when needed).
 pub fn solve_at(
     sys: &crate::model::Aeroelastic,
@@ -758,7 +817,7 @@ pub fn solve_at(
                     &computed
                 }
             };
-            guess_from_mode(layout, model.speed_normal(), f.eigenvalue.im, f.eigenvector[0], 0.1)
+            guess_from_mode(layout, model.speed_normal(), f.eigenvalue.im, f.eigenvector[0], MODE_START_AMPLITUDE)
         }
     };
     solve(&model, &guess, options)
