@@ -364,9 +364,14 @@ pub fn stability(sys: &Aeroelastic, sol: &HarmonicBalance) -> Result<[Complex64;
     hill_exponents(&model, sol, hill_harmonics(sol.layout.order()))
 }
 
+/// Perturbation harmonics Hill's method carries beyond the orbit's highest harmonic H: a
+/// perturbation of an orbit with harmonics up to H needs a few more to resolve the physical
+/// exponents (four, checked against the monodromy matrix in the tests).
+pub const HILL_EXTRA_HARMONICS: usize = 4;
+
 /// The Hill truncation used for an orbit with highest harmonic `order`.
 pub fn hill_harmonics(order: usize) -> usize {
-    (order + 4).max(crate::floquet::DEFAULT_HILL_HARMONICS)
+    (order + HILL_EXTRA_HARMONICS).max(crate::floquet::DEFAULT_HILL_HARMONICS)
 }
 
 /// Continues the LCO branch of `case` from its flutter (Hopf) point up to `options.to`.

@@ -52,9 +52,59 @@ pub struct FlutterOptions {
     pub rel_tol: f64,
 }
 
+/// Default lowest scan speed U*: far below the flutter speeds of real wings (U*_L ~ 1-10),
+/// where every root is damped.
+pub const DEFAULT_MIN_SPEED: f64 = 0.05;
+
+/// Default search limit in U*: ten times the flutter speeds of the presets; beyond it a wing is
+/// reported stable.
+pub const DEFAULT_MAX_SPEED: f64 = 100.0;
+
+/// Default ratio between scan speeds: 2 % steps resolve the hump modes the golden-section look
+/// is for (some 350 eigen-solves from 0.05 to 100).
+pub const DEFAULT_STEP_RATIO: f64 = 1.02;
+
+/// Default relative tolerance on the crossing speed: ~500 ulp, the accuracy the Schur
+/// eigenvalues support.
+pub const DEFAULT_REL_TOL: f64 = 1e-13;
+
+/// Most QR sweeps of the 8×8 Schur decomposition: it converges in a few dozen; the limit only
+/// stops a stall (reported as [`Error::EigenFailed`]).
+pub const SCHUR_MAX_ITERATIONS: usize = 10_000;
+
+/// Most Brent iterations locating the crossing speed (it needs ~40 to 1e-13).
+pub const CROSSING_MAX_ITERATIONS: usize = 200;
+
+/// Most Newton iterations polishing an eigenvalue on det D(λ) = 0 (quadratic from the Schur
+/// value: two or three).
+pub const POLISH_MAX_ITERATIONS: usize = 8;
+
+/// Newton on det D(λ) stops when its step is below this many ulp of |λ|.
+pub const POLISH_STEP_ULPS: f64 = 4.0;
+
+/// The polished eigenvalue is kept only within this relative distance of the Schur value;
+/// farther, Newton converged to another root.
+pub const POLISH_MAX_MOVE: f64 = 1e-6;
+
+/// A critical root with |Im λ| below this relative size is real: the crossing is divergence,
+/// not flutter.
+pub const DIVERGENCE_IMAG_TOL: f64 = 1e-9;
+
+/// Most golden-section steps at a local maximum of the growth rate (each shrinks the bracket
+/// by 0.618: sixty take it to 1e-13 of its width).
+pub const GOLDEN_MAX_ITERATIONS: usize = 60;
+
+/// The golden-section search stops when its bracket is below this fraction of the speed.
+pub const GOLDEN_REL_TOL: f64 = 1e-10;
+
 impl Default for FlutterOptions {
     fn default() -> Self {
-        Self { min_speed: 0.05, max_speed: 100.0, step_ratio: 1.02, rel_tol: 1e-13 }
+        Self {
+            min_speed: DEFAULT_MIN_SPEED,
+            max_speed: DEFAULT_MAX_SPEED,
+            step_ratio: DEFAULT_STEP_RATIO,
+            rel_tol: DEFAULT_REL_TOL,
+        }
     }
 }
 
@@ -80,8 +130,8 @@ pub struct Flutter {
 /// The eight eigenvalues of J at a model's speed, per unit τ.
 pub fn eigenvalues(model: &Model) -> Result<[Complex64; 8], Error> {
     let j = model.linear_matrix();
-    let schur =
-        Schur::try_new(j, f64::EPSILON, 10_000).ok_or(Error::EigenFailed { speed_normal: model.speed_normal() })?;
+    let schur = Schur::try_new(j, f64::EPSILON, SCHUR_MAX_ITERATIONS)
+        .ok_or(Error::EigenFailed { speed_normal: model.speed_normal() })?;
     let ev = schur.complex_eigenvalues();
     let mut out = [Complex64::new(0.0, 0.0); 8];
     for (o, e) in out.iter_mut().zip(ev.iter()) {
@@ -114,7 +164,7 @@ fn det_and_derivative(model: &Model, lambda: Complex64) -> (Complex64, Complex64
 /// Polishes an eigenvalue of J by Newton's method on det D(λ) = 0.
 pub fn polish_eigenvalue(model: &Model, guess: Complex64) -> Complex64 {
     let mut l = guess;
-    for _ in 0..8 {
+    for _ in 0..POLISH_MAX_ITERATIONS {
         let (f, df) = det_and_derivative(model, l);
         if df.norm() == 0.0 {
             break;
@@ -124,12 +174,12 @@ pub fn polish_eigenvalue(model: &Model, guess: Complex64) -> Complex64 {
             break;
         }
         l -= step;
-        if step.norm() <= 4.0 * f64::EPSILON * l.norm() {
+        if step.norm() <= POLISH_STEP_ULPS * f64::EPSILON * l.norm() {
             break;
         }
     }
     // Keep the Schur value if Newton wandered off to a different root.
-    if (l - guess).norm() <= 1e-6 * (1.0 + guess.norm()) { l } else { guess }
+    if (l - guess).norm() <= POLISH_MAX_MOVE * (1.0 + guess.norm()) { l } else { guess }
 }
 
 /// The eigenvector of J for eigenvalue λ, normalised to θ = 1, from the null vector of D(λ):
@@ -208,11 +258,15 @@ pub fn flutter_of(sys: &Aeroelastic, options: &FlutterOptions) -> Result<Flutter
         let lam = least_stable(&eigenvalues(&model)?);
         return Ok(result(sys, &model, FlutterKind::Stable, lam));
     };
-    let root = brent(growth, a, b, ga, gb, o.rel_tol * b, 200)?.unwrap_or(b);
+    let root = brent(growth, a, b, ga, gb, o.rel_tol * b, CROSSING_MAX_ITERATIONS)?.unwrap_or(b);
     let model = sys.at_speed_normal(root)?;
     let ev = eigenvalues(&model)?;
     let lam = polish_eigenvalue(&model, least_stable(&ev));
-    let kind = if abs(lam.im) > 1e-9 * (1.0 + lam.norm()) { FlutterKind::Flutter } else { FlutterKind::Divergence };
+    let kind = if abs(lam.im) > DIVERGENCE_IMAG_TOL * (1.0 + lam.norm()) {
+        FlutterKind::Flutter
+    } else {
+        FlutterKind::Divergence
+    };
     let lam = if kind == FlutterKind::Divergence { Complex64::new(lam.re, 0.0) } else { lam };
     Ok(result(sys, &model, kind, lam))
 }
@@ -237,7 +291,7 @@ fn golden_max(f: &impl Fn(f64) -> Result<f64, Error>, mut a: f64, mut b: f64) ->
     let mut c = b - r * (b - a);
     let mut d = a + r * (b - a);
     let (mut fc, mut fd) = (f(c)?, f(d)?);
-    for _ in 0..60 {
+    for _ in 0..GOLDEN_MAX_ITERATIONS {
         if fc > fd {
             b = d;
             d = c;
@@ -257,7 +311,7 @@ fn golden_max(f: &impl Fn(f64) -> Result<f64, Error>, mut a: f64, mut b: f64) ->
         if fd >= 0.0 {
             return Ok((d, fd));
         }
-        if b - a < 1e-10 * b {
+        if b - a < GOLDEN_REL_TOL * b {
             break;
         }
     }

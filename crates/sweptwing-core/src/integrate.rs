@@ -11,7 +11,7 @@
 //!   points and slopes, which is O(dτ⁴) accurate like the step itself.
 
 use crate::error::Error;
-use crate::math::{abs, exp};
+use crate::math::{abs, brent, exp};
 use crate::model::{Model, State, idx};
 use core::ops::ControlFlow;
 
@@ -399,43 +399,23 @@ pub fn hermite(y0: f64, y1: f64, d0: f64, d1: f64, h: f64, s: f64) -> f64 {
     (2.0 * s3 - 3.0 * s2 + 1.0) * y0 + (s3 - 2.0 * s2 + s) * h * d0 + (-2.0 * s3 + 3.0 * s2) * y1 + (s3 - s2) * h * d1
 }
 
+/// Tolerance on the crossing fraction t ∈ [0, 1] inside a step: a few ulp of 1, so a crossing
+/// is located to rounding of τ.
+pub const CROSSING_TOL: f64 = 1e-15;
+
+/// Most iterations locating one crossing (Brent's method on a cubic needs under ten).
+pub const CROSSING_MAX_ITERATIONS: usize = 60;
+
 /// The fraction t ∈ [0, 1] of a step of length `h` at which the cubic Hermite interpolant of
-/// (y0, d0) → (y1, d1) crosses `level`, by the Illinois variant of regula falsi. The caller has
-/// checked that y0 and y1 lie on either side of (or y1 on) the level.
+/// (y0, d0) → (y1, d1) crosses `level`, by Brent's method. The caller has checked that y0 and
+/// y1 lie on either side of (or y1 on) the level.
 pub(crate) fn crossing_fraction(y0: f64, y1: f64, d0: f64, d1: f64, h: f64, level: f64) -> f64 {
     let g = |t: f64| hermite(y0, y1, d0, d1, h, t) - level;
-    let (mut a, mut b) = (0.0, 1.0);
-    let (mut ga, mut gb) = (g(a), g(b));
-    let mut t = 1.0;
-    if gb != 0.0 {
-        let mut side = 0;
-        for _ in 0..60 {
-            t = (a * gb - b * ga) / (gb - ga);
-            let gt = g(t);
-            if gt == 0.0 || (b - a) < 1e-15 {
-                break;
-            }
-            if (gt > 0.0) == (gb > 0.0) {
-                b = t;
-                gb = gt;
-                if side == -1 {
-                    ga *= 0.5;
-                }
-                side = -1;
-            } else {
-                a = t;
-                ga = gt;
-                if side == 1 {
-                    gb *= 0.5;
-                }
-                side = 1;
-            }
-            if abs(gt) <= 1e-15 * (abs(y0) + abs(y1) + abs(level)) {
-                break;
-            }
-        }
+    let f = |t: f64| Ok::<f64, core::convert::Infallible>(g(t));
+    match brent(f, 0.0, 1.0, g(0.0), g(1.0), CROSSING_TOL, CROSSING_MAX_ITERATIONS) {
+        Ok(Some(t)) => t,
+        _ => 1.0,
     }
-    t
 }
 
 /// Locates the crossing of section `s` inside the step [x0, x1] and interpolates the whole

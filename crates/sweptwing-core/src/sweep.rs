@@ -12,6 +12,39 @@ use std::vec::Vec;
 /// about 100 MB of results and, at a millisecond a point, a quarter of an hour on one core.
 pub const MAX_SWEEP_POINTS: usize = 1_000_000;
 
+/// Pitch disturbance (radians, ~0.006°) a continued sweep adds to a run that decayed to rest,
+/// so that an instability at the next speed can grow from it: a wind tunnel is never perfectly
+/// quiet. Small enough not to select an LCO, large enough to grow out of rounding within a run.
+pub const EQUILIBRIUM_KICK: f64 = 1e-4;
+
+/// A speed-to-speed change counts as a jump when it is also more than this many times the
+/// change on either side: a discontinuity, not the steep √(U − U_L) growth above flutter.
+pub const JUMP_CONTRAST: f64 = 3.0;
+
+/// Default τ over which a bifurcation diagram collects Poincaré points after settling: some
+/// thirty periods of the presets' LCOs (period ~ 2π U*/ω ≈ 50 τ), enough to show a period-8
+/// orbit's points several times.
+pub const DEFAULT_COLLECT_TAU: f64 = 1500.0;
+
+/// Default distance, relative to the amplitude, below which two pitch maxima are one Poincaré
+/// point: a thousand times the settling test's 1e-7 (`LcoOptions::rel_tol`), so the maxima of a
+/// settled LCO merge, and fine enough to keep the points of a period-doubled orbit apart.
+pub const DEFAULT_DISTINCT_TOL: f64 = 1e-4;
+
+/// Amplitude floor (degrees) of the distinctness tolerance of Poincaré points, so that an orbit
+/// of vanishing amplitude still has a positive tolerance.
+pub const AMPLITUDE_FLOOR_DEG: f64 = 1e-12;
+
+/// A batched run whose maxima spread over at most this (degrees) and sit at its final pitch is
+/// at rest: a micro-degree is far below any LCO and above the rounding of a decayed motion.
+pub const REST_SPREAD_DEG: f64 = 1e-6;
+
+/// More distinct pitch maxima than this after the transient make a batched run aperiodic: the
+/// time-domain measurement calls motions periodic up to period k = block/2 = 8 at its default
+/// block of 16 cycles, and a period-k orbit shows up to 2k distinct maxima (each cycle may have a
+/// secondary maximum).
+pub const MAX_PERIODIC_POINTS: usize = 16;
+
 /// Most RK4 steps a sweep of time-domain runs may need (points × τ_max/dτ, the worst case of
 /// runs that never settle): 10¹⁰ steps is about ten minutes of one core at ~50 ns a step.
 pub const MAX_SWEEP_STEPS: f64 = 1e10;
@@ -148,7 +181,7 @@ pub fn continued_sweep(
         // there can grow from it (a wind tunnel is never perfectly quiet).
         x = l.state;
         if l.kind == crate::lco::LcoKind::Equilibrium {
-            x[crate::model::idx::THETA] += 1e-4;
+            x[crate::model::idx::THETA] += EQUILIBRIUM_KICK;
         }
         forced = false;
         out.push(SweepPoint { speed_ratio: r, lco: l });
@@ -178,7 +211,7 @@ pub fn sweep_jumps(points: &[SweepPoint], threshold: f64) -> Vec<f64> {
             let (d, kind) = change[i];
             let before = if i > 0 { change[i - 1].0 } else { 0.0 };
             let after = change.get(i + 1).map_or(0.0, |c| c.0);
-            kind || (d > threshold && d > 3.0 * before && d > 3.0 * after)
+            kind || (d > threshold && d > JUMP_CONTRAST * before && d > JUMP_CONTRAST * after)
         })
         .map(|i| 0.5 * (points[i].speed_ratio + points[i + 1].speed_ratio))
         .collect()
@@ -222,7 +255,11 @@ pub struct BifurcationOptions {
 
 impl Default for BifurcationOptions {
     fn default() -> Self {
-        Self { lco: crate::lco::LcoOptions::default(), collect_tau: 1500.0, distinct_tol: 1e-4 }
+        Self {
+            lco: crate::lco::LcoOptions::default(),
+            collect_tau: DEFAULT_COLLECT_TAU,
+            distinct_tol: DEFAULT_DISTINCT_TOL,
+        }
     }
 }
 
@@ -290,7 +327,7 @@ fn poincare_at(
     let mut points = maxima.0;
     if l.kind == LcoKind::Lco {
         points.sort_by(f64::total_cmp);
-        let tol = o.distinct_tol * l.amplitude_deg.max(1e-12);
+        let tol = o.distinct_tol * l.amplitude_deg.max(AMPLITUDE_FLOOR_DEG);
         points.dedup_by(|a, b| (*a - *b).abs() <= tol);
     }
     Ok((l, points))
@@ -356,7 +393,7 @@ pub fn bifurcation(
                 other => other?,
             };
             if p.kind == crate::lco::LcoKind::Equilibrium {
-                xn[crate::model::idx::THETA] += 1e-4;
+                xn[crate::model::idx::THETA] += EQUILIBRIUM_KICK;
             }
             out.push(p);
             x = xn;
@@ -542,14 +579,16 @@ pub fn bifurcation_batched(
                     pts.sort_by(f64::total_cmp);
                     let size = pts.iter().fold(0.0f64, |m, p| m.max(p.abs()));
                     let spread = pts.last().zip(pts.first()).map_or(0.0, |(a, b)| a - b);
-                    let tol = distinct_tol * spread.max(size).max(1e-12);
+                    let tol = distinct_tol * spread.max(size).max(AMPLITUDE_FLOOR_DEG);
                     pts.dedup_by(|a, b| (*a - *b).abs() <= tol);
                     let (kind, alpha_deg) = if end.reason == crate::integrate::StopReason::Diverged {
                         (LcoKind::Divergent, Vec::new())
-                    } else if pts.is_empty() || spread <= 1e-6 && (size - theta_end.abs()).abs() <= 1e-6 {
+                    } else if pts.is_empty()
+                        || spread <= REST_SPREAD_DEG && (size - theta_end.abs()).abs() <= REST_SPREAD_DEG
+                    {
                         // No oscillation left after the transient: at rest.
                         (LcoKind::Equilibrium, vec![theta_end])
-                    } else if pts.len() <= 16 {
+                    } else if pts.len() <= MAX_PERIODIC_POINTS {
                         (LcoKind::Lco, pts)
                     } else {
                         (LcoKind::Aperiodic, pts)
