@@ -641,7 +641,7 @@ fn branch_settings_that_would_not_end_are_refused() {
 }
 
 #[test]
-fn a_stopped_branch_returns_interrupted() {
+fn stopped_branches_jumps_and_vg_return_interrupted() {
     use std::sync::atomic::AtomicBool;
     use sweptwing_core::Control;
     let stop = AtomicBool::new(true);
@@ -650,6 +650,11 @@ fn a_stopped_branch_returns_interrupted() {
         &BranchOptions::default(),
         &Control::stop_on(&stop),
     );
+    assert_eq!(r.unwrap_err(), sweptwing_core::Error::Interrupted);
+    let r =
+        sweptwing_core::continuation::jumps_with(&Case::lee_1997(), &JumpOptions::default(), &Control::stop_on(&stop));
+    assert_eq!(r.unwrap_err(), sweptwing_core::Error::Interrupted);
+    let r = sweptwing_core::flutter::vg_tracked(&Case::lee_1997(), &[1.0, 2.0], &Control::stop_on(&stop));
     assert_eq!(r.unwrap_err(), sweptwing_core::Error::Interrupted);
 }
 

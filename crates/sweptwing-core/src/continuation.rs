@@ -796,6 +796,12 @@ impl Default for JumpOptions {
 /// [`MAX_SPEED_RATIO`], and at most [`MAX_SWEEP_STEPS`](crate::sweep::MAX_SWEEP_STEPS) RK4 steps
 /// over both sweeps.
 pub fn jumps(case: &Case, options: &JumpOptions) -> Result<Jumps, Error> {
+    jumps_with(case, options, &Control::NONE)
+}
+
+/// [`jumps`] under a [`Control`]: the branch and every time-domain run poll the stop flag (a
+/// stop returns [`Error::Interrupted`]); each finished sweep speed ticks the progress.
+pub fn jumps_with(case: &Case, options: &JumpOptions, control: &Control<'_>) -> Result<Jumps, Error> {
     let o = options;
     let to = o.branch.to;
     if !(o.step.is_finite() && o.step > 0.0) {
@@ -823,7 +829,7 @@ pub fn jumps(case: &Case, options: &JumpOptions) -> Result<Jumps, Error> {
     crate::sweep::check_points(intervals + 1.0, how)?;
     check_to(to)?;
     crate::sweep::check_steps(2.0 * (intervals + 1.0), &o.lco, how)?;
-    let b = branch(case, &o.branch)?;
+    let b = branch_with(case, &o.branch, control)?;
     let read = jumps_of(&b, to);
     let bifurcations = b
         .points
@@ -836,10 +842,10 @@ pub fn jumps(case: &Case, options: &JumpOptions) -> Result<Jumps, Error> {
         .collect();
     let n = intervals as usize;
     let ratios: Vec<f64> = (0..=n).map(|i| o.from + (to - o.from) * i as f64 / n as f64).collect();
-    let up_sweep = crate::sweep::continued_sweep(case, &ratios, &o.lco, None)?;
+    let up_sweep = crate::sweep::continued_sweep_with(case, &ratios, &o.lco, None, control)?;
     let top = up_sweep.last().map(|p| p.lco.state);
     let down_ratios: Vec<f64> = ratios.iter().rev().copied().collect();
-    let down_sweep = crate::sweep::continued_sweep(case, &down_ratios, &o.lco, top)?;
+    let down_sweep = crate::sweep::continued_sweep_with(case, &down_ratios, &o.lco, top, control)?;
     Ok(Jumps {
         branch: read,
         bifurcations,

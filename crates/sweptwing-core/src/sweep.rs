@@ -155,6 +155,18 @@ pub fn continued_sweep(
     options: &crate::lco::LcoOptions,
     start: Option<crate::model::State>,
 ) -> Result<Vec<SweepPoint>, Error> {
+    continued_sweep_with(case, speed_ratios, options, start, &Control::NONE)
+}
+
+/// [`continued_sweep`] under a [`Control`]: every run polls the stop flag (a stop returns
+/// [`Error::Interrupted`]) and each finished speed ticks the progress.
+pub fn continued_sweep_with(
+    case: &Case,
+    speed_ratios: &[f64],
+    options: &crate::lco::LcoOptions,
+    start: Option<crate::model::State>,
+    control: &Control<'_>,
+) -> Result<Vec<SweepPoint>, Error> {
     let sys = crate::model::Aeroelastic::new(case)?;
     check_points(speed_ratios.len() as f64, "give fewer speed ratios")?;
     check_steps(speed_ratios.len() as f64, options, "give fewer speed ratios or a shorter tau_max")?;
@@ -176,7 +188,8 @@ pub fn continued_sweep(
             });
         }
         let model = sys.at_speed(r * fl.speed)?;
-        let l = crate::lco::measure(&model, &x, forced, options)?;
+        let l = crate::lco::measure_controlled(&model, &x, forced, options, control)?;
+        control.tick();
         // A run that decayed keeps a tiny disturbance for the next speed, so that an instability
         // there can grow from it (a wind tunnel is never perfectly quiet).
         x = l.state;
