@@ -15,7 +15,7 @@
 use crate::case::Case;
 use crate::control::Control;
 use crate::error::Error;
-use crate::floquet::{hill_exponents, is_stable, leading_real_part, phase_mode};
+use crate::floquet::{STABILITY_TOL, hill_exponents, is_stable, leading_real_part, phase_mode};
 use crate::flutter::{Flutter, FlutterKind, FlutterOptions, flutter_of};
 use crate::harmonic_balance::{
     HarmonicBalance, HarmonicSet, Layout, MAX_UNKNOWNS, PITCH, guess_from_mode, jacobian, lu_solve, pack, residual,
@@ -233,11 +233,6 @@ pub const FOLD_ARCLENGTH_TOL: f64 = 1e-12;
 /// Most root-finding iterations locating one fold (each costs a corrector and a tangent);
 /// Brent's method converges superlinearly and needs ~10.
 pub const FOLD_MAX_ITERATIONS: usize = 30;
-
-/// Floquet exponents (per τ, other than the phase mode) with real parts below this count as
-/// stable: Hill's method resolves the exponents of a converged balance to ~1e-9, and the
-/// phase mode sits at zero to that accuracy.
-pub const STABILITY_TOL: f64 = 1e-7;
 
 /// A stability change within this many points of a fold is the fold itself (a real multiplier
 /// passes +1 there, and the exponents are least accurate next to it).

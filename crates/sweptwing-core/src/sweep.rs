@@ -8,9 +8,9 @@ use crate::paper::{TABLE2, Table2Row};
 use rayon::prelude::*;
 use std::vec::Vec;
 
-/// Most points of any sweep (speeds, speed ratios, sweep angles, grid points): 10⁶ points is
-/// about 100 MB of results and, at a millisecond a point, a quarter of an hour on one core.
-pub const MAX_SWEEP_POINTS: usize = 1_000_000;
+/// Most points of any sweep (speeds, speed ratios, sweep angles, grid points), defined with the
+/// other caps in [`crate::ops::limits`].
+pub use crate::ops::limits::MAX_SWEEP_POINTS;
 
 /// Pitch disturbance (radians, ~0.006°) a continued sweep adds to a run that decayed to rest,
 /// so that an instability at the next speed can grow from it: a wind tunnel is never perfectly
@@ -46,8 +46,10 @@ pub const REST_SPREAD_DEG: f64 = 1e-6;
 pub const MAX_PERIODIC_POINTS: usize = 16;
 
 /// Most RK4 steps a sweep of time-domain runs may need (points × τ_max/dτ, the worst case of
-/// runs that never settle): 10¹⁰ steps is about ten minutes of one core at ~50 ns a step.
-pub const MAX_SWEEP_STEPS: f64 = 1e10;
+/// runs that never settle): the budget of one trajectory,
+/// [`MAX_STEPS`](crate::ops::limits::MAX_STEPS) = 10¹⁰ steps, about ten minutes of one core at
+/// ~50 ns a step. It bounds the sweeps that cannot be interrupted from a front end.
+pub const MAX_SWEEP_STEPS: f64 = crate::ops::limits::MAX_STEPS as f64;
 
 /// Refuses a sweep of time-domain runs that could take more than [`MAX_SWEEP_STEPS`] steps.
 /// (Bad `dt` or `tau_max` are left to the runs, which name them.)
@@ -56,21 +58,13 @@ pub fn check_steps(runs: f64, options: &crate::lco::LcoOptions, how: &'static st
     if !(dt.is_finite() && dt > 0.0 && tau.is_finite() && tau > 0.0) {
         return Ok(());
     }
-    let requested = runs * (tau / dt);
-    if requested.is_nan() || requested > MAX_SWEEP_STEPS {
-        return Err(Error::Cap { what: "time steps", requested, cap: MAX_SWEEP_STEPS, how });
-    }
-    Ok(())
+    crate::ops::limits::check("time steps", runs * (tau / dt), MAX_SWEEP_STEPS, how)
 }
 
 /// Refuses a sweep of `requested` points above [`MAX_SWEEP_POINTS`] (before anything is
 /// allocated); `how` tells the user how to shrink it.
 pub fn check_points(requested: f64, how: &'static str) -> Result<(), Error> {
-    let cap = MAX_SWEEP_POINTS as f64;
-    if requested.is_nan() || requested > cap {
-        return Err(Error::Cap { what: "points", requested, cap, how });
-    }
-    Ok(())
+    crate::ops::limits::check("points", requested, MAX_SWEEP_POINTS as f64, how)
 }
 
 /// One point of a flutter-speed-against-sweep curve.
