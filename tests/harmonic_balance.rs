@@ -592,3 +592,130 @@ fn lee_1997_time_domain_jumps_sit_at_the_folds() {
     assert!((j.up[0] - upper).abs() < 0.02, "up jump {} vs fold {upper}", j.up[0]);
     assert!((j.down[0] - lower).abs() < 0.02, "down jump {} vs fold {lower}", j.down[0]);
 }
+
+// ---------------------------------------------------------------------------------------------
+// 7. Limits: settings that used to loop or allocate without bound.
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn a_linear_case_has_no_branch_and_says_so() {
+    // Linear springs: at U_L the amplitude is unbounded; the continuation used to climb the
+    // vertical "branch" at ρ = 1 up to the point limit (thousands of degrees).
+    let mut case = Case::lee_1997();
+    case.springs.gamma_alpha = 0.0;
+    case.springs.gamma_xi = 0.0;
+    let e = branch(&case, &BranchOptions::default()).unwrap_err();
+    assert!(matches!(e, sweptwing_core::Error::NoHopf { what } if what.contains("linear")), "{e}");
+    let e = jumps(&case, &JumpOptions::default()).unwrap_err();
+    assert!(matches!(e, sweptwing_core::Error::NoHopf { .. }), "{e}");
+    // One cubic spring is enough for a branch.
+    case.springs.gamma_xi = 300.0;
+    let o = BranchOptions { harmonics: 3, max_points: 5, stability: false, ..BranchOptions::default() };
+    assert!(branch(&case, &o).is_ok());
+}
+
+#[test]
+fn branch_settings_that_would_not_end_are_refused() {
+    use sweptwing_core::Error;
+    let case = Case::lee_1997();
+    let d = BranchOptions::default();
+    let bad: [(&str, BranchOptions); 9] = [
+        ("min_step", BranchOptions { min_step: 0.0, ..d }),
+        ("step", BranchOptions { step: f64::NAN, ..d }),
+        ("step", BranchOptions { step: 1.0, ..d }),
+        ("max_step", BranchOptions { max_step: f64::INFINITY, ..d }),
+        ("start_amplitude", BranchOptions { start_amplitude: 0.0, ..d }),
+        ("start_amplitude", BranchOptions { start_amplitude: 10.0, ..d }),
+        ("to", BranchOptions { to: f64::NAN, ..d }),
+        ("to", BranchOptions { to: 1e6, ..d }),
+        ("max_points", BranchOptions { max_points: 2, ..d }),
+    ];
+    for (name, o) in bad {
+        match branch(&case, &o) {
+            Err(Error::InvalidArgument { name: n, .. }) => assert_eq!(n, name),
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+    let o = BranchOptions { max_points: usize::MAX, ..d };
+    assert!(matches!(branch(&case, &o), Err(Error::Cap { what: "points", .. })));
+}
+
+#[test]
+fn stopped_branches_jumps_and_vg_return_interrupted() {
+    use std::sync::atomic::AtomicBool;
+    use sweptwing_core::Control;
+    let stop = AtomicBool::new(true);
+    let r = sweptwing_core::continuation::branch_with(
+        &Case::lee_1997(),
+        &BranchOptions::default(),
+        &Control::stop_on(&stop),
+    );
+    assert_eq!(r.unwrap_err(), sweptwing_core::Error::Interrupted);
+    let r =
+        sweptwing_core::continuation::jumps_with(&Case::lee_1997(), &JumpOptions::default(), &Control::stop_on(&stop));
+    assert_eq!(r.unwrap_err(), sweptwing_core::Error::Interrupted);
+    let r = sweptwing_core::flutter::vg_tracked(&Case::lee_1997(), &[1.0, 2.0], &Control::stop_on(&stop));
+    assert_eq!(r.unwrap_err(), sweptwing_core::Error::Interrupted);
+}
+
+#[test]
+fn jump_sweeps_too_large_to_run_are_refused_before_they_start() {
+    use sweptwing_core::Error;
+    use sweptwing_core::sweep::{MAX_SWEEP_POINTS, MAX_SWEEP_STEPS};
+    let case = Case::lee_1997();
+    let with = |to: f64, step: f64| JumpOptions {
+        branch: BranchOptions { to, ..BranchOptions::default() },
+        step,
+        ..JumpOptions::default()
+    };
+    // 0.18/1e-9 = 1.8e8 speeds (26 GB of sweep points) and 1e6/0.01 = 1e8: the point cap.
+    for (to, step, want) in [(1.2, 1e-9, 0.18 / 1e-9), (1e6, 0.01, (1e6 - 1.02) / 0.01)] {
+        match jumps(&case, &with(to, step)) {
+            Err(Error::Cap { what, requested, cap, how }) => {
+                assert_eq!((what, cap, how), ("points", MAX_SWEEP_POINTS as f64, "raise --step or lower --to"));
+                assert!((requested / want - 1.0).abs() < 1e-6, "{requested} vs {want}");
+            }
+            other => panic!("to {to}, step {step}: {other:?}"),
+        }
+    }
+    assert_eq!(MAX_SWEEP_POINTS, 1_000_000);
+    // 2e5 speeds pass the point cap but two sweeps of runs up to τ = 10⁴ would take ~7e10 steps.
+    match jumps(&case, &with(1.2, 1e-6)) {
+        Err(Error::Cap { what: "time steps", requested, cap, .. }) => {
+            assert_eq!(cap, MAX_SWEEP_STEPS);
+            assert!(requested > MAX_SWEEP_STEPS);
+        }
+        other => panic!("{other:?}"),
+    }
+    // Under both caps but beyond where the model means anything.
+    assert!(matches!(jumps(&case, &with(150.0, 1.0)), Err(Error::InvalidArgument { name: "to", .. })));
+    for step in [0.0, -0.01, f64::NAN, f64::INFINITY] {
+        assert!(matches!(jumps(&case, &with(3.0, step)), Err(Error::InvalidArgument { name: "step", .. })), "{step}");
+    }
+    for to in [1.0, 0.5, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        assert!(matches!(jumps(&case, &with(to, 0.01)), Err(Error::InvalidArgument { name: "to", .. })), "{to}");
+    }
+}
+
+#[test]
+fn harmonic_balance_far_above_flutter_says_it_fell_onto_the_equilibrium() {
+    // At 1000 U_L the time domain diverges, Newton starts from the flutter mode at 0.1 rad and
+    // halves the motion step after step; it used to "converge" on a 2e-9° orbit (the
+    // equilibrium, with a positive Floquet exponent).
+    use sweptwing_core::Error;
+    use sweptwing_core::harmonic_balance::{
+        EQUILIBRIUM_FRACTION, FELL_ONTO_EQUILIBRIUM, MODE_START_AMPLITUDE, solve_at,
+    };
+    let sys = Aeroelastic::new(&Case::eken_kaya_2015()).unwrap();
+    let f = sweptwing_core::flutter::flutter_of(&sys, &Default::default()).unwrap();
+    for h in [1, 9] {
+        let layout = Layout::new(HarmonicSet::Odd, h).unwrap();
+        match solve_at(&sys, 1000.0 * f.speed, layout, Some(&f), &HbOptions::default()) {
+            Err(Error::NoConvergence { what, .. }) => assert_eq!(what, FELL_ONTO_EQUILIBRIUM),
+            other => panic!("H = {h}: {other:?}"),
+        }
+        // Where there is an orbit, solve_at still finds it, far above the threshold.
+        let sol = solve_at(&sys, 1.5 * f.speed, layout, Some(&f), &HbOptions::default()).unwrap();
+        assert!(sol.extent().amplitude > 1e3 * EQUILIBRIUM_FRACTION * MODE_START_AMPLITUDE);
+    }
+}

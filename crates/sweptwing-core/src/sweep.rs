@@ -8,6 +8,65 @@ use crate::paper::{TABLE2, Table2Row};
 use rayon::prelude::*;
 use std::vec::Vec;
 
+/// Most points of any sweep (speeds, speed ratios, sweep angles, grid points), defined with the
+/// other caps in [`crate::ops::limits`].
+pub use crate::ops::limits::MAX_SWEEP_POINTS;
+
+/// Pitch disturbance (radians, ~0.006°) a continued sweep adds to a run that decayed to rest,
+/// so that an instability at the next speed can grow from it: a wind tunnel is never perfectly
+/// quiet. Small enough not to select an LCO, large enough to grow out of rounding within a run.
+pub const EQUILIBRIUM_KICK: f64 = 1e-4;
+
+/// A speed-to-speed change counts as a jump when it is also more than this many times the
+/// change on either side: a discontinuity, not the steep √(U − U_L) growth above flutter.
+pub const JUMP_CONTRAST: f64 = 3.0;
+
+/// Default τ over which a bifurcation diagram collects Poincaré points after settling: some
+/// thirty periods of the presets' LCOs (period ~ 2π U*/ω ≈ 50 τ), enough to show a period-8
+/// orbit's points several times.
+pub const DEFAULT_COLLECT_TAU: f64 = 1500.0;
+
+/// Default distance, relative to the amplitude, below which two pitch maxima are one Poincaré
+/// point: a thousand times the settling test's 1e-7 (`LcoOptions::rel_tol`), so the maxima of a
+/// settled LCO merge, and fine enough to keep the points of a period-doubled orbit apart.
+pub const DEFAULT_DISTINCT_TOL: f64 = 1e-4;
+
+/// Amplitude floor (degrees) of the distinctness tolerance of Poincaré points, so that an orbit
+/// of vanishing amplitude still has a positive tolerance.
+pub const AMPLITUDE_FLOOR_DEG: f64 = 1e-12;
+
+/// A batched run whose maxima spread over at most this (degrees) and sit at its final pitch is
+/// at rest: a micro-degree is far below any LCO and above the rounding of a decayed motion.
+pub const REST_SPREAD_DEG: f64 = 1e-6;
+
+/// More distinct pitch maxima than this after the transient make a batched run aperiodic: the
+/// time-domain measurement calls motions periodic up to period k = block/2 = 8 at its default
+/// block of 16 cycles, and a period-k orbit shows up to 2k distinct maxima (each cycle may have a
+/// secondary maximum).
+pub const MAX_PERIODIC_POINTS: usize = 16;
+
+/// Most RK4 steps a sweep of time-domain runs may need (points × τ_max/dτ, the worst case of
+/// runs that never settle): the budget of one trajectory,
+/// [`MAX_STEPS`](crate::ops::limits::MAX_STEPS) = 10¹⁰ steps, about ten minutes of one core at
+/// ~50 ns a step. It bounds the sweeps that cannot be interrupted from a front end.
+pub const MAX_SWEEP_STEPS: f64 = crate::ops::limits::MAX_STEPS as f64;
+
+/// Refuses a sweep of time-domain runs that could take more than [`MAX_SWEEP_STEPS`] steps.
+/// (Bad `dt` or `tau_max` are left to the runs, which name them.)
+pub fn check_steps(runs: f64, options: &crate::lco::LcoOptions, how: &'static str) -> Result<(), Error> {
+    let (dt, tau) = (options.dt, options.tau_max);
+    if !(dt.is_finite() && dt > 0.0 && tau.is_finite() && tau > 0.0) {
+        return Ok(());
+    }
+    crate::ops::limits::check("time steps", runs * (tau / dt), MAX_SWEEP_STEPS, how)
+}
+
+/// Refuses a sweep of `requested` points above [`MAX_SWEEP_POINTS`] (before anything is
+/// allocated); `how` tells the user how to shrink it.
+pub fn check_points(requested: f64, how: &'static str) -> Result<(), Error> {
+    crate::ops::limits::check("points", requested, MAX_SWEEP_POINTS as f64, how)
+}
+
 /// One point of a flutter-speed-against-sweep curve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlutterSweepRow {
@@ -29,6 +88,7 @@ pub fn flutter_sweep(
     slopes: &[LiftSlope],
     options: &FlutterOptions,
 ) -> Result<Vec<FlutterSweepRow>, Error> {
+    check_points(sweeps_deg.len() as f64 * slopes.len() as f64, "give fewer sweep angles")?;
     let points: Vec<(f64, LiftSlope)> = sweeps_deg.iter().flat_map(|&s| slopes.iter().map(move |&l| (s, l))).collect();
     points
         .par_iter()
@@ -89,7 +149,21 @@ pub fn continued_sweep(
     options: &crate::lco::LcoOptions,
     start: Option<crate::model::State>,
 ) -> Result<Vec<SweepPoint>, Error> {
+    continued_sweep_with(case, speed_ratios, options, start, &Control::NONE)
+}
+
+/// [`continued_sweep`] under a [`Control`]: every run polls the stop flag (a stop returns
+/// [`Error::Interrupted`]) and each finished speed ticks the progress.
+pub fn continued_sweep_with(
+    case: &Case,
+    speed_ratios: &[f64],
+    options: &crate::lco::LcoOptions,
+    start: Option<crate::model::State>,
+    control: &Control<'_>,
+) -> Result<Vec<SweepPoint>, Error> {
     let sys = crate::model::Aeroelastic::new(case)?;
+    check_points(speed_ratios.len() as f64, "give fewer speed ratios")?;
+    check_steps(speed_ratios.len() as f64, options, "give fewer speed ratios or a shorter tau_max")?;
     let fl = crate::flutter::flutter_of(&sys, &FlutterOptions::default())?;
     if fl.kind == crate::flutter::FlutterKind::Stable {
         return Err(Error::NoFlutter { up_to: fl.speed });
@@ -108,12 +182,13 @@ pub fn continued_sweep(
             });
         }
         let model = sys.at_speed(r * fl.speed)?;
-        let l = crate::lco::measure(&model, &x, forced, options)?;
+        let l = crate::lco::measure_controlled(&model, &x, forced, options, control)?;
+        control.tick();
         // A run that decayed keeps a tiny disturbance for the next speed, so that an instability
         // there can grow from it (a wind tunnel is never perfectly quiet).
         x = l.state;
         if l.kind == crate::lco::LcoKind::Equilibrium {
-            x[crate::model::idx::THETA] += 1e-4;
+            x[crate::model::idx::THETA] += EQUILIBRIUM_KICK;
         }
         forced = false;
         out.push(SweepPoint { speed_ratio: r, lco: l });
@@ -143,7 +218,7 @@ pub fn sweep_jumps(points: &[SweepPoint], threshold: f64) -> Vec<f64> {
             let (d, kind) = change[i];
             let before = if i > 0 { change[i - 1].0 } else { 0.0 };
             let after = change.get(i + 1).map_or(0.0, |c| c.0);
-            kind || (d > threshold && d > 3.0 * before && d > 3.0 * after)
+            kind || (d > threshold && d > JUMP_CONTRAST * before && d > JUMP_CONTRAST * after)
         })
         .map(|i| 0.5 * (points[i].speed_ratio + points[i + 1].speed_ratio))
         .collect()
@@ -187,7 +262,11 @@ pub struct BifurcationOptions {
 
 impl Default for BifurcationOptions {
     fn default() -> Self {
-        Self { lco: crate::lco::LcoOptions::default(), collect_tau: 1500.0, distinct_tol: 1e-4 }
+        Self {
+            lco: crate::lco::LcoOptions::default(),
+            collect_tau: DEFAULT_COLLECT_TAU,
+            distinct_tol: DEFAULT_DISTINCT_TOL,
+        }
     }
 }
 
@@ -245,7 +324,7 @@ fn poincare_at(
         sections: &sections,
         decay: None,
         theta_bound: o.lco.theta_bound,
-        xi_bound: 1e3,
+        xi_bound: crate::integrate::XI_BOUND,
         stop: control.stop_flag(),
     };
     let mut maxima = Maxima(Vec::new());
@@ -260,7 +339,7 @@ fn poincare_at(
     let mut points = maxima.0;
     if l.kind == LcoKind::Lco {
         points.sort_by(f64::total_cmp);
-        let tol = o.distinct_tol * l.amplitude_deg.max(1e-12);
+        let tol = o.distinct_tol * l.amplitude_deg.max(AMPLITUDE_FLOOR_DEG);
         points.dedup_by(|a, b| (*a - *b).abs() <= tol);
     }
     Ok((l, points))
@@ -280,6 +359,7 @@ pub fn bifurcation(
     control: &Control<'_>,
 ) -> Result<Vec<BifurcationPoint>, Error> {
     let sys = crate::model::Aeroelastic::new(case)?;
+    check_points(speed_ratios.len() as f64, "give fewer speed ratios")?;
     let fl = crate::flutter::flutter_of(&sys, &FlutterOptions::default())?;
     if fl.kind == crate::flutter::FlutterKind::Stable {
         return Err(Error::NoFlutter { up_to: fl.speed });
@@ -325,7 +405,7 @@ pub fn bifurcation(
                 other => other?,
             };
             if p.kind == crate::lco::LcoKind::Equilibrium {
-                xn[crate::model::idx::THETA] += 1e-4;
+                xn[crate::model::idx::THETA] += EQUILIBRIUM_KICK;
             }
             out.push(p);
             x = xn;
@@ -408,6 +488,7 @@ pub fn grid_sweep(
         let mut probe = *case;
         probe.set(name, 0.0)?;
     }
+    check_points(axes.iter().map(|(_, v)| v.len() as f64).product(), "give fewer values per axis")?;
     let total: usize = axes.iter().map(|(_, v)| v.len()).product();
     let point = |i: usize| -> Result<Option<GridRow>, Error> {
         if control.stopped() {
@@ -473,6 +554,7 @@ pub fn bifurcation_batched(
         });
     }
     let sys = crate::model::Aeroelastic::new(case)?;
+    check_points(speed_ratios.len() as f64, "give fewer speed ratios")?;
     let fl = crate::flutter::flutter_of(&sys, &FlutterOptions::default())?;
     if fl.kind == crate::flutter::FlutterKind::Stable {
         return Err(Error::NoFlutter { up_to: fl.speed });
@@ -509,14 +591,16 @@ pub fn bifurcation_batched(
                     pts.sort_by(f64::total_cmp);
                     let size = pts.iter().fold(0.0f64, |m, p| m.max(p.abs()));
                     let spread = pts.last().zip(pts.first()).map_or(0.0, |(a, b)| a - b);
-                    let tol = distinct_tol * spread.max(size).max(1e-12);
+                    let tol = distinct_tol * spread.max(size).max(AMPLITUDE_FLOOR_DEG);
                     pts.dedup_by(|a, b| (*a - *b).abs() <= tol);
                     let (kind, alpha_deg) = if end.reason == crate::integrate::StopReason::Diverged {
                         (LcoKind::Divergent, Vec::new())
-                    } else if pts.is_empty() || spread <= 1e-6 && (size - theta_end.abs()).abs() <= 1e-6 {
+                    } else if pts.is_empty()
+                        || spread <= REST_SPREAD_DEG && (size - theta_end.abs()).abs() <= REST_SPREAD_DEG
+                    {
                         // No oscillation left after the transient: at rest.
                         (LcoKind::Equilibrium, vec![theta_end])
-                    } else if pts.len() <= 16 {
+                    } else if pts.len() <= MAX_PERIODIC_POINTS {
                         (LcoKind::Lco, pts)
                     } else {
                         (LcoKind::Aperiodic, pts)

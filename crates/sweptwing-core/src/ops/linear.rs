@@ -328,12 +328,6 @@ impl Record for VgRecord {
 }
 
 /// Damping and frequency of every root against speed.
-pub fn vg(case: &Case, request: &VgRequest, _control: &Control<'_>) -> Result<VgRecord, Error> {
-    check("points", request.speeds.len() as f64, MAX_SWEEP_POINTS as f64, "give fewer speeds")?;
-    for &s in &request.speeds {
-        if !(s.is_finite() && s > 0.0) {
-            return Err(Error::InvalidArgument { name: "speeds", value: s, allowed: "every speed must be > 0" });
-        }
-    }
-    Ok(VgRecord { points: crate::flutter::vg(case, &request.speeds)? })
+pub fn vg(case: &Case, request: &VgRequest, control: &Control<'_>) -> Result<VgRecord, Error> {
+    Ok(VgRecord { points: crate::flutter::vg_tracked(case, &request.speeds, control)?.points })
 }

@@ -269,9 +269,9 @@ impl Record for BranchRecord {
 }
 
 /// The LCO branch from the flutter point up to `request.to`.
-pub fn branch(case: &Case, request: &BranchRequest, _control: &Control<'_>) -> Result<BranchRecord, Error> {
+pub fn branch(case: &Case, request: &BranchRequest, control: &Control<'_>) -> Result<BranchRecord, Error> {
     let options = request.options()?;
-    Ok(BranchRecord { branch: crate::continuation::branch(case, &options)?, case: *case })
+    Ok(BranchRecord { branch: crate::continuation::branch_with(case, &options, control)?, case: *case })
 }
 
 /// Jumps and bistable ranges.
@@ -359,17 +359,10 @@ impl Record for JumpsRecord {
 }
 
 /// Jump speeds and bistable ranges from the branch and from time-domain sweeps up and down.
-pub fn jumps(case: &Case, request: &JumpsRequest, _control: &Control<'_>) -> Result<JumpsRecord, Error> {
+pub fn jumps(case: &Case, request: &JumpsRequest, control: &Control<'_>) -> Result<JumpsRecord, Error> {
     let branch = BranchRequest { to: request.to, harmonics: request.harmonics, stability: true }.options()?;
-    if !(request.step.is_finite() && request.step > 0.0 && request.step < request.to) {
-        return Err(Error::InvalidArgument {
-            name: "step",
-            value: request.step,
-            allowed: "must be > 0 and below --to",
-        });
-    }
     let options = JumpOptions { branch, step: request.step, ..JumpOptions::default() };
-    Ok(JumpsRecord { jumps: crate::continuation::jumps(case, &options)?, to: request.to })
+    Ok(JumpsRecord { jumps: crate::continuation::jumps_with(case, &options, control)?, to: request.to })
 }
 
 /// A balanced orbit to sample, as a result object stores it: the speed, the harmonics, the
