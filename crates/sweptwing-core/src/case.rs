@@ -349,92 +349,30 @@ impl Case {
     /// module); the error names the field. Within the ranges every coefficient of the model is
     /// finite.
     pub fn validate(&self) -> Result<(), Error> {
-        let s = &self.section;
-        within("section.mu", s.mu, MIN_MASS_RATIO, MAX_MASS_RATIO, "must be within 0.01 <= mu <= 1e5")?;
-        within("section.a", s.a, -MAX_ELASTIC_AXIS, MAX_ELASTIC_AXIS, "must be within the chord, -1 <= a <= 1")?;
-        within(
-            "section.x_alpha",
-            s.x_alpha,
-            -MAX_CENTRE_OF_MASS,
-            MAX_CENTRE_OF_MASS,
-            "must be finite with |x_alpha| <= 2 semichords",
-        )?;
-        within(
-            "section.r_alpha",
-            s.r_alpha,
-            MIN_RADIUS_OF_GYRATION,
-            MAX_RADIUS_OF_GYRATION,
-            "must be within 0.01 <= r_alpha <= 5 semichords",
-        )?;
-        within(
-            "section.omega_ratio",
-            s.omega_ratio,
-            MIN_FREQUENCY_RATIO,
-            MAX_FREQUENCY_RATIO,
-            "must be within 0.001 <= omega_ratio <= 100",
-        )?;
-        within("section.zeta_xi", s.zeta_xi, 0.0, MAX_DAMPING_RATIO, "must be within 0 <= zeta_xi <= 10")?;
-        within("section.zeta_alpha", s.zeta_alpha, 0.0, MAX_DAMPING_RATIO, "must be within 0 <= zeta_alpha <= 10")?;
-        let k = &self.springs;
-        let linear = "must be within 0.001 <= beta <= 1e8 (a factor on the spring that sets the frequency)";
-        within("springs.beta_xi", k.beta_xi, MIN_LINEAR_STIFFNESS, MAX_LINEAR_STIFFNESS, linear)?;
-        within("springs.beta_alpha", k.beta_alpha, MIN_LINEAR_STIFFNESS, MAX_LINEAR_STIFFNESS, linear)?;
-        let cubic = "must be finite with |gamma| <= 1e12";
-        within("springs.gamma_xi", k.gamma_xi, -MAX_CUBIC_STIFFNESS, MAX_CUBIC_STIFFNESS, cubic)?;
-        within("springs.gamma_alpha", k.gamma_alpha, -MAX_CUBIC_STIFFNESS, MAX_CUBIC_STIFFNESS, cubic)?;
-        let w = &self.wing;
-        if !(w.sweep_deg.is_finite() && w.sweep_deg.abs() < MAX_SWEEP_DEG) {
-            return Err(invalid("wing.sweep_deg", w.sweep_deg, "must be finite with |sweep_deg| < 90"));
+        use crate::fields::{FIELDS, Kind};
+        for f in &FIELDS {
+            match f.kind {
+                Kind::Number { get, .. } => f.check(get(self))?,
+                Kind::LiftSlope => {
+                    if let LiftSlope::Value(c) = self.aero.lift_slope {
+                        f.check(c)?;
+                    }
+                }
+                Kind::Reference => {
+                    if let Some(v) = self.reference.b_omega_alpha {
+                        f.check(v)?;
+                    }
+                }
+                Kind::Modes => {}
+            }
         }
-        within(
-            "wing.span_ratio",
-            w.span_ratio,
-            MIN_SPAN_RATIO,
-            MAX_SPAN_RATIO,
-            "must be within 0.1 <= span_ratio <= 1000",
-        )?;
-        within(
-            "wing.bending_root",
-            w.bending_root,
-            MIN_BENDING_ROOT,
-            MAX_BENDING_ROOT,
-            "must be within 1 <= bending_root <= 20 (the first root is 1.8751)",
-        )?;
-        let a = &self.aero;
-        if let LiftSlope::Value(c) = a.lift_slope {
-            slope("aero.lift_slope", c, "must be within 0 < lift_slope <= 4 pi per rad")?;
-        }
-        slope(
-            "aero.section_lift_slope",
-            a.section_lift_slope,
-            "must be within 0 < section_lift_slope <= 4 pi per rad",
-        )?;
-        within(
-            "aero.aspect_ratio",
-            a.aspect_ratio,
-            MIN_ASPECT_RATIO,
-            MAX_ASPECT_RATIO,
-            "must be within 0.01 <= aspect_ratio <= 1e6",
-        )?;
-        let wg = &a.wagner;
-        within("aero.wagner.psi1", wg.psi1, 0.0, 1.0, "must be within 0 <= psi1 <= 1")?;
-        within("aero.wagner.psi2", wg.psi2, 0.0, 1.0, "must be within 0 <= psi2 <= 1")?;
+        // Rules between fields.
+        let wg = &self.aero.wagner;
         if wg.psi1 + wg.psi2 >= 1.0 {
             return Err(invalid("aero.wagner.psi2", wg.psi2, "psi1 + psi2 must be < 1 (phi(0) > 0)"));
         }
-        let rate = "must be within 0 < eps <= 100 per unit tau";
-        rate_within("aero.wagner.eps1", wg.eps1, rate)?;
-        rate_within("aero.wagner.eps2", wg.eps2, rate)?;
         if wg.eps1 == wg.eps2 {
             return Err(invalid("aero.wagner.eps2", wg.eps2, "must differ from eps1"));
-        }
-        if let Some(v) = self.reference.b_omega_alpha
-            && !(v.is_finite() && v > 0.0 && v <= MAX_REFERENCE_SPEED)
-        {
-            return Err(invalid("reference.b_omega_alpha", v, "must be within 0 < b_omega_alpha <= 1e4 m/s"));
-        }
-        if !(self.initial.alpha_deg.is_finite() && self.initial.alpha_deg.abs() < MAX_INITIAL_PITCH_DEG) {
-            return Err(invalid("initial.alpha_deg", self.initial.alpha_deg, "must be finite with |alpha_deg| < 90"));
         }
         self.check_mass_matrix(&ModalConstants::new(self))
     }
@@ -458,74 +396,28 @@ impl Case {
         Ok(())
     }
 
-    /// Names of the numeric fields [`Case::set`] accepts, as TOML keys.
-    pub const NUMERIC_FIELDS: [&'static str; 22] = [
-        "section.mu",
-        "section.a",
-        "section.x_alpha",
-        "section.r_alpha",
-        "section.omega_ratio",
-        "section.zeta_xi",
-        "section.zeta_alpha",
-        "springs.beta_xi",
-        "springs.gamma_xi",
-        "springs.beta_alpha",
-        "springs.gamma_alpha",
-        "wing.sweep_deg",
-        "wing.span_ratio",
-        "wing.bending_root",
-        "aero.lift_slope",
-        "aero.section_lift_slope",
-        "aero.aspect_ratio",
-        "aero.wagner.psi1",
-        "aero.wagner.psi2",
-        "aero.wagner.eps1",
-        "aero.wagner.eps2",
-        "initial.alpha_deg",
-    ];
-
-    /// Sets a numeric field by its TOML key (`section.mu`, `wing.sweep_deg`, ...; the short
-    /// names `mu`, `sweep_deg`, ... work too when unambiguous) for parameter sweeps. The value is
-    /// not validated here: [`Case::validate`] does that.
+    /// Sets a numeric field by its TOML key (`section.mu`, `wing.sweep_deg`, ...) or its
+    /// keyword (`mu`, `sweep_deg`, ...; see [`crate::fields::FIELDS`]) for parameter sweeps.
+    /// `aero.lift_slope` takes a number per radian. The value is not validated here:
+    /// [`Case::validate`] does that.
     pub fn set(&mut self, field: &str, value: f64) -> Result<(), Error> {
-        let key = match field {
-            f if f.contains('.') => f,
-            short => Self::NUMERIC_FIELDS
-                .iter()
-                .copied()
-                .find(|k| k.rsplit('.').next() == Some(short))
-                .ok_or(Error::UnknownField { field: "case" })?,
-        };
-        let slot: &mut f64 = match key {
-            "section.mu" => &mut self.section.mu,
-            "section.a" => &mut self.section.a,
-            "section.x_alpha" => &mut self.section.x_alpha,
-            "section.r_alpha" => &mut self.section.r_alpha,
-            "section.omega_ratio" => &mut self.section.omega_ratio,
-            "section.zeta_xi" => &mut self.section.zeta_xi,
-            "section.zeta_alpha" => &mut self.section.zeta_alpha,
-            "springs.beta_xi" => &mut self.springs.beta_xi,
-            "springs.gamma_xi" => &mut self.springs.gamma_xi,
-            "springs.beta_alpha" => &mut self.springs.beta_alpha,
-            "springs.gamma_alpha" => &mut self.springs.gamma_alpha,
-            "wing.sweep_deg" => &mut self.wing.sweep_deg,
-            "wing.span_ratio" => &mut self.wing.span_ratio,
-            "wing.bending_root" => &mut self.wing.bending_root,
-            "aero.lift_slope" => {
-                self.aero.lift_slope = LiftSlope::Value(value);
-                return Ok(());
-            }
-            "aero.section_lift_slope" => &mut self.aero.section_lift_slope,
-            "aero.aspect_ratio" => &mut self.aero.aspect_ratio,
-            "aero.wagner.psi1" => &mut self.aero.wagner.psi1,
-            "aero.wagner.psi2" => &mut self.aero.wagner.psi2,
-            "aero.wagner.eps1" => &mut self.aero.wagner.eps1,
-            "aero.wagner.eps2" => &mut self.aero.wagner.eps2,
-            "initial.alpha_deg" => &mut self.initial.alpha_deg,
+        use crate::fields::Kind;
+        match crate::fields::field(field).map(|f| f.kind) {
+            Some(Kind::Number { set, .. }) => set(self, value),
+            Some(Kind::LiftSlope) => self.aero.lift_slope = LiftSlope::Value(value),
             _ => return Err(Error::UnknownField { field: "case" }),
-        };
-        *slot = value;
+        }
         Ok(())
+    }
+
+    /// A numeric field's value by TOML key or keyword (`aero.lift_slope`: the slope in use).
+    pub fn get(&self, field: &str) -> Result<f64, Error> {
+        use crate::fields::Kind;
+        match crate::fields::field(field).map(|f| f.kind) {
+            Some(Kind::Number { get, .. }) => Ok(get(self)),
+            Some(Kind::LiftSlope) => Ok(self.lift_slope_value()),
+            _ => Err(Error::UnknownField { field: "case" }),
+        }
     }
 
     /// Dimensional speed in m/s for a free-stream U*, when the case has a reference.
@@ -537,18 +429,6 @@ impl Case {
 fn invalid(field: &'static str, value: f64, allowed: &'static str) -> Error {
     Error::InvalidField { field, value, allowed }
 }
-fn within(field: &'static str, v: f64, lo: f64, hi: f64, allowed: &'static str) -> Result<(), Error> {
-    if v.is_finite() && v >= lo && v <= hi { Ok(()) } else { Err(invalid(field, v, allowed)) }
-}
-/// A lift slope: above zero, at most [`MAX_LIFT_SLOPE`].
-fn slope(field: &'static str, v: f64, allowed: &'static str) -> Result<(), Error> {
-    if v.is_finite() && v > 0.0 && v <= MAX_LIFT_SLOPE { Ok(()) } else { Err(invalid(field, v, allowed)) }
-}
-/// A Wagner lag rate: above zero, at most [`MAX_WAGNER_RATE`].
-fn rate_within(field: &'static str, v: f64, allowed: &'static str) -> Result<(), Error> {
-    if v.is_finite() && v > 0.0 && v <= MAX_WAGNER_RATE { Ok(()) } else { Err(invalid(field, v, allowed)) }
-}
-
 impl core::str::FromStr for LiftSlope {
     type Err = Error;
     /// `2pi`, `3d` or a positive number per radian.
@@ -718,7 +598,7 @@ mod tests {
         let mut swept = Case::eken_kaya_2015();
         swept.wing.sweep_deg = 45.0;
         for base in [Case::eken_kaya_2015(), swept, Case::lee_1997()] {
-            for field in Case::NUMERIC_FIELDS {
+            for field in crate::fields::numeric_keys() {
                 for v in extremes {
                     let mut c = base;
                     c.set(field, v).unwrap();

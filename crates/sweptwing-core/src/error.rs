@@ -34,7 +34,7 @@ pub enum Error {
         /// The allowed range, in words.
         allowed: &'static str,
     },
-    /// A field name that is not a numeric case field (see `Case::NUMERIC_FIELDS`).
+    /// A field name that is not a numeric case field (see `fields::FIELDS`).
     #[error("unknown {field} field: give a numeric TOML key such as section.mu or wing.sweep_deg")]
     UnknownField {
         /// What kind of field.

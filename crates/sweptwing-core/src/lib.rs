@@ -11,6 +11,7 @@
 //! Module map, one piece of physics each:
 //! - [`case`]: the wing and everything a computation needs, with validation;
 //! - [`control`]: cancellation and progress of long computations;
+//! - [`fields`]: the registry of the case's fields (key, keyword, unit, range, meaning);
 //! - [`modes`]: cantilever mode shapes and the modal constants c1..c13 (§2);
 //! - [`aero`]: the Wagner function and the 3-D lift slope (§3);
 //! - [`model`]: the coefficients A1..A12, B1..B12, the 8-state right-hand side and the
@@ -46,6 +47,7 @@ pub mod case;
 pub mod continuation;
 pub mod control;
 mod error;
+pub mod fields;
 pub mod floquet;
 pub mod flutter;
 pub mod harmonic_balance;

@@ -8,43 +8,16 @@ use pyo3::types::{PyDict, PyString, PyTuple};
 use std::hash::{Hash, Hasher};
 use sweptwing_core::case::{Case, LiftSlope, ModeShapes, PRESETS};
 
-/// Every case field: the keyword (the TOML key's last part) and the full TOML key, in the order
-/// of the TOML tables.
-pub const FIELDS: [(&str, &str); 24] = [
-    ("mu", "section.mu"),
-    ("a", "section.a"),
-    ("x_alpha", "section.x_alpha"),
-    ("r_alpha", "section.r_alpha"),
-    ("omega_ratio", "section.omega_ratio"),
-    ("zeta_xi", "section.zeta_xi"),
-    ("zeta_alpha", "section.zeta_alpha"),
-    ("beta_xi", "springs.beta_xi"),
-    ("gamma_xi", "springs.gamma_xi"),
-    ("beta_alpha", "springs.beta_alpha"),
-    ("gamma_alpha", "springs.gamma_alpha"),
-    ("modes", "wing.modes"),
-    ("sweep_deg", "wing.sweep_deg"),
-    ("span_ratio", "wing.span_ratio"),
-    ("bending_root", "wing.bending_root"),
-    ("lift_slope", "aero.lift_slope"),
-    ("section_lift_slope", "aero.section_lift_slope"),
-    ("aspect_ratio", "aero.aspect_ratio"),
-    ("psi1", "aero.wagner.psi1"),
-    ("psi2", "aero.wagner.psi2"),
-    ("eps1", "aero.wagner.eps1"),
-    ("eps2", "aero.wagner.eps2"),
-    ("b_omega_alpha", "reference.b_omega_alpha"),
-    ("alpha_deg", "initial.alpha_deg"),
-];
+use sweptwing_core::fields::{FIELDS, Kind};
 
-/// The keyword of a field given by keyword or by full TOML key.
+/// The keyword of a field given by keyword or by full TOML key (the core's field registry).
 pub fn field_keyword(key: &str) -> Option<&'static str> {
-    FIELDS.iter().find(|(short, full)| *short == key || *full == key).map(|(short, _)| *short)
+    sweptwing_core::fields::field(key).map(|f| f.keyword)
 }
 
 /// The keywords as one comma-separated list, for error messages.
 pub fn keyword_list() -> String {
-    FIELDS.iter().map(|(s, _)| *s).collect::<Vec<_>>().join(", ")
+    FIELDS.iter().map(|f| f.keyword).collect::<Vec<_>>().join(", ")
 }
 
 /// A field's value, as Python sees it.
@@ -56,46 +29,22 @@ enum Value {
 }
 
 fn value_of(case: &Case, keyword: &str) -> Value {
-    let (s, k, w, a, g) = (&case.section, &case.springs, &case.wing, &case.aero, &case.aero.wagner);
-    Value::Num(match keyword {
-        "mu" => s.mu,
-        "a" => s.a,
-        "x_alpha" => s.x_alpha,
-        "r_alpha" => s.r_alpha,
-        "omega_ratio" => s.omega_ratio,
-        "zeta_xi" => s.zeta_xi,
-        "zeta_alpha" => s.zeta_alpha,
-        "beta_xi" => k.beta_xi,
-        "gamma_xi" => k.gamma_xi,
-        "beta_alpha" => k.beta_alpha,
-        "gamma_alpha" => k.gamma_alpha,
-        "modes" => {
-            return Value::Str(match w.modes {
-                ModeShapes::Cantilever => "cantilever",
-                ModeShapes::Section => "section",
-            });
-        }
-        "sweep_deg" => w.sweep_deg,
-        "span_ratio" => w.span_ratio,
-        "bending_root" => w.bending_root,
-        "lift_slope" => match a.lift_slope {
-            LiftSlope::TwoPi => return Value::Str("2pi"),
-            LiftSlope::ThreeD => return Value::Str("3d"),
-            LiftSlope::Value(v) => v,
+    let Some(f) = sweptwing_core::fields::field(keyword) else {
+        unreachable!("value_of is only called with keywords from the registry")
+    };
+    match f.kind {
+        Kind::Number { get, .. } => Value::Num(get(case)),
+        Kind::Modes => Value::Str(match case.wing.modes {
+            ModeShapes::Cantilever => "cantilever",
+            ModeShapes::Section => "section",
+        }),
+        Kind::LiftSlope => match case.aero.lift_slope {
+            LiftSlope::TwoPi => Value::Str("2pi"),
+            LiftSlope::ThreeD => Value::Str("3d"),
+            LiftSlope::Value(v) => Value::Num(v),
         },
-        "section_lift_slope" => a.section_lift_slope,
-        "aspect_ratio" => a.aspect_ratio,
-        "psi1" => g.psi1,
-        "psi2" => g.psi2,
-        "eps1" => g.eps1,
-        "eps2" => g.eps2,
-        "b_omega_alpha" => match case.reference.b_omega_alpha {
-            Some(v) => v,
-            None => return Value::None,
-        },
-        "alpha_deg" => case.initial.alpha_deg,
-        _ => unreachable!("value_of is only called with keywords from FIELDS"),
-    })
+        Kind::Reference => case.reference.b_omega_alpha.map_or(Value::None, Value::Num),
+    }
 }
 
 fn value_py<'py>(py: Python<'py>, v: Value) -> PyResult<Bound<'py, PyAny>> {
@@ -112,8 +61,9 @@ pub fn set_field(case: &mut Case, key: &str, v: &Bound<'_, PyAny>) -> PyResult<(
     let Some(keyword) = field_keyword(key) else {
         return Err(PyValueError::new_err(format!("unknown case field '{key}': expected one of {}", keyword_list())));
     };
-    match keyword {
-        "modes" => {
+    let kind = sweptwing_core::fields::field(keyword).map(|f| f.kind);
+    match (keyword, kind) {
+        (_, Some(Kind::Modes)) => {
             let s: Option<String> =
                 v.cast::<PyString>().ok().map(|s| s.to_cow().map(|c| c.into_owned())).transpose()?;
             case.wing.modes = match s.as_deref() {
@@ -127,12 +77,12 @@ pub fn set_field(case: &mut Case, key: &str, v: &Bound<'_, PyAny>) -> PyResult<(
                 }
             };
         }
-        "lift_slope" => case.aero.lift_slope = lift_slope_of(v)?,
-        "b_omega_alpha" => {
+        (_, Some(Kind::LiftSlope)) => case.aero.lift_slope = lift_slope_of(v)?,
+        (_, Some(Kind::Reference)) => {
             let none = v.is_none() || v.cast::<PyString>().is_ok_and(|s| s.to_cow().is_ok_and(|c| c == "none"));
             case.reference.b_omega_alpha = if none { None } else { Some(real("b_omega_alpha", v)?) };
         }
-        numeric => {
+        (numeric, _) => {
             let x = real(numeric, v)?;
             case.set(numeric, x).map_err(core_err)?;
         }
@@ -219,8 +169,8 @@ impl PyCase {
     /// Every field by keyword, in TOML order: ``Case(**case.to_dict()) == case``.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for (k, _) in FIELDS {
-            d.set_item(k, value_py(py, value_of(&self.inner, k))?)?;
+        for f in &FIELDS {
+            d.set_item(f.keyword, value_py(py, value_of(&self.inner, f.keyword))?)?;
         }
         Ok(d)
     }
@@ -239,8 +189,9 @@ impl PyCase {
                 let base = Case::preset(name).expect("listed presets exist");
                 let diff: Vec<String> = FIELDS
                     .iter()
-                    .filter(|(k, _)| value_of(&base, k) != value_of(&self.inner, k))
-                    .map(|(k, _)| format!("{k}={}", fmt_value(value_of(&self.inner, k))))
+                    .map(|f| f.keyword)
+                    .filter(|k| value_of(&base, k) != value_of(&self.inner, k))
+                    .map(|k| format!("{k}={}", fmt_value(value_of(&self.inner, k))))
                     .collect();
                 (name, diff)
             })
@@ -259,8 +210,8 @@ impl PyCase {
 
     fn __hash__(&self) -> u64 {
         let mut h = std::collections::hash_map::DefaultHasher::new();
-        for (k, _) in FIELDS {
-            match value_of(&self.inner, k) {
+        for f in &FIELDS {
+            match value_of(&self.inner, f.keyword) {
                 Value::Num(x) => (if x == 0.0 { 0.0f64 } else { x }).to_bits().hash(&mut h),
                 Value::Str(s) => s.hash(&mut h),
                 Value::None => 0u8.hash(&mut h),
@@ -474,14 +425,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_numeric_field_of_the_core_has_a_keyword() {
-        for key in Case::NUMERIC_FIELDS {
-            let keyword = field_keyword(key).unwrap_or_else(|| panic!("{key} has no keyword"));
-            assert_eq!(Some(keyword), key.rsplit('.').next());
-            assert_eq!(field_keyword(keyword), Some(keyword));
+    fn every_field_has_an_unambiguous_keyword_that_ends_its_key() {
+        for f in &FIELDS {
+            assert_eq!(Some(f.keyword), f.key.rsplit('.').next(), "{}", f.key);
+            assert_eq!(field_keyword(f.keyword), Some(f.keyword));
+            assert_eq!(field_keyword(f.key), Some(f.keyword));
         }
-        assert_eq!(FIELDS.len(), Case::NUMERIC_FIELDS.len() + 2, "modes and b_omega_alpha are the non-numeric ones");
-        let mut keywords: Vec<&str> = FIELDS.iter().map(|(k, _)| *k).collect();
+        let mut keywords: Vec<&str> = FIELDS.iter().map(|f| f.keyword).collect();
         keywords.sort_unstable();
         keywords.dedup();
         assert_eq!(keywords.len(), FIELDS.len(), "keywords must be unambiguous");
@@ -493,7 +443,7 @@ mod tests {
         assert_eq!(value_of(&c, "lift_slope"), Value::Str("2pi"));
         assert_eq!(value_of(&c, "b_omega_alpha"), Value::None);
         assert_eq!(value_of(&c, "modes"), Value::Str("section"));
-        for key in Case::NUMERIC_FIELDS {
+        for key in sweptwing_core::fields::numeric_keys() {
             let keyword = field_keyword(key).unwrap();
             c.set(key, 0.123).unwrap();
             assert_eq!(value_of(&c, keyword), Value::Num(0.123), "{key}");

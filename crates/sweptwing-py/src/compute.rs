@@ -14,7 +14,7 @@ use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
-use sweptwing_core::case::{Case, LiftSlope};
+use sweptwing_core::case::LiftSlope;
 use sweptwing_core::ops::{self, Control, Record, Speed};
 
 // ---------------------------------------------------------------------------------------------
@@ -522,7 +522,12 @@ fn grid_sweep<'py>(
             Some("modes" | "b_omega_alpha") | None => {
                 return Err(PyValueError::new_err(format!(
                     "axes: '{name}' is not a numeric case field (give one of {})",
-                    Case::NUMERIC_FIELDS.map(|k| k.rsplit('.').next().unwrap_or(k)).join(", ")
+                    sweptwing_core::fields::FIELDS
+                        .iter()
+                        .filter(|f| f.is_number())
+                        .map(|f| f.keyword)
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 )));
             }
             Some(_) => {}
