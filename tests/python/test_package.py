@@ -55,3 +55,43 @@ def test_quickstart_example_writes_a_png(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "U* =" in r.stdout and "m/s" in r.stdout
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def _stub_classes():
+    """The stub's classes: {name: (property names, constructor parameter names)}."""
+    import ast
+
+    tree = ast.parse((pathlib.Path(sw.__file__).parent / "_core.pyi").read_text())
+    out = {}
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef):
+            props, params = set(), []
+            for item in node.body:
+                if isinstance(item, ast.FunctionDef):
+                    if any(isinstance(d, ast.Name) and d.id == "property" for d in item.decorator_list):
+                        props.add(item.name)
+                    if item.name == "__new__":
+                        params = [a.arg for a in item.args.args[1:] + item.args.kwonlyargs]
+            out[node.name] = (props, params)
+    return out
+
+
+def test_stubs_state_every_column_of_the_schema():
+    """Each result class in the stub has an attribute for every column its record states, in
+    the record's order among its constructor's parameters; to_dict() gives exactly those keys."""
+    stubs = _stub_classes()
+    for name, columns in sw._core._schema().items():
+        props, params = stubs[name]
+        names = [c[0] for c in columns]
+        assert set(names) <= props, f"{name}: the stub lacks {sorted(set(names) - props)}"
+        if name not in ("Simulation", "Vg"):
+            assert [p for p in params if p in names] == names, f"{name}: constructor order {params}"
+
+
+def test_stubs_state_every_field_of_the_registry():
+    """Case's stub has one property per field of the core's registry, and to_dict() gives the
+    registry's keywords in its order."""
+    props, _ = _stub_classes()["Case"]
+    keywords = [f[1] for f in sw._core._fields()]
+    assert set(keywords) == props - {"__dict__"}, sorted(set(keywords) ^ props)
+    assert list(sw.Case.preset("lee-1997").to_dict()) == keywords

@@ -416,7 +416,7 @@ pub fn bifurcation(
     match direction {
         Direction::FromRest => {
             use rayon::prelude::*;
-            let done: Vec<Option<BifurcationPoint>> = speed_ratios
+            let done: Vec<BifurcationPoint> = speed_ratios
                 .par_iter()
                 .map(|&r| {
                     if control.stopped() {
@@ -427,8 +427,9 @@ pub fn bifurcation(
                         other => other.map(|p| Some(p.0)),
                     }
                 })
+                .filter_map(Result::transpose)
                 .collect::<Result<_, Error>>()?;
-            Ok(done.into_iter().flatten().collect())
+            Ok(done)
         }
         Direction::Up => Ok(continued(speed_ratios, Direction::Up, None)?.0),
         Direction::Down => {
@@ -526,8 +527,7 @@ pub fn grid_sweep(
         control.tick();
         Ok(Some(GridRow { values, flutter: f, lco }))
     };
-    let rows: Vec<Option<GridRow>> = (0..total).into_par_iter().map(point).collect::<Result<_, Error>>()?;
-    Ok(rows.into_iter().flatten().collect())
+    (0..total).into_par_iter().map(point).filter_map(Result::transpose).collect::<Result<_, Error>>()
 }
 
 /// A from-rest bifurcation diagram on the batched integrator: the speeds run in lockstep

@@ -580,7 +580,49 @@ result_class! {
     }
 }
 
+fn kind_name(k: Kind) -> &'static str {
+    match k {
+        Kind::Float => "float",
+        Kind::OptFloat => "float | None",
+        Kind::Int => "int",
+        Kind::Bool => "bool",
+        Kind::OptBool => "bool | None",
+        Kind::Text => "str",
+        Kind::OptText => "str | None",
+    }
+}
+
+/// The columns of every result class, as the operations layer states them: ``{class name:
+/// [(column, unit, kind, meaning), ...]}`` (``Simulation``: the time-history columns). For
+/// checking the stubs and for documentation.
+#[pyfunction]
+fn _schema(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    let cols = |c: &[Column]| -> Vec<(&str, &str, &str, &str)> {
+        c.iter().map(|c| (c.name, c.unit, kind_name(c.kind), c.doc)).collect()
+    };
+    d.set_item("Flutter", cols(Flutter::SCHEMA))?;
+    d.set_item("FlutterSweep", cols(FlutterSweep::SCHEMA))?;
+    d.set_item("Vg", cols(Vg::SCHEMA))?;
+    d.set_item("Simulation", cols(ops::STATE_COLUMNS))?;
+    d.set_item("Lco", cols(Lco::SCHEMA))?;
+    d.set_item("HarmonicBalance", cols(HarmonicBalance::SCHEMA))?;
+    d.set_item("Branch", cols(Branch::SCHEMA))?;
+    d.set_item("Jumps", cols(Jumps::SCHEMA))?;
+    d.set_item("Bifurcation", cols(Bifurcation::SCHEMA))?;
+    Ok(d)
+}
+
+/// The case's fields as the core's registry states them: ``[(TOML key, keyword, unit,
+/// meaning), ...]`` in TOML order.
+#[pyfunction]
+fn _fields() -> Vec<(&'static str, &'static str, &'static str, &'static str)> {
+    sweptwing_core::fields::FIELDS.iter().map(|f| (f.key, f.keyword, f.unit, f.doc)).collect()
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(_schema, m)?)?;
+    m.add_function(wrap_pyfunction!(_fields, m)?)?;
     m.add_class::<Flutter>()?;
     m.add_class::<FlutterSweep>()?;
     m.add_class::<Vg>()?;

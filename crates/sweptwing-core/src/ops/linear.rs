@@ -200,7 +200,8 @@ pub fn flutter_sweep(
     check("points", total as f64, MAX_SWEEP_POINTS as f64, "sweep fewer angles")?;
     let points: Vec<(f64, LiftSlope)> =
         request.sweep_deg.iter().flat_map(|&s| slopes.iter().map(move |&l| (s, l))).collect();
-    let rows: Vec<Option<FlutterSweepRow>> = points
+    // Points skipped after a stop are dropped as they come: nothing is kept for rows not made.
+    let rows: Vec<FlutterSweepRow> = points
         .par_iter()
         .map(|&(sweep_deg, lift_slope)| {
             if control.stopped() {
@@ -217,8 +218,9 @@ pub fn flutter_sweep(
             control.tick();
             Ok(Some(FlutterSweepRow { sweep_deg, lift_slope, lift_slope_value: c.lift_slope_value(), flutter }))
         })
+        .filter_map(Result::transpose)
         .collect::<Result<_, Error>>()?;
-    Ok(FlutterSweepRecord { rows: rows.into_iter().flatten().collect(), requested: total })
+    Ok(FlutterSweepRecord { rows, requested: total })
 }
 
 /// The paper's Table 2 beside ours.

@@ -463,7 +463,7 @@ pub fn lco_sweep(case: &Case, request: &LcoSweepRequest, control: &Control<'_>) 
     let flutter = resolve_speed(&sys, Speed::Ratio(1.0))?.speed;
     let options = LcoOptions { dt: r.dt, tau_max: r.tau_end, ..LcoOptions::default() };
     let x0 = initial_state(case);
-    let points: Vec<Option<crate::sweep::SweepPoint>> = r
+    let points: Vec<crate::sweep::SweepPoint> = r
         .speed_ratios
         .par_iter()
         .map(|&ratio| {
@@ -477,9 +477,10 @@ pub fn lco_sweep(case: &Case, request: &LcoSweepRequest, control: &Control<'_>) 
             control.tick();
             Ok(Some(crate::sweep::SweepPoint { speed_ratio: ratio, lco }))
         })
+        .filter_map(Result::transpose)
         .collect::<Result<_, Error>>()?;
     Ok(LcoSweepRecord {
-        points: points.into_iter().flatten().collect(),
+        points,
         flutter_speed: flutter,
         requested: r.speed_ratios.len(),
     })
