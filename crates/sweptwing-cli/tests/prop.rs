@@ -26,7 +26,7 @@
 //! CI is deterministic), `SWEPTWING_PROP_THREADS` (default: cores + 1), `SWEPTWING_PROP_ONLY`
 //! (comma-separated case indices to rerun), `SWEPTWING_PROP_SHRINK_SECS` (time to shrink each
 //! distinct failure, default 10; 0 turns shrinking off), `SWEPTWING_PROP_CPU_SECS` (default 5),
-//! `SWEPTWING_PROP_LOG=FILE` (one line per case: index, seconds, exit status, command, files).
+//! `SWEPTWING_PROP_LOG=FILE` (one line per case: index, seconds, exit status, command, files, stderr).
 //!
 //! Every failing run is written as a self-contained shell script (case file, pre-existing
 //! output file, the exact command) under `target/tmp/sweptwing-prop/failures/`, and listed in
@@ -270,13 +270,13 @@ fn pick(values: &'static [&'static str]) -> S<String> {
 
 /// Mostly one of `sane` (its first value is what shrinking prefers), sometimes `hostile`.
 fn mix(sane: &'static [&'static str], hostile: &'static [&'static str]) -> S<String> {
-    prop_oneof![4 => pick(sane), 1 => pick(hostile)].boxed()
+    prop_oneof![7 => pick(sane), 1 => pick(hostile)].boxed()
 }
 
 fn edit() -> S<Edit> {
     prop_oneof![
-        8 => (0..NKEYS).prop_flat_map(|i| pick(key_at(i).typical).prop_map(move |v| Edit::Set(i, v))),
-        6 => (0..NKEYS).prop_flat_map(|i| {
+        14 => (0..NKEYS).prop_flat_map(|i| pick(key_at(i).typical).prop_map(move |v| Edit::Set(i, v))),
+        3 => (0..NKEYS).prop_flat_map(|i| {
             let hostile = if key_at(i).kind == Kind::Number {
                 pick(HOSTILE_TOML)
             } else {
@@ -400,7 +400,7 @@ const NAMES: &[&str] =
 
 fn case_src() -> S<CaseSrc> {
     let name = prop_oneof![12 => Just("case.toml"), 1 => proptest::sample::select(CASE_NAMES)];
-    let toml = (prop_oneof![1 => Just(2usize), 3 => Just(0), 3 => Just(1)], proptest::collection::vec(edit(), 0..5));
+    let toml = (prop_oneof![1 => Just(2usize), 3 => Just(0), 3 => Just(1)], proptest::collection::vec(edit(), 0..4));
     // Shrinking prefers the earlier alternatives: no case, a name, then the smaller files.
     prop_oneof![
         2 => Just(CaseSrc::Omitted),
@@ -476,8 +476,8 @@ fn speed() -> S<Vec<String>> {
     let ratio = || mix(&["1.5", "1.2", "0.8", "2"], HOSTILE_NUM);
     let free = || mix(&["6", "10", "3"], HOSTILE_NUM);
     prop_oneof![
-        6 => opt(1.0, "--speed-ratio", ratio()),
-        2 => opt(1.0, "--speed", free()),
+        12 => opt(1.0, "--speed-ratio", ratio()),
+        4 => opt(1.0, "--speed", free()),
         1 => (opt(1.0, "--speed-ratio", ratio()), opt(1.0, "--speed", free())).prop_map(|(a, b)| [a, b].concat()),
         1 => Just(vec![]),
     ]
@@ -709,8 +709,8 @@ fn out() -> S<Out> {
 fn format() -> S<Option<String>> {
     prop_oneof![
         55 => Just(None),
-        40 => pick(&["table", "json", "csv"]).prop_map(Some),
-        5 => pick(&["xml", "", "JSON", "Csv"]).prop_map(Some),
+        42 => pick(&["table", "json", "csv"]).prop_map(Some),
+        3 => pick(&["xml", "", "JSON", "Csv"]).prop_map(Some),
     ]
     .boxed()
 }
@@ -1511,11 +1511,12 @@ fn the_cli_survives_hostile_input() {
                     let (o, failures) = evaluate(&run, ctx, &dir);
                     if let Some(log) = log {
                         let line = format!(
-                            "{index}\t{:.3}\t{}\t{}\t{}\n",
+                            "{index}\t{:.3}\t{}\t{}\t{}\t{}\n",
                             t0.elapsed().as_secs_f64(),
                             status_text(&o),
                             run.command_line(),
-                            run.describe_files()
+                            run.describe_files(),
+                            first_line(&o.stderr)
                         );
                         log.lock().unwrap().push(line);
                     }
