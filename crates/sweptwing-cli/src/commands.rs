@@ -231,6 +231,8 @@ struct StateWriter<'a> {
     out: Option<Box<dyn Write>>,
     json: Vec<[f64; 9]>,
     error: Option<CliError>,
+    /// Whether the operation got as far as running (its input was valid).
+    ran: bool,
 }
 
 impl StateWriter<'_> {
@@ -269,6 +271,10 @@ impl StateWriter<'_> {
             return Err(e);
         }
         if self.format == Format::Json {
+            if self.json.is_empty() && !self.ran {
+                // The run never started (bad input): nothing is written, no file is touched.
+                return Ok(());
+            }
             let rows = std::mem::take(&mut self.json);
             let t = ops::Table {
                 columns: STATE_COLUMNS,
@@ -334,8 +340,9 @@ pub fn simulate(
         max_steps: run.max_steps,
         start: None,
     };
-    let mut w = StateWriter { dest: &dest, format, out: None, json: Vec::new(), error: None };
+    let mut w = StateWriter { dest: &dest, format, out: None, json: Vec::new(), error: None, ran: false };
     let result = controlled(None, |c| ops::simulate(&case, &request, c, &mut w));
+    w.ran = result.is_ok();
     // Whatever happened, the rows done are written out whole.
     let written = w.finish();
     let r = result?;

@@ -479,9 +479,5 @@ pub fn lco_sweep(case: &Case, request: &LcoSweepRequest, control: &Control<'_>) 
         })
         .filter_map(Result::transpose)
         .collect::<Result<_, Error>>()?;
-    Ok(LcoSweepRecord {
-        points,
-        flutter_speed: flutter,
-        requested: r.speed_ratios.len(),
-    })
+    Ok(LcoSweepRecord { points, flutter_speed: flutter, requested: r.speed_ratios.len() })
 }
