@@ -7,7 +7,6 @@ use crate::control::Control;
 use crate::error::Error;
 use crate::lco::LcoOptions;
 use crate::sweep::{BifurcationOptions, BifurcationPoint};
-use std::format;
 use std::string::String;
 use std::vec;
 use std::vec::Vec;
@@ -95,10 +94,7 @@ impl Record for BifurcationRecord {
         out
     }
     fn warnings(&self) -> Vec<String> {
-        if self.points.len() < self.requested {
-            return vec![format!("interrupted: {} of {} speeds done", self.points.len(), self.requested)];
-        }
-        Vec::new()
+        super::schema::interrupted(self.points.len(), self.requested, "speeds").into_iter().collect()
     }
 }
 

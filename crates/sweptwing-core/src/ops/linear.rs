@@ -2,7 +2,7 @@
 //! V-g data.
 
 use super::limits::{MAX_SWEEP_POINTS, check};
-use super::schema::{Column, Kind::*, Record, Value, col};
+use super::schema::{Column, Kind::*, Record, SPEED, Value, col};
 use crate::case::{Case, LiftSlope};
 use crate::control::Control;
 use crate::error::{Error, Shown};
@@ -170,9 +170,7 @@ impl Record for FlutterSweepRecord {
                 )
             })
             .collect();
-        if self.rows.len() < self.requested {
-            w.push(format!("interrupted: {} of {} points done", self.rows.len(), self.requested));
-        }
+        w.extend(super::schema::interrupted(self.rows.len(), self.requested, "points"));
         w
     }
 }
@@ -302,7 +300,7 @@ pub struct VgRecord {
 
 impl Record for VgRecord {
     const COLUMNS: &'static [Column] = &[
-        col("speed", "U*", Float, "free-stream speed U/(b ω_α)"),
+        SPEED,
         col("root", "", Int, "root number 0..7, followed by continuity"),
         col("real", "1/τ", Float, "Re λ per unit τ"),
         col("imag", "1/τ", Float, "Im λ per unit τ"),

@@ -1,7 +1,7 @@
 //! Periodic-orbit operations: one limit cycle by harmonic balance, the continued branch, and
 //! the jumps it implies.
 
-use super::schema::{Column, Kind::*, Record, Value, col};
+use super::schema::{Column, Kind::*, Record, SPEED, SPEED_RATIO, Value, col};
 use super::speed::{Speed, SpeedPoint, resolve_speed};
 use super::time_domain::MOTION_COLUMNS;
 use crate::case::Case;
@@ -96,8 +96,8 @@ impl Record for HbRecord {
         col("truncation", "", Float, "share of the top retained harmonic in the motion"),
         col("stable", "", Bool, "Floquet-stable"),
         col("leading_exponent", "1/τ", Float, "largest real part of the Floquet exponents besides the phase mode"),
-        col("speed", "U*", Float, "free-stream speed U/(b ω_α)"),
-        col("speed_ratio", "", OptFloat, "U/U_L (null when the case has no flutter point)"),
+        SPEED,
+        SPEED_RATIO,
     ];
     const SINGLE: bool = true;
     fn rows(&self) -> Vec<Vec<Value>> {
@@ -222,7 +222,7 @@ impl BranchRecord {
 impl Record for BranchRecord {
     const COLUMNS: &'static [Column] = &[
         col("speed_ratio", "", Float, "U/U_L"),
-        col("speed", "U*", Float, "free-stream speed U/(b ω_α)"),
+        SPEED,
         col("velocity_m_s", "m/s", OptFloat, "the speed in m/s (null without a reference)"),
         col("amplitude_deg", "deg", Float, "half the peak-to-peak of θ"),
         col("mean_deg", "deg", Float, "mean of θ"),

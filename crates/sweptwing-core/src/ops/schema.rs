@@ -55,6 +55,19 @@ pub const fn col(name: &'static str, unit: &'static str, kind: Kind, doc: &'stat
     Column { name, unit, kind, doc }
 }
 
+/// Free-stream speed U* (every record of a run at one speed).
+pub const SPEED: Column = col("speed", "U*", Kind::Float, "free-stream speed U/(b ω_α)");
+/// U/U_L of a run given as U*, when the case has a flutter point.
+pub const SPEED_RATIO: Column =
+    col("speed_ratio", "", Kind::OptFloat, "U/U_L (null when the case has no flutter point)");
+/// Whether a time-domain measurement settled.
+pub const CONVERGED: Column = col("converged", "", Kind::Bool, "whether the transient settled before the τ limit");
+
+/// The warning of a sweep stopped before its end.
+pub fn interrupted(done: usize, requested: usize, what: &str) -> Option<String> {
+    (done < requested).then(|| std::format!("interrupted: {done} of {requested} {what} done"))
+}
+
 /// One cell.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Value {

@@ -1,7 +1,7 @@
 //! Time-domain operations: a time history by RK4, and the motion it settles into.
 
 use super::limits::{MAX_ROWS, MAX_STEPS, check};
-use super::schema::{Column, Kind::*, Record, Value, col};
+use super::schema::{CONVERGED, Column, Kind::*, Record, SPEED, SPEED_RATIO, Value, col};
 use super::speed::{Speed, SpeedPoint, resolve_speed};
 use crate::case::Case;
 use crate::control::Control;
@@ -153,7 +153,7 @@ pub struct SimulateRecord {
 impl Record for SimulateRecord {
     const COLUMNS: &'static [Column] = &[
         col("speed", "U*", Float, "free-stream speed U/(b ω_α) of the run"),
-        col("speed_ratio", "", OptFloat, "U/U_L (null when the case has no flutter point)"),
+        SPEED_RATIO,
         col("reason", "", Text, "end-time, decayed, diverged, interrupted or stopped"),
         col("tau_end", "τ", Float, "τ at the end"),
         col("steps", "", Int, "RK4 steps taken"),
@@ -315,9 +315,9 @@ impl Record for LcoRecord {
         MOTION_COLUMNS[4],
         MOTION_COLUMNS[5],
         MOTION_COLUMNS[6],
-        col("converged", "", Bool, "whether the transient settled before the τ limit"),
-        col("speed", "U*", Float, "free-stream speed U/(b ω_α)"),
-        col("speed_ratio", "", OptFloat, "U/U_L (null when the case has no flutter point)"),
+        CONVERGED,
+        SPEED,
+        SPEED_RATIO,
     ];
     const SINGLE: bool = true;
     fn rows(&self) -> Vec<Vec<Value>> {
@@ -411,8 +411,8 @@ impl Record for LcoSweepRecord {
         MOTION_COLUMNS[4],
         MOTION_COLUMNS[5],
         MOTION_COLUMNS[6],
-        col("converged", "", Bool, "whether the transient settled before the τ limit"),
-        col("speed", "U*", Float, "free-stream speed U/(b ω_α)"),
+        CONVERGED,
+        SPEED,
     ];
     fn rows(&self) -> Vec<Vec<Value>> {
         self.points
@@ -436,10 +436,7 @@ impl Record for LcoSweepRecord {
             .collect()
     }
     fn warnings(&self) -> Vec<String> {
-        if self.points.len() < self.requested {
-            return vec![format!("interrupted: {} of {} speeds done", self.points.len(), self.requested)];
-        }
-        Vec::new()
+        super::schema::interrupted(self.points.len(), self.requested, "speeds").into_iter().collect()
     }
 }
 
