@@ -341,6 +341,8 @@ impl From<sweptwing_core::Error> for CliError {
             E::InvalidArgument { name, value, allowed } => {
                 Self::input(format!("{} = {}: {allowed}", option_name(name), sweptwing_core::Shown(value)))
             }
+            // Their messages start with the step's name, `dt = ...`: the option is `--dt`.
+            E::StepUnstable { .. } | E::StepTooSmall { .. } => Self::input(format!("--{e}")),
             e if e.is_input() => Self::input(e.to_string()),
             e => Self::compute(e.to_string()),
         }

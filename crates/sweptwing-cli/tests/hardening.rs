@@ -244,3 +244,45 @@ fn a_flutter_sweep_keeps_every_angle() {
     assert!(not_found > 0 && stderr(&o).matches("warning:").count() == not_found, "{}", stderr(&o));
     assert!(rows.iter().filter(|r| r["kind"] == "not-found").all(|r| r["speed"].is_null()));
 }
+
+#[test]
+fn ctrl_c_stops_jumps_and_keeps_a_valid_file() {
+    let file = temp("jumps.csv");
+    let args = ["jumps", "--case", "lee-1997", "--to", "3", "--step", "0.002", "-o", file.to_str().unwrap()];
+    let (o, secs) = interrupt(spawn(&args), Duration::from_millis(1500));
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(secs < PROMPT, "{secs} s from SIGINT to exit");
+    // Interrupted before the sweeps end there is no result to keep: no half-written file.
+    assert!(!file.exists() || std::fs::read_to_string(&file).unwrap().ends_with('\n'));
+}
+
+#[test]
+fn endless_inputs_and_speeds_beyond_the_model_are_refused() {
+    let refused = |args: &[&str], needle: &str| {
+        let o = run(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+    };
+    refused(&["flutter", "--case", "/dev/zero"], "1 MiB");
+    refused(&["lco", "--speed", "1e308"], "--speed = 1e308");
+    refused(&["lco", "--speed-ratio", "1e300"], "--speed-ratio");
+    refused(&["simulate", "--case", "lee-1997", "--speed-ratio", "1.5", "--dt", "1e-12", "-o", "/dev/null"], "steps");
+    refused(&["lco", "--case", "lee-1997", "--speed-ratio", "1.5", "--dt", "10"], "--dt");
+}
+
+#[test]
+fn numerical_trouble_is_said_not_dressed_as_physics() {
+    let stiff = temp("stiff-cubic.toml");
+    std::fs::write(&stiff, "[springs]\ngamma_alpha = 1e9\n").unwrap();
+    let o = run(&["lco", "--case", stiff.to_str().unwrap(), "--speed-ratio", "1.3"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("numerical instability") && stderr(&o).contains("--dt below"), "{}", stderr(&o));
+    let o =
+        run(&["lco", "--case", stiff.to_str().unwrap(), "--speed-ratio", "1.3", "--dt", "0.002", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["kind"], "lco");
+    let o = run(&["hb", "--speed-ratio", "1000"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("equilibrium"), "{}", stderr(&o));
+}

@@ -621,6 +621,12 @@ mod tests {
     }
 }
 
+/// Largest free-stream speed U* = U/(b ω_α) a run accepts: wings flutter at U* of a few to a
+/// few tens in incompressible flow (b ω_α is tens of m/s), so 10⁴ is far beyond any flow the
+/// model describes; past it the reduced-time scaling (τ per unit t grows as U*) overflows the
+/// run's rest and period estimates.
+pub const MAX_FREE_SPEED: f64 = 1e4;
+
 /// A speed as users give it: free-stream U* = U/(b ω_α), or a ratio U*/U*_L to the case's
 /// linear flutter (or divergence) speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -636,11 +642,11 @@ impl Speed {
     pub fn resolve(&self, sys: &Aeroelastic) -> Result<(f64, Option<Flutter>), Error> {
         match *self {
             Speed::Free(u) => {
-                if !(u.is_finite() && u > 0.0) {
+                if !(u.is_finite() && u > 0.0 && u <= MAX_FREE_SPEED) {
                     return Err(Error::InvalidArgument {
                         name: "speed",
                         value: u,
-                        allowed: "must be a finite number > 0",
+                        allowed: "must be within 0 < speed <= 1e4 (U* = U/(b omega_alpha))",
                     });
                 }
                 Ok((u, None))
@@ -656,6 +662,13 @@ impl Speed {
                 let f = flutter_of(sys, &FlutterOptions::default())?;
                 if f.kind == FlutterKind::Stable {
                     return Err(Error::NoFlutter { up_to: f.speed });
+                }
+                if r * f.speed > MAX_FREE_SPEED {
+                    return Err(Error::InvalidArgument {
+                        name: "speed_ratio",
+                        value: r,
+                        allowed: "gives a speed above U* = 1e4 (U/(b omega_alpha)), beyond any flow the model describes",
+                    });
                 }
                 Ok((r * f.speed, Some(f)))
             }
