@@ -93,5 +93,6 @@ def test_stubs_state_every_field_of_the_registry():
     registry's keywords in its order."""
     props, _ = _stub_classes()["Case"]
     keywords = [f[1] for f in sw._core._fields()]
-    assert set(keywords) == props - {"__dict__"}, sorted(set(keywords) ^ props)
+    derived = {"lift_slope_value"}  # the slope in use, computed from lift_slope
+    assert set(keywords) == props - derived, sorted(set(keywords) ^ (props - derived))
     assert list(sw.Case.preset("lee-1997").to_dict()) == keywords
