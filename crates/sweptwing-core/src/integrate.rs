@@ -408,7 +408,8 @@ pub fn run<S: Sink + ?Sized>(
             // A crossing: strictly one side before, the other side (or on the level) after.
             if (a < 0.0 && b >= 0.0) || (a > 0.0 && b <= 0.0) {
                 let f1 = rk.slope(&x1);
-                let c = locate(&x, &x1, &f0, &f1, dt, tau0, s, si, a < 0.0);
+                let ends = StepEnds { x0: &x, x1: &x1, f0: &f0, f1: &f1, h: dt, tau0 };
+                let c = locate(&ends, s, si, a < 0.0);
                 if sink.crossing(&c).is_break() {
                     crossed_stop = true;
                     break;
@@ -545,20 +546,19 @@ pub(crate) fn crossing_fraction(y0: f64, y1: f64, d0: f64, d1: f64, h: f64, leve
     }
 }
 
-/// Locates the crossing of section `s` inside the step [x0, x1] and interpolates the whole
-/// state there.
-#[allow(clippy::too_many_arguments)]
-fn locate(
-    x0: &State,
-    x1: &State,
-    f0: &State,
-    f1: &State,
+/// One RK4 step as its cubic Hermite interpolant sees it: the states and slopes at both ends.
+struct StepEnds<'a> {
+    x0: &'a State,
+    x1: &'a State,
+    f0: &'a State,
+    f1: &'a State,
     h: f64,
     tau0: f64,
-    s: &PoincareSection,
-    section: usize,
-    rising: bool,
-) -> Crossing {
+}
+
+/// Locates the crossing of section `s` inside the step and interpolates the whole state there.
+fn locate(step: &StepEnds<'_>, s: &PoincareSection, section: usize, rising: bool) -> Crossing {
+    let StepEnds { x0, x1, f0, f1, h, tau0 } = *step;
     let c = s.component;
     let t = crossing_fraction(x0[c], x1[c], f0[c], f1[c], h, s.level);
     let state: State = core::array::from_fn(|i| hermite(x0[i], x1[i], f0[i], f1[i], h, t));
