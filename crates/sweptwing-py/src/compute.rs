@@ -2,7 +2,7 @@
 //! the operation of `sweptwing_core::ops` with the GIL released, and builds the result object
 //! from the operation's record (its columns as stated in the record's schema).
 
-use crate::case::{case_arg, field_keyword};
+use crate::case::case_arg;
 use crate::convert::{arg, float_array, lift_slope_of, py_shape};
 use crate::results::{
     Bifurcation, Branch, Flutter, FlutterSweep, HarmonicBalance, Jumps, Lco, Simulation, Vg, table_dict,
@@ -504,7 +504,6 @@ fn grid_sweep<'py>(
     #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
     #[pyo3(from_py_with = arg::speed_ratio)] speed_ratio: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    use sweptwing_core::sweep::Quantity;
     let c = case_arg(case, None, None)?;
     let pairs: Vec<Bound<'py, PyAny>> = if let Ok(d) = axes.cast::<PyDict>() {
         d.items().iter().collect()
@@ -518,57 +517,34 @@ fn grid_sweep<'py>(
         let (name, values): (String, Bound<'py, PyAny>) = p
             .extract()
             .map_err(|_| PyValueError::new_err("axes: expected a dict or a sequence of (field, values) pairs"))?;
-        match field_keyword(&name) {
-            Some("modes" | "b_omega_alpha") | None => {
-                return Err(PyValueError::new_err(format!(
-                    "axes: '{name}' is not a numeric case field (give one of {})",
-                    sweptwing_core::fields::FIELDS
-                        .iter()
-                        .filter(|f| f.is_number())
-                        .map(|f| f.keyword)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )));
-            }
-            Some(_) => {}
+        if !sweptwing_core::fields::field(&name).is_some_and(|f| f.is_number()) {
+            let numeric: Vec<&str> =
+                sweptwing_core::fields::FIELDS.iter().filter(|f| f.is_number()).map(|f| f.keyword).collect();
+            return Err(PyValueError::new_err(format!(
+                "axes: '{name}' is not a numeric case field (give one of {})",
+                numeric.join(", ")
+            )));
         }
         let v = float_array(&name, &values)?;
         named.push((name, v));
     }
     let quantity = match (what, speed_ratio) {
-        ("flutter", _) => Quantity::Flutter,
-        ("lco", Some(r)) => Quantity::Lco { speed_ratio: r },
+        ("flutter", _) => ops::Quantity::Flutter,
+        ("lco", Some(r)) => ops::Quantity::Lco { speed_ratio: r },
         ("lco", None) => return Err(PyValueError::new_err("what = 'lco' needs speed_ratio (U/U_L)")),
         (other, _) => {
             return Err(PyValueError::new_err(format!("what = '{other}': must be 'flutter' or 'lco'")));
         }
     };
-    let axes_owned = named.clone();
-    let rows = run_op(py, threads, move |control| {
-        let axes: Vec<(&str, &[f64])> = axes_owned.iter().map(|(n, v)| (n.as_str(), v.as_slice())).collect();
-        sweptwing_core::sweep::grid_sweep(&c, &axes, quantity, control)
-    })?;
-    let nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
+    let request = ops::GridRequest { axes: named, quantity };
+    let r = run_op(py, threads, move |control| ops::grid(&c, &request, control))?;
+    // The axis columns first, then the record's.
     let out = PyDict::new(py);
-    for (k, (name, _)) in named.iter().enumerate() {
-        out.set_item(name, arr1(py, rows.iter().map(|r| r.values[k]).collect()))?;
+    for (k, name) in r.axes.iter().enumerate() {
+        out.set_item(name, arr1(py, r.axis(k).collect()))?;
     }
-    let f = |g: &dyn Fn(&sweptwing_core::Flutter) -> f64| arr1(py, rows.iter().map(|r| g(&r.flutter)).collect());
-    out.set_item("kind", rows.iter().map(|r| r.flutter.kind.as_str()).collect::<Vec<_>>())?;
-    out.set_item("speed", f(&|x| x.speed))?;
-    out.set_item("speed_normal", f(&|x| x.speed_normal))?;
-    out.set_item("frequency_ratio", f(&|x| x.frequency_ratio))?;
-    out.set_item("velocity_m_s", f(&|x| nan(x.velocity_m_s)))?;
-    if let Quantity::Lco { .. } = quantity {
-        let lco: Vec<&sweptwing_core::lco::Lco> = rows.iter().filter_map(|r| r.lco.as_ref()).collect();
-        let l = |g: &dyn Fn(&sweptwing_core::lco::Lco) -> f64| arr1(py, lco.iter().map(|x| g(x)).collect());
-        out.set_item("lco_kind", lco.iter().map(|x| x.kind.as_str()).collect::<Vec<_>>())?;
-        out.set_item("amplitude_deg", l(&|x| x.amplitude_deg))?;
-        out.set_item("mean_deg", l(&|x| x.mean_deg))?;
-        out.set_item("plunge_amplitude", l(&|x| x.plunge_amplitude))?;
-        out.set_item("lco_frequency_ratio", l(&|x| nan(x.frequency_ratio)))?;
-        out.set_item("period_k", PyArray1::from_vec(py, lco.iter().map(|x| x.period_k as i64).collect()))?;
-        out.set_item("converged", PyArray1::from_vec(py, lco.iter().map(|x| x.converged).collect()))?;
+    for (k, v) in table_dict(py, &r.table())?.iter() {
+        out.set_item(k, v)?;
     }
     Ok(out)
 }

@@ -23,20 +23,24 @@
 //! | [`branch()`] | [`BranchRequest`] | [`BranchRecord`] |
 //! | [`jumps()`] | [`JumpsRequest`] | [`JumpsRecord`] |
 //! | [`bifurcation()`] | [`BifurcationRequest`] | [`BifurcationRecord`] |
+//! | [`grid()`] | [`GridRequest`] | [`GridRecord`] |
 
 pub mod limits;
 pub mod schema;
 
 mod case;
 mod diagram;
+mod grid;
 mod linear;
 mod periodic;
 mod speed;
 mod time_domain;
 
 pub use crate::control::Control;
+pub use crate::sweep::Quantity;
 pub use case::{Overrides, PresetsRecord, prepare, preset_description, presets};
 pub use diagram::{BifurcationRecord, BifurcationRequest, Direction, bifurcation};
+pub use grid::{GridRecord, GridRequest, grid};
 pub use linear::{
     FlutterRecord, FlutterRequest, FlutterSweepRecord, FlutterSweepRequest, FlutterSweepRow, Table2Record, VgRecord,
     VgRequest, flutter, flutter_sweep, percent, table2, vg,
