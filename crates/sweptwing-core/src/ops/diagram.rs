@@ -1,6 +1,6 @@
 //! Bifurcation diagrams: the Poincaré points of θ against speed.
 
-use super::limits::{MAX_STEPS, MAX_SWEEP_POINTS, check};
+use super::limits::{MAX_STEPS, check};
 use super::schema::{Column, Kind::*, Record, Value, col};
 use crate::case::Case;
 use crate::control::Control;
@@ -105,19 +105,7 @@ pub fn bifurcation(
     control: &Control<'_>,
 ) -> Result<BifurcationRecord, Error> {
     let r = request;
-    check("points", r.speed_ratios.len() as f64, MAX_SWEEP_POINTS as f64, "give fewer speeds")?;
-    if r.speed_ratios.is_empty() {
-        return Err(Error::InvalidArgument { name: "speed_ratios", value: 0.0, allowed: "give at least one speed" });
-    }
-    for &x in &r.speed_ratios {
-        if !(x.is_finite() && x > 0.0) {
-            return Err(Error::InvalidArgument {
-                name: "speed_ratio",
-                value: x,
-                allowed: "must be a finite number > 0",
-            });
-        }
-    }
+    super::speed::check_speed_ratios(&r.speed_ratios)?;
     let o =
         BifurcationOptions { lco: LcoOptions { tau_max: r.tau_end, ..LcoOptions::default() }, ..Default::default() };
     if !(r.tau_end.is_finite() && r.tau_end > 0.0) {

@@ -39,3 +39,19 @@ impl Default for Speed {
         Speed::Ratio(1.0)
     }
 }
+
+/// A list of speed ratios U/U_L for a sweep: one at least, at most the sweep cap, each finite
+/// and > 0.
+pub fn check_speed_ratios(ratios: &[f64]) -> Result<(), Error> {
+    use super::limits::{MAX_SWEEP_POINTS, check};
+    check("points", ratios.len() as f64, MAX_SWEEP_POINTS as f64, "give fewer speeds")?;
+    if ratios.is_empty() {
+        return Err(Error::InvalidArgument { name: "speed_ratios", value: 0.0, allowed: "give at least one speed" });
+    }
+    match ratios.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
+        Some(&x) => {
+            Err(Error::InvalidArgument { name: "speed_ratio", value: x, allowed: "must be a finite number > 0" })
+        }
+        None => Ok(()),
+    }
+}

@@ -445,17 +445,8 @@ impl Record for LcoSweepRecord {
 pub fn lco_sweep(case: &Case, request: &LcoSweepRequest, control: &Control<'_>) -> Result<LcoSweepRecord, Error> {
     use rayon::prelude::*;
     let r = request;
-    check("points", r.speed_ratios.len() as f64, super::limits::MAX_SWEEP_POINTS as f64, "give fewer speeds")?;
+    super::speed::check_speed_ratios(&r.speed_ratios)?;
     SimulateRequest { dt: r.dt, tau_end: r.tau_end, every: u64::MAX, ..SimulateRequest::default() }.size()?;
-    for &x in &r.speed_ratios {
-        if !(x.is_finite() && x > 0.0) {
-            return Err(Error::InvalidArgument {
-                name: "speed_ratio",
-                value: x,
-                allowed: "must be a finite number > 0",
-            });
-        }
-    }
     let sys = Aeroelastic::new(case)?;
     let flutter = resolve_speed(&sys, Speed::Ratio(1.0))?.speed;
     let options = LcoOptions { dt: r.dt, tau_max: r.tau_end, ..LcoOptions::default() };
