@@ -4,11 +4,12 @@
 //! Usage: cpu_harness <benchmark> <iters> [reps]   -> prints min over reps of CPU ns per iteration.
 use std::hint::black_box;
 use std::time::Duration;
-use sweptwing_core::batch::{Batch, BatchOptions, poincare_batch};
+use sweptwing_benches::{batch_of, lanes};
+use sweptwing_core::batch::{BatchOptions, poincare_batch};
 use sweptwing_core::continuation::{BranchEnd, BranchOptions, branch};
-use sweptwing_core::flutter::{self, Speed, flutter_of};
+use sweptwing_core::flutter::{self, Speed};
 use sweptwing_core::harmonic_balance::{HarmonicBalance, HarmonicSet, HbOptions, Layout, guess_from_state, solve};
-use sweptwing_core::integrate::{self, DEFAULT_DT, Rk4, RunOptions, StopReason, initial_state, run};
+use sweptwing_core::integrate::{self, DEFAULT_DT, Rk4, initial_state};
 use sweptwing_core::lco::{self, LcoKind, LcoOptions};
 use sweptwing_core::model::{Aeroelastic, Model, State};
 use sweptwing_core::{Case, FlutterOptions};
@@ -40,27 +41,6 @@ fn on_limit_cycle(case: &Case) -> (Model, State) {
     let l = lco::measure(&model, &initial_state(case), true, &LcoOptions::default()).expect("runs");
     assert_eq!(l.kind, LcoKind::Lco);
     (model, l.state)
-}
-fn lanes(n: usize) -> (Vec<Model>, Vec<State>) {
-    let case = Case::lee_1997();
-    let sys = Aeroelastic::new(&case).expect("valid case");
-    let u_l = flutter_of(&sys, &FlutterOptions::default()).expect("flutters").speed;
-    let x0 = initial_state(&case);
-    let options = RunOptions { tau_end: 5000.0, decay: None, ..RunOptions::default() };
-    (0..n)
-        .map(|k| {
-            let ratio = if n == 1 { 1.5 } else { 1.2 + 0.8 * k as f64 / (n - 1) as f64 };
-            let model = sys.at_speed(ratio * u_l).expect("valid speed");
-            let mut rk = Rk4::new(model, DEFAULT_DT, &x0, true).expect("valid step");
-            let out = run(&mut rk, &x0, &options, &mut ()).expect("runs");
-            assert_eq!(out.reason, StopReason::EndTime);
-            (model, out.state)
-        })
-        .unzip()
-}
-fn batch_of<const N: usize>() -> Batch<N> {
-    let (m, s) = lanes(N);
-    Batch::<N>::new(&m, DEFAULT_DT, &s, &[false]).expect("valid batch")
 }
 fn hb_guess(case: &Case, sys: &Aeroelastic, ratio: f64) -> HarmonicBalance {
     let model = model_at_ratio(case, ratio);
