@@ -13,7 +13,10 @@ use sweptwing_core::Case;
 use sweptwing_core::continuation::{
     Branch, BranchOptions, Criticality, JumpOptions, Label, branch, jumps, jumps_of, stability,
 };
-use sweptwing_core::floquet::{hill_exponents, is_stable, leading_real_part, monodromy, multipliers, phase_mode};
+use sweptwing_core::floquet::{
+    MONODROMY_TOL, Method, Orbit, fastest_frequency, flow_monodromy, hill_exponents, is_stable, leading_real_part,
+    monodromy, monodromy_exponents, multipliers, phase_mode,
+};
 use sweptwing_core::flutter::Speed;
 use sweptwing_core::harmonic_balance::{HarmonicBalance, HarmonicSet, HbOptions, Layout, guess_from_state, solve};
 use sweptwing_core::integrate::initial_state;
@@ -339,7 +342,7 @@ fn plunge_hardening_makes_the_onset_subcritical_with_an_lco_below_flutter() {
     large[idx::THETA] = 10_f64.to_radians();
     let l = rk4_lco(&model, &large, 10_000.0);
     let sol = hb_from(&model, &l, HarmonicSet::Odd, 15);
-    let ex = stability(&Aeroelastic::new(&case).unwrap(), &sol).unwrap();
+    let ex = stability(&Aeroelastic::new(&case).unwrap(), &sol, Method::Monodromy).unwrap();
     println!(
         "γ_ξ 300: Hopf coefficient {:.2}, fold at {fold:.4}; at {ratio:.4}: θ(0) 0.5° decays, θ(0) 10° gives RK4 {:.5}° ω/ω_α {:.5}, HB {:.5}° {:.5}",
         b.hopf_coefficient,
@@ -387,10 +390,11 @@ fn pitch_softening_makes_the_onset_subcritical_and_large_motions_grow_below_flut
 // 4. Hill's method against the monodromy matrix.
 // ---------------------------------------------------------------------------------------------
 
-/// Floquet exponents (per τ) from the monodromy matrix along the orbit from phase 0.
-fn monodromy_exponents(model: &Model, sol: &HarmonicBalance, steps: usize) -> [Complex64; 8] {
+/// Floquet exponents (per τ) from the monodromy matrix of the flow integrated from the orbit's
+/// state at phase 0 (the orbit the integration traces, not the balanced one).
+fn flow_exponents(model: &Model, sol: &HarmonicBalance, steps: usize) -> [Complex64; 8] {
     let period = 2.0 * std::f64::consts::PI / sol.omega;
-    let phi = monodromy(model, &sol.state_at(model, 0.0), period, steps).unwrap();
+    let phi = flow_monodromy(model, &sol.state_at(model, 0.0), period, steps).unwrap();
     multipliers(&phi).unwrap().map(|mu| mu.ln() / period)
 }
 
@@ -426,7 +430,7 @@ fn hill_exponents_agree_with_the_monodromy_matrix() {
     for (name, model, sol) in &cases {
         let n_hill = sol.layout.order() + 4;
         let hill = hill_exponents(model, sol, n_hill).unwrap();
-        let mono = monodromy_exponents(model, sol, 8000);
+        let mono = flow_exponents(model, sol, 8000);
         let (gh, gm) = (leading_real_part(&hill), leading_real_part(&mono));
         let (sh, sm) = (is_stable(&hill, 0.0), is_stable(&mono, 0.0));
         println!(
@@ -442,6 +446,178 @@ fn hill_exponents_agree_with_the_monodromy_matrix() {
         verdicts.push(sh);
     }
     assert_eq!(verdicts, [true, false, false, true]);
+}
+
+/// The leading nontrivial multiplier: the largest in modulus besides the one nearest 1, upper
+/// member of a complex pair.
+fn leading_multiplier(mults: &[Complex64; 8]) -> Complex64 {
+    let one = Complex64::new(1.0, 0.0);
+    let t = (0..8).min_by(|&a, &b| (mults[a] - one).norm().total_cmp(&(mults[b] - one).norm())).unwrap();
+    let m = (0..8).filter(|&i| i != t).map(|i| mults[i]).max_by(|a, b| a.norm().total_cmp(&b.norm())).unwrap();
+    if m.im < 0.0 { m.conj() } else { m }
+}
+
+/// The leading nontrivial multiplier's change when the steps per period are doubled from `steps`.
+fn doubling_change(model: &Model, sol: &HarmonicBalance, steps: usize) -> f64 {
+    let a = multipliers(&monodromy(model, sol, steps).unwrap()).unwrap();
+    let b = multipliers(&monodromy(model, sol, 2 * steps).unwrap()).unwrap();
+    (leading_multiplier(&b) - leading_multiplier(&a)).norm()
+}
+
+/// The default stability method, the monodromy matrix along the balanced orbit, against Hill's
+/// method on the same orbit from H = 9 to 25, with its convergence criterion shown: the leading
+/// nontrivial multiplier moves by less than MONODROMY_TOL when the rule's steps are doubled, and
+/// the trivial multiplier is 1 within 1e-8 wherever the orbit itself is that accurate.
+#[test]
+fn orbit_monodromy_agrees_with_hill_and_converges_in_its_steps() {
+    let cases: Vec<(String, Model, Lco, HarmonicSet)> = {
+        let (lee, lee_lco) = rk4(&Case::lee_1997(), 1.5);
+        let (sw, sw_lco) = rk4(&swept(60.0), 2.0);
+        vec![
+            ("lee-1997 1.5".into(), lee, lee_lco, HarmonicSet::Odd),
+            ("60° 2.0 symmetric".into(), sw, sw_lco, HarmonicSet::Odd),
+            ("60° 2.0 asymmetric".into(), sw, sw_lco, HarmonicSet::All),
+        ]
+    };
+    for (name, model, l, set) in &cases {
+        for h in [9, 13, 17, 21, 25] {
+            let sol = hb_from(model, l, *set, h);
+            let hill = hill_exponents(model, &sol, h + 4).unwrap();
+            let m = monodromy_exponents(model, &sol).unwrap();
+            let moved = doubling_change(model, &sol, m.steps);
+            let (gh, gm) = (leading_real_part(&hill), leading_real_part(&m.exponents));
+            println!(
+                "{name}, H {h:2}: steps {:4}, doubled {moved:.1e}, |μ₀ − 1| {:.1e}, truncation {:.1e}; leading Re σ Hill {gh:+.9e} monodromy {gm:+.9e} (diff {:.1e})",
+                m.steps,
+                m.trivial_error,
+                sol.truncation(),
+                (gh - gm).abs()
+            );
+            assert!(moved < MONODROMY_TOL, "{name} H {h}: {moved:e} at {} steps", m.steps);
+            assert_eq!(is_stable(&hill, 0.0), is_stable(&m.exponents, 0.0), "{name} H {h}");
+            // Both methods see the same linear periodic system: they differ by less than 1e-8 once
+            // the orbit is resolved; while the balance is truncated (H = 9) Hill's finite N
+            // resolves its top harmonics differently, by a small part of the truncation.
+            let agree = if sol.truncation() < 1e-5 { 1e-8 } else { 1e-2 * sol.truncation() };
+            assert!((gh - gm).abs() < agree, "{name} H {h}: Hill {gh} monodromy {gm}");
+            // The trivial multiplier is 1 to the orbit's accuracy (the balance's truncation),
+            // and within 1e-8 once the orbit is that accurate.
+            assert!(m.trivial_error < 10.0 * sol.truncation().max(1e-9), "{name} H {h}: {m:?}");
+            if sol.truncation() < 1e-9 {
+                assert!(m.trivial_error < 1e-8, "{name} H {h}: {m:?}");
+            }
+        }
+    }
+}
+
+/// The step rule against the criterion along whole branches, stable and unstable orbits and a
+/// branch point: at two thirds of the rule's steps, doubling them still moves the leading
+/// nontrivial multiplier by less than MONODROMY_TOL (a margin of 1.5 on the rule). Points next
+/// to a fold are left out: there the nontrivial multiplier meets the trivial one at 1 in a
+/// Jordan block, whose eigenvalues move as the square root of any perturbation (1e-12 in Φ is
+/// 1e-6 in μ), whatever the steps; the branch labels a stability change there as the fold.
+#[test]
+fn the_monodromy_step_rule_converges_the_multipliers_along_branches() {
+    let mut orbits: Vec<(String, Model, HarmonicBalance)> = Vec::new();
+    let sys = Aeroelastic::new(&Case::lee_1997()).unwrap();
+    let lee = lee_branch();
+    let near_fold = |b: &Branch, i: usize| {
+        b.points[i.saturating_sub(3)..(i + 4).min(b.points.len())].iter().any(|q| q.label == Some(Label::Fold))
+    };
+    for (i, p) in lee.points.iter().enumerate().step_by(3) {
+        if let Some(s) = p.solution.filter(|_| !near_fold(lee, i)) {
+            orbits.push((
+                format!("lee-1997 {:.3} stable {:?}", p.speed_ratio, p.stable),
+                sys.at_speed_normal(s.speed_normal).unwrap(),
+                s,
+            ));
+        }
+    }
+    let case = swept(60.0);
+    let sys = Aeroelastic::new(&case).unwrap();
+    let o = BranchOptions { harmonics: 15, set: HarmonicSet::All, to: 3.0, ..BranchOptions::default() };
+    let b = branch(&case, &o).unwrap();
+    for (i, p) in b.points.iter().enumerate().step_by(3) {
+        if let Some(s) = p.solution.filter(|_| !near_fold(&b, i)) {
+            orbits.push((
+                format!("60° {:.3} stable {:?}", p.speed_ratio, p.stable),
+                sys.at_speed_normal(s.speed_normal).unwrap(),
+                s,
+            ));
+        }
+    }
+    let mut unstable = 0;
+    for (name, model, sol) in &orbits {
+        let m = monodromy_exponents(model, sol).unwrap();
+        let fewer = (2 * m.steps).div_ceil(3);
+        // On an unstable orbit the criterion is relative to the multiplier's size g > 1.
+        let g = leading_multiplier(&m.multipliers).norm().max(1.0);
+        let moved = doubling_change(model, sol, fewer);
+        println!(
+            "{name}: steps {} (ω_max T {:.1}), |μ| {g:.3}; doubled from {fewer}: {moved:.1e}",
+            m.steps,
+            fastest_frequency(model, sol) * sol.period()
+        );
+        assert!(moved < MONODROMY_TOL * g, "{name}: {moved:e}");
+        unstable += usize::from(!is_stable(&m.exponents, 0.0));
+    }
+    assert!(unstable >= 3, "the unstable middle branch of lee-1997 is covered");
+}
+
+/// An orbit whose Jacobian switches (here: a smooth orbit with invented switching times) is
+/// integrated piece by piece; on a smooth orbit the pieces must give the same multipliers.
+#[test]
+fn monodromy_split_at_switching_times_gives_the_same_multipliers() {
+    struct Switched<'a>(&'a HarmonicBalance);
+    impl Orbit for Switched<'_> {
+        fn period(&self) -> f64 {
+            self.0.period()
+        }
+        fn state(&self, tau: f64) -> [f64; 8] {
+            self.0.state(tau)
+        }
+        fn switches(&self, out: &mut [f64; sweptwing_core::floquet::MAX_SWITCHES]) -> usize {
+            let t = self.period();
+            for (o, f) in out.iter_mut().zip([0.1, 0.37, 0.5, 0.93]) {
+                *o = f * t;
+            }
+            4
+        }
+    }
+    let (model, l) = rk4(&Case::lee_1997(), 1.5);
+    let sol = hb_from(&model, &l, HarmonicSet::Odd, 13);
+    let whole = monodromy_exponents(&model, &sol).unwrap();
+    let split = monodromy_exponents(&model, &Switched(&sol)).unwrap();
+    let moved = (leading_multiplier(&split.multipliers) - leading_multiplier(&whole.multipliers)).norm();
+    println!("whole and split in 5 pieces: {} steps; leading multipliers differ by {moved:.1e}", whole.steps);
+    assert!(moved < 2.0 * MONODROMY_TOL, "{moved}");
+}
+
+/// The stability labels along a branch do not depend on the method: the lee-1997 branch (folds)
+/// and the 60° wing's (a branch point), point by point, with Hill's method and the monodromy
+/// matrix.
+#[test]
+fn branch_stability_and_labels_are_the_same_with_hill_and_monodromy() {
+    for (name, case, set) in [("lee-1997", Case::lee_1997(), HarmonicSet::Odd), ("60°", swept(60.0), HarmonicSet::All)]
+    {
+        let o = BranchOptions { harmonics: 9, set, to: 2.5, ..BranchOptions::default() };
+        let mono = branch(&case, &BranchOptions { floquet: Method::Monodromy, ..o }).unwrap();
+        let hill = branch(&case, &BranchOptions { floquet: Method::Hill, ..o }).unwrap();
+        assert_eq!(mono.points.len(), hill.points.len());
+        let mut worst: f64 = 0.0;
+        for (a, b) in mono.points.iter().zip(&hill.points) {
+            assert_eq!((a.stable, a.label), (b.stable, b.label), "{name} at {}", a.speed_ratio);
+            if let (Some(x), Some(y)) = (a.leading_exponent, b.leading_exponent) {
+                worst = worst.max((x - y).abs());
+            }
+        }
+        let labels: Vec<_> = mono.points.iter().filter_map(|p| p.label.map(|l| (l.as_str(), p.speed_ratio))).collect();
+        println!(
+            "{name}: {} points, labels {labels:?}, leading exponents differ by at most {worst:.1e}",
+            mono.points.len()
+        );
+        assert!(labels.len() >= 2, "{name}: {labels:?}");
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -560,7 +736,7 @@ fn the_60_degree_pitchfork_is_slightly_subcritical() {
     );
     for (name, sol) in [("asymmetric", &asym), ("symmetric", &sym)] {
         let hill = hill_exponents(&model, sol, sol.layout.order() + 4).unwrap();
-        let mono = monodromy_exponents(&model, sol, 8000);
+        let mono = flow_exponents(&model, sol, 8000);
         let (gh, gm) = (leading_real_part(&hill), leading_real_part(&mono));
         println!("   {name}: leading Re σ Hill {gh:+.4e}, monodromy {gm:+.4e}");
         assert!(gh < 0.0 && gm < 0.0, "{name} orbit not stable: {gh} {gm}");

@@ -389,7 +389,8 @@ pub fn hb(
 ) -> Result<(), CliError> {
     let dest = Destination::new(out.output.as_deref())?;
     let case = case_of(args, sweep.sweep_deg)?;
-    let request = ops::HbRequest { speed: speed_of(speed), harmonics: harmonics_of(harmonics) };
+    let request =
+        ops::HbRequest { speed: speed_of(speed), harmonics: harmonics_of(harmonics), floquet: harmonics.floquet };
     let r = controlled(None, |c| ops::hb(&case, &request, c))?;
     present(&r, out, &dest)
 }
@@ -404,7 +405,7 @@ pub fn branch(
 ) -> Result<(), CliError> {
     let dest = Destination::new(out.output.as_deref())?;
     let case = case_of(args, sweep.sweep_deg)?;
-    let request = ops::BranchRequest { to, harmonics: harmonics_of(harmonics), stability };
+    let request = ops::BranchRequest { to, harmonics: harmonics_of(harmonics), stability, floquet: harmonics.floquet };
     let r = controlled(None, |c| ops::branch(&case, &request, c))?;
     present(&r, out, &dest)
 }
@@ -419,7 +420,7 @@ pub fn jumps(
 ) -> Result<(), CliError> {
     let dest = Destination::new(out.output.as_deref())?;
     let case = case_of(args, sweep.sweep_deg)?;
-    let request = ops::JumpsRequest { to, step, harmonics: harmonics_of(harmonics) };
+    let request = ops::JumpsRequest { to, step, harmonics: harmonics_of(harmonics), floquet: harmonics.floquet };
     let r = controlled(None, |c| ops::jumps(&case, &request, c))?;
     present(&r, out, &dest)
 }

@@ -289,6 +289,17 @@ pub struct HarmonicArgs {
     /// Carry every harmonic 0..=H (constant and even terms: asymmetric LCOs), not only the odd ones.
     #[arg(long)]
     pub all_harmonics: bool,
+    /// How the Floquet stability is computed: the monodromy matrix along the orbit, or Hill's
+    /// method (the slower cross-check).
+    #[arg(long, default_value = "monodromy", value_name = "METHOD", value_parser = floquet_parser())]
+    pub floquet: sweptwing_core::floquet::Method,
+}
+
+/// `--floquet`: the names of [`sweptwing_core::floquet::Method`], listed in `--help`.
+fn floquet_parser() -> impl clap::builder::TypedValueParser<Value = sweptwing_core::floquet::Method> {
+    use clap::builder::TypedValueParser;
+    use sweptwing_core::floquet::Method;
+    clap::builder::PossibleValuesParser::new(Method::NAMES).map(|s| s.parse::<Method>().unwrap_or_default())
 }
 
 #[derive(Subcommand)]

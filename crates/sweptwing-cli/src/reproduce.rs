@@ -234,7 +234,7 @@ fn figure_3(out: &mut Out, g: &Grids) -> Result<(), CliError> {
         let request = ops::BranchRequest {
             to: 2.0,
             harmonics: ops::Harmonics { harmonics: g.harmonics, all: true },
-            stability: true,
+            ..ops::BranchRequest::default()
         };
         let b = op(|c| ops::branch(&case, &request, c))?.branch;
         let (mut stable_x, mut stable_y, mut unstable_x, mut unstable_y) = (vec![], vec![], vec![], vec![]);

@@ -1,5 +1,6 @@
 //! LCO branches by pseudo-arclength continuation of the harmonic balance in speed, from the
-//! Hopf (linear flutter) point through folds, with the stability of every point (Hill's method)
+//! Hopf (linear flutter) point through folds, with the stability of every point (monodromy
+//! matrix, or Hill's method)
 //! and bifurcation labels; and the jumps and bistable ranges those branches imply.
 //!
 //! Unknowns z = (u, ρ): the balance unknowns u (see [`crate::harmonic_balance`]) and the speed
@@ -15,7 +16,9 @@
 use crate::case::Case;
 use crate::control::Control;
 use crate::error::Error;
-use crate::floquet::{STABILITY_TOL, hill_exponents, is_stable, leading_real_part, phase_mode};
+use crate::floquet::{
+    Method, STABILITY_TOL, hill_exponents, is_stable, leading_real_part, monodromy_exponents, phase_mode,
+};
 use crate::flutter::{Flutter, FlutterKind, FlutterOptions, flutter_of};
 use crate::harmonic_balance::{
     HarmonicBalance, HarmonicSet, Layout, MAX_UNKNOWNS, PITCH, guess_from_mode, jacobian, lu_solve, pack, residual,
@@ -92,8 +95,10 @@ pub struct BranchOptions {
     pub min_step: f64,
     /// Most points.
     pub max_points: usize,
-    /// Compute the stability of every point (Hill's method, in parallel once the branch is done).
+    /// Compute the stability of every point (in parallel once the branch is done).
     pub stability: bool,
+    /// How the stability is computed.
+    pub floquet: Method,
 }
 
 impl Default for BranchOptions {
@@ -108,6 +113,7 @@ impl Default for BranchOptions {
             min_step: 1e-6,
             max_points: 2000,
             stability: true,
+            floquet: Method::Monodromy,
         }
     }
 }
@@ -350,13 +356,17 @@ fn norm2(a: &Vector, n: usize) -> f64 {
     a[..n].iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
-/// Floquet exponents of a harmonic-balance solution by Hill's method, with perturbation
-/// harmonics up to N = H + 4 (at least 8): a perturbation of an orbit carrying harmonics up to H
-/// needs a few more than H to resolve the physical exponents (checked against the monodromy
-/// matrix in the tests).
-pub fn stability(sys: &Aeroelastic, sol: &HarmonicBalance) -> Result<[Complex64; 8], Error> {
+/// Floquet exponents (per τ, largest real part first) of a harmonic-balance solution: by the
+/// monodromy matrix along the balanced orbit ([`monodromy_exponents`], converged in its steps),
+/// or by Hill's method with perturbation harmonics up to N = H + 4, at least 8
+/// ([`hill_harmonics`]): a perturbation of an orbit carrying harmonics up to H needs a few more
+/// than H to resolve the physical exponents (checked against the monodromy matrix in the tests).
+pub fn stability(sys: &Aeroelastic, sol: &HarmonicBalance, method: Method) -> Result<[Complex64; 8], Error> {
     let model = sys.at_speed_normal(sol.speed_normal)?;
-    hill_exponents(&model, sol, hill_harmonics(sol.layout.order()))
+    match method {
+        Method::Monodromy => Ok(monodromy_exponents(&model, sol)?.exponents),
+        Method::Hill => hill_exponents(&model, sol, hill_harmonics(sol.layout.order())),
+    }
 }
 
 /// Perturbation harmonics Hill's method carries beyond the orbit's highest harmonic H: a
@@ -584,14 +594,19 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
         }
     };
     if o.stability {
-        label_stability(&sys, &mut points, control)?;
+        label_stability(&sys, &mut points, o.floquet, control)?;
     }
     Ok(Branch { flutter: fl, criticality, hopf_coefficient, points, end })
 }
 
 /// Floquet exponents of every point (in parallel: each point is independent), then labels
 /// where the stability changes away from a fold.
-fn label_stability(sys: &Aeroelastic, points: &mut [BranchPoint], control: &Control<'_>) -> Result<(), Error> {
+fn label_stability(
+    sys: &Aeroelastic,
+    points: &mut [BranchPoint],
+    method: Method,
+    control: &Control<'_>,
+) -> Result<(), Error> {
     use rayon::prelude::*;
     let exponents: Vec<Option<[Complex64; 8]>> = points
         .par_iter()
@@ -599,7 +614,7 @@ fn label_stability(sys: &Aeroelastic, points: &mut [BranchPoint], control: &Cont
             if control.stopped() {
                 return Err(Error::Interrupted);
             }
-            p.solution.as_ref().map(|s| stability(sys, s)).transpose()
+            p.solution.as_ref().map(|s| stability(sys, s, method)).transpose()
         })
         .collect::<Result<_, Error>>()?;
     for (p, ex) in points.iter_mut().zip(&exponents) {

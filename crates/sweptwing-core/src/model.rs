@@ -295,6 +295,47 @@ impl Model {
         ]
     }
 
+    /// The variational equations' right-hand side y′ = A y with A = J(U_n*) + the springs'
+    /// tangent stiffness `t` ([`Model::spring_tangent`]) in the acceleration rows: the rows of
+    /// [`Model::rhs`] with the cubic terms replaced by their linearisation, i.e. the product
+    /// [`Model::jacobian`] · y (checked in the tests). Generic over what a component is: one
+    /// number, or the same component of several perturbations at once (the monodromy matrix's
+    /// columns), so that one expression serves both.
+    #[inline(always)]
+    pub fn variational_rhs<V>(&self, y: &[V; 8], t: &[[f64; 2]; 2]) -> [V; 8]
+    where
+        V: Copy + core::ops::Add<Output = V> + core::ops::Sub<Output = V>,
+        f64: core::ops::Mul<V, Output = V>,
+    {
+        let r = &self.rows;
+        let lin0 = r[0][0] * y[0]
+            + r[0][1] * y[1]
+            + r[0][2] * y[2]
+            + r[0][3] * y[3]
+            + r[0][4] * y[4]
+            + r[0][5] * y[5]
+            + r[0][6] * y[6]
+            + r[0][7] * y[7];
+        let lin1 = r[1][0] * y[0]
+            + r[1][1] * y[1]
+            + r[1][2] * y[2]
+            + r[1][3] * y[3]
+            + r[1][4] * y[4]
+            + r[1][5] * y[5]
+            + r[1][6] * y[6]
+            + r[1][7] * y[7];
+        [
+            y[1],
+            lin0 + t[0][0] * y[0] + t[0][1] * y[2],
+            y[3],
+            lin1 + t[1][0] * y[0] + t[1][1] * y[2],
+            y[2] - self.eps[0] * y[4],
+            y[2] - self.eps[1] * y[5],
+            y[0] - self.eps[0] * y[6],
+            y[0] - self.eps[1] * y[7],
+        ]
+    }
+
     /// F(X, τ) for a run started at (ξ0, θ0) with zero lag states, evaluating φ′(τ) directly.
     pub fn rhs_at(&self, tau: f64, x: &State, xi0: f64, theta0: f64) -> State {
         let d = self.initial_forcing(xi0, theta0);
@@ -302,15 +343,27 @@ impl Model {
         self.rhs(x, [d[0] * r, d[1] * r])
     }
 
-    /// ∂F/∂X at X (the cubic springs linearised about X).
+    /// ∂F/∂X at X: J(U_n*) plus the springs' tangent stiffness ([`Model::spring_tangent`]) in
+    /// the acceleration rows (ξ′, θ′) and deflection columns (ξ, θ).
     pub fn jacobian(&self, x: &State) -> LinearMatrix {
         let mut j = self.linear_matrix();
-        let (xi, th) = (x[0], x[2]);
-        for (row, acc) in [(1, 0), (3, 1)] {
-            j[(row, 0)] += 3.0 * self.cubic[acc][0] * xi * xi;
-            j[(row, 2)] += 3.0 * self.cubic[acc][1] * th * th;
+        let t = self.spring_tangent(x);
+        for (a, row) in [idx::XI_RATE, idx::THETA_RATE].into_iter().enumerate() {
+            for (d, col) in [idx::XI, idx::THETA].into_iter().enumerate() {
+                j[(row, col)] += t[a][d];
+            }
         }
         j
+    }
+
+    /// The nonlinear springs' tangent stiffness in the accelerations at X:
+    /// `t[a][d]` = ∂(ξ″, θ″)_a / ∂(ξ, θ)_d of the spring terms, 3 c_ad x_d² for the cubic springs
+    /// c_aξ ξ³ + c_aθ θ³. It depends on X through the deflections ξ and θ only.
+    #[inline]
+    pub fn spring_tangent(&self, x: &State) -> [[f64; 2]; 2] {
+        let (xi, th) = (x[idx::XI], x[idx::THETA]);
+        let c = &self.cubic;
+        [[3.0 * c[0][0] * xi * xi, 3.0 * c[0][1] * th * th], [3.0 * c[1][0] * xi * xi, 3.0 * c[1][1] * th * th]]
     }
 
     /// J(U_n*): X′ = J X for the linear system (γ = 0, no forcing).

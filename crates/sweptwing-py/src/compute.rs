@@ -15,6 +15,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use sweptwing_core::case::LiftSlope;
+use sweptwing_core::floquet::Method;
 use sweptwing_core::ops::{self, Control, Record, Speed};
 
 // ---------------------------------------------------------------------------------------------
@@ -289,12 +290,12 @@ fn lco(
 
 /// The limit cycle at one speed by Newton harmonic balance with harmonics up to H =
 /// ``harmonics`` (odd ones only unless ``all_harmonics``), started from the limit cycle a
-/// time-domain run settles into (or from the flutter mode), with its Floquet stability by
-/// Hill's method (``sweptwing hb``). Raises ``RuntimeError`` when Newton does not converge.
-/// Releases the GIL.
+/// time-domain run settles into (or from the flutter mode), with its Floquet stability by the
+/// monodromy matrix (``floquet="monodromy"``) or Hill's method (``floquet="hill"``)
+/// (``sweptwing hb``). Raises ``RuntimeError`` when Newton does not converge. Releases the GIL.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, harmonics = 9, all_harmonics = false, *, speed = None,
-                    sweep_deg = None, lift_slope = None))]
+                    sweep_deg = None, lift_slope = None, floquet = Method::Monodromy))]
 #[allow(clippy::too_many_arguments)]
 fn harmonic_balance(
     py: Python<'_>,
@@ -305,11 +306,13 @@ fn harmonic_balance(
     #[pyo3(from_py_with = arg::speed)] speed: Option<f64>,
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
+    #[pyo3(from_py_with = arg::floquet)] floquet: Method,
 ) -> PyResult<HarmonicBalance> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
     let request = ops::HbRequest {
         speed: speed_of(speed_ratio, speed)?,
         harmonics: ops::Harmonics { harmonics, all: all_harmonics },
+        floquet,
     };
     let r = run_op(py, None, move |control| ops::hb(&c, &request, control))?;
     let sol = &r.solution;
@@ -368,11 +371,11 @@ pub(crate) fn hb_orbit<'py>(
 
 /// The LCO branch from the flutter (Hopf) point by pseudo-arclength continuation of the
 /// harmonic balance up to U/U_L = ``to``, through folds, with the Floquet stability of every
-/// point (skipped when ``stability`` is False) and bifurcation labels (``sweptwing branch``).
-/// Releases the GIL.
+/// point (skipped when ``stability`` is False; ``floquet`` as in :func:`harmonic_balance`) and
+/// bifurcation labels (``sweptwing branch``). Releases the GIL.
 #[pyfunction]
 #[pyo3(signature = (case, to = 3.0, harmonics = 9, all_harmonics = false, *, stability = true,
-                    sweep_deg = None, lift_slope = None))]
+                    sweep_deg = None, lift_slope = None, floquet = Method::Monodromy))]
 #[allow(clippy::too_many_arguments)]
 fn branch(
     py: Python<'_>,
@@ -383,9 +386,11 @@ fn branch(
     #[pyo3(from_py_with = arg::stability)] stability: bool,
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
+    #[pyo3(from_py_with = arg::floquet)] floquet: Method,
 ) -> PyResult<Branch> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let request = ops::BranchRequest { to, harmonics: ops::Harmonics { harmonics, all: all_harmonics }, stability };
+    let request =
+        ops::BranchRequest { to, harmonics: ops::Harmonics { harmonics, all: all_harmonics }, stability, floquet };
     let r = run_op(py, None, move |control| ops::branch(&c, &request, control))?;
     let b = &r.branch;
     let f = ops::FlutterRecord { flutter: b.flutter, sweep_deg: c.wing.sweep_deg, lift_slope: c.lift_slope_value() };
@@ -412,10 +417,11 @@ fn sweep_dict<'py>(py: Python<'py>, pts: &[sweptwing_core::sweep::SweepPoint]) -
 
 /// Jump speeds and bistable ranges up to U/U_L = ``to`` (``sweptwing jumps``): read off the
 /// continued LCO branch and confirmed by time-domain sweeps up and back down in steps of
-/// ``step`` (in U/U_L), each run continuing from the previous one. Releases the GIL.
+/// ``step`` (in U/U_L), each run continuing from the previous one; ``floquet`` as in
+/// :func:`harmonic_balance`. Releases the GIL.
 #[pyfunction]
 #[pyo3(signature = (case, to = 3.0, harmonics = 9, all_harmonics = false, *, step = 0.01,
-                    sweep_deg = None, lift_slope = None))]
+                    sweep_deg = None, lift_slope = None, floquet = Method::Monodromy))]
 #[allow(clippy::too_many_arguments)]
 fn jumps(
     py: Python<'_>,
@@ -426,9 +432,10 @@ fn jumps(
     #[pyo3(from_py_with = arg::step)] step: f64,
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
+    #[pyo3(from_py_with = arg::floquet)] floquet: Method,
 ) -> PyResult<Jumps> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let request = ops::JumpsRequest { to, step, harmonics: ops::Harmonics { harmonics, all: all_harmonics } };
+    let request = ops::JumpsRequest { to, step, harmonics: ops::Harmonics { harmonics, all: all_harmonics }, floquet };
     let r = run_op(py, None, move |control| ops::jumps(&c, &request, control))?;
     let j = &r.jumps;
     let labelled: Vec<(String, f64)> = j.bifurcations.iter().map(|(l, a)| (l.as_str().to_string(), *a)).collect();

@@ -275,6 +275,12 @@ pub mod arg {
         what -> &'static str = choice(&["flutter", "lco"]);
     }
 
+    /// How Floquet stability is computed: `"monodromy"` (the default) or `"hill"`.
+    pub fn floquet(obj: &Bound<'_, PyAny>) -> PyResult<sweptwing_core::floquet::Method> {
+        let name = choice("floquet", obj, &sweptwing_core::floquet::Method::NAMES)?;
+        Ok(name.parse().unwrap_or_default())
+    }
+
     /// Steps a run may take.
     pub fn max_steps(obj: &Bound<'_, PyAny>) -> PyResult<u64> {
         count("max_steps", obj, 1, usize::MAX).map(|n| n as u64)

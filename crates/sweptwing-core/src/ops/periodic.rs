@@ -17,7 +17,7 @@ use std::string::String;
 use std::vec;
 use std::vec::Vec;
 
-pub use crate::floquet::STABILITY_TOL;
+pub use crate::floquet::{Method, STABILITY_TOL};
 
 /// Share of the top retained harmonic in the motion above which a balance is flagged as not
 /// converged in H: the error of a truncated Fourier series is of the order of its first dropped
@@ -62,6 +62,8 @@ pub struct HbRequest {
     pub speed: Speed,
     /// The harmonics.
     pub harmonics: Harmonics,
+    /// How the Floquet stability is computed.
+    pub floquet: Method,
 }
 
 /// A limit cycle by harmonic balance, with its Floquet stability.
@@ -140,7 +142,7 @@ pub fn hb(case: &Case, request: &HbRequest, _control: &Control<'_>) -> Result<Hb
     let speed = resolve_speed(&sys, request.speed)?;
     let solution =
         crate::harmonic_balance::solve_at(&sys, speed.speed, layout, speed.flutter.as_ref(), &HbOptions::default())?;
-    let exponents = crate::continuation::stability(&sys, &solution)?;
+    let exponents = crate::continuation::stability(&sys, &solution, request.floquet)?;
     Ok(HbRecord {
         speed,
         harmonics: request.harmonics,
@@ -160,11 +162,18 @@ pub struct BranchRequest {
     pub harmonics: Harmonics,
     /// Compute the Floquet stability of every point.
     pub stability: bool,
+    /// How the Floquet stability is computed.
+    pub floquet: Method,
 }
 
 impl Default for BranchRequest {
     fn default() -> Self {
-        Self { to: BranchOptions::default().to, harmonics: Harmonics::default(), stability: true }
+        Self {
+            to: BranchOptions::default().to,
+            harmonics: Harmonics::default(),
+            stability: true,
+            floquet: Method::default(),
+        }
     }
 }
 
@@ -179,6 +188,7 @@ impl BranchRequest {
             set: layout.set(),
             to: self.to,
             stability: self.stability,
+            floquet: self.floquet,
             ..BranchOptions::default()
         })
     }
@@ -283,12 +293,14 @@ pub struct JumpsRequest {
     pub step: f64,
     /// The harmonics of the branch.
     pub harmonics: Harmonics,
+    /// How the branch's Floquet stability is computed.
+    pub floquet: Method,
 }
 
 impl Default for JumpsRequest {
     fn default() -> Self {
         let o = JumpOptions::default();
-        Self { to: o.branch.to, step: o.step, harmonics: Harmonics::default() }
+        Self { to: o.branch.to, step: o.step, harmonics: Harmonics::default(), floquet: o.branch.floquet }
     }
 }
 
@@ -360,7 +372,9 @@ impl Record for JumpsRecord {
 
 /// Jump speeds and bistable ranges from the branch and from time-domain sweeps up and down.
 pub fn jumps(case: &Case, request: &JumpsRequest, control: &Control<'_>) -> Result<JumpsRecord, Error> {
-    let branch = BranchRequest { to: request.to, harmonics: request.harmonics, stability: true }.options()?;
+    let branch =
+        BranchRequest { to: request.to, harmonics: request.harmonics, stability: true, floquet: request.floquet }
+            .options()?;
     let options = JumpOptions { branch, step: request.step, ..JumpOptions::default() };
     Ok(JumpsRecord { jumps: crate::continuation::jumps_with(case, &options, control)?, to: request.to })
 }

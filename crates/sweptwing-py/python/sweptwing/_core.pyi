@@ -607,6 +607,7 @@ def harmonic_balance(
     speed: Optional[float] = None,
     sweep_deg: Optional[float] = None,
     lift_slope: Optional[_LiftSlopeLike] = None,
+    floquet: Literal["monodromy", "hill"] = "monodromy",
 ) -> HarmonicBalance: ...
 def branch(
     case: _CaseLike,
@@ -617,6 +618,7 @@ def branch(
     stability: bool = True,
     sweep_deg: Optional[float] = None,
     lift_slope: Optional[_LiftSlopeLike] = None,
+    floquet: Literal["monodromy", "hill"] = "monodromy",
 ) -> Branch: ...
 def jumps(
     case: _CaseLike,
@@ -627,6 +629,7 @@ def jumps(
     step: float = 0.01,
     sweep_deg: Optional[float] = None,
     lift_slope: Optional[_LiftSlopeLike] = None,
+    floquet: Literal["monodromy", "hill"] = "monodromy",
 ) -> Jumps: ...
 def bifurcation(
     case: _CaseLike,

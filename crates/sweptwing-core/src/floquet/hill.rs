@@ -1,0 +1,99 @@
+//! Hill's method: the Floquet exponents of a harmonic-balance orbit from one eigenproblem.
+//!
+//! The periodic part p of a perturbation y = e^(στ) p(τ) is expanded in a real Fourier basis up
+//! to harmonic N (cos kφ, sin kφ, φ = ωτ), which turns y′ = A y into σ P = (G − Ω) P, with G the
+//! Galerkin matrix of A(τ) (the linear J plus the cubic springs' 3γx(τ)² terms) and Ω the
+//! derivative operator (cos kφ)′ = −kω sin kφ. Each exponent appears with copies σ + imω; the
+//! physical ones are the eight of smallest |Im σ| ("imaginary-part sorting").
+
+use super::Error;
+use crate::harmonic_balance::{HarmonicBalance, PITCH, PLUNGE};
+use crate::model::Model;
+use crate::model::idx;
+use core::f64::consts::PI;
+use nalgebra::{DMatrix, Schur};
+use num_complex::Complex64;
+use std::vec::Vec;
+
+/// Default Hill truncation: perturbation harmonics 0..=N.
+pub const DEFAULT_HILL_HARMONICS: usize = 8;
+
+/// The eight physical Floquet exponents (per unit τ) of a harmonic-balance orbit by Hill's
+/// method with perturbation harmonics 0..=`harmonics`, sorted by real part, largest first.
+pub fn hill_exponents(model: &Model, sol: &HarmonicBalance, harmonics: usize) -> Result<[Complex64; 8], Error> {
+    let nh = harmonics.max(1);
+    let nb = 2 * nh + 1;
+    let n = 8 * nb;
+    let w = sol.omega;
+    let m = sol.layout.order();
+    // Samples enough to integrate basis × x² × basis exactly: degree ≤ 2·nh + 2m.
+    let ns = 2 * (2 * nh + 2 * m) + 4;
+    let c = model.cubic();
+    let j = model.linear_matrix();
+    // basis(b, φ): b = 0 → 1, b = 2k−1 → cos kφ, b = 2k → sin kφ.
+    let basis = |b: usize, p: f64| -> f64 {
+        if b == 0 {
+            1.0
+        } else {
+            let k = b.div_ceil(2) as f64;
+            if b % 2 == 1 { (k * p).cos() } else { (k * p).sin() }
+        }
+    };
+    let norm = |b: usize| if b == 0 { 1.0 } else { 0.5 };
+    // Galerkin integrals of ξ² and θ² between basis functions.
+    let mut gx = vec![0.0; nb * nb];
+    let mut gt = vec![0.0; nb * nb];
+    let mut bv = vec![0.0; nb];
+    for s in 0..ns {
+        let p = 2.0 * PI * s as f64 / ns as f64;
+        let xi = sol.fourier.value(PLUNGE, p, m);
+        let th = sol.fourier.value(PITCH, p, m);
+        for (b, v) in bv.iter_mut().enumerate() {
+            *v = basis(b, p);
+        }
+        for r in 0..nb {
+            for q in 0..nb {
+                let v = bv[r] * bv[q] / (ns as f64 * norm(r));
+                gx[r * nb + q] += v * xi * xi;
+                gt[r * nb + q] += v * th * th;
+            }
+        }
+    }
+    let mut h = DMatrix::<f64>::zeros(n, n);
+    let at = |b: usize, i: usize| b * 8 + i;
+    for b in 0..nb {
+        for r in 0..8 {
+            for q in 0..8 {
+                h[(at(b, r), at(b, q))] = j[(r, q)];
+            }
+        }
+        // −Ω: (Ω P)_cos k = kω P_sin k, (Ω P)_sin k = −kω P_cos k.
+        if b > 0 && b % 2 == 1 {
+            let k = b.div_ceil(2) as f64;
+            for i in 0..8 {
+                h[(at(b, i), at(b + 1, i))] -= k * w;
+                h[(at(b + 1, i), at(b, i))] += k * w;
+            }
+        }
+        for q in 0..nb {
+            let (vx, vt) = (gx[b * nb + q], gt[b * nb + q]);
+            for (row, acc) in [(idx::XI_RATE, 0), (idx::THETA_RATE, 1)] {
+                h[(at(b, row), at(q, idx::XI))] += 3.0 * c[acc][0] * vx;
+                h[(at(b, row), at(q, idx::THETA))] += 3.0 * c[acc][1] * vt;
+            }
+        }
+    }
+    let schur = Schur::try_new(h, f64::EPSILON, 100_000).ok_or(Error::NoConvergence {
+        what: "Hill matrix eigenvalues",
+        iterations: 100_000,
+        residual: f64::NAN,
+    })?;
+    let ev = schur.complex_eigenvalues();
+    let mut all: Vec<Complex64> = ev.iter().map(|e| Complex64::new(e.re, e.im)).collect();
+    // Imaginary-part sorting; among equal |Im| prefer the positive copy (a −1 multiplier
+    // shows as the pair σ ± iω/2).
+    all.sort_by(|a, b| a.im.abs().total_cmp(&b.im.abs()).then(b.im.total_cmp(&a.im)));
+    let mut out: [Complex64; 8] = core::array::from_fn(|i| all[i]);
+    out.sort_by(|a, b| b.re.total_cmp(&a.re));
+    Ok(out)
+}
