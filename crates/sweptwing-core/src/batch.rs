@@ -25,6 +25,17 @@
 //! wastes less on padding than 16 in a sweep and keeps the batch half the size. See
 //! BENCHMARKS.md, "Batched integrator".
 //!
+//! Vector instructions: the kernels ([`Batch::step`], [`poincare_batch`]) run on the
+//! [`simd`](crate::simd) path chosen at run time, AVX-512 or AVX2 where the CPU has them and the
+//! portable SSE2 build otherwise, or the one `SWEPTWING_SIMD` forces; every path gives the same
+//! bits. [`Batch::set_simd`] switches one batch.
+//!
+//! State dimension: the lane storage and the loops over components use [`DIM`]. The 2-DOF
+//! structure is assumed only in `Lanes::rhs` (rows [`idx::XI_RATE`] and [`idx::THETA_RATE`] are
+//! the accelerations, the others the kinematics and the four lag equations), in the two
+//! forcing rows and the cubic terms of ξ and θ, and in the divergence and crossing checks on θ,
+//! θ′ and ξ.
+//!
 //! Like [`Rk4`](crate::integrate::Rk4), the batch does not flush the *states*: a lane that decays
 //! for long enough reaches subnormal numbers and then slows down every lane of its batch.
 //! [`poincare_batch`] stops lanes only when they diverge.
@@ -32,10 +43,14 @@
 use crate::error::Error;
 use crate::integrate::{Outcome, StopReason, hermite};
 use crate::math::{abs, exp};
-use crate::model::{Aeroelastic, Model, State, idx};
+use crate::model::{Aeroelastic, Model, STATE_DIM, State, idx};
+use crate::simd::{self, Path, PathError};
 
 /// Default number of lanes of a [`Batch`] (see the module documentation for why 8).
 pub const LANES: usize = 8;
+
+/// Components of a lane's state ([`STATE_DIM`]).
+pub const DIM: usize = STATE_DIM;
 
 /// Same flush threshold as [`Rk4`](crate::integrate::Rk4) (`integrate::FORCING_FLUSH`).
 const FORCING_FLUSH: f64 = 1e-290;
@@ -48,6 +63,8 @@ pub struct Batch<const N: usize = LANES> {
     active: usize,
     dt: f64,
     steps: u64,
+    /// The vector instructions the kernels run with.
+    simd: Path,
     l: Lanes<N>,
 }
 
@@ -58,9 +75,9 @@ pub struct Batch<const N: usize = LANES> {
 #[repr(C, align(64))]
 struct Lanes<const N: usize> {
     /// States, `x[component][lane]`.
-    x: [[f64; N]; 8],
+    x: [[f64; N]; DIM],
     /// Rows of the accelerations ξ″, θ″ per unit state: `rows[row][component][lane]`.
-    rows: [[[f64; N]; 8]; 2],
+    rows: [[[f64; N]; DIM]; 2],
     /// Cubic terms, `cubic[row][ξ³ or θ³][lane]`.
     cubic: [[[f64; N]; 2]; 2],
     /// Lag rates ε₁, ε₂ per lane.
@@ -84,7 +101,8 @@ impl<const N: usize> Batch<N> {
     /// `dt`). Lane `k` runs `models[k]` from `x0s[k]`, with the initial-value forcing when
     /// `forced[k]` (exactly as [`Rk4::new`](crate::integrate::Rk4::new)). `x0s` and `forced`
     /// hold either one entry per model or a single entry used for every lane. Lanes from
-    /// `models.len()` to `N` are padded with copies of the last trajectory.
+    /// `models.len()` to `N` are padded with copies of the last trajectory. The kernels run on
+    /// the [`simd::selected`] path.
     pub fn new(models: &[Model], dt: f64, x0s: &[State], forced: &[bool]) -> Result<Self, Error> {
         let n = models.len();
         if n == 0 || n > N {
@@ -119,9 +137,10 @@ impl<const N: usize> Batch<N> {
             active: n,
             dt,
             steps: 0,
+            simd: simd::selected(),
             l: Lanes {
-                x: [[0.0; N]; 8],
-                rows: [[[0.0; N]; 8]; 2],
+                x: [[0.0; N]; DIM],
+                rows: [[[0.0; N]; DIM]; 2],
                 cubic: [[[0.0; N]; 2]; 2],
                 eps: [[0.0; N]; 2],
                 amp: [[0.0; N]; 2],
@@ -138,7 +157,7 @@ impl<const N: usize> Batch<N> {
             // J holds the accelerations' rows unchanged (rows 1 and 3).
             let lin = m.linear_matrix();
             let cubic = m.cubic();
-            for k in 0..8 {
+            for k in 0..DIM {
                 b.l.x[k][j] = x0[k];
                 b.l.rows[0][k][j] = lin[(idx::XI_RATE, k)];
                 b.l.rows[1][k][j] = lin[(idx::THETA_RATE, k)];
@@ -213,7 +232,7 @@ impl<const N: usize> Batch<N> {
     }
 
     /// All states, component-major: `states()[component][lane]`.
-    pub fn states(&self) -> &[[f64; N]; 8] {
+    pub fn states(&self) -> &[[f64; N]; DIM] {
         &self.l.x
     }
 
@@ -221,7 +240,7 @@ impl<const N: usize> Batch<N> {
     /// non-finite or subnormal numbers slow the other lanes down) and its state no longer
     /// means anything.
     pub fn stop_lane(&mut self, lane: usize) {
-        for k in 0..8 {
+        for k in 0..DIM {
             self.l.x[k][lane] = 0.0;
         }
         for r in 0..2 {
@@ -236,11 +255,39 @@ impl<const N: usize> Batch<N> {
         self.models[lane].rhs(x, [self.l.amp[0][lane] * s, self.l.amp[1][lane] * s])
     }
 
+    /// The vector instructions the batch's kernels run with.
+    pub fn simd(&self) -> Path {
+        self.simd
+    }
+
+    /// Runs the batch's kernels on `path` from now on: the same bits on every path, only the
+    /// speed changes. [`PathError::Unsupported`] if this CPU or build cannot run it (see
+    /// [`simd::supported`]); the batch keeps its path then.
+    pub fn set_simd(&mut self, path: Path) -> Result<(), PathError> {
+        if !path.is_supported() {
+            return Err(PathError::Unsupported(path));
+        }
+        self.simd = path;
+        Ok(())
+    }
+
     /// One RK4 step of every lane; advances τ by dτ.
     #[inline]
     pub fn step(&mut self) {
-        self.l.advance::<false>(self.dt, [0.0; 2]);
+        self.advance::<false>([0.0; 2]);
         self.steps += 1;
+    }
+
+    /// [`Lanes::advance`] on the batch's [`simd`](Self::simd) path (without advancing the step
+    /// count).
+    #[inline(never)]
+    fn advance<const WATCH: bool>(&mut self, bounds: [f64; 2]) -> bool {
+        let (l, dt) = (&mut self.l, self.dt);
+        simd::run(
+            self.simd,
+            #[inline(always)]
+            move || l.advance::<WATCH>(dt, bounds),
+        )
     }
 }
 
@@ -252,22 +299,12 @@ impl<const N: usize> Lanes<N> {
         let (xi3, th3) = (xi * xi * xi, th * th * th);
         let r = &self.rows;
         let c = &self.cubic;
-        let lin0 = r[0][0][j] * x[0]
-            + r[0][1][j] * x[1]
-            + r[0][2][j] * x[2]
-            + r[0][3][j] * x[3]
-            + r[0][4][j] * x[4]
-            + r[0][5][j] * x[5]
-            + r[0][6][j] * x[6]
-            + r[0][7][j] * x[7];
-        let lin1 = r[1][0][j] * x[0]
-            + r[1][1][j] * x[1]
-            + r[1][2][j] * x[2]
-            + r[1][3][j] * x[3]
-            + r[1][4][j] * x[4]
-            + r[1][5][j] * x[5]
-            + r[1][6][j] * x[6]
-            + r[1][7][j] * x[7];
+        // r·x summed left to right, as `Model::rhs` writes it out.
+        let (mut lin0, mut lin1) = (r[0][0][j] * x[0], r[1][0][j] * x[0]);
+        for k in 1..DIM {
+            lin0 += r[0][k][j] * x[k];
+            lin1 += r[1][k][j] * x[k];
+        }
         [
             x[1],
             lin0 + c[0][0][j] * xi3 + c[0][1][j] * th3 + d0,
@@ -281,13 +318,14 @@ impl<const N: usize> Lanes<N> {
     }
 
     /// One step of every lane: `Rk4::step_with_slope` operation for operation, lane by lane in
-    /// one loop the compiler vectorises across lanes.
+    /// one loop the compiler vectorises across lanes. Inlined into each [`simd::run`] path (see
+    /// `Batch::advance`), so it is compiled once per path.
     ///
     /// With `WATCH`, it also keeps θ, θ′ at the start of the step and θ″ of the first stage (the
     /// Hermite data of a crossing), and returns whether any lane needs a look: its new state is
     /// outside the bounds `[θ, ξ]` (or not finite), or θ′ fell through zero. Otherwise it
     /// returns `false`.
-    #[inline(never)]
+    #[inline(always)]
     fn advance<const WATCH: bool>(&mut self, h: f64, bounds: [f64; 2]) -> bool {
         let half_h = 0.5 * h;
         let sixth = h / 6.0;
@@ -309,7 +347,7 @@ impl<const N: usize> Lanes<N> {
             let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
             let k4 = self.rhs(j, &t, a0 * s_end, a1 * s_end);
             let out: State = core::array::from_fn(|i| x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
-            for i in 0..8 {
+            for i in 0..DIM {
                 self.x[i][j] = out[i];
             }
             self.lag[0][j] = if e0 < FORCING_FLUSH { 0.0 } else { e0 };
@@ -320,7 +358,7 @@ impl<const N: usize> Lanes<N> {
                 self.theta_accel[j] = k1[idx::THETA_RATE];
                 // Any non-finite component makes the sum non-finite (a false alarm only when
                 // finite components overflow it, and the exact test follows).
-                let sum = out[0] + out[1] + out[2] + out[3] + out[4] + out[5] + out[6] + out[7];
+                let sum = out[1..].iter().fold(out[0], |s, &v| s + v);
                 let inside = (abs(out[idx::THETA]) <= bounds[0]) & (abs(out[idx::XI]) <= bounds[1]) & sum.is_finite();
                 let falling = (x[idx::THETA_RATE] > 0.0) & (out[idx::THETA_RATE] <= 0.0);
                 event |= !inside | falling;
@@ -411,7 +449,7 @@ pub fn poincare_batch<const N: usize>(
     let mut left = N;
     for n in 1..=n_steps {
         let tau0 = batch.tau();
-        let event = batch.l.advance::<true>(dt, [tb, xb]);
+        let event = batch.advance::<true>([tb, xb]);
         batch.steps += 1;
         if n % crate::control::POLL_STEPS == 0 && o.stop.is_some_and(|s| s.load(core::sync::atomic::Ordering::Relaxed))
         {

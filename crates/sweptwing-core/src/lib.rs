@@ -20,6 +20,8 @@
 //!   step-size checks;
 //! - [`stability_region`]: RK4's region of absolute stability and the largest stable step;
 //! - [`batch`]: several trajectories stepped in lockstep (vectorised across them), pitch maxima per lane;
+//! - [`simd`]: run-time choice of SSE2, AVX2 or AVX-512 for the batch kernels
+//!   (`SWEPTWING_SIMD`);
 //! - [`lco`]: limit-cycle measurement and classification from a run;
 //! - [`flutter`]: linear flutter and divergence, root tracking for V-g data;
 //! - [`harmonic_balance`]: periodic orbits by Newton harmonic balance;
@@ -61,6 +63,7 @@ pub mod modes;
 #[cfg(feature = "std")]
 pub mod ops;
 pub mod paper;
+pub mod simd;
 pub mod stability_region;
 #[cfg(feature = "std")]
 pub mod sweep;

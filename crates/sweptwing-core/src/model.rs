@@ -22,7 +22,10 @@ use nalgebra::SMatrix;
 use num_complex::Complex64;
 
 /// The 8-state vector X = [ξ, ξ′, θ, θ′, w1, w2, w3, w4] (paper Eq. 27).
-pub type State = [f64; 8];
+pub type State = [f64; STATE_DIM];
+
+/// Components of the state: ξ, ξ′, θ, θ′ and the four Wagner lag states (see [`idx`]).
+pub const STATE_DIM: usize = 8;
 
 /// The linear matrix J(U_n*) of X′ = J X (cubic terms and forcing dropped).
 pub type LinearMatrix = SMatrix<f64, 8, 8>;
