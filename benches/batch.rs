@@ -13,7 +13,9 @@
 //! - `poincare_batch/lanes8`: [`poincare_batch`] over 2 000 steps (τ = 100) with the maxima
 //!   callback, per trajectory step as above.
 //!
-//! Run with `cargo bench -p sweptwing-benches --bench batch`.
+//! Run with `cargo bench -p sweptwing-benches --bench batch`. The batches run on the vector
+//! instructions `sweptwing_core::simd` selects (AVX-512, AVX2 or SSE2); `SWEPTWING_SIMD=sse2`,
+//! `avx2` or `avx512` in the environment forces one.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;

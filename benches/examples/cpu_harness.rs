@@ -2,6 +2,8 @@
 //! a fixed iteration count, process CPU time (user+sys, all threads, from /proc/self/stat in
 //! clock ticks: give iteration counts that run for seconds).
 //! Usage: cpu_harness <benchmark> <iters> [reps]   -> prints min over reps of CPU ns per iteration.
+//! The batch benchmarks run on the SIMD path `sweptwing_core::simd` selects; set
+//! `SWEPTWING_SIMD=sse2|avx2|avx512` to force one.
 use std::hint::black_box;
 use std::time::Duration;
 use sweptwing_benches::{batch_of, lanes};

@@ -18,15 +18,15 @@
 //!   [`PoincareSection::PITCH_EXTREMA`](crate::integrate::PoincareSection::PITCH_EXTREMA)) to a
 //!   callback once the lane's transient is over, and stops a lane that diverges.
 //!
-//! Lane count: the default [`LANES`] = 8. On the portable (SSE2) build 4, 8 and 16 lanes cost
-//! the same per trajectory to within 3 %: the kernel is bound by its ~317 floating-point
-//! operations per trajectory step, two lanes per instruction, whatever the lane count. Built
-//! with `-C target-cpu=native` (AVX), 8 and 16 are equally fast and 4 is about 10 % slower; 8
-//! wastes less on padding than 16 in a sweep and keeps the batch half the size. See
-//! BENCHMARKS.md, "Batched integrator".
+//! Lane count: the default [`LANES`] = 8. On the SSE2 path 4, 8 and 16 lanes cost the same per
+//! trajectory to within 3 %: the kernel is bound by its ~317 floating-point operations per
+//! trajectory step, two lanes per instruction, whatever the lane count. On the AVX2 path 8 and
+//! 16 tie (11.7 and 11.6 ns per step per trajectory); on the AVX-512 path 16 lanes are about
+//! 4 % faster than 8 (8.2 against 8.6 ns). 8 wastes less on padding than 16 in a sweep and
+//! keeps the batch half the size. See BENCHMARKS.md, "Batched integrator".
 //!
 //! Vector instructions: the kernels ([`Batch::step`], [`poincare_batch`]) run on the
-//! [`simd`](crate::simd) path chosen at run time, AVX-512 or AVX2 where the CPU has them and the
+//! [`simd`] path chosen at run time, AVX-512 or AVX2 where the CPU has them and the
 //! portable SSE2 build otherwise, or the one `SWEPTWING_SIMD` forces; every path gives the same
 //! bits. [`Batch::set_simd`] switches one batch.
 //!

@@ -46,8 +46,19 @@
 //!
 //! # Routing another kernel
 //!
-//! A batch kernel is an `#[inline(always)]` function over the lanes; one line runs it on the
-//! batch's path: `simd::run(self.simd, || self.l.my_kernel(args))`.
+//! A batch kernel is an `#[inline(always)]` function over the lanes; one line in a method of
+//! [`Batch`](crate::batch::Batch) runs it on the batch's path:
+//!
+//! ```text
+//! simd::run(self.simd, #[inline(always)] || self.l.my_kernel(args))
+//! ```
+//!
+//! Both `#[inline(always)]` matter: without them LLVM may keep the kernel (or the closure) as a
+//! function of its own, compiled without the path's target features, and every path runs SSE2
+//! code (still correct, only slow). Check with `objdump -d`: the kernel's arithmetic belongs
+//! inside `pulp::x86::v3::V3::vectorize::imp_fastcall` (`ymm` registers) and
+//! `pulp::x86::v4::V4::vectorize::imp_fastcall` (`zmm` registers for 8 lanes or more; 4 lanes
+//! fit in `ymm`).
 
 use core::fmt;
 use core::str::FromStr;
@@ -194,8 +205,8 @@ pub fn selected() -> Path {
 }
 
 /// Runs `kernel` compiled for `path`: inside a function with that path's target features, into
-/// which `kernel` and the `#[inline(always)]` functions it calls are inlined (so the compiler
-/// vectorises them with that path's registers). A path this CPU or build cannot run (see
+/// which `kernel` (a closure marked `#[inline(always)]`) and the `#[inline(always)]` functions
+/// it calls are inlined, so the compiler vectorises them with that path's registers. A path this CPU or build cannot run (see
 /// [`Path::is_supported`]) falls back to the widest narrower one that it can, down to the
 /// portable build, so this never executes an instruction the CPU lacks.
 #[inline(always)]
