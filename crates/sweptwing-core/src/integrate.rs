@@ -349,96 +349,213 @@ pub struct Outcome {
 }
 
 /// Runs `rk` from `x0` (at the stepper's current τ) under `options`, reporting to `sink`.
+///
+/// Each step is watched by a [`Watch`] (bounds, section crossings, the sink, rest detection,
+/// the stop flag), the same per-step code the lockstep runs of [`crate::settle`] use.
 pub fn run<S: Sink + ?Sized>(
     rk: &mut Rk4,
     x0: &State,
     options: &RunOptions<'_>,
     sink: &mut S,
 ) -> Result<Outcome, Error> {
-    let o = options;
-    if !(o.tau_end.is_finite() && o.tau_end >= 0.0) {
-        return Err(Error::InvalidArgument {
-            name: "tau_end",
-            value: o.tau_end,
-            allowed: "must be a finite number >= 0",
-        });
-    }
-    if o.every == 0 {
-        return Err(Error::InvalidArgument { name: "every", value: 0.0, allowed: "must be >= 1" });
-    }
-    if !(o.theta_bound > 0.0 && o.xi_bound > 0.0) {
-        return Err(Error::InvalidArgument {
-            name: "theta_bound",
-            value: o.theta_bound,
-            allowed: "bounds must be > 0",
-        });
-    }
-    if let Some(s) = o.sections.iter().find(|s| s.component >= 8 || !s.level.is_finite()) {
-        return Err(Error::InvalidArgument {
-            name: "section",
-            value: s.component as f64,
-            allowed: "component must be 0..=7 with a finite level",
-        });
-    }
-    let mut decay = match o.decay {
-        Some(d) => Some(DecayWatch::new(&d, rk.model().speed_normal(), rk.model().omega_ratio(), rk.tau())?),
-        None => None,
-    };
-    let dt = rk.dt();
-    let n_steps = libm::ceil((o.tau_end - rk.tau()) / dt - 1e-9).max(0.0) as u64;
+    let mut watch = Watch::new(options, rk.model(), rk.dt(), rk.tau())?;
     let mut x = *x0;
-    if sink.sample(rk.tau(), &x).is_break() {
-        return Ok(Outcome { reason: StopReason::Sink, tau: rk.tau(), steps: 0, state: x });
+    if let Some(reason) = watch.begin(rk.tau(), &x, sink) {
+        return Ok(Outcome { reason, tau: rk.tau(), steps: 0, state: x });
     }
-    // The loop only records why and where it stops (`x` the state then, or on a divergence the
-    // last one inside the bounds and `blown` the one outside); the outcome is built after it.
-    let (mut reason, mut steps, mut blown) = (StopReason::EndTime, n_steps, x);
+    let n_steps = watch.steps();
     for n in 1..=n_steps {
         let tau0 = rk.tau();
         let (x1, f0) = rk.step_with_slope(&x);
         let tau1 = rk.tau();
-        if !(abs(x1[idx::THETA]) <= o.theta_bound && abs(x1[idx::XI]) <= o.xi_bound && x1.iter().all(|v| v.is_finite()))
-        {
-            (reason, steps, blown) = (StopReason::Diverged, n, x1);
-            break;
+        if let Some(reason) = watch.after_step(n, tau0, tau1, &x, &x1, &f0, |y| rk.slope(y), sink) {
+            return Ok(ended(rk.model(), rk.dt(), reason, n, tau1, &x, &x1));
         }
-        let mut crossed_stop = false;
-        for (si, s) in o.sections.iter().enumerate() {
+        x = x1;
+    }
+    Ok(Outcome { reason: StopReason::EndTime, tau: rk.tau(), steps: n_steps, state: x })
+}
+
+/// The outcome of a run that stopped for `reason` after step `steps` (at τ = `tau`) from
+/// `before` to `after`. A state outside the bounds ([`StopReason::Diverged`] from
+/// [`Watch::after_step`]) is told from a numerical instability by the local Jacobian at
+/// `before`, the last state inside ([`divergence`]); the outcome's state is `after` either way.
+pub(crate) fn ended(
+    model: &Model,
+    dt: f64,
+    reason: StopReason,
+    steps: u64,
+    tau: f64,
+    before: &State,
+    after: &State,
+) -> Outcome {
+    let reason = if reason == StopReason::Diverged { divergence(model, dt, *before) } else { reason };
+    Outcome { reason, tau, steps, state: *after }
+}
+
+/// The per-step watch of one trajectory under [`RunOptions`]: everything [`run`] does after
+/// each step, in this order: the divergence bounds, the Poincaré-section crossings (located
+/// inside the step, handed to the sink), the sink's per-step and sampled states, rest detection
+/// ([`DecayStop`]) and the stop flag every [`crate::control::POLL_STEPS`] steps. [`run`] and the
+/// lockstep runs of [`crate::settle`] call the same methods, so a lane's run is the single
+/// trajectory's run.
+#[derive(Debug, Clone, Copy)]
+pub struct Watch<'a> {
+    dt: f64,
+    steps: u64,
+    sections: &'a [PoincareSection],
+    every: u64,
+    next_sample: u64,
+    theta_bound: f64,
+    xi_bound: f64,
+    stop: Option<&'a core::sync::atomic::AtomicBool>,
+    decay: Option<DecayWatch>,
+}
+
+impl<'a> Watch<'a> {
+    /// The watch of a run of `model` with step `dt` from τ = `tau0` under `options`, which are
+    /// checked first: τ_end finite and ≥ 0, `every` ≥ 1, bounds > 0, sections on a component
+    /// 0..=7 at a finite level, and the decay stop's threshold and window > 0
+    /// ([`Error::InvalidArgument`] naming the setting).
+    pub fn new(options: &RunOptions<'a>, model: &Model, dt: f64, tau0: f64) -> Result<Self, Error> {
+        let o = options;
+        if !(o.tau_end.is_finite() && o.tau_end >= 0.0) {
+            return Err(Error::InvalidArgument {
+                name: "tau_end",
+                value: o.tau_end,
+                allowed: "must be a finite number >= 0",
+            });
+        }
+        if o.every == 0 {
+            return Err(Error::InvalidArgument { name: "every", value: 0.0, allowed: "must be >= 1" });
+        }
+        if !(o.theta_bound > 0.0 && o.xi_bound > 0.0) {
+            return Err(Error::InvalidArgument {
+                name: "theta_bound",
+                value: o.theta_bound,
+                allowed: "bounds must be > 0",
+            });
+        }
+        if let Some(s) = o.sections.iter().find(|s| s.component >= 8 || !s.level.is_finite()) {
+            return Err(Error::InvalidArgument {
+                name: "section",
+                value: s.component as f64,
+                allowed: "component must be 0..=7 with a finite level",
+            });
+        }
+        let decay = match o.decay {
+            Some(d) => Some(DecayWatch::new(&d, model.speed_normal(), model.omega_ratio(), tau0)?),
+            None => None,
+        };
+        Ok(Self {
+            dt,
+            steps: libm::ceil((o.tau_end - tau0) / dt - 1e-9).max(0.0) as u64,
+            sections: o.sections,
+            every: o.every,
+            next_sample: o.every,
+            theta_bound: o.theta_bound,
+            xi_bound: o.xi_bound,
+            stop: o.stop,
+            decay,
+        })
+    }
+
+    /// Steps the run takes to reach τ_end: ⌈(τ_end − τ0)/dτ − 10⁻⁹⌉, at least 0.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Whether the per-step test of the crossings and bounds can be left to a vectorised check
+    /// that flags any sign change of ξ′ or θ′ and any state outside |θ| ≤ `theta_bound`,
+    /// |ξ| ≤ `xi_bound` or not finite: the run's sections are ξ′ = 0 and θ′ = 0 only, with
+    /// these bounds. Between flagged steps [`Watch::moved`] then does all that
+    /// [`Watch::after_step`] would.
+    pub fn extrema_only(&self, theta_bound: f64, xi_bound: f64) -> bool {
+        self.theta_bound == theta_bound
+            && self.xi_bound == xi_bound
+            && self
+                .sections
+                .iter()
+                .all(|s| *s == PoincareSection::PITCH_EXTREMA || *s == PoincareSection::PLUNGE_EXTREMA)
+    }
+
+    /// The start of the run at τ = `tau0` from `x0`: the first sample. `Some` when the sink
+    /// stopped the run there ([`StopReason::Sink`], no step taken).
+    #[inline]
+    pub fn begin<S: Sink + ?Sized>(&self, tau0: f64, x0: &State, sink: &mut S) -> Option<StopReason> {
+        sink.sample(tau0, x0).is_break().then_some(StopReason::Sink)
+    }
+
+    /// Watches step `n` (1, 2, … from the run's start) from `x` at `tau0` to `x1` at `tau1`, with
+    /// `f0` = F(X) at the start of the step (the step's first stage) and `slope` giving F at the
+    /// step's end (called only when a section was crossed). Returns why the run stops after this
+    /// step, if it does: [`StopReason::Diverged`] when `x1` is non-finite or outside the bounds
+    /// (no crossing is reported for that step; tell it from a numerical instability with the
+    /// run's outcome), [`StopReason::Sink`], [`StopReason::Decayed`] or
+    /// [`StopReason::Interrupted`]. Crossings are located by cubic Hermite interpolation
+    /// between the step's ends.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub fn after_step<S: Sink + ?Sized>(
+        &mut self,
+        n: u64,
+        tau0: f64,
+        tau1: f64,
+        x: &State,
+        x1: &State,
+        f0: &State,
+        slope: impl Fn(&State) -> State,
+        sink: &mut S,
+    ) -> Option<StopReason> {
+        if !(abs(x1[idx::THETA]) <= self.theta_bound
+            && abs(x1[idx::XI]) <= self.xi_bound
+            && x1.iter().all(|v| v.is_finite()))
+        {
+            return Some(StopReason::Diverged);
+        }
+        for (si, s) in self.sections.iter().enumerate() {
             let (a, b) = (x[s.component] - s.level, x1[s.component] - s.level);
             // A crossing: strictly one side before, the other side (or on the level) after.
             if (a < 0.0 && b >= 0.0) || (a > 0.0 && b <= 0.0) {
-                let f1 = rk.slope(&x1);
-                let ends = StepEnds { x0: &x, x1: &x1, f0: &f0, f1: &f1, h: dt, tau0 };
+                let f1 = slope(x1);
+                let ends = StepEnds { x0: x, x1, f0, f1: &f1, h: self.dt, tau0 };
                 let c = locate(&ends, s, si, a < 0.0);
                 if sink.crossing(&c).is_break() {
-                    crossed_stop = true;
-                    break;
+                    return Some(StopReason::Sink);
                 }
             }
         }
-        x = x1;
-        if crossed_stop || sink.step(tau1, &x).is_break() || (n % o.every == 0 && sink.sample(tau1, &x).is_break()) {
-            (reason, steps) = (StopReason::Sink, n);
-            break;
-        }
-        if let Some(d) = decay.as_mut()
-            && d.quiet(tau1, &x)
-        {
-            (reason, steps) = (StopReason::Decayed, n);
-            break;
-        }
-        if n % crate::control::POLL_STEPS == 0 && o.stop.is_some_and(|s| s.load(core::sync::atomic::Ordering::Relaxed))
-        {
-            (reason, steps) = (StopReason::Interrupted, n);
-            break;
-        }
+        self.moved(n, tau1, x1, sink)
     }
-    if reason == StopReason::Diverged {
-        // `x` is the last state inside the bounds.
-        reason = divergence(rk.model(), dt, x);
-        x = blown;
+
+    /// The rest of [`Watch::after_step`] for a step whose new state `x1` (at `tau1`) is inside
+    /// the bounds and crossed none of the sections: the sink's per-step and sampled states, rest
+    /// detection and the stop flag.
+    #[inline(always)]
+    pub fn moved<S: Sink + ?Sized>(&mut self, n: u64, tau1: f64, x1: &State, sink: &mut S) -> Option<StopReason> {
+        if sink.step(tau1, x1).is_break() {
+            return Some(StopReason::Sink);
+        }
+        // n is a multiple of `every` (a running target instead of a division per step).
+        if n == self.next_sample {
+            // Past u64::MAX no multiple is left (0 is never reached again).
+            self.next_sample = self.next_sample.checked_add(self.every).unwrap_or(0);
+            if sink.sample(tau1, x1).is_break() {
+                return Some(StopReason::Sink);
+            }
+        }
+        if let Some(d) = self.decay.as_mut()
+            && d.quiet(tau1, x1)
+        {
+            return Some(StopReason::Decayed);
+        }
+        if n.is_multiple_of(crate::control::POLL_STEPS)
+            && self.stop.is_some_and(|s| s.load(core::sync::atomic::Ordering::Relaxed))
+        {
+            return Some(StopReason::Interrupted);
+        }
+        None
     }
-    Ok(Outcome { reason, tau: rk.tau(), steps, state: x })
 }
 
 /// RK4's stability limit for the motion at state `x`: [`stable_step`] of the eigenvalues of the
@@ -471,6 +588,7 @@ fn divergence(model: &Model, dt: f64, last: State) -> StopReason {
 }
 
 /// Watches the peak-to-peak range of ξ and θ over consecutive windows.
+#[derive(Debug, Clone, Copy)]
 struct DecayWatch {
     threshold: f64,
     window: f64,

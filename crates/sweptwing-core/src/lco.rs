@@ -24,7 +24,9 @@
 
 use crate::control::Control;
 use crate::error::Error;
-use crate::integrate::{Crossing, DecayStop, PoincareSection, Rk4, RunOptions, STEP_SAFETY, Sink, StopReason, run};
+use crate::integrate::{
+    Crossing, DecayStop, Outcome, PoincareSection, Rk4, RunOptions, STEP_SAFETY, Sink, StopReason, run,
+};
 use crate::math::abs;
 use crate::model::{Model, State, idx};
 use core::ops::ControlFlow;
@@ -143,8 +145,11 @@ struct BlockStats {
     cycle: f64,
 }
 
-/// The running measurement: a [`Sink`] over a fixed ring of cycle records (no allocation).
-struct Meter {
+/// The running measurement: a [`Sink`] over a fixed ring of cycle records (no allocation),
+/// fed by the sections θ′ = 0 (index 0) and ξ′ = 0 (index 1) of [`SECTIONS`]. It asks the run
+/// to stop at the pitch maximum that makes the cycles periodic to `rel_tol` (the settling test).
+#[derive(Debug, Clone)]
+pub(crate) struct Meter {
     block: usize,
     rel_tol: f64,
     ring: [Cycle; RING],
@@ -152,23 +157,25 @@ struct Meter {
     open: Cycle,
     started: bool,
     last_tau: f64,
-    last: State,
+    /// θ and ξ of the last state (all the running integrals need of it).
+    last: [f64; 2],
     int_theta: f64,
     int_xi: f64,
     settled: bool,
 }
 
 impl Meter {
-    fn new(block: usize, rel_tol: f64, tau0: f64, x0: &State) -> Self {
+    /// A meter for a run from `x0` at `tau0` under `options`.
+    pub(crate) fn new(options: &LcoOptions, tau0: f64, x0: &State) -> Self {
         Self {
-            block,
-            rel_tol,
+            block: options.block,
+            rel_tol: options.rel_tol,
             ring: [Cycle::default(); RING],
             count: 0,
             open: Cycle::default(),
             started: false,
             last_tau: tau0,
-            last: *x0,
+            last: [x0[idx::THETA], x0[idx::XI]],
             int_theta: 0.0,
             int_xi: 0.0,
             settled: false,
@@ -232,8 +239,8 @@ impl Sink for Meter {
     fn crossing(&mut self, c: &Crossing) -> ControlFlow<()> {
         // Running integrals up to the crossing (trapezoid on the partial step).
         let dtau = c.tau - self.last_tau;
-        let int_theta = self.int_theta + 0.5 * dtau * (self.last[idx::THETA] + c.state[idx::THETA]);
-        let int_xi = self.int_xi + 0.5 * dtau * (self.last[idx::XI] + c.state[idx::XI]);
+        let int_theta = self.int_theta + 0.5 * dtau * (self.last[0] + c.state[idx::THETA]);
+        let int_xi = self.int_xi + 0.5 * dtau * (self.last[1] + c.state[idx::XI]);
         let (th, xi) = (c.state[idx::THETA], c.state[idx::XI]);
         match (c.section, c.rising) {
             // θ′ falling through 0: a pitch maximum closes the open cycle.
@@ -281,10 +288,10 @@ impl Sink for Meter {
 
     fn step(&mut self, tau: f64, x: &State) -> ControlFlow<()> {
         let h = tau - self.last_tau;
-        self.int_theta += 0.5 * h * (self.last[idx::THETA] + x[idx::THETA]);
-        self.int_xi += 0.5 * h * (self.last[idx::XI] + x[idx::XI]);
+        self.int_theta += 0.5 * h * (self.last[0] + x[idx::THETA]);
+        self.int_xi += 0.5 * h * (self.last[1] + x[idx::XI]);
         self.last_tau = tau;
-        self.last = *x;
+        self.last = [x[idx::THETA], x[idx::XI]];
         ControlFlow::Continue(())
     }
 }
@@ -302,6 +309,9 @@ pub fn measure(model: &Model, x0: &State, forced: bool, options: &LcoOptions) ->
 /// stiffened motion left RK4's stability region (not a divergent motion), or a measured cycle
 /// or aperiodic motion whose extremes (|mean| + amplitude in ξ and θ together) the step does
 /// not resolve: dτ above [`STEP_SAFETY`] × [`crate::integrate::stable_step_at`] there.
+///
+/// The lockstep measurement of many runs, [`crate::settle::measure_all`], is made of the same
+/// pieces (options check, [`Meter`], run settings, [`finish`]) and gives the same bits.
 pub fn measure_controlled(
     model: &Model,
     x0: &State,
@@ -309,7 +319,20 @@ pub fn measure_controlled(
     options: &LcoOptions,
     control: &Control<'_>,
 ) -> Result<Lco, Error> {
-    let o = options;
+    check_options(options)?;
+    let mut rk = Rk4::checked(*model, options.dt, x0, forced)?;
+    let mut meter = Meter::new(options, 0.0, x0);
+    let out = run(&mut rk, x0, &run_options(options, control.stop_flag()), &mut meter)?;
+    finish(&meter, &out, model, options)
+}
+
+/// The sections a measurement watches: θ′ = 0 (pitch extrema, index 0) and ξ′ = 0 (plunge
+/// extrema, index 1), as [`Meter`] reads them.
+pub(crate) static SECTIONS: [PoincareSection; 2] = [PoincareSection::PITCH_EXTREMA, PoincareSection::PLUNGE_EXTREMA];
+
+/// Checks the settings of a measurement that do not depend on the model: `block` 2..=32,
+/// `rel_tol` > 0, `tau_max` finite and > 0 ([`Error::InvalidArgument`]).
+pub(crate) fn check_options(o: &LcoOptions) -> Result<(), Error> {
     if !(2..=MAX_BLOCK).contains(&o.block) {
         return Err(Error::InvalidArgument { name: "block", value: o.block as f64, allowed: "must be 2..=32" });
     }
@@ -323,20 +346,31 @@ pub fn measure_controlled(
             allowed: "must be a finite number > 0",
         });
     }
-    let mut rk = Rk4::checked(*model, o.dt, x0, forced)?;
-    let sections = [PoincareSection::PITCH_EXTREMA, PoincareSection::PLUNGE_EXTREMA];
-    let run_options = RunOptions {
+    Ok(())
+}
+
+/// The run of a measurement: up to `tau_max` through [`SECTIONS`], no samples, the decay stop
+/// and divergence bounds of `o`, polling `stop`.
+pub(crate) fn run_options<'a>(o: &LcoOptions, stop: Option<&'a core::sync::atomic::AtomicBool>) -> RunOptions<'a> {
+    RunOptions {
         dt: o.dt,
         tau_end: o.tau_max,
         every: u64::MAX,
-        sections: &sections,
+        sections: &SECTIONS,
         decay: Some(o.decay),
         theta_bound: o.theta_bound,
         xi_bound: crate::integrate::XI_BOUND,
-        stop: control.stop_flag(),
-    };
-    let mut meter = Meter::new(o.block, o.rel_tol, 0.0, x0);
-    let out = run(&mut rk, x0, &run_options, &mut meter)?;
+        stop,
+    }
+}
+
+/// The measurement from a finished run: its outcome `out` and the [`Meter`] that watched it.
+/// Interrupted → [`Error::Interrupted`]; numerical instability → [`Error::NumericalInstability`];
+/// out of bounds → divergent; decayed → equilibrium; settled or at τ_max → the LCO (or aperiodic
+/// motion) over the newest whole periods, refused as [`Error::NumericalInstability`] when the
+/// step does not resolve its extremes (see [`measure_controlled`]).
+pub(crate) fn finish(meter: &Meter, out: &Outcome, model: &Model, options: &LcoOptions) -> Result<Lco, Error> {
+    let o = options;
     let un = model.speed_normal();
     let state = out.state;
     let at_rest = |converged| Lco {
