@@ -75,7 +75,22 @@ struct Lanes<const N: usize> {
     prev: [[f64; N]; 2],
     /// θ″ at the start of the last watched step (its first stage).
     theta_accel: [f64; N],
+    /// [`SETTLE`] mode: the whole state at the start of the last step, `start[component][lane]`.
+    start: [[f64; N]; 8],
+    /// [`SETTLE`] mode: F(X) at the start of the last step (its first stage, k1).
+    k1: [[f64; N]; 8],
 }
+
+/// Kernel mode of [`Lanes::advance`]: the step alone.
+const PLAIN: u8 = 0;
+/// Kernel mode of [`Lanes::advance`]: also keep the Hermite data of θ′ = 0 crossings and flag
+/// pitch maxima and states out of bounds ([`poincare_batch`]).
+const MAXIMA: u8 = 1;
+/// Kernel mode of [`Lanes::advance`]: also keep each lane's whole state and first stage at the
+/// start of the step (what [`Watch::after_step`](crate::integrate::Watch::after_step) needs to
+/// locate a crossing) and flag any sign change of ξ′ or θ′ and states out of bounds (the lockstep
+/// runs of [`crate::settle`]).
+pub(crate) const SETTLE: u8 = 2;
 
 impl<const N: usize> Batch<N> {
     /// A batch of `models.len()` trajectories (1 ≤ len ≤ N) with step `dt` starting at
@@ -113,10 +128,22 @@ impl<const N: usize> Batch<N> {
             crate::integrate::check_step(m, dt)?;
         }
         let src = |lane: usize, len: usize| if len == 1 { 0 } else { lane.min(n - 1) };
-        let models: [Model; N] = core::array::from_fn(|j| models[j.min(n - 1)]);
+        let mut b = Self::idle(&models[0], dt);
+        b.active = n;
+        for j in 0..N {
+            let m = models[j.min(n - 1)];
+            b.set_lane(j, m, &x0s[src(j, x0s.len())], forced[src(j, forced.len())]);
+        }
+        Ok(b)
+    }
+
+    /// A batch with step `dt` whose lanes all hold `model` at rest, unforced (stopped, as by
+    /// [`Batch::stop_lane`]), for runs that load their lanes one by one ([`Batch::load`]);
+    /// [`Batch::active`] is `N`. Nothing is checked.
+    pub fn idle(model: &Model, dt: f64) -> Self {
         let mut b = Self {
-            models,
-            active: n,
+            models: [*model; N],
+            active: N,
             dt,
             steps: 0,
             l: Lanes {
@@ -129,39 +156,58 @@ impl<const N: usize> Batch<N> {
                 half: [[0.0; N]; 2],
                 prev: [[0.0; N]; 2],
                 theta_accel: [0.0; N],
+                start: [[0.0; N]; 8],
+                k1: [[0.0; N]; 8],
             },
         };
         for j in 0..N {
-            let m = &b.models[j];
-            let x0 = &x0s[src(j, x0s.len())];
-            let f = forced[src(j, forced.len())];
-            // J holds the accelerations' rows unchanged (rows 1 and 3).
-            let lin = m.linear_matrix();
-            let cubic = m.cubic();
-            for k in 0..8 {
-                b.l.x[k][j] = x0[k];
-                b.l.rows[0][k][j] = lin[(idx::XI_RATE, k)];
-                b.l.rows[1][k][j] = lin[(idx::THETA_RATE, k)];
-            }
-            for r in 0..2 {
-                for c in 0..2 {
-                    b.l.cubic[r][c][j] = cubic[r][c];
-                }
-            }
-            // As in `Rk4::new`.
-            let w = *m.wagner();
-            let amp = if f { m.initial_forcing(x0[idx::XI], x0[idx::THETA]) } else { [0.0, 0.0] };
-            let lag = if f && amp != [0.0, 0.0] { [w.psi1 * w.eps1, w.psi2 * w.eps2] } else { [0.0, 0.0] };
-            let half = [exp(-0.5 * w.eps1 * dt), exp(-0.5 * w.eps2 * dt)];
-            let eps = m.lag_rates();
-            for r in 0..2 {
-                b.l.eps[r][j] = eps[r];
-                b.l.amp[r][j] = amp[r];
-                b.l.lag[r][j] = lag[r];
-                b.l.half[r][j] = half[r];
+            b.set_lane(j, *model, &[0.0; 8], false);
+        }
+        b
+    }
+
+    /// Loads a new trajectory into `lane`: `model` from `x0`, with the initial-value forcing
+    /// when `forced`, as [`Rk4::checked`](crate::integrate::Rk4::checked) starts one: the step
+    /// is checked for `model` first ([`check_step`](crate::integrate::check_step), one
+    /// eigenvalue decomposition), and on an error the lane is left as it was. The other lanes
+    /// are untouched; the lane's τ is the caller's to count.
+    pub fn load(&mut self, lane: usize, model: Model, x0: &State, forced: bool) -> Result<(), Error> {
+        crate::integrate::check_step(&model, self.dt)?;
+        self.set_lane(lane, model, x0, forced);
+        Ok(())
+    }
+
+    /// [`Batch::load`] without the step check, as [`Rk4::new`](crate::integrate::Rk4::new)
+    /// starts a trajectory (for a model whose step was checked already, e.g. continuing a run).
+    pub fn set_lane(&mut self, lane: usize, model: Model, x0: &State, forced: bool) {
+        let (j, dt) = (lane, self.dt);
+        self.models[j] = model;
+        let m = &self.models[j];
+        // J holds the accelerations' rows unchanged (rows 1 and 3).
+        let lin = m.linear_matrix();
+        let cubic = m.cubic();
+        for k in 0..8 {
+            self.l.x[k][j] = x0[k];
+            self.l.rows[0][k][j] = lin[(idx::XI_RATE, k)];
+            self.l.rows[1][k][j] = lin[(idx::THETA_RATE, k)];
+        }
+        for r in 0..2 {
+            for c in 0..2 {
+                self.l.cubic[r][c][j] = cubic[r][c];
             }
         }
-        Ok(b)
+        // As in `Rk4::new`.
+        let w = *m.wagner();
+        let amp = if forced { m.initial_forcing(x0[idx::XI], x0[idx::THETA]) } else { [0.0, 0.0] };
+        let lag = if forced && amp != [0.0, 0.0] { [w.psi1 * w.eps1, w.psi2 * w.eps2] } else { [0.0, 0.0] };
+        let half = [exp(-0.5 * w.eps1 * dt), exp(-0.5 * w.eps2 * dt)];
+        let eps = m.lag_rates();
+        for r in 0..2 {
+            self.l.eps[r][j] = eps[r];
+            self.l.amp[r][j] = amp[r];
+            self.l.lag[r][j] = lag[r];
+            self.l.half[r][j] = half[r];
+        }
     }
 
     /// A batch of one case at several free-stream speeds U* (1 ≤ `speeds.len()` ≤ N), all from
@@ -239,8 +285,32 @@ impl<const N: usize> Batch<N> {
     /// One RK4 step of every lane; advances τ by dτ.
     #[inline]
     pub fn step(&mut self) {
-        self.l.advance::<false>(self.dt, [0.0; 2]);
+        self.l.advance::<PLAIN>(self.dt, [0.0; 2]);
         self.steps += 1;
+    }
+
+    /// One RK4 step of every lane in [`SETTLE`] mode: keeps each lane's state and first stage
+    /// at the start of the step ([`Batch::start_state`], [`Batch::start_slope`]) and returns
+    /// whether any lane's new state is outside |θ| ≤ `bounds[0]`, |ξ| ≤ `bounds[1]` (or not
+    /// finite), or its ξ′ or θ′ crossed zero (strictly one side before, the other side or zero
+    /// after). Advances the batch's step count.
+    #[inline]
+    pub(crate) fn step_settle(&mut self, bounds: [f64; 2]) -> bool {
+        let event = self.l.advance::<SETTLE>(self.dt, bounds);
+        self.steps += 1;
+        event
+    }
+
+    /// The state of `lane` at the start of the last [`SETTLE`]-mode step.
+    #[inline]
+    pub(crate) fn start_state(&self, lane: usize) -> State {
+        core::array::from_fn(|k| self.l.start[k][lane])
+    }
+
+    /// F(X) of `lane` at the start of the last [`SETTLE`]-mode step (its first stage).
+    #[inline]
+    pub(crate) fn start_slope(&self, lane: usize) -> State {
+        core::array::from_fn(|k| self.l.k1[k][lane])
     }
 }
 
@@ -283,12 +353,14 @@ impl<const N: usize> Lanes<N> {
     /// One step of every lane: `Rk4::step_with_slope` operation for operation, lane by lane in
     /// one loop the compiler vectorises across lanes.
     ///
-    /// With `WATCH`, it also keeps θ, θ′ at the start of the step and θ″ of the first stage (the
-    /// Hermite data of a crossing), and returns whether any lane needs a look: its new state is
-    /// outside the bounds `[θ, ξ]` (or not finite), or θ′ fell through zero. Otherwise it
-    /// returns `false`.
+    /// With `MODE` = [`MAXIMA`], it also keeps θ, θ′ at the start of the step and θ″ of the
+    /// first stage (the Hermite data of a crossing), and returns whether any lane needs a look:
+    /// its new state is outside the bounds `[θ, ξ]` (or not finite), or θ′ fell through zero.
+    /// With [`SETTLE`], it keeps the whole state and first stage at the start of the step and
+    /// returns whether any lane's new state is outside the bounds (or not finite), or its ξ′ or
+    /// θ′ crossed zero in either direction. With [`PLAIN`] it returns `false`.
     #[inline(never)]
-    fn advance<const WATCH: bool>(&mut self, h: f64, bounds: [f64; 2]) -> bool {
+    fn advance<const MODE: u8>(&mut self, h: f64, bounds: [f64; 2]) -> bool {
         let half_h = 0.5 * h;
         let sixth = h / 6.0;
         let mut event = false;
@@ -314,7 +386,7 @@ impl<const N: usize> Lanes<N> {
             }
             self.lag[0][j] = if e0 < FORCING_FLUSH { 0.0 } else { e0 };
             self.lag[1][j] = if e1 < FORCING_FLUSH { 0.0 } else { e1 };
-            if WATCH {
+            if MODE == MAXIMA {
                 self.prev[0][j] = x[idx::THETA];
                 self.prev[1][j] = x[idx::THETA_RATE];
                 self.theta_accel[j] = k1[idx::THETA_RATE];
@@ -324,6 +396,20 @@ impl<const N: usize> Lanes<N> {
                 let inside = (abs(out[idx::THETA]) <= bounds[0]) & (abs(out[idx::XI]) <= bounds[1]) & sum.is_finite();
                 let falling = (x[idx::THETA_RATE] > 0.0) & (out[idx::THETA_RATE] <= 0.0);
                 event |= !inside | falling;
+            }
+            if MODE == SETTLE {
+                for i in 0..8 {
+                    self.start[i][j] = x[i];
+                    self.k1[i][j] = k1[i];
+                }
+                // As in `MAXIMA`, with the crossing rule of `integrate::Watch::after_step` on
+                // ξ′ = 0 and θ′ = 0.
+                let sum = out[0] + out[1] + out[2] + out[3] + out[4] + out[5] + out[6] + out[7];
+                let inside = (abs(out[idx::THETA]) <= bounds[0]) & (abs(out[idx::XI]) <= bounds[1]) & sum.is_finite();
+                let cross = |a: f64, b: f64| ((a < 0.0) & (b >= 0.0)) | ((a > 0.0) & (b <= 0.0));
+                event |= !inside
+                    | cross(x[idx::XI_RATE], out[idx::XI_RATE])
+                    | cross(x[idx::THETA_RATE], out[idx::THETA_RATE]);
             }
         }
         event
@@ -411,7 +497,7 @@ pub fn poincare_batch<const N: usize>(
     let mut left = N;
     for n in 1..=n_steps {
         let tau0 = batch.tau();
-        let event = batch.l.advance::<true>(dt, [tb, xb]);
+        let event = batch.l.advance::<MAXIMA>(dt, [tb, xb]);
         batch.steps += 1;
         if n % crate::control::POLL_STEPS == 0 && o.stop.is_some_and(|s| s.load(core::sync::atomic::Ordering::Relaxed))
         {
