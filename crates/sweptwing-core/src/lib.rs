@@ -21,6 +21,8 @@
 //! - [`stability_region`]: RK4's region of absolute stability and the largest stable step;
 //! - [`batch`]: several trajectories stepped in lockstep (vectorised across them), pitch maxima per lane;
 //! - [`lco`]: limit-cycle measurement and classification from a run;
+//! - [`settle`]: many limit-cycle measurements in lockstep on the batched integrator, lanes
+//!   refilled from a queue;
 //! - [`flutter`]: linear flutter and divergence, root tracking for V-g data;
 //! - [`harmonic_balance`]: periodic orbits by Newton harmonic balance;
 //! - [`floquet`]: their stability (Hill's method, monodromy matrix);
@@ -61,6 +63,7 @@ pub mod modes;
 #[cfg(feature = "std")]
 pub mod ops;
 pub mod paper;
+pub mod settle;
 pub mod stability_region;
 #[cfg(feature = "std")]
 pub mod sweep;

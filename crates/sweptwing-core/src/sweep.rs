@@ -300,8 +300,14 @@ impl crate::integrate::Sink for Maxima {
     }
 }
 
-/// Settles the motion at one model from `x0`, then collects its Poincaré points.
-fn poincare_at(
+/// Settles the motion at one model from `x0` on one trajectory
+/// ([`crate::lco::measure_controlled`]), then collects its Poincaré points over
+/// `o.collect_tau` from the settled state (a new unforced stepper from τ = 0): the pitch maxima,
+/// distinct to `o.distinct_tol` of the amplitude for an LCO, all of them for aperiodic motion,
+/// the equilibrium pitch at rest, none when divergent. [`bifurcation`] from rest computes the
+/// same on lockstep lanes ([`crate::settle::settle`]), bit for bit; the continued directions
+/// call this.
+pub fn poincare_at(
     model: &crate::model::Model,
     x0: &crate::model::State,
     forced: bool,
@@ -310,10 +316,8 @@ fn poincare_at(
 ) -> Result<(crate::lco::Lco, Vec<f64>), Error> {
     use crate::lco::LcoKind;
     let l = crate::lco::measure_controlled(model, x0, forced, &o.lco, control)?;
-    match l.kind {
-        LcoKind::Equilibrium => return Ok((l, vec![l.mean_deg])),
-        LcoKind::Divergent => return Ok((l, Vec::new())),
-        _ => {}
+    if matches!(l.kind, LcoKind::Equilibrium | LcoKind::Divergent) {
+        return Ok((l, poincare_points(&l, Vec::new(), o)));
     }
     let mut rk = crate::integrate::Rk4::new(*model, o.lco.dt, &l.state, false)?;
     let sections = [crate::integrate::PoincareSection::PITCH_EXTREMA];
@@ -336,13 +340,119 @@ fn poincare_at(
         }
         _ => {}
     }
-    let mut points = maxima.0;
-    if l.kind == LcoKind::Lco {
-        points.sort_by(f64::total_cmp);
-        let tol = o.distinct_tol * l.amplitude_deg.max(AMPLITUDE_FLOOR_DEG);
-        points.dedup_by(|a, b| (*a - *b).abs() <= tol);
+    Ok((l, poincare_points(&l, maxima.0, o)))
+}
+
+/// The Poincaré points of a diagram's speed from its measurement `l` and the pitch maxima
+/// (degrees, in time order) of its collection run: the equilibrium pitch at rest, none when
+/// divergent, the maxima distinct to `o.distinct_tol` of the amplitude (sorted) for an LCO, all
+/// of them for aperiodic motion.
+fn poincare_points(l: &crate::lco::Lco, mut maxima: Vec<f64>, o: &BifurcationOptions) -> Vec<f64> {
+    use crate::lco::LcoKind;
+    match l.kind {
+        LcoKind::Equilibrium => vec![l.mean_deg],
+        LcoKind::Divergent => Vec::new(),
+        LcoKind::Lco => {
+            maxima.sort_by(f64::total_cmp);
+            let tol = o.distinct_tol * l.amplitude_deg.max(AMPLITUDE_FLOOR_DEG);
+            maxima.dedup_by(|a, b| (*a - *b).abs() <= tol);
+            maxima
+        }
+        LcoKind::Aperiodic => maxima,
     }
-    Ok((l, points))
+}
+
+/// A settled item of [`settle_all`]: its measurement and its collection's pitch maxima, degrees.
+type Settled = (crate::lco::Lco, Vec<f64>);
+
+/// The measurement of every work item on lockstep lanes ([`crate::settle::settle`] on batches of
+/// [`crate::batch::LANES`]), one lockstep run per rayon thread, all pulling from one queue. Per
+/// item in input order: the result of [`crate::lco::measure_controlled`] (bit for bit) and, with
+/// `collect_tau`, the pitch maxima (degrees) of the diagram's collection run after it, or `None`
+/// when a stop came before it finished. The error is the first failing item's in input order
+/// (the items after it are not finished). Each finished item ticks the progress. What each
+/// item gives does not depend on the lane, the run or the thread count.
+pub(crate) fn settle_all(
+    work: &[crate::settle::Work],
+    options: &crate::lco::LcoOptions,
+    collect_tau: Option<f64>,
+    control: &Control<'_>,
+) -> Result<Vec<Option<Settled>>, Error> {
+    use core::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+    type Done = Vec<(usize, Result<Settled, Error>)>;
+    let len = work.len();
+    let next = AtomicUsize::new(0);
+    let failed = AtomicUsize::new(usize::MAX);
+    let runs = rayon::current_num_threads().min(len.div_ceil(crate::batch::LANES)).max(1);
+    let parts: Vec<Done> = (0..runs)
+        .into_par_iter()
+        .map(|_| {
+            // Maxima of the items in collection on this run's lanes.
+            let open = core::cell::RefCell::new(Vec::<(usize, Vec<f64>)>::new());
+            let mut done: Done = Vec::new();
+            crate::settle::settle::<{ crate::batch::LANES }>(
+                options,
+                collect_tau,
+                control,
+                || {
+                    let first_failed = failed.load(Relaxed);
+                    let i = next.fetch_add(1, Relaxed);
+                    (i < len && i < first_failed).then(|| (i, work[i]))
+                },
+                |i, theta| {
+                    let mut open = open.borrow_mut();
+                    match open.iter_mut().find(|(k, _)| *k == i) {
+                        Some((_, v)) => v.push(theta.to_degrees()),
+                        None => open.push((i, vec![theta.to_degrees()])),
+                    }
+                },
+                |i, result| {
+                    let mut open = open.borrow_mut();
+                    let maxima =
+                        open.iter().position(|(k, _)| *k == i).map_or_else(Vec::new, |p| open.swap_remove(p).1);
+                    match &result {
+                        Ok(_) => control.tick(),
+                        Err(Error::Interrupted) => {}
+                        Err(_) => {
+                            failed.fetch_min(i, Relaxed);
+                        }
+                    }
+                    done.push((i, result.map(|l| (l, maxima))));
+                },
+            );
+            done
+        })
+        .collect();
+    let mut slots: Vec<Option<Result<Settled, Error>>> = (0..len).map(|_| None).collect();
+    for (i, r) in parts.into_iter().flatten() {
+        slots[i] = Some(r);
+    }
+    let mut out = Vec::with_capacity(len);
+    for slot in slots {
+        match slot {
+            None | Some(Err(Error::Interrupted)) => out.push(None),
+            Some(Err(e)) => return Err(e),
+            Some(Ok(v)) => out.push(Some(v)),
+        }
+    }
+    Ok(out)
+}
+
+/// The work items of runs from `x0` (forced) at `speeds`, up to the first speed whose model
+/// cannot be built, with that error: the items and the error come out in input order.
+pub(crate) fn work_at_speeds(
+    sys: &crate::model::Aeroelastic,
+    speeds: impl Iterator<Item = f64>,
+    x0: &crate::model::State,
+) -> (Vec<crate::settle::Work>, Option<Error>) {
+    let mut work = Vec::new();
+    for u in speeds {
+        match sys.at_speed(u) {
+            Ok(model) => work.push(crate::settle::Work { model, x0: *x0, forced: true }),
+            Err(e) => return (work, Some(e)),
+        }
+    }
+    (work, None)
 }
 
 /// A bifurcation diagram: the Poincaré points (pitch maxima) after transients at each speed
@@ -415,21 +525,25 @@ pub fn bifurcation(
     };
     match direction {
         Direction::FromRest => {
-            use rayon::prelude::*;
-            let done: Vec<BifurcationPoint> = speed_ratios
-                .par_iter()
-                .map(|&r| {
-                    if control.stopped() {
-                        return Ok(None);
-                    }
-                    match point(r, &x_rest, true, direction) {
-                        Err(Error::Interrupted) => Ok(None),
-                        other => other.map(|p| Some(p.0)),
-                    }
+            // Every speed on lockstep lanes: the points of `poincare_at`, bit for bit.
+            let (work, unbuilt) = work_at_speeds(&sys, speed_ratios.iter().map(|r| r * fl.speed), &x_rest);
+            let done = settle_all(&work, &options.lco, Some(options.collect_tau), control)?;
+            if let Some(e) = unbuilt {
+                return Err(e);
+            }
+            Ok(speed_ratios
+                .iter()
+                .zip(done)
+                .filter_map(|(&r, d)| d.map(|(l, maxima)| (r, l, maxima)))
+                .map(|(speed_ratio, l, maxima)| BifurcationPoint {
+                    speed_ratio,
+                    direction,
+                    kind: l.kind,
+                    converged: l.converged,
+                    alpha_deg: poincare_points(&l, maxima, options),
+                    mean_deg: Some(l.mean_deg).filter(|m| !m.is_nan()),
                 })
-                .filter_map(Result::transpose)
-                .collect::<Result<_, Error>>()?;
-            Ok(done)
+                .collect())
         }
         Direction::Up => Ok(continued(speed_ratios, Direction::Up, None)?.0),
         Direction::Down => {
@@ -491,7 +605,8 @@ pub fn grid_sweep(
     }
     check_points(axes.iter().map(|(_, v)| v.len() as f64).product(), "give fewer values per axis")?;
     let total: usize = axes.iter().map(|(_, v)| v.len()).product();
-    let point = |i: usize| -> Result<Option<GridRow>, Error> {
+    // Each point's flutter solve (in parallel); an LCO grid's runs follow on lockstep lanes.
+    let point = |i: usize| -> Result<Option<(GridRow, Option<crate::settle::Work>)>, Error> {
         if control.stopped() {
             return Ok(None);
         }
@@ -509,25 +624,39 @@ pub fn grid_sweep(
         }
         let sys = crate::model::Aeroelastic::new(&c)?;
         let f = crate::flutter::flutter_of(&sys, &FlutterOptions::default())?;
-        let lco = match what {
-            Quantity::Flutter => None,
+        let work = match what {
+            Quantity::Flutter => {
+                control.tick();
+                None
+            }
             Quantity::Lco { speed_ratio } => {
                 if f.kind == crate::flutter::FlutterKind::Stable {
                     return Err(Error::NoFlutter { up_to: f.speed });
                 }
                 let model = sys.at_speed(speed_ratio * f.speed)?;
-                Some(crate::lco::measure(
-                    &model,
-                    &crate::integrate::initial_state(&c),
-                    true,
-                    &crate::lco::LcoOptions::default(),
-                )?)
+                Some(crate::settle::Work { model, x0: crate::integrate::initial_state(&c), forced: true })
             }
         };
-        control.tick();
-        Ok(Some(GridRow { values, flutter: f, lco }))
+        Ok(Some((GridRow { values, flutter: f, lco: None }, work)))
     };
-    (0..total).into_par_iter().map(point).filter_map(Result::transpose).collect::<Result<_, Error>>()
+    let prepared: Vec<_> = (0..total).into_par_iter().map(point).collect();
+    // The runs of the points before the first that failed, each `lco::measure` bit for bit
+    // (ticking the progress as each finishes); errors in grid order.
+    let failed = prepared.iter().position(Result::is_err).unwrap_or(total);
+    let work: Vec<crate::settle::Work> =
+        prepared[..failed].iter().filter_map(|p| p.as_ref().ok()?.as_ref()?.1).collect();
+    let mut done = settle_all(&work, &crate::lco::LcoOptions::default(), None, control)?.into_iter();
+    let mut rows = Vec::new();
+    for p in prepared {
+        let Some((mut row, work)) = p? else { continue };
+        if work.is_some() {
+            // Interrupted runs leave their rows out.
+            let Some(Some((lco, _))) = done.next() else { continue };
+            row.lco = Some(lco);
+        }
+        rows.push(row);
+    }
+    Ok(rows)
 }
 
 /// A from-rest bifurcation diagram on the batched integrator: the speeds run in lockstep

@@ -443,29 +443,24 @@ impl Record for LcoSweepRecord {
 /// The LCO measurement at each speed ratio, from rest, in parallel; results in input order
 /// whatever the thread count.
 pub fn lco_sweep(case: &Case, request: &LcoSweepRequest, control: &Control<'_>) -> Result<LcoSweepRecord, Error> {
-    use rayon::prelude::*;
     let r = request;
     super::speed::check_speed_ratios(&r.speed_ratios)?;
     SimulateRequest { dt: r.dt, tau_end: r.tau_end, every: u64::MAX, ..SimulateRequest::default() }.size()?;
     let sys = Aeroelastic::new(case)?;
     let flutter = resolve_speed(&sys, Speed::Ratio(1.0))?.speed;
     let options = LcoOptions { dt: r.dt, tau_max: r.tau_end, ..LcoOptions::default() };
-    let x0 = initial_state(case);
-    let points: Vec<crate::sweep::SweepPoint> = r
+    // Every speed on lockstep lanes, each `measure_controlled` bit for bit.
+    let (work, unbuilt) =
+        crate::sweep::work_at_speeds(&sys, r.speed_ratios.iter().map(|ratio| ratio * flutter), &initial_state(case));
+    let done = crate::sweep::settle_all(&work, &options, None, control)?;
+    if let Some(e) = unbuilt {
+        return Err(e);
+    }
+    let points = r
         .speed_ratios
-        .par_iter()
-        .map(|&ratio| {
-            if control.stopped() {
-                return Ok(None);
-            }
-            let lco = match measure_controlled(&sys.at_speed(ratio * flutter)?, &x0, true, &options, control) {
-                Err(Error::Interrupted) => return Ok(None),
-                other => other?,
-            };
-            control.tick();
-            Ok(Some(crate::sweep::SweepPoint { speed_ratio: ratio, lco }))
-        })
-        .filter_map(Result::transpose)
-        .collect::<Result<_, Error>>()?;
+        .iter()
+        .zip(done)
+        .filter_map(|(&speed_ratio, d)| d.map(|(lco, _)| crate::sweep::SweepPoint { speed_ratio, lco }))
+        .collect();
     Ok(LcoSweepRecord { points, flutter_speed: flutter, requested: r.speed_ratios.len() })
 }
