@@ -23,6 +23,8 @@
 //! - [`simd`]: run-time choice of SSE2, AVX2 or AVX-512 for the batch kernels
 //!   (`SWEPTWING_SIMD`);
 //! - [`lco`]: limit-cycle measurement and classification from a run;
+//! - [`settle`]: many limit-cycle measurements in lockstep on the batched integrator, lanes
+//!   refilled from a queue;
 //! - [`flutter`]: linear flutter and divergence, root tracking for V-g data;
 //! - [`harmonic_balance`]: periodic orbits by Newton harmonic balance;
 //! - [`floquet`]: their stability (Hill's method, monodromy matrix);
@@ -63,6 +65,7 @@ pub mod modes;
 #[cfg(feature = "std")]
 pub mod ops;
 pub mod paper;
+pub mod settle;
 pub mod simd;
 pub mod stability_region;
 #[cfg(feature = "std")]
