@@ -104,22 +104,32 @@ pub fn monodromy_with<const S: usize>(
     let n = orbit.switches(&mut cuts).min(MAX_SWITCHES);
     // Φ by rows: row r holds component r of the eight columns (perturbations), so that every
     // operation of the step acts on eight numbers at once.
-    let mut phi: [Cols; 8] = core::array::from_fn(|r| Cols(core::array::from_fn(|c| if r == c { 1.0 } else { 0.0 })));
-    let mut start = 0.0;
-    for piece in 0..=n {
-        let end = if piece < n { cuts[piece].clamp(start, period) } else { period };
-        let share = libm::ceil((end - start) / period * steps as f64).max(1.0) as usize;
-        let h = (end - start) / share as f64;
-        for k in 0..share {
-            let tau = start + k as f64 * h;
-            let tangents: [[[f64; 2]; 2]; S] = core::array::from_fn(|i| {
-                let t = if tableau.c[i] == 1.0 && k + 1 == share { end } else { tau + tableau.c[i] * h };
-                model.spring_tangent(&orbit.state(t))
-            });
-            rk_step(model, tableau, &tangents, h, &mut phi);
-        }
-        start = end;
-    }
+    // The steps run on the batch kernels' SIMD path (`crate::simd`): the eight columns are
+    // eight lanes, so AVX-512 holds a row of Φ in one register. Every path gives the same bits.
+    let phi = crate::simd::run(
+        crate::simd::selected(),
+        #[inline(always)]
+        move || {
+            let mut phi: [Cols; 8] =
+                core::array::from_fn(|r| Cols(core::array::from_fn(|c| if r == c { 1.0 } else { 0.0 })));
+            let mut start = 0.0;
+            for piece in 0..=n {
+                let end = if piece < n { cuts[piece].clamp(start, period) } else { period };
+                let share = libm::ceil((end - start) / period * steps as f64).max(1.0) as usize;
+                let h = (end - start) / share as f64;
+                for k in 0..share {
+                    let tau = start + k as f64 * h;
+                    let tangents: [[[f64; 2]; 2]; S] = core::array::from_fn(|i| {
+                        let t = if tableau.c[i] == 1.0 && k + 1 == share { end } else { tau + tableau.c[i] * h };
+                        model.spring_tangent(&orbit.state(t))
+                    });
+                    rk_step(model, tableau, &tangents, h, &mut phi);
+                }
+                start = end;
+            }
+            phi
+        },
+    );
     Ok(LinearMatrix::from_fn(|r, c| phi[r].0[c]))
 }
 
