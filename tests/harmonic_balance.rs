@@ -466,7 +466,8 @@ fn doubling_change(model: &Model, sol: &HarmonicBalance, steps: usize) -> f64 {
 
 /// The default stability method, the monodromy matrix along the balanced orbit, against Hill's
 /// method on the same orbit from H = 9 to 25, with its convergence criterion shown: the leading
-/// nontrivial multiplier moves by less than MONODROMY_TOL when the rule's steps are doubled, and
+/// nontrivial multiplier moves by less than MONODROMY_TOL (times its size where above 1) when the
+/// rule's steps are doubled, and
 /// the trivial multiplier is 1 within 1e-8 wherever the orbit itself is that accurate.
 #[test]
 fn orbit_monodromy_agrees_with_hill_and_converges_in_its_steps() {
@@ -493,7 +494,8 @@ fn orbit_monodromy_agrees_with_hill_and_converges_in_its_steps() {
                 sol.truncation(),
                 (gh - gm).abs()
             );
-            assert!(moved < MONODROMY_TOL, "{name} H {h}: {moved:e} at {} steps", m.steps);
+            let g = leading_multiplier(&m.multipliers).norm().max(1.0);
+            assert!(moved < MONODROMY_TOL * g, "{name} H {h}: {moved:e} at {} steps", m.steps);
             assert_eq!(is_stable(&hill, 0.0), is_stable(&m.exponents, 0.0), "{name} H {h}");
             // Both methods see the same linear periodic system: they differ by less than 1e-8 once
             // the orbit is resolved; while the balance is truncated (H = 9) Hill's finite N

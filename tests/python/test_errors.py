@@ -111,6 +111,8 @@ def test_numpy_and_int_reals_are_accepted(lee):
         (lambda: sw.bifurcation(LEE, [1.2], "from-rest", batched=None), r"batched: expected True or False"),
         (lambda: sw.bifurcation(LEE, [1.2], 1), r"direction: expected a str, one of 'up', 'down'"),
         (lambda: sw._core.grid_sweep(LEE, {}, None), r"what: expected a str, one of 'flutter', 'lco', got None"),
+        (lambda: sw.branch(LEE, floquet="floquet"), r"floquet = 'floquet': must be one of 'monodromy', 'hill'"),
+        (lambda: sw.harmonic_balance(LEE, 1.5, floquet=1), r"floquet: expected a str, one of 'monodromy', 'hill'"),
     ],
 )
 def test_flags_and_choices(call, message):
@@ -231,3 +233,17 @@ def test_every_result_pickles_at_every_protocol(protocol, lee, lee_branch):
         if isinstance(r, sw.HarmonicBalance):
             assert back.case == r.case
             np.testing.assert_array_equal(back.orbit(9)[1], r.orbit(9)[1])
+
+
+def test_floquet_methods_agree_on_a_branch():
+    """Hill's method (the cross-check) and the monodromy matrix (the default, also None) give the
+    same stability along the lee-1997 branch; their leading exponents agree to 1e-9 per τ on the
+    small orbits near the Hopf point, and to 1e-3 on the large ones, where Hill's truncation
+    (N = H + 4 = 13) no longer resolves the orbit."""
+    mono = sw.branch(LEE, to=2.5, harmonics=9)
+    none = sw.branch(LEE, to=2.5, harmonics=9, floquet=None)
+    hill = sw.branch(LEE, to=2.5, harmonics=9, floquet="hill")
+    assert list(mono.stable) == list(hill.stable) == list(none.stable)
+    assert not all(mono.stable) and any(mono.stable)
+    diff = np.abs(np.asarray(mono.leading_exponent) - np.asarray(hill.leading_exponent))
+    assert np.nanmax(diff[:10]) < 1e-9 and np.nanmax(diff) < 1e-3, diff

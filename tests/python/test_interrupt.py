@@ -44,9 +44,9 @@ CALLS = {
     "simulate": "sw.simulate('lee-1997', 1.5, tau_end=4e6, every=1000, decay_stop=False)",
     "lco": "sw.lco('lee-1997', 1.0001, dt=0.01, tau_end=1e6)",
     "vg": "sw.vg('lee-1997', np.linspace(0.5, 8.0, 400000))",
-    # At the default H = 9 (each point's Hill eigenproblem, which cannot stop half-way, takes a
-    # few ms; at H = 21 one takes ~0.15 s, until stability moves to the monodromy matrix).
-    "branch": "sw.branch('lee-1997', to=3.0, harmonics=9)",
+    # With Hill's method at H = 9 (2.4 s; each point's eigenproblem, which cannot stop half-way,
+    # takes a few ms): the default monodromy matrix finishes this branch in 40 ms.
+    "branch": "sw.branch('lee-1997', to=3.0, harmonics=9, floquet='hill')",
     "jumps": "sw.jumps('lee-1997', to=3.0, step=0.001)",
     "flutter_sweep": "sw.flutter_sweep('eken-kaya-2015', np.linspace(0.0, 60.0, 400000))",
     "bifurcation": "sw.bifurcation('lee-1997', [0.9999], tau_end=1e7)",

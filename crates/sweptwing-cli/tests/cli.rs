@@ -259,4 +259,24 @@ fn harmonic_balance_bad_input_exits_2() {
     assert_bad_input(&["hb", "--case", "lee-1997", "--speed-ratio", "1.5", "--harmonics", "40"], "--harmonics");
     assert_bad_input(&["branch", "--case", "lee-1997", "--to", "0.5"], "to");
     assert_bad_input(&["jumps", "--case", "lee-1997", "--step", "0"], "--step");
+    assert_bad_input(&["hb", "--case", "lee-1997", "--speed-ratio", "1.5", "--floquet", "floquet"], "--floquet");
+}
+
+/// `--floquet hill` (the cross-check) labels the same points stable as the default monodromy
+/// matrix, and `--floquet monodromy` is the default.
+#[test]
+fn floquet_methods_give_the_same_stability() {
+    let run = |extra: &[&str]| {
+        let mut args = vec!["branch", "--case", "lee-1997", "--to", "2.5", "--format", "json"];
+        args.extend_from_slice(extra);
+        let o = sweptwing(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        let rows = v.as_array().or_else(|| v["rows"].as_array()).cloned().unwrap_or_default();
+        rows.iter().map(|r| r["stable"].as_bool()).collect::<Vec<_>>()
+    };
+    let (default, mono, hill) = (run(&[]), run(&["--floquet", "monodromy"]), run(&["--floquet", "hill"]));
+    assert!(default.len() > 10 && default.contains(&Some(false)) && default.contains(&Some(true)));
+    assert_eq!(default, mono);
+    assert_eq!(default, hill);
 }

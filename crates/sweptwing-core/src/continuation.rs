@@ -16,9 +16,7 @@
 use crate::case::Case;
 use crate::control::Control;
 use crate::error::Error;
-use crate::floquet::{
-    Method, STABILITY_TOL, hill_exponents, is_stable, leading_real_part, monodromy_exponents, phase_mode,
-};
+use crate::floquet::{Method, STABILITY_TOL, hill_exponents, is_stable, leading_real_part, phase_mode};
 use crate::flutter::{Flutter, FlutterKind, FlutterOptions, flutter_of};
 use crate::harmonic_balance::{
     HarmonicBalance, HarmonicSet, Layout, MAX_UNKNOWNS, PITCH, guess_from_mode, jacobian, lu_solve, pack, residual,
@@ -357,15 +355,30 @@ fn norm2(a: &Vector, n: usize) -> f64 {
 }
 
 /// Floquet exponents (per τ, largest real part first) of a harmonic-balance solution: by the
-/// monodromy matrix along the balanced orbit ([`monodromy_exponents`], converged in its steps),
+/// monodromy matrix along the balanced orbit ([`crate::floquet::monodromy_exponents`], converged in its steps),
 /// or by Hill's method with perturbation harmonics up to N = H + 4, at least 8
 /// ([`hill_harmonics`]): a perturbation of an orbit carrying harmonics up to H needs a few more
 /// than H to resolve the physical exponents (checked against the monodromy matrix in the tests).
 pub fn stability(sys: &Aeroelastic, sol: &HarmonicBalance, method: Method) -> Result<[Complex64; 8], Error> {
+    Ok(stability_near(sys, sol, method, 1.0)?.0)
+}
+
+/// [`stability`] with the leading multiplier's size expected near `growth` (a neighbour's on the
+/// branch, for the monodromy matrix's steps: [`crate::floquet::monodromy_exponents_near`]);
+/// returns the exponents and this orbit's leading multiplier size.
+fn stability_near(
+    sys: &Aeroelastic,
+    sol: &HarmonicBalance,
+    method: Method,
+    growth: f64,
+) -> Result<([Complex64; 8], f64), Error> {
     let model = sys.at_speed_normal(sol.speed_normal)?;
     match method {
-        Method::Monodromy => Ok(monodromy_exponents(&model, sol)?.exponents),
-        Method::Hill => hill_exponents(&model, sol, hill_harmonics(sol.layout.order())),
+        Method::Monodromy => {
+            let m = crate::floquet::monodromy_exponents_near(&model, sol, growth)?;
+            Ok((m.exponents, m.growth))
+        }
+        Method::Hill => Ok((hill_exponents(&model, sol, hill_harmonics(sol.layout.order()))?, 1.0)),
     }
 }
 
@@ -608,15 +621,34 @@ fn label_stability(
     control: &Control<'_>,
 ) -> Result<(), Error> {
     use rayon::prelude::*;
+    // Contiguous runs of points, one per thread, each in order along the arclength so that a
+    // point's steps start from its neighbour's multiplier (an unstable stretch is then
+    // integrated once per point, not twice).
+    let run = points.len().div_ceil(rayon::current_num_threads().max(1)).max(1);
     let exponents: Vec<Option<[Complex64; 8]>> = points
-        .par_iter()
-        .map(|p| {
-            if control.stopped() {
-                return Err(Error::Interrupted);
+        .par_chunks(run)
+        .map(|chunk| {
+            let mut growth = 1.0;
+            let mut out = Vec::with_capacity(chunk.len());
+            for p in chunk {
+                if control.stopped() {
+                    return Err(Error::Interrupted);
+                }
+                out.push(match p.solution.as_ref() {
+                    Some(s) => {
+                        let (ex, g) = stability_near(sys, s, method, growth)?;
+                        growth = g;
+                        Some(ex)
+                    }
+                    None => None,
+                });
             }
-            p.solution.as_ref().map(|s| stability(sys, s, method)).transpose()
+            Ok(out)
         })
-        .collect::<Result<_, Error>>()?;
+        .collect::<Result<Vec<_>, Error>>()?
+        .into_iter()
+        .flatten()
+        .collect();
     for (p, ex) in points.iter_mut().zip(&exponents) {
         if let Some(ex) = ex {
             p.stable = Some(is_stable(ex, STABILITY_TOL));

@@ -291,11 +291,12 @@ fn lco(
 /// The limit cycle at one speed by Newton harmonic balance with harmonics up to H =
 /// ``harmonics`` (odd ones only unless ``all_harmonics``), started from the limit cycle a
 /// time-domain run settles into (or from the flutter mode), with its Floquet stability by the
-/// monodromy matrix (``floquet="monodromy"``) or Hill's method (``floquet="hill"``)
+/// monodromy matrix (``floquet="monodromy"``, or None: the default) or Hill's method
+/// (``floquet="hill"``)
 /// (``sweptwing hb``). Raises ``RuntimeError`` when Newton does not converge. Releases the GIL.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, harmonics = 9, all_harmonics = false, *, speed = None,
-                    sweep_deg = None, lift_slope = None, floquet = Method::Monodromy))]
+                    sweep_deg = None, lift_slope = None, floquet = None))]
 #[allow(clippy::too_many_arguments)]
 fn harmonic_balance(
     py: Python<'_>,
@@ -306,13 +307,13 @@ fn harmonic_balance(
     #[pyo3(from_py_with = arg::speed)] speed: Option<f64>,
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
-    #[pyo3(from_py_with = arg::floquet)] floquet: Method,
+    #[pyo3(from_py_with = arg::floquet)] floquet: Option<Method>,
 ) -> PyResult<HarmonicBalance> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
     let request = ops::HbRequest {
         speed: speed_of(speed_ratio, speed)?,
         harmonics: ops::Harmonics { harmonics, all: all_harmonics },
-        floquet,
+        floquet: floquet.unwrap_or_default(),
     };
     let r = run_op(py, None, move |control| ops::hb(&c, &request, control))?;
     let sol = &r.solution;
@@ -375,7 +376,7 @@ pub(crate) fn hb_orbit<'py>(
 /// bifurcation labels (``sweptwing branch``). Releases the GIL.
 #[pyfunction]
 #[pyo3(signature = (case, to = 3.0, harmonics = 9, all_harmonics = false, *, stability = true,
-                    sweep_deg = None, lift_slope = None, floquet = Method::Monodromy))]
+                    sweep_deg = None, lift_slope = None, floquet = None))]
 #[allow(clippy::too_many_arguments)]
 fn branch(
     py: Python<'_>,
@@ -386,11 +387,15 @@ fn branch(
     #[pyo3(from_py_with = arg::stability)] stability: bool,
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
-    #[pyo3(from_py_with = arg::floquet)] floquet: Method,
+    #[pyo3(from_py_with = arg::floquet)] floquet: Option<Method>,
 ) -> PyResult<Branch> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let request =
-        ops::BranchRequest { to, harmonics: ops::Harmonics { harmonics, all: all_harmonics }, stability, floquet };
+    let request = ops::BranchRequest {
+        to,
+        harmonics: ops::Harmonics { harmonics, all: all_harmonics },
+        stability,
+        floquet: floquet.unwrap_or_default(),
+    };
     let r = run_op(py, None, move |control| ops::branch(&c, &request, control))?;
     let b = &r.branch;
     let f = ops::FlutterRecord { flutter: b.flutter, sweep_deg: c.wing.sweep_deg, lift_slope: c.lift_slope_value() };
@@ -421,7 +426,7 @@ fn sweep_dict<'py>(py: Python<'py>, pts: &[sweptwing_core::sweep::SweepPoint]) -
 /// :func:`harmonic_balance`. Releases the GIL.
 #[pyfunction]
 #[pyo3(signature = (case, to = 3.0, harmonics = 9, all_harmonics = false, *, step = 0.01,
-                    sweep_deg = None, lift_slope = None, floquet = Method::Monodromy))]
+                    sweep_deg = None, lift_slope = None, floquet = None))]
 #[allow(clippy::too_many_arguments)]
 fn jumps(
     py: Python<'_>,
@@ -432,10 +437,15 @@ fn jumps(
     #[pyo3(from_py_with = arg::step)] step: f64,
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
-    #[pyo3(from_py_with = arg::floquet)] floquet: Method,
+    #[pyo3(from_py_with = arg::floquet)] floquet: Option<Method>,
 ) -> PyResult<Jumps> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let request = ops::JumpsRequest { to, step, harmonics: ops::Harmonics { harmonics, all: all_harmonics }, floquet };
+    let request = ops::JumpsRequest {
+        to,
+        step,
+        harmonics: ops::Harmonics { harmonics, all: all_harmonics },
+        floquet: floquet.unwrap_or_default(),
+    };
     let r = run_op(py, None, move |control| ops::jumps(&c, &request, control))?;
     let j = &r.jumps;
     let labelled: Vec<(String, f64)> = j.bifurcations.iter().map(|(l, a)| (l.as_str().to_string(), *a)).collect();

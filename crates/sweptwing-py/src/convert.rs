@@ -275,10 +275,14 @@ pub mod arg {
         what -> &'static str = choice(&["flutter", "lco"]);
     }
 
-    /// How Floquet stability is computed: `"monodromy"` (the default) or `"hill"`.
-    pub fn floquet(obj: &Bound<'_, PyAny>) -> PyResult<sweptwing_core::floquet::Method> {
+    /// How Floquet stability is computed: `"monodromy"`, `"hill"`, or None for the default
+    /// (the monodromy matrix).
+    pub fn floquet(obj: &Bound<'_, PyAny>) -> PyResult<Option<sweptwing_core::floquet::Method>> {
+        if obj.is_none() {
+            return Ok(None);
+        }
         let name = choice("floquet", obj, &sweptwing_core::floquet::Method::NAMES)?;
-        Ok(name.parse().unwrap_or_default())
+        Ok(Some(name.parse().unwrap_or_default()))
     }
 
     /// Steps a run may take.

@@ -22,8 +22,8 @@ pub mod monodromy;
 pub use hill::{DEFAULT_HILL_HARMONICS, hill_exponents};
 pub use monodromy::{
     MAX_SWITCHES, MONODROMY_MAX_STEPS, MONODROMY_MIN_STEPS, MONODROMY_STEP_PHASE, MONODROMY_TOL, Monodromy, Orbit, RK4,
-    RK6, TABLEAU, Tableau, fastest_frequency, flow_monodromy, monodromy, monodromy_exponents, monodromy_steps,
-    monodromy_with, multipliers,
+    RK6, TABLEAU, Tableau, fastest_frequency, flow_monodromy, monodromy, monodromy_exponents, monodromy_exponents_near,
+    monodromy_steps, monodromy_with, multipliers,
 };
 
 /// How the Floquet exponents of a limit cycle are computed.

@@ -33,6 +33,21 @@ pub trait Orbit {
     /// (the spring deflections ξ and θ) need to be exact; the others may be zero.
     fn state(&self, tau: f64) -> State;
 
+    /// For an orbit given as a Fourier series in the phase ωτ: ω. The integration then hands
+    /// [`Orbit::state_on_circle`] the point (cos ωτ, sin ωτ), carried from step to step by
+    /// rotation, instead of asking [`Orbit::state`] (two trigonometric calls per node). The
+    /// default, `None`: not such a series.
+    fn phase_rate(&self) -> Option<f64> {
+        None
+    }
+
+    /// The state at τ, whose phase point (cos ωτ, sin ωτ) is `circle` (see
+    /// [`Orbit::phase_rate`]). The default ignores the point and calls [`Orbit::state`].
+    fn state_on_circle(&self, tau: f64, circle: (f64, f64)) -> State {
+        let _ = circle;
+        self.state(tau)
+    }
+
     /// The times τ ∈ (0, T) where the Jacobian along the orbit is discontinuous (switching
     /// surfaces of piecewise springs), ascending, written to the front of `out`; returns how
     /// many. The default, for smooth springs: none.
@@ -46,6 +61,9 @@ pub trait Orbit {
 /// both of its edges gives four).
 pub const MAX_SWITCHES: usize = 16;
 
+/// Steps after which the rotated phase point of a Fourier orbit is computed afresh.
+const REANCHOR_STEPS: usize = 64;
+
 /// Fewest steps per period of a monodromy integration.
 pub const MONODROMY_MIN_STEPS: usize = 64;
 
@@ -55,13 +73,14 @@ pub const MONODROMY_MAX_STEPS: usize = 1 << 16;
 
 /// Phase of the orbit's fastest oscillation per step, radians: the step rule of
 /// [`monodromy_steps`]. Chosen so that the leading nontrivial multiplier changes by less than
-/// [`MONODROMY_TOL`] when the steps are doubled, on every orbit of the lee-1997 and 60° branches
-/// at H = 9 to 25, stable and unstable, with a margin of at least 1.5 (the tests show it).
+/// [`MONODROMY_TOL`] (times its size g where g > 1, on an unstable orbit) when the steps are
+/// doubled, on every orbit of the lee-1997 and 60° branches at H = 9 to 25, stable and
+/// unstable, with a margin of 1.5 on the steps (the tests show it).
 pub const MONODROMY_STEP_PHASE: f64 = 0.065;
 
 /// Convergence of the multipliers: the leading nontrivial multiplier changes by less than this
-/// when the steps per period are doubled (10⁻⁸ in μ is 10⁻⁸/T in Re σ, far below
-/// [`super::STABILITY_TOL`]).
+/// (relative to its size where that is above 1) when the steps per period are doubled (10⁻⁸ in
+/// μ is 10⁻⁸/T in Re σ, far below [`super::STABILITY_TOL`]).
 pub const MONODROMY_TOL: f64 = 1e-8;
 
 /// The monodromy matrix of an orbit and what it says.
@@ -76,6 +95,9 @@ pub struct Monodromy {
     pub exponents: [Complex64; 8],
     /// Steps per period ([`monodromy_steps`]).
     pub steps: usize,
+    /// |μ| of the leading nontrivial multiplier (above 1: unstable), the hint for a neighbouring
+    /// orbit ([`monodromy_exponents_near`]).
+    pub growth: f64,
     /// |μ − 1| of the trivial (phase) multiplier: zero for an exact periodic orbit of the flow,
     /// so it measures how well the orbit (e.g. a truncated harmonic balance) solves the equations.
     pub trivial_error: f64,
@@ -113,17 +135,42 @@ pub fn monodromy_with<const S: usize>(
             let mut phi: [Cols; 8] =
                 core::array::from_fn(|r| Cols(core::array::from_fn(|c| if r == c { 1.0 } else { 0.0 })));
             let mut start = 0.0;
+            // The stages, overwritten by every step.
+            let mut ks = [[Cols::ZERO; 8]; S];
             for piece in 0..=n {
                 let end = if piece < n { cuts[piece].clamp(start, period) } else { period };
                 let share = libm::ceil((end - start) / period * steps as f64).max(1.0) as usize;
                 let h = (end - start) / share as f64;
+                // The phase point e^(iωτ) of a Fourier orbit, rotated from node to node and from
+                // step to step, and anchored anew every `REANCHOR_STEPS` steps (its rounding
+                // then stays below 10⁻¹⁴).
+                let rate = orbit.phase_rate();
+                let circle = |t: f64| rate.map_or((1.0, 0.0), |w| (libm::cos(w * t), libm::sin(w * t)));
+                let turn = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+                let (step_turn, node_turn) = (circle(h), tableau.c.map(|c| circle(c * h)));
+                let mut at = circle(start);
+                let eval = |t: f64, point: (f64, f64)| model.spring_tangent(&orbit.state_on_circle(t, point));
+                // The tangent at the step's start is the previous step's at its end (node c = 1),
+                // and repeated nodes are evaluated once.
+                let mut at_start = eval(start, at);
                 for k in 0..share {
                     let tau = start + k as f64 * h;
-                    let tangents: [[[f64; 2]; 2]; S] = core::array::from_fn(|i| {
-                        let t = if tableau.c[i] == 1.0 && k + 1 == share { end } else { tau + tableau.c[i] * h };
-                        model.spring_tangent(&orbit.state(t))
-                    });
-                    rk_step(model, tableau, &tangents, h, &mut phi);
+                    let mut tangents = [at_start; S];
+                    for i in 1..S {
+                        let c = tableau.c[i];
+                        tangents[i] = match (0..i).find(|&j| tableau.c[j] == c) {
+                            Some(j) => tangents[j],
+                            None => {
+                                let t = if c == 1.0 && k + 1 == share { end } else { tau + c * h };
+                                eval(t, turn(at, node_turn[i]))
+                            }
+                        };
+                        if c == 1.0 {
+                            at_start = tangents[i];
+                        }
+                    }
+                    at = if (k + 1) % REANCHOR_STEPS == 0 { circle(tau + h) } else { turn(at, step_turn) };
+                    rk_step(model, tableau, &tangents, h, &mut phi, &mut ks);
                 }
                 start = end;
             }
@@ -141,9 +188,9 @@ fn rk_step<const S: usize>(
     tangents: &[[[f64; 2]; 2]; S],
     h: f64,
     phi: &mut [Cols; 8],
+    ks: &mut [[Cols; 8]; S],
 ) {
     let (a, b) = (&tableau.a, &tableau.b);
-    let mut ks = [[Cols::ZERO; 8]; S];
     for i in 0..S {
         let mut u = *phi;
         for j in 0..i {
@@ -284,10 +331,15 @@ pub fn fastest_frequency(model: &Model, orbit: &impl Orbit) -> f64 {
     use crate::model::idx;
     let t = orbit.period();
     let mut x = [0.0; 8];
+    // The phase point turns by 2π/EXTREME_SAMPLES per sample (for a Fourier orbit).
+    let turn = core::f64::consts::TAU / EXTREME_SAMPLES as f64;
+    let (c, s) = (libm::cos(turn), libm::sin(turn));
+    let mut at = (1.0, 0.0);
     for i in 0..EXTREME_SAMPLES {
-        let s = orbit.state(t * i as f64 / EXTREME_SAMPLES as f64);
+        let state = orbit.state_on_circle(t * i as f64 / EXTREME_SAMPLES as f64, at);
+        at = (at.0 * c - at.1 * s, at.0 * s + at.1 * c);
         for k in [idx::XI, idx::THETA] {
-            x[k] = f64::max(x[k], libm::fabs(s[k]));
+            x[k] = f64::max(x[k], libm::fabs(state[k]));
         }
     }
     let radius = |x: &State| {
@@ -310,12 +362,16 @@ pub fn multipliers(phi: &LinearMatrix) -> Result<[Complex64; 8], Error> {
 
 /// Steps per period for `orbit`: T ω_max / [`MONODROMY_STEP_PHASE`] × g^(1/6), at least
 /// [`MONODROMY_MIN_STEPS`], where ω_max is the fastest oscillation of the Jacobian at the orbit's
-/// largest deflections ([`fastest_frequency`]) and g ≥ 1 the growth of the leading multiplier of
-/// an unstable orbit (1 when not known yet): the sixth-order method's error over a period
-/// scales as (ω_max h)⁶, and on an unstable orbit it is amplified by g.
+/// largest deflections ([`fastest_frequency`]) and g ≥ 1 the size of the leading multiplier of
+/// an unstable orbit (1 when not known): the sixth-order method's error over a period scales as
+/// (ω_max h)⁶, and on an unstable orbit it grows faster than the multiplier itself.
 pub fn monodromy_steps(model: &Model, orbit: &impl Orbit, growth: f64) -> Result<usize, Error> {
-    let omega = fastest_frequency(model, orbit);
-    let want = orbit.period() * omega / MONODROMY_STEP_PHASE * libm::pow(growth.max(1.0), 1.0 / 6.0);
+    steps_for(orbit.period() * fastest_frequency(model, orbit), growth)
+}
+
+/// [`monodromy_steps`] from the phase T ω_max the orbit's fastest oscillation turns through.
+fn steps_for(turns: f64, growth: f64) -> Result<usize, Error> {
+    let want = turns / MONODROMY_STEP_PHASE * libm::pow(growth.max(1.0), 1.0 / 6.0);
     if want.is_nan() || want > MONODROMY_MAX_STEPS as f64 {
         return Err(Error::NoConvergence {
             what: "monodromy matrix (steps per period)",
@@ -327,26 +383,37 @@ pub fn monodromy_steps(model: &Model, orbit: &impl Orbit, growth: f64) -> Result
 }
 
 /// The Floquet exponents of `orbit` by the monodromy matrix with [`monodromy_steps`] steps per
-/// period; an unstable orbit (leading multiplier g > 1) is integrated again with the steps its
-/// growth asks for.
+/// period ([`monodromy_exponents_near`] without a hint).
 pub fn monodromy_exponents(model: &Model, orbit: &impl Orbit) -> Result<Monodromy, Error> {
+    monodromy_exponents_near(model, orbit, 1.0)
+}
+
+/// [`monodromy_exponents`] for an orbit whose leading multiplier is expected near `growth` (a
+/// neighbour's on a branch): the steps are chosen for max(1, `growth`) first, and an orbit whose
+/// own leading multiplier asks for more is integrated again with those.
+pub fn monodromy_exponents_near(model: &Model, orbit: &impl Orbit, growth: f64) -> Result<Monodromy, Error> {
     let period = orbit.period();
-    let mut steps = monodromy_steps(model, orbit, 1.0)?;
+    let turns = period * fastest_frequency(model, orbit);
+    let mut steps = steps_for(turns, growth)?;
     let mut matrix = monodromy(model, orbit, steps)?;
     let mut mults = multipliers(&matrix)?;
-    let growth = leading(&mults).norm();
-    if growth > 1.0 {
-        let more = monodromy_steps(model, orbit, growth)?;
-        if more > steps {
-            steps = more;
-            matrix = monodromy(model, orbit, steps)?;
-            mults = multipliers(&matrix)?;
-        }
+    let needed = steps_for(turns, leading(&mults).norm())?;
+    if needed > steps {
+        steps = needed;
+        matrix = monodromy(model, orbit, steps)?;
+        mults = multipliers(&matrix)?;
     }
     let mut exponents = mults.map(|mu| mu.ln() / period);
     exponents.sort_unstable_by(|a, b| b.re.total_cmp(&a.re));
     let trivial = mults[trivial_index(&mults)];
-    Ok(Monodromy { matrix, multipliers: mults, exponents, steps, trivial_error: (trivial - 1.0).norm() })
+    Ok(Monodromy {
+        matrix,
+        multipliers: mults,
+        exponents,
+        steps,
+        trivial_error: (trivial - 1.0).norm(),
+        growth: leading(&mults).norm(),
+    })
 }
 
 /// The index of the trivial multiplier: the one closest to 1.
@@ -380,14 +447,22 @@ impl Orbit for crate::harmonic_balance::HarmonicBalance {
     }
 
     fn state(&self, tau: f64) -> State {
+        let p = self.omega * tau;
+        self.state_on_circle(tau, (crate::math::cos(p), crate::math::sin(p)))
+    }
+
+    fn phase_rate(&self) -> Option<f64> {
+        Some(self.omega)
+    }
+
+    /// ξ and θ from their series, with cos kφ, sin kφ by the angle-addition recurrence from
+    /// `circle` = (cos φ, sin φ) (its rounding grows as k·ε, below 10⁻¹⁴ for k ≤ 50).
+    fn state_on_circle(&self, _tau: f64, circle: (f64, f64)) -> State {
         use crate::harmonic_balance::{PITCH, PLUNGE};
         use crate::model::idx;
         let m = self.layout.order();
         let f = &self.fourier;
-        // cos kφ, sin kφ by the angle-addition recurrence from cos φ, sin φ (two libm calls per
-        // evaluation instead of 2M; its rounding grows as k·ε, below 10⁻¹⁴ for k ≤ 50).
-        let p = self.omega * tau;
-        let (s1, c1) = (crate::math::sin(p), crate::math::cos(p));
+        let (c1, s1) = circle;
         let (mut c, mut s) = (1.0, 0.0);
         let (mut xi, mut th) = (f.cos[PLUNGE][0], f.cos[PITCH][0]);
         for k in 1..=m {

@@ -607,7 +607,7 @@ def harmonic_balance(
     speed: Optional[float] = None,
     sweep_deg: Optional[float] = None,
     lift_slope: Optional[_LiftSlopeLike] = None,
-    floquet: Literal["monodromy", "hill"] = "monodromy",
+    floquet: Optional[Literal["monodromy", "hill"]] = None,
 ) -> HarmonicBalance: ...
 def branch(
     case: _CaseLike,
@@ -618,7 +618,7 @@ def branch(
     stability: bool = True,
     sweep_deg: Optional[float] = None,
     lift_slope: Optional[_LiftSlopeLike] = None,
-    floquet: Literal["monodromy", "hill"] = "monodromy",
+    floquet: Optional[Literal["monodromy", "hill"]] = None,
 ) -> Branch: ...
 def jumps(
     case: _CaseLike,
@@ -629,7 +629,7 @@ def jumps(
     step: float = 0.01,
     sweep_deg: Optional[float] = None,
     lift_slope: Optional[_LiftSlopeLike] = None,
-    floquet: Literal["monodromy", "hill"] = "monodromy",
+    floquet: Optional[Literal["monodromy", "hill"]] = None,
 ) -> Jumps: ...
 def bifurcation(
     case: _CaseLike,
