@@ -468,9 +468,9 @@ fn sweep_deg() -> S<Vec<String>> {
 
 /// `--harmonics` with probability `p` (absent: 9, the slowest of the sane values), `--all-harmonics`.
 fn harmonics(p: f64) -> S<Vec<String>> {
-    // Every value here ends in 5 s when it is handled right: H = 25 is valid but its Hill
-    // stability takes seconds, until stability is by the monodromy matrix.
-    let h = mix(&["3", "1", "5", "7"], &["0", "26", "-1", "1000000", "18446744073709551616", "nan", "2.5", ""]);
+    // Every value here ends in 5 s when it is handled right (H = 25 too: stability is by the
+    // monodromy matrix, whose cost does not grow with H).
+    let h = mix(&["3", "1", "5", "7", "25"], &["0", "26", "-1", "1000000", "18446744073709551616", "nan", "2.5", ""]);
     (opt(p, "--harmonics", h), switch(0.3, "--all-harmonics")).prop_map(|(a, b)| [a, b].concat()).boxed()
 }
 
@@ -626,10 +626,11 @@ fn command() -> S<Cmd> {
             sweep_deg(),
             harmonics(0.8),
             opt(0.97, "--to", mix(&["1.3", "1.2", "1.5"], HOSTILE_RATIO)),
-            // Always without stability: on a generated case the branch may run to its 2000-point
-            // limit (a nearly vertical branch), and 2000 Hill solves take over 5 s; stability
-            // joins the property test when it is by the monodromy matrix (0.2 ms an orbit).
-            switch(1.0, "--no-stability"),
+            // Half the time without stability. With it, by the monodromy matrix (a few tenths
+            // of a millisecond an orbit, so even a 2000-point branch ends in time); Hill's
+            // method (seconds for such a branch) only in the unit tests.
+            switch(0.5, "--no-stability"),
+            opt(0.2, "--floquet", mix(&["monodromy"], &["hill-method", "HILL", "", "monodromy,hill"])),
         ],
     );
     let jumps = cmd(
