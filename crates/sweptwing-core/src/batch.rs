@@ -77,8 +77,10 @@ struct Lanes<const N: usize> {
     theta_accel: [f64; N],
     /// [`SETTLE`] mode: the whole state at the start of the last step, `start[component][lane]`.
     start: [[f64; N]; 8],
-    /// [`SETTLE`] mode: F(X) at the start of the last step (its first stage, k1).
-    k1: [[f64; N]; 8],
+    /// [`SETTLE`] mode: `lag` at the start of the last step (with `start`, its first stage).
+    start_lag: [[f64; N]; 2],
+    /// [`SETTLE`] mode: 1 where the lane's last step was flagged, else 0.
+    flags: [f64; N],
 }
 
 /// Kernel mode of [`Lanes::advance`]: the step alone.
@@ -86,10 +88,11 @@ const PLAIN: u8 = 0;
 /// Kernel mode of [`Lanes::advance`]: also keep the Hermite data of θ′ = 0 crossings and flag
 /// pitch maxima and states out of bounds ([`poincare_batch`]).
 const MAXIMA: u8 = 1;
-/// Kernel mode of [`Lanes::advance`]: also keep each lane's whole state and first stage at the
-/// start of the step (what [`Watch::after_step`](crate::integrate::Watch::after_step) needs to
-/// locate a crossing) and flag any sign change of ξ′ or θ′ and states out of bounds (the lockstep
-/// runs of [`crate::settle`]).
+/// Kernel mode of [`Lanes::advance`]: also keep each lane's whole state and forcing at the
+/// start of the step (with them its first stage: what
+/// [`Watch::after_step`](crate::integrate::Watch::after_step) needs to locate a crossing) and
+/// flag the lanes whose ξ′ or θ′ changed sign or whose state left the bounds (the lockstep runs
+/// of [`crate::settle`]).
 pub(crate) const SETTLE: u8 = 2;
 
 impl<const N: usize> Batch<N> {
@@ -157,7 +160,8 @@ impl<const N: usize> Batch<N> {
                 prev: [[0.0; N]; 2],
                 theta_accel: [0.0; N],
                 start: [[0.0; N]; 8],
-                k1: [[0.0; N]; 8],
+                start_lag: [[0.0; N]; 2],
+                flags: [0.0; N],
             },
         };
         for j in 0..N {
@@ -289,11 +293,11 @@ impl<const N: usize> Batch<N> {
         self.steps += 1;
     }
 
-    /// One RK4 step of every lane in [`SETTLE`] mode: keeps each lane's state and first stage
-    /// at the start of the step ([`Batch::start_state`], [`Batch::start_slope`]) and returns
-    /// whether any lane's new state is outside |θ| ≤ `bounds[0]`, |ξ| ≤ `bounds[1]` (or not
-    /// finite), or its ξ′ or θ′ crossed zero (strictly one side before, the other side or zero
-    /// after). Advances the batch's step count.
+    /// One RK4 step of every lane in [`SETTLE`] mode: keeps each lane's state and forcing
+    /// at the start of the step ([`Batch::start_state`], [`Batch::start_slope`]), flags the lanes
+    /// ([`Batch::flagged`]) whose new state is outside |θ| ≤ `bounds[0]`, |ξ| ≤ `bounds[1]` (or not
+    /// finite), or whose ξ′ or θ′ crossed zero (strictly one side before, the other side or zero
+    /// after), and returns whether it flagged any. Advances the batch's step count.
     #[inline]
     pub(crate) fn step_settle(&mut self, bounds: [f64; 2]) -> bool {
         let event = self.l.advance::<SETTLE>(self.dt, bounds);
@@ -307,10 +311,20 @@ impl<const N: usize> Batch<N> {
         core::array::from_fn(|k| self.l.start[k][lane])
     }
 
-    /// F(X) of `lane` at the start of the last [`SETTLE`]-mode step (its first stage).
+    /// F(X) of `lane` at the start of the last [`SETTLE`]-mode step: its first stage k1,
+    /// recomputed from the state and forcing kept then ([`Model::rhs`], the kernel's operations,
+    /// so the same bits), as [`Rk4::step_with_slope`](crate::integrate::Rk4::step_with_slope)
+    /// returns it.
     #[inline]
     pub(crate) fn start_slope(&self, lane: usize) -> State {
-        core::array::from_fn(|k| self.l.k1[k][lane])
+        let s = self.l.start_lag[0][lane] + self.l.start_lag[1][lane];
+        self.models[lane].rhs(&self.start_state(lane), [self.l.amp[0][lane] * s, self.l.amp[1][lane] * s])
+    }
+
+    /// Whether the last [`SETTLE`]-mode step flagged `lane` (see [`Batch::step_settle`]).
+    #[inline]
+    pub(crate) fn flagged(&self, lane: usize) -> bool {
+        self.l.flags[lane] != 0.0
     }
 }
 
@@ -356,9 +370,10 @@ impl<const N: usize> Lanes<N> {
     /// With `MODE` = [`MAXIMA`], it also keeps θ, θ′ at the start of the step and θ″ of the
     /// first stage (the Hermite data of a crossing), and returns whether any lane needs a look:
     /// its new state is outside the bounds `[θ, ξ]` (or not finite), or θ′ fell through zero.
-    /// With [`SETTLE`], it keeps the whole state and first stage at the start of the step and
-    /// returns whether any lane's new state is outside the bounds (or not finite), or its ξ′ or
-    /// θ′ crossed zero in either direction. With [`PLAIN`] it returns `false`.
+    /// With [`SETTLE`], it keeps the whole state and forcing at the start of the step, flags
+    /// the lanes whose new state is outside the bounds (or not finite), or whose ξ′ or θ′ crossed
+    /// zero in either direction, and returns whether it flagged any. With [`PLAIN`] it returns
+    /// `false`.
     #[inline(never)]
     fn advance<const MODE: u8>(&mut self, h: f64, bounds: [f64; 2]) -> bool {
         let half_h = 0.5 * h;
@@ -400,16 +415,19 @@ impl<const N: usize> Lanes<N> {
             if MODE == SETTLE {
                 for i in 0..8 {
                     self.start[i][j] = x[i];
-                    self.k1[i][j] = k1[i];
                 }
+                self.start_lag[0][j] = l0;
+                self.start_lag[1][j] = l1;
                 // As in `MAXIMA`, with the crossing rule of `integrate::Watch::after_step` on
                 // ξ′ = 0 and θ′ = 0.
                 let sum = out[0] + out[1] + out[2] + out[3] + out[4] + out[5] + out[6] + out[7];
                 let inside = (abs(out[idx::THETA]) <= bounds[0]) & (abs(out[idx::XI]) <= bounds[1]) & sum.is_finite();
                 let cross = |a: f64, b: f64| ((a < 0.0) & (b >= 0.0)) | ((a > 0.0) & (b <= 0.0));
-                event |= !inside
+                let flag = !inside
                     | cross(x[idx::XI_RATE], out[idx::XI_RATE])
                     | cross(x[idx::THETA_RATE], out[idx::THETA_RATE]);
+                self.flags[j] = if flag { 1.0 } else { 0.0 };
+                event |= flag;
             }
         }
         event

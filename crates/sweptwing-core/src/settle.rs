@@ -66,12 +66,14 @@ impl<L: LaneSinks + ?Sized> Sink for LaneSink<'_, L> {
     }
 }
 
-/// The run of one lane: its watch, the steps taken, and whether the kernel's flag may stand in
-/// for the watch's bounds and crossing tests ([`Watch::extrema_only`]).
+/// The run of one lane: its watch, the steps taken (also as an `f64`, exact below 2⁵³, to
+/// spare a conversion per step), and whether the kernel's flag may stand in for the watch's
+/// bounds and crossing tests ([`Watch::extrema_only`]).
 #[derive(Debug, Clone, Copy)]
 struct LaneRun<'a> {
     watch: Watch<'a>,
     n: u64,
+    n_f64: f64,
     flagged: bool,
 }
 
@@ -126,7 +128,7 @@ impl<'a, const N: usize> Lockstep<'a, N> {
             return Ok(Some(Outcome { reason, tau: 0.0, steps: 0, state: *x0 }));
         }
         let flagged = watch.extrema_only(self.bounds[0], self.bounds[1]);
-        self.runs[lane] = Some(LaneRun { watch, n: 0, flagged });
+        self.runs[lane] = Some(LaneRun { watch, n: 0, n_f64: 0.0, flagged });
         Ok(None)
     }
 
@@ -161,25 +163,26 @@ impl<'a, const N: usize> Lockstep<'a, N> {
         let mut done = 0;
         for j in 0..N {
             let Some(run) = self.runs[j].as_mut() else { continue };
-            run.n += 1;
-            let n = run.n;
             // τ as `Rk4::tau`: steps × dτ.
-            let tau1 = n as f64 * dt;
-            let x1 = self.batch.state(j);
+            let tau0 = run.n_f64 * dt;
+            run.n += 1;
+            run.n_f64 += 1.0;
+            let (n, tau1) = (run.n, run.n_f64 * dt);
             let mut sink = LaneSink { lane: j, sinks: &mut *sinks };
-            let stop = if flag || !run.flagged {
-                let (x0, f0) = (self.batch.start_state(j), self.batch.start_slope(j));
+            let stop = if (flag && self.batch.flagged(j)) || !run.flagged {
+                let (x0, x1, f0) = (self.batch.start_state(j), self.batch.state(j), self.batch.start_slope(j));
                 let batch = &self.batch;
-                run.watch.after_step(n, (n - 1) as f64 * dt, tau1, &x0, &x1, &f0, |y| batch.slope(j, y), &mut sink)
+                run.watch.after_step(n, tau0, tau1, &x0, &x1, &f0, |y| batch.slope(j, y), &mut sink)
             } else {
-                run.watch.moved(n, tau1, &x1, &mut sink)
+                run.watch.moved(n, tau1, &self.batch.state(j), &mut sink)
             };
             let reason = match stop {
                 Some(r) => r,
                 None if n == run.watch.steps() => StopReason::EndTime,
                 None => continue,
             };
-            self.outcomes[j] = ended(self.batch.model(j), dt, reason, n, tau1, &self.batch.start_state(j), &x1);
+            let (before, after) = (self.batch.start_state(j), self.batch.state(j));
+            self.outcomes[j] = ended(self.batch.model(j), dt, reason, n, tau1, &before, &after);
             self.abandon(j);
             done |= 1 << j;
         }
