@@ -1,6 +1,7 @@
 //! The time-domain engine and the flutter solve do not touch the heap: a counting global
 //! allocator sees zero allocations during a 200 000-step run with Poincaré sections, a whole
-//! LCO measurement and a flutter solve.
+//! LCO measurement, eleven measurements in lockstep (with lane refills and the collection
+//! runs of a bifurcation diagram) and a flutter solve.
 //!
 //! This binary holds one test on purpose. The allocator counts only on a thread that has
 //! switched counting on, so the test harness's own threads (its reporting, its timers) cannot
@@ -15,6 +16,7 @@ use sweptwing_core::flutter::{self, Speed};
 use sweptwing_core::integrate::{self, Crossing, PoincareSection, Rk4, RunOptions, Sink, StopReason};
 use sweptwing_core::lco::{self, LcoKind, LcoOptions};
 use sweptwing_core::model::Aeroelastic;
+use sweptwing_core::settle::{Work, settle};
 use sweptwing_core::{Case, FlutterKind, FlutterOptions, State};
 
 /// `System`, counting allocations (alloc, alloc_zeroed and realloc) made while counting is on
@@ -100,7 +102,7 @@ const STEPS: u64 = 200_000;
 #[test]
 fn time_domain_run_lco_and_flutter_do_not_allocate() {
     let case = Case::lee_1997();
-    let (count, (outcome, tally, lco, fl)) = allocations_during(|| {
+    let (count, (outcome, tally, lco, fl, settled)) = allocations_during(|| {
         let sys = Aeroelastic::new(&case).unwrap();
         let (u, _) = Speed::Ratio(1.5).resolve(&sys).unwrap();
         let model = sys.at_speed(u).unwrap();
@@ -121,7 +123,24 @@ fn time_domain_run_lco_and_flutter_do_not_allocate() {
         // A whole limit-cycle measurement and a flutter solve.
         let lco = lco::measure(&model, &x0, true, &LcoOptions::default()).unwrap();
         let fl = flutter::flutter(&Case::lee_1997(), &FlutterOptions::default()).unwrap();
-        black_box((outcome, tally, lco, fl))
+
+        // Eleven measurements on four lanes from a fixed queue, then collecting Poincaré points.
+        let speeds = [0.9, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8, 2.0, 2.2];
+        let work: [Work; 11] =
+            core::array::from_fn(|k| Work { model: sys.at_speed(speeds[k] * u / 1.5).unwrap(), x0, forced: true });
+        let mut settled = [None; 11];
+        let mut maxima = 0usize;
+        let mut items = work.iter().copied().enumerate();
+        settle::<4>(
+            &LcoOptions::default(),
+            Some(500.0),
+            &sweptwing_core::Control::NONE,
+            || items.next(),
+            |_, _| maxima += 1,
+            |k, r| settled[k] = Some(r.unwrap().kind),
+        );
+        assert!(maxima > 50, "{maxima} maxima collected");
+        black_box((outcome, tally, lco, fl, settled))
     });
 
     // The work was really done...
@@ -133,6 +152,8 @@ fn time_domain_run_lco_and_flutter_do_not_allocate() {
     assert!(tally.theta_max > 0.1 && tally.theta_max < 0.2, "θ_max = {}", tally.theta_max);
     assert_eq!(lco.kind, LcoKind::Lco, "{lco:?}");
     assert_eq!(fl.kind, FlutterKind::Flutter);
+    assert_eq!(settled[0], Some(LcoKind::Equilibrium));
+    assert!(settled[1..].iter().all(|k| *k == Some(LcoKind::Lco)), "{settled:?}");
     // ...without a single allocation.
     assert_eq!(count, 0, "allocations during the run");
 

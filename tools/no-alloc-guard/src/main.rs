@@ -1,12 +1,15 @@
 //! Runs the no-alloc core without `std` or an allocator and exits 0 when the answers are
-//! right: the lee-1997 flutter speed and a short RK4 run.
+//! right: the lee-1997 flutter speed, a short RK4 run, and three LCO measurements on two
+//! lockstep lanes equal to the single-trajectory ones.
 #![no_std]
 #![no_main]
 
+use sweptwing_core::Case;
 use sweptwing_core::flutter::{FlutterOptions, flutter};
 use sweptwing_core::integrate::{Rk4, initial_state};
+use sweptwing_core::lco::{LcoKind, LcoOptions, measure};
 use sweptwing_core::model::Aeroelastic;
-use sweptwing_core::Case;
+use sweptwing_core::settle::{Work, measure_all};
 
 // The C runtime provides `_start`, `memcpy` and friends; nothing here provides an allocator.
 #[link(name = "c")]
@@ -35,6 +38,26 @@ fn check() -> Result<(), i32> {
     }
     if !x.iter().all(|v| v.is_finite()) || x[2].abs() > 1.0 {
         return Err(8);
+    }
+    // Three measurements on two lanes (one refill): rest, and two LCOs.
+    let sys = Aeroelastic::new(&case).map_err(|_| 9)?;
+    let mut work = [Work { model, x0: initial_state(&case), forced: true }; 3];
+    for (w, r) in work.iter_mut().zip([0.9, 1.3, 1.6]) {
+        w.model = sys.at_speed(r * f.speed).map_err(|_| 10)?;
+    }
+    let o = LcoOptions::default();
+    let (mut wrong, mut done) = (0, 0);
+    measure_all::<2>(&work, &o, &sweptwing_core::Control::NONE, |k, r| {
+        done += 1;
+        let single = measure(&work[k].model, &work[k].x0, true, &o);
+        let kind = if k == 0 { LcoKind::Equilibrium } else { LcoKind::Lco };
+        match (r, single) {
+            (Ok(a), Ok(b)) if a.kind == kind && a.amplitude_deg.to_bits() == b.amplitude_deg.to_bits() => {}
+            _ => wrong += 1,
+        }
+    });
+    if wrong != 0 || done != 3 {
+        return Err(11);
     }
     Ok(())
 }
