@@ -286,3 +286,45 @@ fn every_lane_s_step_is_checked_at_construction() {
     .unwrap_err();
     assert!(matches!(err, sweptwing_core::Error::StepUnstable { .. }), "{err:?}");
 }
+
+#[test]
+fn lanes_loaded_one_by_one_are_bitwise_rk4_from_their_load() {
+    // An idle batch, lanes loaded at different steps with different models, states and forcing
+    // (and one reloaded): each lane is the `Rk4` started at its load, the idle lanes stay at rest.
+    let case = Case::lee_1997();
+    let models = models_at(&case, &ratios());
+    let x0 = integrate::initial_state(&case);
+    let off: State = [0.01, 0.0, 0.05, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let mut batch = Batch::<8>::idle(&models[0], DEFAULT_DT);
+    let mut single: Vec<Option<(Rk4, State)>> = vec![None; 8];
+    let loads = [(0, 2, 0, true), (0, 5, 3, false), (700, 0, 7, true), (1500, 2, 5, true), (2100, 6, 1, false)];
+    for n in 0..3000u64 {
+        for &(at, lane, m, forced) in &loads {
+            if at == n {
+                let start = if forced { x0 } else { off };
+                batch.load(lane, models[m], &start, forced).unwrap();
+                single[lane] = Some((Rk4::new(models[m], DEFAULT_DT, &start, forced).unwrap(), start));
+            }
+        }
+        batch.step();
+        for (lane, s) in single.iter_mut().enumerate() {
+            let b = batch.state(lane);
+            match s {
+                Some((rk, x)) => {
+                    *x = rk.step(x);
+                    assert!(x.iter().zip(&b).all(|(p, q)| p.to_bits() == q.to_bits()), "lane {lane}, step {n}");
+                }
+                None => assert_eq!(b, [0.0; 8], "idle lane {lane}"),
+            }
+        }
+    }
+    // A load is checked like `Rk4::checked`, and a refused one leaves the lane as it was.
+    let mut stiff = Case::eken_kaya_2015();
+    stiff.springs.beta_alpha = 1e6;
+    let refused = Aeroelastic::new(&stiff).unwrap().at_speed(50.0).unwrap();
+    let before = batch.state(2);
+    let err = batch.load(2, refused, &x0, true).unwrap_err();
+    assert_eq!(err, Rk4::checked(refused, DEFAULT_DT, &x0, true).unwrap_err());
+    assert_eq!(batch.state(2), before);
+    assert_eq!(batch.model(2), &models[5]);
+}

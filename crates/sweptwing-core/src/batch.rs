@@ -12,6 +12,11 @@
 //!   fused multiply-add, so this holds for every target and `-C target-cpu`.
 //! - Fewer trajectories than lanes: the unused lanes are padded with a copy of the last
 //!   trajectory and ignored.
+//! - Lanes can also be loaded one at a time ([`Batch::idle`], [`Batch::load`],
+//!   [`Batch::set_lane`]), each with its own model, state and forcing, as
+//!   [`Rk4::checked`](crate::integrate::Rk4::checked) / [`Rk4::new`](crate::integrate::Rk4::new)
+//!   start one: the lockstep runs of [`crate::settle`] refill a lane whose run ended, and count
+//!   each lane's τ themselves.
 //! - [`poincare_batch`] drives a batch to τ_end for bifurcation sweeps: per lane it hands the
 //!   pitch maxima (falling crossings of θ′ = 0, located inside the step exactly like
 //!   [`integrate::run`](crate::integrate::run) does with

@@ -311,7 +311,8 @@ pub fn measure(model: &Model, x0: &State, forced: bool, options: &LcoOptions) ->
 /// not resolve: dτ above [`STEP_SAFETY`] × [`crate::integrate::stable_step_at`] there.
 ///
 /// The lockstep measurement of many runs, [`crate::settle::measure_all`], is made of the same
-/// pieces (options check, [`Meter`], run settings, [`finish`]) and gives the same bits.
+/// pieces (options check, cycle meter, run settings, final classification) and gives the same
+/// bits.
 pub fn measure_controlled(
     model: &Model,
     x0: &State,

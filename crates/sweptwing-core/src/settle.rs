@@ -4,14 +4,14 @@
 //! - [`Lockstep`] is [`integrate::run`](crate::integrate::run) for the `N` lanes of a
 //!   [`Batch`]: every lane has its own run (model, initial state, forcing, [`RunOptions`], step
 //!   count and τ from 0), watched after every vectorised step by the same
-//!   [`Watch`](crate::integrate::Watch) methods `run` calls, so a lane's run is the single
+//!   [`Watch`] methods `run` calls, so a lane's run is the single
 //!   trajectory's run bit for bit: states, crossings, stop reason, τ and steps. The kernel flags
 //!   the steps on which some lane left its bounds or crossed ξ′ = 0 or θ′ = 0; on the other
 //!   steps a lane only does the watch's per-step part ([`Watch::moved`]: the sink's running
 //!   integrals, rest detection, the stop flag), a handful of compares and adds.
 //! - [`settle`] measures a queue of [`Work`] items on one [`Lockstep`]: each lane runs the
-//!   measurement's settling run (the [`Meter`], the sections θ′ = 0 and ξ′ = 0, the decay stop,
-//!   the divergence bounds), classified by the measurement's [`finish`], so every result equals
+//!   measurement's settling run (the measurement's cycle meter, the sections θ′ = 0 and ξ′ = 0, the decay stop,
+//!   the divergence bounds), classified by the measurement's own final step, so every result equals
 //!   [`crate::lco::measure_controlled`] on that item bit for bit; optionally a bifurcation
 //!   diagram's collection run follows on the same lane, as from a new
 //!   [`Rk4`](crate::integrate::Rk4) at the settled state. A lane whose item is done takes the
@@ -118,10 +118,17 @@ impl<'a, const N: usize> Lockstep<'a, N> {
     ) -> Result<Option<Outcome>, Error> {
         let dt = self.batch.dt();
         if checked {
-            crate::integrate::check_step(&model, dt)?;
+            self.batch.load(lane, model, x0, forced)?;
+        } else {
+            self.batch.set_lane(lane, model, x0, forced);
         }
-        let watch = Watch::new(options, &model, dt, 0.0)?;
-        self.batch.set_lane(lane, model, x0, forced);
+        let watch = match Watch::new(options, &model, dt, 0.0) {
+            Ok(w) => w,
+            Err(e) => {
+                self.batch.stop_lane(lane);
+                return Err(e);
+            }
+        };
         let first = watch.begin(0.0, x0, &mut LaneSink { lane, sinks });
         if let Some(reason) = first.or((watch.steps() == 0).then_some(StopReason::EndTime)) {
             self.batch.stop_lane(lane);
