@@ -233,7 +233,8 @@ pub enum Direction {
     Down,
     /// Up, then down.
     Both,
-    /// Every speed from the case's initial condition, independently (in parallel).
+    /// Every speed from the case's initial condition, independently (in lockstep batches, in
+    /// parallel).
     FromRest,
 }
 
@@ -457,9 +458,11 @@ pub(crate) fn work_at_speeds(
 
 /// A bifurcation diagram: the Poincaré points (pitch maxima) after transients at each speed
 /// ratio (paper Fig. 5a). `Up`/`Down` continue each run from the previous one's final state
-/// (hysteresis shows as different points up and down); `FromRest` runs the speeds in parallel,
-/// each from the case's initial condition, and returns them in input order whatever the thread
-/// count. `stop` (e.g. set by Ctrl-C) ends the sweep early with the points done so far;
+/// (hysteresis shows as different points up and down); `FromRest` runs every speed from the
+/// case's initial condition on lockstep lanes ([`crate::settle::settle`], lanes refilled from
+/// the queue of speeds, one lockstep run per thread), each point bit for bit [`poincare_at`]'s,
+/// and returns them in input order whatever the thread count; an error is the first failing
+/// speed's. `stop` (e.g. set by Ctrl-C) ends the sweep early with the points done so far;
 /// `progress` is called once per finished speed.
 pub fn bifurcation(
     case: &Case,
@@ -591,7 +594,9 @@ pub struct GridRow {
 
 /// A parallel sweep over the Cartesian product of case-parameter axes (C order: the last axis
 /// varies fastest), each point independent; rows come back in grid order whatever the thread
-/// count. Axis names are TOML keys (see [`Case::set`]).
+/// count. Axis names are TOML keys (see [`Case::set`]). [`Quantity::Lco`] measures every point
+/// from rest on lockstep lanes, each [`crate::lco::measure`] bit for bit; a stop leaves out
+/// the points not finished, and an error is the first failing point's in grid order.
 pub fn grid_sweep(
     case: &Case,
     axes: &[(&str, &[f64])],

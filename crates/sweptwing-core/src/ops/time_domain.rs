@@ -440,8 +440,9 @@ impl Record for LcoSweepRecord {
     }
 }
 
-/// The LCO measurement at each speed ratio, from rest, in parallel; results in input order
-/// whatever the thread count.
+/// The LCO measurement at each speed ratio, from rest, on lockstep lanes in parallel
+/// ([`crate::settle`]), each [`measure_controlled`] bit for bit; results in input order whatever
+/// the thread count, an error the first failing speed's.
 pub fn lco_sweep(case: &Case, request: &LcoSweepRequest, control: &Control<'_>) -> Result<LcoSweepRecord, Error> {
     let r = request;
     super::speed::check_speed_ratios(&r.speed_ratios)?;
