@@ -20,6 +20,8 @@
 //!   step-size checks;
 //! - [`stability_region`]: RK4's region of absolute stability and the largest stable step;
 //! - [`batch`]: several trajectories stepped in lockstep (vectorised across them), pitch maxima per lane;
+//! - [`simd`]: run-time choice of SSE2, AVX2 or AVX-512 for the batch kernels
+//!   (`SWEPTWING_SIMD`);
 //! - [`lco`]: limit-cycle measurement and classification from a run;
 //! - [`settle`]: many limit-cycle measurements in lockstep on the batched integrator, lanes
 //!   refilled from a queue;
@@ -64,6 +66,7 @@ pub mod modes;
 pub mod ops;
 pub mod paper;
 pub mod settle;
+pub mod simd;
 pub mod stability_region;
 #[cfg(feature = "std")]
 pub mod sweep;

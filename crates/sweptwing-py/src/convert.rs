@@ -275,6 +275,16 @@ pub mod arg {
         what -> &'static str = choice(&["flutter", "lco"]);
     }
 
+    /// How Floquet stability is computed: `"monodromy"`, `"hill"`, or None for the default
+    /// (the monodromy matrix).
+    pub fn floquet(obj: &Bound<'_, PyAny>) -> PyResult<Option<sweptwing_core::floquet::Method>> {
+        if obj.is_none() {
+            return Ok(None);
+        }
+        let name = choice("floquet", obj, &sweptwing_core::floquet::Method::NAMES)?;
+        Ok(Some(name.parse().unwrap_or_default()))
+    }
+
     /// Steps a run may take.
     pub fn max_steps(obj: &Bound<'_, PyAny>) -> PyResult<u64> {
         count("max_steps", obj, 1, usize::MAX).map(|n| n as u64)
