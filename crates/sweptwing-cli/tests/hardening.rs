@@ -195,7 +195,15 @@ fn ctrl_c_stops_a_flutter_sweep_and_keeps_the_rows_done() {
 fn ctrl_c_stops_reproduce() {
     let dir = temp("reproduce-interrupted");
     let args = ["reproduce", "--out", dir.to_str().unwrap()];
-    let (o, secs) = interrupt(spawn(&args), Duration::from_millis(1500));
+    // The whole run takes well under a second on a fast build: interrupt it once its first file
+    // (Table 2) is written, with the figures still to come, rather than after a fixed delay.
+    let child = spawn(&args);
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while !dir.join("table2.csv").exists() {
+        assert!(Instant::now() < deadline, "no table2.csv after 20 s");
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    let (o, secs) = interrupt(child, Duration::ZERO);
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     assert!(secs < PROMPT, "{secs} s from SIGINT to exit");
 }
