@@ -454,3 +454,48 @@ pub fn bifurcation(args: &CaseArgs, sweep: &SweepArg, out: &OutArgs, b: &Bifurca
     let r = controlled(Some((total, "bifurcation")), |c| ops::bifurcation(&case, &request, c))?;
     present(&r, out, &dest)
 }
+
+/// Settings of `atlas`, as typed.
+pub struct AtlasArgs {
+    pub param: String,
+    pub speed_ratio: Option<String>,
+    pub speed: Option<String>,
+    pub dt: f64,
+    pub tau_end: f64,
+}
+
+/// `FIELD=A:B:STEP` (or `FIELD=A,B,C`, `FIELD=A`): a numeric case field, its TOML key and its
+/// values.
+fn parse_param(s: &str) -> Result<(String, &'static str, Vec<f64>), CliError> {
+    let Some((name, values)) = s.split_once('=') else {
+        return Err(CliError::input(format!("--param {}: expected FIELD=A:B:STEP", shorten(s))));
+    };
+    let name = name.trim();
+    let Some(field) = sweptwing_core::fields::field(name).filter(|f| f.is_number()) else {
+        return Err(CliError::input(format!(
+            "--param {}: '{}' is not a numeric case field (give a TOML key or keyword such as sweep_deg or section.mu)",
+            shorten(s),
+            shorten(name)
+        )));
+    };
+    Ok((name.to_string(), field.key, parse_range_step("--param", values)?))
+}
+
+pub fn atlas(args: &CaseArgs, out: &OutArgs, a: &AtlasArgs) -> Result<(), CliError> {
+    let dest = Destination::new(out.output.as_deref())?;
+    let case = case_of(args, None)?;
+    let (name, key, values) = parse_param(&a.param)?;
+    let speeds = match (&a.speed_ratio, &a.speed) {
+        (_, Some(u)) => ops::AtlasSpeeds::Free(parse_range_step("--speed", u)?),
+        (r, None) => ops::AtlasSpeeds::Ratios(parse_range_step("--speed-ratio", r.as_deref().unwrap_or("1:3:0.02"))?),
+    };
+    let request = ops::AtlasRequest { param: (name, values), speeds, dt: a.dt, tau_end: a.tau_end };
+    let n = request.param.1.len().saturating_mul(request.speeds.values().len());
+    let r = controlled(Some((n, "atlas")), |c| ops::atlas(&case, &request, c)).map_err(|e| match e.code {
+        // A param value outside the field's range (the message starts with its key): say
+        // which option gave it.
+        2 if e.message.starts_with(key) => e.context("--param"),
+        _ => e,
+    })?;
+    present(&r, out, &dest)
+}

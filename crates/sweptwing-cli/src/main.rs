@@ -225,6 +225,32 @@ enum Command {
         #[arg(long)]
         batched: bool,
     },
+    /// The atlas: the motion settled from rest over a case field against speed, one row per
+    /// grid point (param outer, speed inner).
+    #[command(allow_negative_numbers = true)]
+    Atlas {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        out: OutArgs,
+        /// The grid's case field and its values: FIELD=A:B:STEP (inclusive), FIELD=A,B,C or
+        /// FIELD=A; FIELD is a numeric TOML key or keyword (sweep_deg, mu, gamma_alpha, ...).
+        #[arg(long, default_value = "sweep_deg=0:60:1", value_name = "FIELD=A:B:STEP", allow_hyphen_values = true)]
+        param: String,
+        /// Speed ratios U/U_L to each point's own flutter speed: A:B:STEP, a list or one value
+        /// [default: 1:3:0.02].
+        #[arg(long, value_name = "A:B:STEP", allow_hyphen_values = true, conflicts_with = "speed")]
+        speed_ratio: Option<String>,
+        /// Free-stream speeds U* = U/(b ω_α) instead: A:B:STEP, a list or one value.
+        #[arg(long, value_name = "A:B:STEP", allow_hyphen_values = true)]
+        speed: Option<String>,
+        /// RK4 step in τ.
+        #[arg(long, default_value_t = sweptwing_core::integrate::DEFAULT_DT)]
+        dt: f64,
+        /// Longest run at each point in τ (each stops earlier once its transient has settled).
+        #[arg(long, default_value_t = 10_000.0)]
+        tau_end: f64,
+    },
     /// Every table and figure of Eken & Kaya (2015): CSV data, SVG plots and report.md.
     #[command(allow_negative_numbers = true)]
     Reproduce {
@@ -422,6 +448,10 @@ fn run(cli: Cli) -> Result<(), CliError> {
             };
             let b = commands::BifurcationArgs { from, to, points, direction, tau_end, batched };
             commands::bifurcation(&case, &sweep, &out, &b)
+        }
+        Command::Atlas { case, out, param, speed_ratio, speed, dt, tau_end } => {
+            let a = commands::AtlasArgs { param, speed_ratio, speed, dt, tau_end };
+            commands::atlas(&case, &out, &a)
         }
         Command::Reproduce { out, quick } => reproduce::run(&out, quick),
         Command::Jumps { case, sweep, harmonics, out, to, step } => {

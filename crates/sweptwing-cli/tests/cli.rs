@@ -280,3 +280,55 @@ fn floquet_methods_give_the_same_stability() {
     assert_eq!(default, mono);
     assert_eq!(default, hill);
 }
+
+#[test]
+fn atlas_csv_has_one_row_per_grid_point() {
+    let dir = std::env::temp_dir().join(format!("sweptwing-cli-atlas-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("atlas.csv");
+    let o = sweptwing(&[
+        "atlas",
+        "--param",
+        "sweep_deg=0:60:30",
+        "--speed-ratio",
+        "0.9,1.5",
+        "--lift-slope",
+        "2pi",
+        "-o",
+        path.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = std::fs::read_to_string(&path).unwrap();
+    let lines: Vec<&str> = s.lines().collect();
+    assert_eq!(
+        lines[0],
+        "sweep_deg,speed_ratio,speed,kind,amplitude_deg,mean_deg,plunge_amplitude,frequency_ratio,\
+         reduced_frequency,period_k,converged"
+    );
+    assert_eq!(lines.len(), 1 + 3 * 2);
+    // Param outer, speed inner.
+    assert!(lines[1].starts_with("0.0,0.9,") && lines[2].starts_with("0.0,1.5,"), "{s}");
+    assert!(lines[5].starts_with("60.0,0.9,") && lines[6].starts_with("60.0,1.5,"), "{s}");
+    assert!(lines[2].contains(",lco,") && lines[1].contains(",equilibrium,"), "{s}");
+    // Free-stream speeds, as JSON.
+    let o = sweptwing(&["atlas", "--case", "lee-1997", "--param", "mu=50,100", "--speed", "5", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows[1]["mu"].as_f64(), Some(100.0));
+    assert_eq!(rows[1]["speed"].as_f64(), Some(5.0));
+}
+
+#[test]
+fn bad_atlas_input_exits_2_with_one_line() {
+    assert_bad_input(&["atlas", "--param", "no_such=0:1:1", "--speed-ratio", "1"], "--param");
+    assert_bad_input(&["atlas", "--param", "sweep_deg", "--speed-ratio", "1"], "--param");
+    assert_bad_input(&["atlas", "--param", "sweep_deg=0:x:1", "--speed-ratio", "1"], "--param");
+    assert_bad_input(&["atlas", "--param", "sweep_deg=0:95:5", "--speed-ratio", "1"], "--param");
+    assert_bad_input(&["atlas", "--param", "sweep_deg=0", "--speed-ratio", "3:1:0.1"], "--speed-ratio");
+    assert_bad_input(&["atlas", "--param", "sweep_deg=0", "--speed-ratio", "-1"], "--speed-ratio");
+    assert_bad_input(&["atlas", "--param", "sweep_deg=0", "--speed", "0"], "--speed");
+    assert_bad_input(&["atlas", "--param", "sweep_deg=0", "--speed", "1", "--speed-ratio", "1"], "--speed");
+    assert_bad_input(&["atlas", "--param", "mu=1:2000:1", "--speed-ratio", "1:3:0.001"], "--param");
+}

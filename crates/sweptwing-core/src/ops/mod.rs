@@ -24,10 +24,12 @@
 //! | [`jumps()`] | [`JumpsRequest`] | [`JumpsRecord`] |
 //! | [`bifurcation()`] | [`BifurcationRequest`] | [`BifurcationRecord`] |
 //! | [`grid()`] | [`GridRequest`] | [`GridRecord`] |
+//! | [`atlas()`] | [`AtlasRequest`] | [`AtlasRecord`] |
 
 pub mod limits;
 pub mod schema;
 
+mod atlas;
 mod case;
 mod diagram;
 mod grid;
@@ -38,6 +40,7 @@ mod time_domain;
 
 pub use crate::control::Control;
 pub use crate::sweep::Quantity;
+pub use atlas::{AtlasPoint, AtlasRecord, AtlasRequest, AtlasSpeeds, NO_FLUTTER, atlas, atlas_columns};
 pub use case::{Overrides, PresetsRecord, prepare, preset_description, presets};
 pub use diagram::{BifurcationRecord, BifurcationRequest, Direction, bifurcation};
 pub use grid::{GridRecord, GridRequest, grid};

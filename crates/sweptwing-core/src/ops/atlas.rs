@@ -1,0 +1,302 @@
+//! The atlas: what the wing's motion settles into over a grid of one case field (by default the
+//! sweep angle) against speed, every point run from the case's initial condition on the
+//! lockstep settling integrator ([`crate::settle`]).
+
+use super::limits::{MAX_SWEEP_POINTS, check};
+use super::schema::{Column, Kind::*, Record, Table, Value, col};
+use super::time_domain::SimulateRequest;
+use crate::case::Case;
+use crate::control::Control;
+use crate::error::Error;
+use crate::flutter::{Flutter, FlutterKind, FlutterOptions, MAX_FREE_SPEED, flutter_of};
+use crate::integrate::initial_state;
+use crate::lco::{Lco, LcoKind, LcoOptions};
+use crate::model::Aeroelastic;
+use rayon::prelude::*;
+use std::string::String;
+use std::vec::Vec;
+
+/// The speed axis of an atlas: ratios U/U_L to each grid point's own linear flutter (or
+/// divergence) speed, or free-stream speeds U* = U/(b ω_α) common to every point.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AtlasSpeeds {
+    /// U/U_L(param), each > 0 (`--speed-ratio`, Python `speed_ratio=`).
+    Ratios(Vec<f64>),
+    /// U* = U/(b ω_α), each within 0 < U* ≤ 10⁴ (`--speed`, Python `speed=`).
+    Free(Vec<f64>),
+}
+
+impl AtlasSpeeds {
+    /// The values, as given.
+    pub fn values(&self) -> &[f64] {
+        match self {
+            Self::Ratios(v) | Self::Free(v) => v,
+        }
+    }
+}
+
+/// An atlas: the grid `param.1 × speeds` (param outer, speed inner).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AtlasRequest {
+    /// A numeric case field by TOML key or keyword (`sweep_deg`, `wing.sweep_deg`, `mu`, ...)
+    /// and its values.
+    pub param: (String, Vec<f64>),
+    /// The speeds at each param value.
+    pub speeds: AtlasSpeeds,
+    /// Step dτ.
+    pub dt: f64,
+    /// Longest run at each point, τ.
+    pub tau_end: f64,
+}
+
+impl AtlasRequest {
+    /// The grid with the default run settings (those of [`LcoOptions::default`]).
+    pub fn at(param: (String, Vec<f64>), speeds: AtlasSpeeds) -> Self {
+        let o = LcoOptions::default();
+        Self { param, speeds, dt: o.dt, tau_end: o.tau_max }
+    }
+}
+
+/// One grid point of an atlas.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AtlasPoint {
+    /// The param's value.
+    pub value: f64,
+    /// U/U_L (`None` when the point's case has no flutter or divergence speed).
+    pub speed_ratio: Option<f64>,
+    /// Free-stream U* = U/(b ω_α) of the run (`None` when a ratio was asked for and the case
+    /// has no flutter speed: nothing was run).
+    pub speed: Option<f64>,
+    /// What the motion settled into (`None`: no run, see `speed`).
+    pub lco: Option<Lco>,
+}
+
+impl AtlasPoint {
+    /// The reduced frequency ω b/U∞ of the oscillation: its angular frequency per unit
+    /// free-stream reduced time U∞ t/b,
+    ///
+    /// ω b/U∞ = (ω/ω_α) · (b ω_α/U∞) = (ω/ω_α)/U*,
+    ///
+    /// with U* the free-stream speed (not the normal speed U_n = U∞ cos Λ that the model's
+    /// reduced time τ = U_n t/b uses: per unit τ the frequency is (ω/ω_α)/U_n* = 2π/T_τ).
+    /// `None` when there is no oscillation (rest, divergence, no run).
+    pub fn reduced_frequency(&self) -> Option<f64> {
+        Some(self.lco?.frequency_ratio? / self.speed?)
+    }
+}
+
+/// One row per grid point, param outer and speed inner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AtlasRecord {
+    /// The param's TOML key (`wing.sweep_deg`).
+    pub param: &'static str,
+    /// The points done, in grid order (all of them unless interrupted).
+    pub points: Vec<AtlasPoint>,
+    /// Points asked for.
+    pub requested: usize,
+}
+
+/// The columns after the param's: the speed, then the motion.
+const MOTION: [Column; 10] = [
+    col("speed_ratio", "", OptFloat, "U/U_L(param) (null when the point's case has no flutter point)"),
+    col("speed", "U*", OptFloat, "free-stream speed U/(b ω_α) (null when not run: no flutter point)"),
+    col("kind", "", Text, "lco, equilibrium, aperiodic, divergent, or no-flutter (not run: no U_L)"),
+    col("amplitude_deg", "deg", OptFloat, "half the peak-to-peak of θ (0 at rest, null when divergent)"),
+    col("mean_deg", "deg", OptFloat, "time-averaged θ (null when divergent)"),
+    col("plunge_amplitude", "b", OptFloat, "half the peak-to-peak of ξ = h/b"),
+    col("frequency_ratio", "", OptFloat, "ω/ω_α of the oscillation (null at rest or when divergent)"),
+    col("reduced_frequency", "", OptFloat, "ω b/U∞ = (ω/ω_α)/U*: per unit free-stream reduced time U∞ t/b"),
+    col("period_k", "", Int, "distinct pitch maxima per period: 1 for a period-1 LCO, 0 without oscillation"),
+    col("converged", "", OptBool, "whether the transient settled before the τ limit (null when not run)"),
+];
+
+/// The generic statement: a param column named `param`. [`AtlasRecord::table`] names it after
+/// the field ([`atlas_columns`]).
+const COLUMNS: [Column; 11] = {
+    let mut c = [col("param", "", Float, "the param's value"); 11];
+    let mut i = 0;
+    while i < MOTION.len() {
+        c[i + 1] = MOTION[i];
+        i += 1;
+    }
+    c
+};
+
+/// The kind of a point not run.
+pub const NO_FLUTTER: &str = "no-flutter";
+
+/// The columns of an atlas over the field with TOML key `key`: the field's keyword (`sweep_deg`),
+/// unit and meaning first, then the speed and the motion; built once for all fields.
+pub fn atlas_columns(key: &str) -> &'static [Column] {
+    use std::sync::OnceLock;
+    static ALL: OnceLock<Vec<(&'static str, [Column; 11])>> = OnceLock::new();
+    let all = ALL.get_or_init(|| {
+        crate::fields::FIELDS
+            .iter()
+            .map(|f| {
+                let mut c = COLUMNS;
+                c[0] = col(f.keyword, f.unit, Float, f.doc);
+                (f.key, c)
+            })
+            .collect()
+    });
+    all.iter().find(|(k, _)| *k == key).map_or(&COLUMNS[..], |(_, c)| &c[..])
+}
+
+impl Record for AtlasRecord {
+    const COLUMNS: &'static [Column] = &COLUMNS;
+    fn rows(&self) -> Vec<Vec<Value>> {
+        self.points
+            .iter()
+            .map(|p| {
+                let mut row = std::vec![Value::float(p.value), Value::opt(p.speed_ratio), Value::opt(p.speed)];
+                match &p.lco {
+                    None => row.extend([
+                        Value::text(NO_FLUTTER),
+                        Value::Null,
+                        Value::Null,
+                        Value::Null,
+                        Value::Null,
+                        Value::Null,
+                        Value::int(0),
+                        Value::Null,
+                    ]),
+                    Some(l) => {
+                        let divergent = l.kind == LcoKind::Divergent;
+                        let unless = |x: f64| if divergent { Value::Null } else { Value::float(x) };
+                        row.extend([
+                            Value::text(l.kind.as_str()),
+                            unless(l.amplitude_deg),
+                            unless(l.mean_deg),
+                            unless(l.plunge_amplitude),
+                            Value::opt(l.frequency_ratio),
+                            Value::opt(p.reduced_frequency()),
+                            Value::int(l.period_k),
+                            Value::Bool(l.converged),
+                        ]);
+                    }
+                }
+                row
+            })
+            .collect()
+    }
+    fn warnings(&self) -> Vec<String> {
+        super::schema::interrupted(self.points.len(), self.requested, "points").into_iter().collect()
+    }
+    /// The param column named after the field (its keyword, e.g. `sweep_deg`).
+    fn table(&self) -> Table {
+        Table {
+            columns: atlas_columns(self.param),
+            single: false,
+            rows: self.rows(),
+            notes: self.notes(),
+            warnings: self.warnings(),
+        }
+    }
+}
+
+/// A grid point's case: `case` with the param set, validated.
+fn case_at(case: &Case, field: &crate::fields::Field, value: f64) -> Result<Case, Error> {
+    let mut c = *case;
+    c.set(field.key, value)?;
+    c.validate()?;
+    Ok(c)
+}
+
+/// The atlas: at each param value, the case's linear flutter (or divergence) speed U_L, then at
+/// each speed the motion a run from the case's initial condition settles into, every point
+/// [`super::lco`] at that case and speed bit for bit. The flutter solves run in parallel, the
+/// runs on lockstep lanes ([`crate::settle`], lanes refilled across param values); rows come in
+/// grid order (param outer, speed inner) whatever the thread count.
+///
+/// A param value whose case has no flutter point (stable up to the search limit) gives, for
+/// speed ratios, rows of kind `no-flutter` with nulls (nothing is run there); for free speeds its
+/// points run as usual with a null speed ratio. A stop leaves out the points not finished; an
+/// error is the first failing point's in grid order.
+pub fn atlas(case: &Case, request: &AtlasRequest, control: &Control<'_>) -> Result<AtlasRecord, Error> {
+    let r = request;
+    let (name, values) = (&r.param.0, &r.param.1);
+    let field = match crate::fields::field(name) {
+        Some(f) if f.is_number() => f,
+        _ => return Err(Error::UnknownField { field: "param" }),
+    };
+    if values.is_empty() {
+        return Err(Error::InvalidArgument { name: "param", value: 0.0, allowed: "give at least one value" });
+    }
+    let speeds = r.speeds.values();
+    check(
+        "points",
+        values.len() as f64 * speeds.len() as f64,
+        MAX_SWEEP_POINTS as f64,
+        "give fewer values in --param / param= or in --speed-ratio, --speed / speed_ratio=, speed=",
+    )?;
+    match &r.speeds {
+        AtlasSpeeds::Ratios(v) => super::speed::check_speed_ratios(v)?,
+        AtlasSpeeds::Free(v) => {
+            if v.is_empty() {
+                return Err(Error::InvalidArgument { name: "speed", value: 0.0, allowed: "give at least one speed" });
+            }
+            if let Some(&u) = v.iter().find(|u| !(u.is_finite() && **u > 0.0 && **u <= MAX_FREE_SPEED)) {
+                return Err(Error::InvalidArgument {
+                    name: "speed",
+                    value: u,
+                    allowed: "must be within 0 < speed <= 1e4 (U* = U/(b omega_alpha))",
+                });
+            }
+        }
+    }
+    SimulateRequest { dt: r.dt, tau_end: r.tau_end, every: u64::MAX, ..SimulateRequest::default() }.size()?;
+    // Every param value's case, checked before anything runs (the error names the field).
+    let cases = values.iter().map(|&v| case_at(case, field, v)).collect::<Result<Vec<_>, _>>()?;
+    // Each case's flutter point, in parallel; errors in param order.
+    let solved: Vec<Result<(Aeroelastic, Option<Flutter>), Error>> = cases
+        .par_iter()
+        .map(|c| {
+            let sys = Aeroelastic::new(c)?;
+            let f = flutter_of(&sys, &FlutterOptions::default())?;
+            Ok((sys, Some(f).filter(|f| f.kind != FlutterKind::Stable)))
+        })
+        .collect();
+    // The grid points and their work items, in grid order.
+    let mut points = Vec::with_capacity(values.len() * speeds.len());
+    let mut work = Vec::new();
+    for ((&value, c), solved) in values.iter().zip(&cases).zip(solved) {
+        let (sys, flutter) = solved?;
+        let x0 = initial_state(c);
+        for &s in speeds {
+            // U* as `resolve_speed` gives it for `ops::lco`.
+            let (speed, speed_ratio) = match (&r.speeds, flutter) {
+                (AtlasSpeeds::Ratios(_), None) => (None, None),
+                (AtlasSpeeds::Ratios(_), Some(f)) => (Some(s * f.speed), Some(s)),
+                (AtlasSpeeds::Free(_), f) => (Some(s), f.map(|f| s / f.speed)),
+            };
+            if let Some(u) = speed {
+                if u > MAX_FREE_SPEED {
+                    return Err(Error::InvalidArgument {
+                        name: "speed_ratio",
+                        value: s,
+                        allowed: "gives a speed above U* = 1e4 (U/(b omega_alpha)), beyond any flow the model describes",
+                    });
+                }
+                work.push(crate::settle::Work { model: sys.at_speed(u)?, x0, forced: true });
+            }
+            points.push(AtlasPoint { value, speed_ratio, speed, lco: None });
+        }
+    }
+    let options = LcoOptions { dt: r.dt, tau_max: r.tau_end, ..LcoOptions::default() };
+    let mut done = crate::sweep::settle_all(&work, &options, None, control)?.into_iter();
+    let requested = points.len();
+    let mut kept = Vec::with_capacity(requested);
+    for mut p in points {
+        if p.speed.is_none() {
+            // Not run: done at once.
+            control.tick();
+        } else {
+            // Interrupted runs leave their points out.
+            let Some(Some((lco, _))) = done.next() else { continue };
+            p.lco = Some(lco);
+        }
+        kept.push(p);
+    }
+    Ok(AtlasRecord { param: field.key, points: kept, requested })
+}
