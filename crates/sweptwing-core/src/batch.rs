@@ -528,13 +528,7 @@ pub fn poincare_batch<const N: usize>(
     mut on_max: impl FnMut(usize, f64, f64),
 ) -> Result<[Outcome; N], Error> {
     let o = options;
-    if !(o.tau_end.is_finite() && o.tau_end >= 0.0) {
-        return Err(Error::InvalidArgument {
-            name: "tau_end",
-            value: o.tau_end,
-            allowed: "must be a finite number >= 0",
-        });
-    }
+    crate::integrate::check_tau_end(o.tau_end)?;
     if !(o.theta_bound > 0.0 && o.xi_bound > 0.0) {
         return Err(Error::InvalidArgument {
             name: "theta_bound",

@@ -419,13 +419,7 @@ impl<'a> Watch<'a> {
     /// ([`Error::InvalidArgument`] naming the setting).
     pub fn new(options: &RunOptions<'a>, model: &Model, dt: f64, tau0: f64) -> Result<Self, Error> {
         let o = options;
-        if !(o.tau_end.is_finite() && o.tau_end >= 0.0) {
-            return Err(Error::InvalidArgument {
-                name: "tau_end",
-                value: o.tau_end,
-                allowed: "must be a finite number >= 0",
-            });
-        }
+        check_tau_end(o.tau_end)?;
         if o.every == 0 {
             return Err(Error::InvalidArgument { name: "every", value: 0.0, allowed: "must be >= 1" });
         }
@@ -634,6 +628,15 @@ impl DecayWatch {
         self.lo = [f64::INFINITY; 2];
         self.hi = [f64::NEG_INFINITY; 2];
         self.quiet_windows >= self.needed
+    }
+}
+
+/// An end time τ_end of a run: finite and ≥ 0 ([`Error::InvalidArgument`] naming `tau_end`).
+pub(crate) fn check_tau_end(tau_end: f64) -> Result<(), Error> {
+    if tau_end.is_finite() && tau_end >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::InvalidArgument { name: "tau_end", value: tau_end, allowed: "must be a finite number >= 0" })
     }
 }
 
