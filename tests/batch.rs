@@ -2,12 +2,12 @@
 //! bit-for-bit the states of [`Rk4::step`], and the pitch maxima of [`poincare_batch`] are those
 //! of [`integrate::run`] with [`PoincareSection::PITCH_EXTREMA`].
 
-use std::ops::ControlFlow;
 use sweptwing_core::batch::{Batch, BatchOptions, LANES, poincare_batch};
 use sweptwing_core::flutter::{self, FlutterKind};
-use sweptwing_core::integrate::{self, Crossing, DEFAULT_DT, PoincareSection, Rk4, RunOptions, Sink, StopReason};
-use sweptwing_core::model::{Aeroelastic, Model, State, idx};
+use sweptwing_core::integrate::{self, DEFAULT_DT, Rk4, StopReason};
+use sweptwing_core::model::{Aeroelastic, Model, State};
 use sweptwing_core::{Case, FlutterOptions};
+use sweptwing_tests::run_single;
 
 /// `eken-kaya-2015` swept 45° (the cantilever case).
 fn cantilever_45() -> Case {
@@ -140,45 +140,6 @@ fn invalid_batches_are_rejected() {
     assert!(poincare_batch(&mut b, &bad, |_, _, _| {}).is_err());
     let bad = BatchOptions { theta_bound: 0.0, ..BatchOptions::new(10.0, 0.0) };
     assert!(poincare_batch(&mut b, &bad, |_, _, _| {}).is_err());
-}
-
-/// Keeps the pitch maxima (falling crossings of θ′ = 0) at τ ≥ `from`.
-struct Maxima {
-    from: f64,
-    found: Vec<(f64, f64)>,
-}
-
-impl Sink for Maxima {
-    fn crossing(&mut self, c: &Crossing) -> ControlFlow<()> {
-        if !c.rising && c.tau >= self.from {
-            self.found.push((c.tau, c.state[idx::THETA]));
-        }
-        ControlFlow::Continue(())
-    }
-}
-
-/// `integrate::run` of one trajectory with the pitch-extrema section and no decay stop.
-fn run_single(
-    model: &Model,
-    x0: &State,
-    forced: bool,
-    tau_end: f64,
-    from: f64,
-    theta_bound: f64,
-) -> (Vec<(f64, f64)>, integrate::Outcome) {
-    let mut rk = Rk4::new(*model, DEFAULT_DT, x0, forced).unwrap();
-    let options = RunOptions {
-        dt: DEFAULT_DT,
-        tau_end,
-        every: 1_000_000,
-        sections: &[PoincareSection::PITCH_EXTREMA],
-        decay: None,
-        theta_bound,
-        ..RunOptions::default()
-    };
-    let mut sink = Maxima { from, found: Vec::new() };
-    let out = integrate::run(&mut rk, x0, &options, &mut sink).unwrap();
-    (sink.found, out)
 }
 
 /// Asserts the same maxima to 1e-12 (relative) and returns how many are bit-for-bit equal.

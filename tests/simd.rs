@@ -3,13 +3,13 @@
 //! and those of the single-trajectory [`Rk4`] and [`integrate::run`]; and the path chosen by
 //! `SWEPTWING_SIMD`.
 
-use std::ops::ControlFlow;
 use sweptwing_core::batch::{Batch, BatchOptions, LANES, poincare_batch};
 use sweptwing_core::flutter;
-use sweptwing_core::integrate::{self, Crossing, DEFAULT_DT, Outcome, PoincareSection, Rk4, RunOptions, Sink};
-use sweptwing_core::model::{Aeroelastic, Model, State, idx};
+use sweptwing_core::integrate::{self, DEFAULT_DT, Rk4};
+use sweptwing_core::model::{Aeroelastic, Model, State};
 use sweptwing_core::simd::{self, Choice, Path, PathError, Selection};
 use sweptwing_core::{Case, FlutterOptions};
+use sweptwing_tests::run_single;
 
 /// `eken-kaya-2015` swept 45° (the cantilever case).
 fn cantilever_45() -> Case {
@@ -107,37 +107,6 @@ fn every_path_is_bitwise_rk4_cantilever_45_mixed() {
     assert_paths_bitwise::<3>(&models[..3], &x0s[..3], &forced[..3], 5_000);
 }
 
-/// Keeps the pitch maxima (falling crossings of θ′ = 0) at τ ≥ `from`.
-struct Maxima {
-    from: f64,
-    found: Vec<(f64, f64)>,
-}
-
-impl Sink for Maxima {
-    fn crossing(&mut self, c: &Crossing) -> ControlFlow<()> {
-        if !c.rising && c.tau >= self.from {
-            self.found.push((c.tau, c.state[idx::THETA]));
-        }
-        ControlFlow::Continue(())
-    }
-}
-
-/// `integrate::run` with the pitch-extrema section: the maxima and the outcome.
-fn run_single(model: &Model, x0: &State, forced: bool, tau_end: f64, from: f64) -> (Vec<(f64, f64)>, Outcome) {
-    let mut rk = Rk4::new(*model, DEFAULT_DT, x0, forced).unwrap();
-    let options = RunOptions {
-        dt: DEFAULT_DT,
-        tau_end,
-        every: 1_000_000,
-        sections: &[PoincareSection::PITCH_EXTREMA],
-        decay: None,
-        ..RunOptions::default()
-    };
-    let mut sink = Maxima { from, found: Vec::new() };
-    let out = integrate::run(&mut rk, x0, &options, &mut sink).unwrap();
-    (sink.found, out)
-}
-
 fn bits(v: &[(f64, f64)]) -> Vec<(u64, u64)> {
     v.iter().map(|(t, th)| (t.to_bits(), th.to_bits())).collect()
 }
@@ -151,7 +120,8 @@ fn poincare_maxima_are_the_same_bits_on_every_path() {
         let x0 = integrate::initial_state(&case);
         let (tau_end, transient) = (1500.0, 300.0);
         let options = BatchOptions::<8>::new(tau_end, transient);
-        let reference: Vec<_> = models.iter().map(|m| run_single(m, &x0, true, tau_end, transient)).collect();
+        let reference: Vec<_> =
+            models.iter().map(|m| run_single(m, &x0, true, tau_end, transient, integrate::THETA_BOUND)).collect();
         for &p in simd::supported() {
             let mut batch = Batch::<8>::new(&models, DEFAULT_DT, &[x0], &[true]).unwrap();
             batch.set_simd(p).unwrap();

@@ -60,3 +60,47 @@ pub fn dopri5<const N: usize>(
     }
     y
 }
+
+/// Keeps the pitch maxima (falling crossings of θ′ = 0) at τ ≥ `from`, as (τ, θ).
+pub struct Maxima {
+    /// Earliest τ kept.
+    pub from: f64,
+    /// The maxima found.
+    pub found: Vec<(f64, f64)>,
+}
+
+impl sweptwing_core::integrate::Sink for Maxima {
+    fn crossing(&mut self, c: &sweptwing_core::integrate::Crossing) -> std::ops::ControlFlow<()> {
+        if !c.rising && c.tau >= self.from {
+            self.found.push((c.tau, c.state[sweptwing_core::model::idx::THETA]));
+        }
+        std::ops::ControlFlow::Continue(())
+    }
+}
+
+/// `integrate::run` of one trajectory at the default step with the pitch-extrema section, no
+/// decay stop and the divergence bound `theta_bound` on |θ|: the maxima at τ ≥ `from` and the
+/// outcome (the single-trajectory reference of the batched runs).
+pub fn run_single(
+    model: &sweptwing_core::Model,
+    x0: &sweptwing_core::State,
+    forced: bool,
+    tau_end: f64,
+    from: f64,
+    theta_bound: f64,
+) -> (Vec<(f64, f64)>, sweptwing_core::integrate::Outcome) {
+    use sweptwing_core::integrate::{self, DEFAULT_DT, PoincareSection, Rk4, RunOptions};
+    let mut rk = Rk4::new(*model, DEFAULT_DT, x0, forced).unwrap();
+    let options = RunOptions {
+        dt: DEFAULT_DT,
+        tau_end,
+        every: 1_000_000,
+        sections: &[PoincareSection::PITCH_EXTREMA],
+        decay: None,
+        theta_bound,
+        ..RunOptions::default()
+    };
+    let mut sink = Maxima { from, found: Vec::new() };
+    let out = integrate::run(&mut rk, x0, &options, &mut sink).unwrap();
+    (sink.found, out)
+}
