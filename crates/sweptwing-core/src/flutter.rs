@@ -641,37 +641,52 @@ impl Speed {
     /// The free-stream U* for a system, and the linear boundary when a ratio needed it.
     pub fn resolve(&self, sys: &Aeroelastic) -> Result<(f64, Option<Flutter>), Error> {
         match *self {
-            Speed::Free(u) => {
-                if !(u.is_finite() && u > 0.0 && u <= MAX_FREE_SPEED) {
-                    return Err(Error::InvalidArgument {
-                        name: "speed",
-                        value: u,
-                        allowed: "must be within 0 < speed <= 1e4 (U* = U/(b omega_alpha))",
-                    });
-                }
-                Ok((u, None))
-            }
+            Speed::Free(u) => Ok((Self::free_speed(u)?, None)),
             Speed::Ratio(r) => {
-                if !(r.is_finite() && r > 0.0) {
-                    return Err(Error::InvalidArgument {
-                        name: "speed_ratio",
-                        value: r,
-                        allowed: "must be a finite number > 0",
-                    });
-                }
+                Self::check_ratio(r)?;
                 let f = flutter_of(sys, &FlutterOptions::default())?;
-                if f.kind == FlutterKind::Stable {
-                    return Err(Error::NoFlutter { up_to: f.speed });
-                }
-                if r * f.speed > MAX_FREE_SPEED {
-                    return Err(Error::InvalidArgument {
-                        name: "speed_ratio",
-                        value: r,
-                        allowed: "gives a speed above U* = 1e4 (U/(b omega_alpha)), beyond any flow the model describes",
-                    });
-                }
-                Ok((r * f.speed, Some(f)))
+                Ok((Self::ratio_speed(r, &f)?, Some(f)))
             }
         }
+    }
+
+    /// A free-stream U* as given: finite, within 0 < U* ≤ [`MAX_FREE_SPEED`].
+    pub fn free_speed(u: f64) -> Result<f64, Error> {
+        if !(u.is_finite() && u > 0.0 && u <= MAX_FREE_SPEED) {
+            return Err(Error::InvalidArgument {
+                name: "speed",
+                value: u,
+                allowed: "must be within 0 < speed <= 1e4 (U* = U/(b omega_alpha))",
+            });
+        }
+        Ok(u)
+    }
+
+    /// A speed ratio as given: finite and > 0.
+    pub fn check_ratio(r: f64) -> Result<(), Error> {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(Error::InvalidArgument {
+                name: "speed_ratio",
+                value: r,
+                allowed: "must be a finite number > 0",
+            });
+        }
+        Ok(())
+    }
+
+    /// U* = r U*_L for the linear boundary `f`: [`Error::NoFlutter`] when the case has none,
+    /// and refused above [`MAX_FREE_SPEED`].
+    pub fn ratio_speed(r: f64, f: &Flutter) -> Result<f64, Error> {
+        if f.kind == FlutterKind::Stable {
+            return Err(Error::NoFlutter { up_to: f.speed });
+        }
+        if r * f.speed > MAX_FREE_SPEED {
+            return Err(Error::InvalidArgument {
+                name: "speed_ratio",
+                value: r,
+                allowed: "gives a speed above U* = 1e4 (U/(b omega_alpha)), beyond any flow the model describes",
+            });
+        }
+        Ok(r * f.speed)
     }
 }

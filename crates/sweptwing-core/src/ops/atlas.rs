@@ -8,7 +8,7 @@ use super::time_domain::SimulateRequest;
 use crate::case::Case;
 use crate::control::Control;
 use crate::error::Error;
-use crate::flutter::{Flutter, FlutterKind, FlutterOptions, MAX_FREE_SPEED, flutter_of};
+use crate::flutter::{Flutter, FlutterKind, FlutterOptions, Speed, flutter_of};
 use crate::integrate::initial_state;
 use crate::lco::{Lco, LcoKind, LcoOptions};
 use crate::model::Aeroelastic;
@@ -236,12 +236,8 @@ pub fn atlas(case: &Case, request: &AtlasRequest, control: &Control<'_>) -> Resu
             if v.is_empty() {
                 return Err(Error::InvalidArgument { name: "speed", value: 0.0, allowed: "give at least one speed" });
             }
-            if let Some(&u) = v.iter().find(|u| !(u.is_finite() && **u > 0.0 && **u <= MAX_FREE_SPEED)) {
-                return Err(Error::InvalidArgument {
-                    name: "speed",
-                    value: u,
-                    allowed: "must be within 0 < speed <= 1e4 (U* = U/(b omega_alpha))",
-                });
+            for &u in v {
+                Speed::free_speed(u)?;
             }
         }
     }
@@ -264,20 +260,14 @@ pub fn atlas(case: &Case, request: &AtlasRequest, control: &Control<'_>) -> Resu
         let (sys, flutter) = solved?;
         let x0 = initial_state(c);
         for &s in speeds {
-            // U* as `resolve_speed` gives it for `ops::lco`.
+            // U* as `Speed::resolve` gives it for `ops::lco` (ratios and free speeds were
+            // checked above).
             let (speed, speed_ratio) = match (&r.speeds, flutter) {
                 (AtlasSpeeds::Ratios(_), None) => (None, None),
-                (AtlasSpeeds::Ratios(_), Some(f)) => (Some(s * f.speed), Some(s)),
+                (AtlasSpeeds::Ratios(_), Some(f)) => (Some(Speed::ratio_speed(s, &f)?), Some(s)),
                 (AtlasSpeeds::Free(_), f) => (Some(s), f.map(|f| s / f.speed)),
             };
             if let Some(u) = speed {
-                if u > MAX_FREE_SPEED {
-                    return Err(Error::InvalidArgument {
-                        name: "speed_ratio",
-                        value: s,
-                        allowed: "gives a speed above U* = 1e4 (U/(b omega_alpha)), beyond any flow the model describes",
-                    });
-                }
                 work.push(crate::settle::Work { model: sys.at_speed(u)?, x0, forced: true });
             }
             points.push(AtlasPoint { value, speed_ratio, speed, lco: None });

@@ -48,10 +48,5 @@ pub fn check_speed_ratios(ratios: &[f64]) -> Result<(), Error> {
     if ratios.is_empty() {
         return Err(Error::InvalidArgument { name: "speed_ratios", value: 0.0, allowed: "give at least one speed" });
     }
-    match ratios.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
-        Some(&x) => {
-            Err(Error::InvalidArgument { name: "speed_ratio", value: x, allowed: "must be a finite number > 0" })
-        }
-        None => Ok(()),
-    }
+    ratios.iter().try_for_each(|&r| crate::flutter::Speed::check_ratio(r))
 }
