@@ -4,7 +4,7 @@
 
 use super::limits::{MAX_SWEEP_POINTS, check};
 use super::schema::{Column, Kind::*, Record, Table, Value, col};
-use super::time_domain::SimulateRequest;
+use super::time_domain::{MOTION_COLUMNS, SimulateRequest};
 use crate::case::Case;
 use crate::control::Control;
 use crate::error::Error;
@@ -101,10 +101,10 @@ const MOTION: [Column; 10] = [
     col("speed_ratio", "", OptFloat, "U/U_L(param) (null when the point's case has no flutter point)"),
     col("speed", "U*", OptFloat, "free-stream speed U/(b ω_α) (null when not run: no flutter point)"),
     col("kind", "", Text, "lco, equilibrium, aperiodic, divergent, or no-flutter (not run: no U_L)"),
-    col("amplitude_deg", "deg", OptFloat, "half the peak-to-peak of θ (0 at rest, null when divergent)"),
-    col("mean_deg", "deg", OptFloat, "time-averaged θ (null when divergent)"),
-    col("plunge_amplitude", "b", OptFloat, "half the peak-to-peak of ξ = h/b"),
-    col("frequency_ratio", "", OptFloat, "ω/ω_α of the oscillation (null at rest or when divergent)"),
+    MOTION_COLUMNS[1],
+    MOTION_COLUMNS[2],
+    MOTION_COLUMNS[3],
+    MOTION_COLUMNS[4],
     col("reduced_frequency", "", OptFloat, "ω b/U∞ = (ω/ω_α)/U*: per unit free-stream reduced time U∞ t/b"),
     col("period_k", "", Int, "distinct pitch maxima per period: 1 for a period-1 LCO, 0 without oscillation"),
     col("converged", "", OptBool, "whether the transient settled before the τ limit (null when not run)"),
