@@ -566,6 +566,46 @@ fn the_monodromy_step_rule_converges_the_multipliers_along_branches() {
     assert!(unstable >= 3, "the unstable middle branch of lee-1997 is covered");
 }
 
+/// The variational right-hand side is the Jacobian times the perturbation, at a deflected state.
+#[test]
+fn variational_rhs_is_the_jacobian_times_the_perturbation() {
+    for case in [Case::lee_1997(), swept(60.0)] {
+        let model = model_at(&case, 1.7);
+        let x = [0.03, -0.01, 0.2, 0.05, 0.1, -0.2, 0.01, 0.02];
+        let y = [0.3, -1.2, 0.7, 0.4, -0.5, 0.9, -0.8, 0.6];
+        let got = model.variational_rhs(&y, &model.spring_tangent(&x));
+        let want = model.jacobian(&x) * nalgebra::SVector::<f64, 8>::from(y);
+        for i in 0..8 {
+            assert!((got[i] - want[i]).abs() <= 1e-14 * (1.0 + want[i].abs()), "{i}: {} vs {}", got[i], want[i]);
+        }
+    }
+}
+
+/// The monodromy integrator's order, on the linear system (A = J, Φ(T) = e^(JT) from the matrix
+/// exponential): halving the step divides the error by about 2^4 with RK4 and 2^6 with RK6.
+#[test]
+fn monodromy_integrators_have_their_order() {
+    use sweptwing_core::floquet::{RK4, RK6, monodromy_with};
+    struct Rest(f64);
+    impl Orbit for Rest {
+        fn period(&self) -> f64 {
+            self.0
+        }
+        fn state(&self, _tau: f64) -> [f64; 8] {
+            [0.0; 8]
+        }
+    }
+    let model = model_at(&Case::lee_1997(), 1.5);
+    let orbit = Rest(80.0);
+    let exact = (model.linear_matrix() * orbit.0).exp();
+    let error4 = |s| (monodromy_with(&model, &orbit, s, &RK4).unwrap() - exact).abs().max();
+    let error6 = |s| (monodromy_with(&model, &orbit, s, &RK6).unwrap() - exact).abs().max();
+    let (o4, o6) = ((error4(128) / error4(256)).log2(), (error6(64) / error6(128)).log2());
+    println!("observed order: RK4 {o4:.2}, RK6 {o6:.2}");
+    assert!((3.8..4.3).contains(&o4), "{o4}");
+    assert!((5.7..6.4).contains(&o6), "{o6}");
+}
+
 /// An orbit whose Jacobian switches (here: a smooth orbit with invented switching times) is
 /// integrated piece by piece; on a smooth orbit the pieces must give the same multipliers.
 #[test]
