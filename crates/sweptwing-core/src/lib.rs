@@ -50,6 +50,8 @@ pub mod case;
 #[cfg(feature = "std")]
 pub mod continuation;
 pub mod control;
+#[cfg(feature = "std")]
+pub mod curves;
 mod error;
 pub mod fields;
 pub mod floquet;

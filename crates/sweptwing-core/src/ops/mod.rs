@@ -25,12 +25,14 @@
 //! | [`bifurcation()`] | [`BifurcationRequest`] | [`BifurcationRecord`] |
 //! | [`grid()`] | [`GridRequest`] | [`GridRecord`] |
 //! | [`atlas()`] | [`AtlasRequest`] | [`AtlasRecord`] |
+//! | [`curves()`] | [`CurvesRequest`] | [`CurvesRecord`] |
 
 pub mod limits;
 pub mod schema;
 
 mod atlas;
 mod case;
+mod curves;
 mod diagram;
 mod grid;
 mod linear;
@@ -42,6 +44,7 @@ pub use crate::control::Control;
 pub use crate::sweep::Quantity;
 pub use atlas::{AtlasPoint, AtlasRecord, AtlasRequest, AtlasSpeeds, NO_FLUTTER, atlas, atlas_columns};
 pub use case::{Overrides, PresetsRecord, prepare, preset_description, presets};
+pub use curves::{CurvesRecord, CurvesRequest, curves, curves_columns};
 pub use diagram::{BifurcationRecord, BifurcationRequest, Direction, bifurcation};
 pub use grid::{GridRecord, GridRequest, grid};
 pub use linear::{

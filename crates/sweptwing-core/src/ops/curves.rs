@@ -1,0 +1,129 @@
+//! The bifurcation curves over a case field and speed ([`crate::curves`]), as rows.
+
+use super::schema::{Column, Kind::*, Record, Table, Value, col};
+use crate::case::Case;
+use crate::control::Control;
+use crate::curves::{Curve, CurveOptions};
+use crate::error::Error;
+use std::string::String;
+use std::vec::Vec;
+
+/// The curves of one case field over a range, against speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurvesRequest {
+    /// A numeric case field by TOML key or keyword (`sweep_deg`, `springs.gamma_xi`, ...) and
+    /// its range (lo, hi), lo < hi.
+    pub param: (String, f64, f64),
+    /// Continuation settings.
+    pub options: CurveOptions,
+}
+
+/// The curves, each with its points in arclength order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurvesRecord {
+    /// The param's TOML key (`wing.sweep_deg`).
+    pub param: &'static str,
+    /// The curves: the Hopf curve first, then the LCO curves by kind.
+    pub curves: Vec<Curve>,
+}
+
+const COLUMNS: [Column; 10] = [
+    col("curve", "", Text, "hopf, fold, branch-point, period-doubling or neimark-sacker"),
+    col("curve_id", "", Int, "which curve of its kind (0, 1, ...): rows of one curve are in arclength order"),
+    col("param", "", Float, "the param's value"),
+    col("speed_ratio", "", Float, "U/U_L(param): the speed over the linear flutter speed at this param value"),
+    col("speed", "U*", Float, "free-stream speed U/(b ω_α)"),
+    col("frequency_ratio", "", Float, "ω/ω_α of the oscillation (the flutter frequency on the Hopf curve)"),
+    col("amplitude_deg", "deg", Float, "half the peak-to-peak of θ (0 on the Hopf curve)"),
+    col("mean_deg", "deg", Float, "mean of θ"),
+    col(
+        "lyapunov",
+        "",
+        OptFloat,
+        "first Lyapunov coefficient l1 on the Hopf curve (< 0 supercritical), per τ per rad²",
+    ),
+    col("label", "", OptText, "seed, bautin, turn, or end (then the curve's end reason follows in `end`)"),
+];
+
+/// The columns of the curves over the field with TOML key `key`: `param` named after the field.
+pub fn curves_columns(key: &str) -> &'static [Column] {
+    use std::sync::OnceLock;
+    static ALL: OnceLock<Vec<(&'static str, [Column; 10])>> = OnceLock::new();
+    let all = ALL.get_or_init(|| {
+        crate::fields::FIELDS
+            .iter()
+            .map(|f| {
+                let mut c = COLUMNS;
+                c[2] = col(f.keyword, f.unit, Float, f.doc);
+                (f.key, c)
+            })
+            .collect()
+    });
+    all.iter().find(|(k, _)| *k == key).map_or(&COLUMNS[..], |(_, c)| &c[..])
+}
+
+impl Record for CurvesRecord {
+    const COLUMNS: &'static [Column] = &COLUMNS;
+    fn rows(&self) -> Vec<Vec<Value>> {
+        let mut ids = [0usize; 5];
+        let mut rows = Vec::new();
+        for c in &self.curves {
+            let id = &mut ids[c.kind as usize];
+            for p in &c.points {
+                rows.push(std::vec![
+                    Value::text(c.kind.as_str()),
+                    Value::int(*id),
+                    Value::float(p.value),
+                    Value::float(p.speed_ratio),
+                    Value::float(p.speed),
+                    Value::float(p.frequency_ratio),
+                    Value::float(p.amplitude_deg),
+                    Value::float(p.mean_deg),
+                    Value::opt(p.lyapunov),
+                    p.label.map_or(Value::Null, |l| Value::text(l.as_str())),
+                ]);
+            }
+            *id += 1;
+        }
+        rows
+    }
+    fn notes(&self) -> Vec<String> {
+        self.curves
+            .iter()
+            .map(|c| {
+                std::format!(
+                    "{} curve: {} points, ends: {} / {}",
+                    c.kind.as_str(),
+                    c.points.len(),
+                    c.ends[0].as_str(),
+                    c.ends[1].as_str()
+                )
+            })
+            .collect()
+    }
+    fn table(&self) -> Table {
+        Table {
+            columns: curves_columns(self.param),
+            single: false,
+            rows: self.rows(),
+            notes: self.notes(),
+            warnings: self.warnings(),
+        }
+    }
+}
+
+/// The curves of `case` over the requested field and range ([`crate::curves::curves`]).
+pub fn curves(case: &Case, request: &CurvesRequest, control: &Control<'_>) -> Result<CurvesRecord, Error> {
+    let (name, lo, hi) = (&request.param.0, request.param.1, request.param.2);
+    let field = match crate::fields::field(name) {
+        Some(f) if f.is_number() => f,
+        _ => return Err(Error::UnknownField { field: "param" }),
+    };
+    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+        return Err(Error::InvalidArgument { name: "param", value: lo, allowed: "must be a range lo:hi with lo < hi" });
+    }
+    field.check(lo)?;
+    field.check(hi)?;
+    let curves = crate::curves::curves(case, field, (lo, hi), &request.options, control)?;
+    Ok(CurvesRecord { param: field.key, curves })
+}
