@@ -670,10 +670,32 @@ fn label_stability(
                     (points[i - 1].leading_exponent.unwrap_or(0.0), points[i].leading_exponent.unwrap_or(0.0));
                 let (ra, rb) = (points[i - 1].speed_ratio, points[i].speed_ratio);
                 points[i].label_at = Some(if gb != ga { ra + (rb - ra) * (-ga) / (gb - ga) } else { rb });
+                if points[i].label == Some(Label::BranchPoint) {
+                    refine_branch_point(sys, points, i);
+                }
             }
         }
     }
     Ok(())
+}
+
+/// A branch point of the symmetric orbit between points i − 1 and i, located exactly: the
+/// speed where the even-harmonic block of the linearisation about the symmetric orbit is
+/// singular ([`crate::curves::symmetry_breaking_at`]). Kept as interpolated from the exponents
+/// where the orbits are not symmetric or the solve lands outside the pair.
+fn refine_branch_point(sys: &Aeroelastic, points: &mut [BranchPoint], i: usize) {
+    let (Some(guess), Some(at)) = (points[i].solution.as_ref(), points[i].label_at) else { return };
+    let flutter_speed = points[i].speed / points[i].speed_ratio;
+    let (lo, hi) = {
+        let (a, b) = (points[i - 1].speed_ratio, points[i].speed_ratio);
+        (a.min(b), a.max(b))
+    };
+    if let Ok(Some((speed, _))) = crate::curves::symmetry_breaking_at(sys.case(), guess, at * flutter_speed) {
+        let ratio = speed / flutter_speed;
+        if (lo..=hi).contains(&ratio) {
+            points[i].label_at = Some(ratio);
+        }
+    }
 }
 
 /// Locates a fold between z (tangent t) and the point at arclength ds: Brent's method on the

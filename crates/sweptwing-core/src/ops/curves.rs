@@ -3,7 +3,7 @@
 use super::schema::{Column, Kind::*, Record, Table, Value, col};
 use crate::case::Case;
 use crate::control::Control;
-use crate::curves::{Curve, CurveOptions};
+use crate::curves::{Curve, CurveLabel, CurveOptions};
 use crate::error::Error;
 use std::string::String;
 use std::vec::Vec;
@@ -25,6 +25,8 @@ pub struct CurvesRecord {
     pub param: &'static str,
     /// The curves: the Hopf curve first, then the LCO curves by kind.
     pub curves: Vec<Curve>,
+    /// Seeds that started no curve ([`crate::curves::Skipped`]).
+    pub skipped: Vec<crate::curves::Skipped>,
 }
 
 const COLUMNS: [Column; 10] = [
@@ -42,7 +44,13 @@ const COLUMNS: [Column; 10] = [
         OptFloat,
         "first Lyapunov coefficient l1 on the Hopf curve (< 0 supercritical), per τ per rad²",
     ),
-    col("label", "", OptText, "seed, bautin, turn, or end (then the curve's end reason follows in `end`)"),
+    col(
+        "label",
+        "",
+        OptText,
+        "seed, bautin, turn; at a curve's ends why it stopped: end-range, end-speed, end-amplitude (met the Hopf \
+         curve), end-step-too-small, end-max-points, end-superseded",
+    ),
 ];
 
 /// The columns of the curves over the field with TOML key `key`: `param` named after the field.
@@ -69,7 +77,13 @@ impl Record for CurvesRecord {
         let mut rows = Vec::new();
         for c in &self.curves {
             let id = &mut ids[c.kind as usize];
-            for p in &c.points {
+            let last = c.points.len().saturating_sub(1);
+            for (i, p) in c.points.iter().enumerate() {
+                let label = match p.label {
+                    Some(CurveLabel::End) => Value::text(c.ends[usize::from(i == last && i > 0)].label()),
+                    Some(l) => Value::text(l.as_str()),
+                    None => Value::Null,
+                };
                 rows.push(std::vec![
                     Value::text(c.kind.as_str()),
                     Value::int(*id),
@@ -80,7 +94,7 @@ impl Record for CurvesRecord {
                     Value::float(p.amplitude_deg),
                     Value::float(p.mean_deg),
                     Value::opt(p.lyapunov),
-                    p.label.map_or(Value::Null, |l| Value::text(l.as_str())),
+                    label,
                 ]);
             }
             *id += 1;
@@ -99,6 +113,15 @@ impl Record for CurvesRecord {
                     c.ends[1].as_str()
                 )
             })
+            .chain(self.skipped.iter().map(|k| {
+                std::format!(
+                    "no {} curve from the branch at {} = {}: {}",
+                    k.kind.as_str(),
+                    self.param,
+                    k.value,
+                    k.reason
+                )
+            }))
             .collect()
     }
     fn table(&self) -> Table {
@@ -124,6 +147,6 @@ pub fn curves(case: &Case, request: &CurvesRequest, control: &Control<'_>) -> Re
     }
     field.check(lo)?;
     field.check(hi)?;
-    let curves = crate::curves::curves(case, field, (lo, hi), &request.options, control)?;
-    Ok(CurvesRecord { param: field.key, curves })
+    let found = crate::curves::curves(case, field, (lo, hi), &request.options, control)?;
+    Ok(CurvesRecord { param: field.key, curves: found.curves, skipped: found.skipped })
 }

@@ -1,0 +1,163 @@
+//! The Hopf curve (the linear flutter boundary) in (p, U*), and the first Lyapunov coefficient
+//! along it.
+//!
+//! # Defining condition
+//! λ = iω is an eigenvalue of the 8-state Jacobian exactly when det D(iω; U*, p) = 0, D the 2×2
+//! dynamic matrix with the lag states eliminated ([`Model::dynamic_matrix`]). Its real and
+//! imaginary parts are two equations in the three unknowns (ω, U*, s), s the parameter scaled
+//! to [0, 1] over its range.
+//!
+//! # First Lyapunov coefficient (Kuznetsov, *Elements of Applied Bifurcation Theory*, §3.5)
+//! With F(x) = A x + ½ B(x, x) + ⅙ C(x, x, x) + … about the equilibrium x = 0, A q = iω q,
+//! Aᵀ p = −iω p, ⟨p, q⟩ = p̄ᵀ q = 1,
+//!
+//! ```text
+//! l₁ = Re[ ⟨p, C(q,q,q̄)⟩ − 2⟨p, B(q, A⁻¹B(q,q̄))⟩ + ⟨p, B(q̄, (2iωI − A)⁻¹B(q,q))⟩ ] / (2ω).
+//! ```
+//!
+//! q is normalised to θ = 1 (the eigenvector of [`crate::flutter::eigenvector`]), so l₁ is per
+//! unit τ per rad² of the normal-form coordinate z, θ = 2 Re z + …. l₁ < 0: supercritical
+//! (stable LCOs grow above U_L); l₁ > 0: subcritical. With σ′ = d Re λ/dρ, the LCO's pitch
+//! amplitude a obeys ρ − 1 ≈ −ω l₁ a²/(4σ′), which the tests hold against the continued branch.
+//!
+//! B and C are the exact second and third derivatives of the right-hand side, by polarisation
+//! of [`Model::rhs`] at the probe scale [`PROBE`]:
+//! C(x, y, z) = Σ_{S ⊆ {x,y,z}} (−1)^{3−|S|} F(Σ S), exact for a cubic F, and
+//! B(x, y) = [F(x+y) − F(x−y) − F(−x+y) + F(−x−y)]/4, exact for any F of degree ≤ 3.
+
+use crate::error::Error;
+use crate::model::{Model, STATE_DIM, State};
+use nalgebra::{SMatrix, SVector};
+use num_complex::Complex64;
+
+type CVector = SVector<Complex64, STATE_DIM>;
+
+/// Size of the probe vectors of the polarisation formulas (each vector scaled to this max-norm):
+/// exact at any scale for the cubic springs; small enough that terms of fifth order would enter
+/// only as PROBE² ≈ 1e-4 relative, large enough that rounding stays ≈ ε/PROBE² ≈ 1e-12.
+pub const PROBE: f64 = 1e-2;
+
+/// det D(iω) of `model`: (Re, Im).
+pub fn hopf_residual(model: &Model, omega: f64) -> [f64; 2] {
+    let d = model.dynamic_matrix(Complex64::new(0.0, omega));
+    let det = d[0][0] * d[1][1] - d[0][1] * d[1][0];
+    [det.re, det.im]
+}
+
+fn rhs(model: &Model, x: &SVector<f64, STATE_DIM>) -> SVector<f64, STATE_DIM> {
+    let s: State = (*x).into();
+    SVector::from(model.rhs(&s, [0.0, 0.0]))
+}
+
+/// C(x, y, z) for real x, y, z, by polarisation (see the module docs).
+fn trilinear(
+    model: &Model,
+    x: &SVector<f64, STATE_DIM>,
+    y: &SVector<f64, STATE_DIM>,
+    z: &SVector<f64, STATE_DIM>,
+) -> SVector<f64, STATE_DIM> {
+    let scale = |v: &SVector<f64, STATE_DIM>| {
+        let m = v.amax();
+        if m == 0.0 { (SVector::zeros(), 0.0) } else { (v * (PROBE / m), m / PROBE) }
+    };
+    let ((x, sx), (y, sy), (z, sz)) = (scale(x), scale(y), scale(z));
+    let f = |v: SVector<f64, STATE_DIM>| rhs(model, &v);
+    let e = f(x + y + z) - f(x + y) - f(x + z) - f(y + z) + f(x) + f(y) + f(z) - f(SVector::zeros());
+    e * (sx * sy * sz)
+}
+
+/// B(x, y) for real x, y, by polarisation (see the module docs).
+fn bilinear(model: &Model, x: &SVector<f64, STATE_DIM>, y: &SVector<f64, STATE_DIM>) -> SVector<f64, STATE_DIM> {
+    let (mx, my) = (x.amax(), y.amax());
+    if mx == 0.0 || my == 0.0 {
+        return SVector::zeros();
+    }
+    let (x, y) = (x * (PROBE / mx), y * (PROBE / my));
+    let f = |v: SVector<f64, STATE_DIM>| rhs(model, &v);
+    (f(x + y) - f(x - y) - f(-x + y) + f(-x - y)) * (0.25 * mx * my / (PROBE * PROBE))
+}
+
+fn parts(v: &CVector) -> (SVector<f64, STATE_DIM>, SVector<f64, STATE_DIM>) {
+    (v.map(|c| c.re), v.map(|c| c.im))
+}
+
+fn complex(re: SVector<f64, STATE_DIM>, im: SVector<f64, STATE_DIM>) -> CVector {
+    CVector::from_fn(|i, _| Complex64::new(re[i], im[i]))
+}
+
+/// B(a, b) for complex a, b, by bilinearity.
+fn bilinear_c(model: &Model, a: &CVector, b: &CVector) -> CVector {
+    let ((ar, ai), (br, bi)) = (parts(a), parts(b));
+    complex(
+        bilinear(model, &ar, &br) - bilinear(model, &ai, &bi),
+        bilinear(model, &ar, &bi) + bilinear(model, &ai, &br),
+    )
+}
+
+/// The first Lyapunov coefficient l₁ of `model`'s equilibrium x = 0 at its Hopf frequency ω
+/// (per τ), q normalised to θ = 1 (module docs).
+pub fn lyapunov(model: &Model, omega: f64) -> Result<f64, Error> {
+    let failed = || Error::NoConvergence {
+        what: "first Lyapunov coefficient (singular system)",
+        iterations: 1,
+        residual: f64::NAN,
+    };
+    let lam = Complex64::new(0.0, omega);
+    let a = model.jacobian(&[0.0; STATE_DIM]);
+    let ac: SMatrix<Complex64, STATE_DIM, STATE_DIM> = a.map(|x| Complex64::new(x, 0.0));
+    let q = CVector::from(crate::flutter::eigenvector(model, lam));
+    // Left eigenvector: Aᵀ p = −iω p, by one step of inverse iteration with the exact shift from
+    // a start with a component along it.
+    let shifted = ac.transpose() + SMatrix::<Complex64, STATE_DIM, STATE_DIM>::identity() * lam;
+    let start = q.map(|c| c.conj());
+    let mut p = shifted.lu().solve(&start).ok_or_else(failed)?;
+    p = shifted.lu().solve(&(p / Complex64::new(p.norm(), 0.0))).ok_or_else(failed)?;
+    let pq = p.dotc(&q);
+    if pq.norm() == 0.0 || !pq.is_finite() {
+        return Err(failed());
+    }
+    let p = p / pq.conj();
+    let (u, v) = parts(&q);
+    let c = complex(
+        trilinear(model, &u, &u, &u) + trilinear(model, &u, &v, &v),
+        trilinear(model, &u, &u, &v) + trilinear(model, &v, &v, &v),
+    );
+    let qbar = q.map(|c| c.conj());
+    let b_qqbar = bilinear_c(model, &q, &qbar).map(|c| c.re);
+    let h11 = a.lu().solve(&b_qqbar).ok_or_else(failed)?;
+    let b_qq = bilinear_c(model, &q, &q);
+    let h20 = (SMatrix::<Complex64, STATE_DIM, STATE_DIM>::identity() * (lam * 2.0) - ac)
+        .lu()
+        .solve(&b_qq)
+        .ok_or_else(failed)?;
+    let h11c = h11.map(|x| Complex64::new(x, 0.0));
+    let g = p.dotc(&c) - p.dotc(&bilinear_c(model, &q, &h11c)) * 2.0 + p.dotc(&bilinear_c(model, &qbar, &h20));
+    let l1 = g.re / (2.0 * omega);
+    if l1.is_finite() { Ok(l1) } else { Err(failed()) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::Case;
+    use crate::model::Aeroelastic;
+
+    #[test]
+    fn polarisation_is_exact_for_the_cubic_springs() {
+        // C(e, e, e) = 6 × the cubic part of F along e.
+        let mut case = Case::lee_1997();
+        case.springs.gamma_xi = 2.0;
+        let model = Aeroelastic::new(&case).unwrap().at_speed(5.0).unwrap();
+        let c = model.cubic();
+        for (d, i) in [(0usize, 0usize), (1, 2)] {
+            let mut e = SVector::<f64, STATE_DIM>::zeros();
+            e[i] = 0.7;
+            let t = trilinear(&model, &e, &e, &e);
+            let want = [6.0 * c[0][d] * 0.343, 6.0 * c[1][d] * 0.343];
+            assert!((t[1] - want[0]).abs() < 1e-9 * (1.0 + want[0].abs()), "{} vs {}", t[1], want[0]);
+            assert!((t[3] - want[1]).abs() < 1e-9 * (1.0 + want[1].abs()), "{} vs {}", t[3], want[1]);
+            // No quadratic terms about the equilibrium.
+            assert!(bilinear(&model, &e, &e).amax() < 1e-9);
+        }
+    }
+}
