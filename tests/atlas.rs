@@ -171,3 +171,76 @@ fn bad_atlas_requests_are_input_errors() {
     assert!(matches!(e, Error::InvalidArgument { name: "param", .. }), "{e}");
     assert!(e.is_input());
 }
+
+/// A 2×2 grid with rest below flutter and a limit cycle above it, with the balanced orbits.
+fn with_stability() -> AtlasRequest {
+    AtlasRequest {
+        stability: true,
+        ..AtlasRequest::at(("sweep_deg".into(), vec![0.0, 30.0]), AtlasSpeeds::Ratios(vec![0.9, 1.5]))
+    }
+}
+
+#[test]
+fn stability_columns_give_the_balanced_orbit_of_each_settled_lco() {
+    let case = Case::eken_kaya_2015();
+    let request = with_stability();
+    let run = || ops::atlas(&case, &request, &Control::NONE).unwrap();
+    let (one, two) = (in_pool(1, run), in_pool(2, run));
+    // Deterministic for any thread count.
+    assert_eq!(one.rows(), two.rows());
+    let table = one.table();
+    let names: Vec<_> = table.columns.iter().map(|c| c.name).collect();
+    assert_eq!(names.len(), 14);
+    assert_eq!(names[..11], atlas_names()[..]);
+    assert_eq!(names[11..], ["hb_amplitude_deg", "stable", "leading_multiplier"]);
+    assert_eq!(table.columns[11].unit, "deg");
+    assert!(table.notes.is_empty(), "{:?}", table.notes);
+    let mut periodic = 0;
+    for (p, row) in one.points.iter().zip(&table.rows) {
+        assert_eq!(row.len(), 14);
+        let lco = p.lco.unwrap();
+        if lco.kind.as_str() != "lco" {
+            // No oscillation: nothing to balance.
+            assert_eq!(p.orbit, None);
+            assert_eq!(row[11..], [ops::Value::Null, ops::Value::Null, ops::Value::Null]);
+            continue;
+        }
+        periodic += 1;
+        let Some(ops::AtlasOrbit::Solved { amplitude_deg, stable, leading_multiplier }) = p.orbit else {
+            panic!("the balance failed at {p:?}");
+        };
+        // The run settled onto this orbit: it is stable, its multipliers inside the unit circle,
+        // and the balance has the RK4 amplitude.
+        assert!(stable, "{p:?}");
+        assert!(leading_multiplier < 1.0 && leading_multiplier > 0.0, "{leading_multiplier}");
+        let rel = (amplitude_deg - lco.amplitude_deg).abs() / lco.amplitude_deg;
+        assert!(rel < 1e-3, "HB {amplitude_deg} vs RK4 {} deg ({rel:e})", lco.amplitude_deg);
+        assert_eq!(row[11], ops::Value::Float(amplitude_deg));
+        assert_eq!(row[12], ops::Value::Bool(true));
+        assert_eq!(row[13], ops::Value::Float(leading_multiplier));
+    }
+    assert_eq!(periodic, 2);
+    // The motion columns are those of the atlas without stability.
+    let plain = ops::atlas(&case, &AtlasRequest { stability: false, ..request }, &Control::NONE).unwrap();
+    assert_eq!(plain.table().columns.len(), 11);
+    for (a, b) in plain.rows().iter().zip(one.rows()) {
+        assert_eq!(a[..], b[..11]);
+    }
+}
+
+#[test]
+fn a_failed_balance_is_a_null_row_and_a_note() {
+    let case = Case::eken_kaya_2015();
+    let mut record = ops::atlas(&case, &with_stability(), &Control::NONE).unwrap();
+    let i = record.points.iter().position(|p| p.orbit.is_some()).unwrap();
+    record.points[i].orbit = Some(ops::AtlasOrbit::Failed);
+    assert_eq!(record.orbits_failed(), 1);
+    let table = record.table();
+    assert_eq!(table.rows[i][11..], [ops::Value::Null, ops::Value::Null, ops::Value::Null]);
+    assert_eq!(table.notes.len(), 1);
+    assert!(table.notes[0].contains("1 of 2 periodic points"), "{:?}", table.notes);
+}
+
+fn atlas_names() -> Vec<&'static str> {
+    ops::atlas_columns("wing.sweep_deg").iter().map(|c| c.name).collect()
+}

@@ -3,12 +3,14 @@
 //! lockstep settling integrator ([`crate::settle`]).
 
 use super::limits::{MAX_SWEEP_POINTS, check};
+use super::periodic::{Harmonics, Method, STABILITY_TOL};
 use super::schema::{Column, Kind::*, Record, Table, Value, col};
 use super::time_domain::{MOTION_COLUMNS, SimulateRequest};
 use crate::case::Case;
 use crate::control::Control;
 use crate::error::Error;
 use crate::flutter::{Flutter, FlutterKind, FlutterOptions, Speed, flutter_of};
+use crate::harmonic_balance::Layout;
 use crate::integrate::initial_state;
 use crate::lco::{Lco, LcoKind, LcoOptions};
 use crate::model::Aeroelastic;
@@ -47,14 +49,39 @@ pub struct AtlasRequest {
     pub dt: f64,
     /// Longest run at each point, τ.
     pub tau_end: f64,
+    /// Also balance every periodic point's orbit and compute its Floquet stability
+    /// ([`AtlasOrbit`]): the columns of [`STABILITY_COLUMNS`] follow the motion's.
+    pub stability: bool,
 }
 
 impl AtlasRequest {
     /// The grid with the default run settings (those of [`LcoOptions::default`]).
     pub fn at(param: (String, Vec<f64>), speeds: AtlasSpeeds) -> Self {
         let o = LcoOptions::default();
-        Self { param, speeds, dt: o.dt, tau_end: o.tau_max }
+        Self { param, speeds, dt: o.dt, tau_end: o.tau_max, stability: false }
     }
+}
+
+/// The harmonics of an atlas point's balance: every harmonic 0..=H (the settled orbit may be
+/// asymmetric), H that of [`Harmonics::default`].
+pub fn atlas_harmonics() -> Harmonics {
+    Harmonics { all: true, ..Harmonics::default() }
+}
+
+/// The balanced orbit of a periodic atlas point and its Floquet stability.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AtlasOrbit {
+    /// The balance converged from the settled state.
+    Solved {
+        /// Half the peak-to-peak of θ of the balanced orbit, degrees.
+        amplitude_deg: f64,
+        /// Floquet-stable within [`STABILITY_TOL`].
+        stable: bool,
+        /// |μ| = exp(Re σ · T) of the largest multiplier besides the phase mode, T = 2π/ω.
+        leading_multiplier: f64,
+    },
+    /// The balance or the stability computation failed at this point (the columns are null).
+    Failed,
 }
 
 /// One grid point of an atlas.
@@ -69,6 +96,9 @@ pub struct AtlasPoint {
     pub speed: Option<f64>,
     /// What the motion settled into (`None`: no run, see `speed`).
     pub lco: Option<Lco>,
+    /// The balanced orbit and its stability, for a periodic point when the request asked for
+    /// stability (`None` otherwise).
+    pub orbit: Option<AtlasOrbit>,
 }
 
 impl AtlasPoint {
@@ -94,6 +124,15 @@ pub struct AtlasRecord {
     pub points: Vec<AtlasPoint>,
     /// Points asked for.
     pub requested: usize,
+    /// Whether the stability columns were asked for.
+    pub stability: bool,
+}
+
+impl AtlasRecord {
+    /// Periodic points whose balance or stability failed.
+    pub fn orbits_failed(&self) -> usize {
+        self.points.iter().filter(|p| p.orbit == Some(AtlasOrbit::Failed)).count()
+    }
 }
 
 /// The columns after the param's: the speed, then the motion.
@@ -122,25 +161,70 @@ const COLUMNS: [Column; 11] = {
     c
 };
 
+/// The columns `--stability` / `stability=True` adds after the motion's.
+pub const STABILITY_COLUMNS: [Column; 3] = [
+    col(
+        "hb_amplitude_deg",
+        "deg",
+        OptFloat,
+        "half the peak-to-peak of θ of the harmonic-balance orbit from the settled state (null: not periodic, or the balance failed)",
+    ),
+    col("stable", "", OptBool, "Floquet-stable (null: not periodic, or the balance failed)"),
+    col(
+        "leading_multiplier",
+        "",
+        OptFloat,
+        "|μ| of the largest Floquet multiplier besides the phase mode: < 1 stable (null: not periodic, or the balance failed)",
+    ),
+];
+
+/// The generic statement with the stability columns.
+const STABILITY_TABLE: [Column; 14] = {
+    let mut c = [COLUMNS[0]; 14];
+    let mut i = 0;
+    while i < COLUMNS.len() {
+        c[i] = COLUMNS[i];
+        i += 1;
+    }
+    let mut j = 0;
+    while j < STABILITY_COLUMNS.len() {
+        c[COLUMNS.len() + j] = STABILITY_COLUMNS[j];
+        j += 1;
+    }
+    c
+};
+
 /// The kind of a point not run.
 pub const NO_FLUTTER: &str = "no-flutter";
 
 /// The columns of an atlas over the field with TOML key `key`: the field's keyword (`sweep_deg`),
 /// unit and meaning first, then the speed and the motion; built once for all fields.
 pub fn atlas_columns(key: &str) -> &'static [Column] {
+    atlas_columns_for(key, false)
+}
+
+/// [`atlas_columns`], with the [`STABILITY_COLUMNS`] at the end when `stability` is set.
+pub fn atlas_columns_for(key: &str, stability: bool) -> &'static [Column] {
     use std::sync::OnceLock;
-    static ALL: OnceLock<Vec<(&'static str, [Column; 11])>> = OnceLock::new();
+    type Sets = Vec<(&'static str, [Column; 11], [Column; 14])>;
+    static ALL: OnceLock<Sets> = OnceLock::new();
     let all = ALL.get_or_init(|| {
         crate::fields::FIELDS
             .iter()
             .map(|f| {
-                let mut c = COLUMNS;
+                let (mut c, mut s) = (COLUMNS, STABILITY_TABLE);
                 c[0] = col(f.keyword, f.unit, Float, f.doc);
-                (f.key, c)
+                s[0] = c[0];
+                (f.key, c, s)
             })
             .collect()
     });
-    all.iter().find(|(k, _)| *k == key).map_or(&COLUMNS[..], |(_, c)| &c[..])
+    match (all.iter().find(|(k, _, _)| *k == key), stability) {
+        (Some((_, c, _)), false) => &c[..],
+        (Some((_, _, s)), true) => &s[..],
+        (None, false) => &COLUMNS[..],
+        (None, true) => &STABILITY_TABLE[..],
+    }
 }
 
 impl Record for AtlasRecord {
@@ -176,9 +260,30 @@ impl Record for AtlasRecord {
                         ]);
                     }
                 }
+                if self.stability {
+                    match p.orbit {
+                        Some(AtlasOrbit::Solved { amplitude_deg, stable, leading_multiplier }) => row.extend([
+                            Value::float(amplitude_deg),
+                            Value::Bool(stable),
+                            Value::float(leading_multiplier),
+                        ]),
+                        _ => row.extend([Value::Null, Value::Null, Value::Null]),
+                    }
+                }
                 row
             })
             .collect()
+    }
+    fn notes(&self) -> Vec<String> {
+        let failed = self.orbits_failed();
+        if failed == 0 {
+            return Vec::new();
+        }
+        let periodic = self.points.iter().filter(|p| p.orbit.is_some()).count();
+        std::vec![std::format!(
+            "harmonic balance failed at {failed} of {periodic} periodic points: their hb_amplitude_deg, stable and \
+             leading_multiplier are null"
+        )]
     }
     fn warnings(&self) -> Vec<String> {
         super::schema::interrupted(self.points.len(), self.requested, "points").into_iter().collect()
@@ -186,7 +291,7 @@ impl Record for AtlasRecord {
     /// The param column named after the field (its keyword, e.g. `sweep_deg`).
     fn table(&self) -> Table {
         Table {
-            columns: atlas_columns(self.param),
+            columns: atlas_columns_for(self.param, self.stability),
             single: false,
             rows: self.rows(),
             notes: self.notes(),
@@ -253,10 +358,12 @@ pub fn atlas(case: &Case, request: &AtlasRequest, control: &Control<'_>) -> Resu
             Ok((sys, Some(f).filter(|f| f.kind != FlutterKind::Stable)))
         })
         .collect();
-    // The grid points and their work items, in grid order.
+    // The grid points and their work items, in grid order; each point's param index.
     let mut points = Vec::with_capacity(values.len() * speeds.len());
+    let mut at_param = Vec::with_capacity(values.len() * speeds.len());
+    let mut systems = Vec::with_capacity(values.len());
     let mut work = Vec::new();
-    for ((&value, c), solved) in values.iter().zip(&cases).zip(solved) {
+    for (j, ((&value, c), solved)) in values.iter().zip(&cases).zip(solved).enumerate() {
         let (sys, flutter) = solved?;
         let x0 = initial_state(c);
         for &s in speeds {
@@ -270,14 +377,16 @@ pub fn atlas(case: &Case, request: &AtlasRequest, control: &Control<'_>) -> Resu
             if let Some(u) = speed {
                 work.push(crate::settle::Work { model: sys.at_speed(u)?, x0, forced: true });
             }
-            points.push(AtlasPoint { value, speed_ratio, speed, lco: None });
+            points.push(AtlasPoint { value, speed_ratio, speed, lco: None, orbit: None });
+            at_param.push(j);
         }
+        systems.push(sys);
     }
     let options = LcoOptions { dt: r.dt, tau_max: r.tau_end, ..LcoOptions::default() };
     let mut done = crate::sweep::settle_all(&work, &options, None, control)?.into_iter();
     let requested = points.len();
     let mut kept = Vec::with_capacity(requested);
-    for mut p in points {
+    for (mut p, j) in points.into_iter().zip(at_param) {
         if p.speed.is_none() {
             // Not run: done at once.
             control.tick();
@@ -286,7 +395,61 @@ pub fn atlas(case: &Case, request: &AtlasRequest, control: &Control<'_>) -> Resu
             let Some(Some((lco, _))) = done.next() else { continue };
             p.lco = Some(lco);
         }
-        kept.push(p);
+        kept.push((p, j));
     }
-    Ok(AtlasRecord { param: field.key, points: kept, requested })
+    if r.stability {
+        // Every periodic point's orbit, in parallel; collected in grid order. `None`: not done
+        // (a stop came first).
+        let layout = atlas_harmonics().layout()?;
+        let orbits: Vec<Option<Option<AtlasOrbit>>> = kept
+            .par_iter()
+            .map(|(p, j)| {
+                let orbit = match (&p.lco, p.speed) {
+                    (Some(l), Some(u)) if l.kind == LcoKind::Lco => {
+                        if control.stopped() {
+                            return None;
+                        }
+                        Some(orbit_of(&systems[*j], u, l, layout).unwrap_or(AtlasOrbit::Failed))
+                    }
+                    _ => None,
+                };
+                control.tick();
+                Some(orbit)
+            })
+            .collect();
+        // A stop keeps the points before the first one not done.
+        let first_missing = orbits.iter().position(Option::is_none).unwrap_or(kept.len());
+        kept.truncate(first_missing);
+        for ((p, _), o) in kept.iter_mut().zip(orbits) {
+            p.orbit = o.flatten();
+        }
+    }
+    let points = kept.into_iter().map(|(p, _)| p).collect();
+    Ok(AtlasRecord { param: field.key, points, requested, stability: r.stability })
+}
+
+/// The orbit a settled periodic point `lco` of `sys` at U* = `speed` lies on, by harmonic
+/// balance from its final state, and its Floquet stability by the monodromy matrix.
+fn orbit_of(sys: &Aeroelastic, speed: f64, lco: &Lco, layout: Layout) -> Result<AtlasOrbit, Error> {
+    use crate::harmonic_balance::{HbOptions, guess_from_state, solve};
+    let model = sys.at_speed(speed)?;
+    let ratio = lco.frequency_ratio.ok_or(Error::InvalidArgument {
+        name: "frequency_ratio",
+        value: f64::NAN,
+        allowed: "a periodic point has a frequency",
+    })?;
+    let guess = guess_from_state(&model, layout, &lco.state, ratio / model.speed_normal())?;
+    let solution = solve(&model, &guess, &HbOptions::default())?;
+    let exponents = crate::continuation::stability(sys, &solution, Method::Monodromy)?;
+    let period = 2.0 * core::f64::consts::PI / solution.omega;
+    let amplitude_deg = solution.extent().amplitude.to_degrees();
+    let leading_multiplier = libm::exp(crate::floquet::leading_real_part(&exponents) * period);
+    if !(amplitude_deg.is_finite() && leading_multiplier.is_finite()) {
+        return Ok(AtlasOrbit::Failed);
+    }
+    Ok(AtlasOrbit::Solved {
+        amplitude_deg,
+        stable: crate::floquet::is_stable(&exponents, STABILITY_TOL),
+        leading_multiplier,
+    })
 }

@@ -42,7 +42,10 @@ mod time_domain;
 
 pub use crate::control::Control;
 pub use crate::sweep::Quantity;
-pub use atlas::{AtlasPoint, AtlasRecord, AtlasRequest, AtlasSpeeds, NO_FLUTTER, atlas, atlas_columns};
+pub use atlas::{
+    AtlasOrbit, AtlasPoint, AtlasRecord, AtlasRequest, AtlasSpeeds, NO_FLUTTER, STABILITY_COLUMNS, atlas,
+    atlas_columns, atlas_columns_for, atlas_harmonics,
+};
 pub use case::{Overrides, PresetsRecord, prepare, preset_description, presets};
 pub use curves::{CurvesRecord, CurvesRequest, curves, curves_columns};
 pub use diagram::{BifurcationRecord, BifurcationRequest, Direction, bifurcation};
