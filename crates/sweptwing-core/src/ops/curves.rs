@@ -124,6 +124,39 @@ pub fn curves(case: &Case, request: &CurvesRequest, control: &Control<'_>) -> Re
     }
     field.check(lo)?;
     field.check(hi)?;
+    check_options(&request.options)?;
     let curves = crate::curves::curves(case, field, (lo, hi), &request.options, control)?;
     Ok(CurvesRecord { param: field.key, curves })
+}
+
+/// The continuation settings a front end may give, checked before anything runs: the error names
+/// the setting (`harmonics`, `to`, `seeds`, `max_points`).
+fn check_options(o: &CurveOptions) -> Result<(), Error> {
+    use crate::continuation::MAX_SPEED_RATIO;
+    super::periodic::Harmonics { harmonics: o.harmonics, all: true }.layout()?;
+    if !(o.to.is_finite() && o.to > 1.0 && o.to <= MAX_SPEED_RATIO) {
+        return Err(Error::InvalidArgument { name: "to", value: o.to, allowed: "must be a speed ratio in (1, 100]" });
+    }
+    if o.seeds == 0 {
+        return Err(Error::InvalidArgument { name: "seeds", value: 0.0, allowed: "must be at least 1" });
+    }
+    super::limits::check(
+        "seeds",
+        o.seeds as f64,
+        super::limits::MAX_SWEEP_POINTS as f64,
+        "give fewer --seeds / seeds=",
+    )?;
+    if o.max_points < 2 {
+        return Err(Error::InvalidArgument {
+            name: "max_points",
+            value: o.max_points as f64,
+            allowed: "must be at least 2",
+        });
+    }
+    super::limits::check(
+        "max_points",
+        o.max_points as f64,
+        super::limits::MAX_SWEEP_POINTS as f64,
+        "give a smaller --max-points / max_points=",
+    )
 }
