@@ -462,6 +462,9 @@ pub struct AtlasArgs {
     pub speed: Option<String>,
     pub dt: f64,
     pub tau_end: f64,
+    pub stability: bool,
+    pub plot: Option<std::path::PathBuf>,
+    pub curves: Option<std::path::PathBuf>,
 }
 
 /// `FIELD=A:B:STEP` (or `FIELD=A,B,C`, `FIELD=A`): a numeric case field, its TOML key and its
@@ -489,13 +492,94 @@ pub fn atlas(args: &CaseArgs, out: &OutArgs, a: &AtlasArgs) -> Result<(), CliErr
         (_, Some(u)) => ops::AtlasSpeeds::Free(parse_range_step("--speed", u)?),
         (r, None) => ops::AtlasSpeeds::Ratios(parse_range_step("--speed-ratio", r.as_deref().unwrap_or("1:3:0.02"))?),
     };
-    let request = ops::AtlasRequest { param: (name, values), speeds, dt: a.dt, tau_end: a.tau_end };
+    // The curves to draw are read before anything runs: a bad file is bad input.
+    let curves = match &a.curves {
+        Some(path) => Some(crate::atlas_plot::read_curves(path)?),
+        None => None,
+    };
+    if let Some(dir) = &a.plot {
+        plot_dir(dir)?;
+    }
+    let request = ops::AtlasRequest {
+        stability: a.stability,
+        dt: a.dt,
+        tau_end: a.tau_end,
+        ..ops::AtlasRequest::at((name, values), speeds)
+    };
     let n = request.param.1.len().saturating_mul(request.speeds.values().len());
-    let r = controlled(Some((n, "atlas")), |c| ops::atlas(&case, &request, c)).map_err(|e| match e.code {
+    // With stability every point ticks twice: once settled, once balanced.
+    let ticks = if a.stability { n.saturating_mul(2) } else { n };
+    let r = controlled(Some((ticks, "atlas")), |c| ops::atlas(&case, &request, c)).map_err(|e| match e.code {
         // A param value outside the field's range (the message starts with its key): say
         // which option gave it.
         2 if e.message.starts_with(key) => e.context("--param"),
         _ => e,
     })?;
+    let t = r.table();
+    for w in &t.warnings {
+        eprintln!("warning: {w}");
+    }
+    dest.write(&render(&t, out.format()))?;
+    if let Some(dir) = &a.plot {
+        let speed_axis = match request.speeds {
+            ops::AtlasSpeeds::Ratios(_) => crate::atlas_plot::SpeedAxis::Ratio,
+            ops::AtlasSpeeds::Free(_) => crate::atlas_plot::SpeedAxis::Free,
+        };
+        let written = crate::atlas_plot::write(&t, key, speed_axis, request.speeds.values(), curves.as_deref(), dir)?;
+        for path in written {
+            eprintln!("wrote {}", path.display());
+        }
+    }
+    if interrupted() {
+        return Err(CliError::interrupted(format!("interrupted: wrote the {} rows done", t.rows.len())));
+    }
+    Ok(())
+}
+
+/// The folder of `--plot`, created if missing; an error (bad input) when it cannot be.
+fn plot_dir(dir: &std::path::Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir).map_err(|e| {
+        CliError::input(format!("--plot {}: cannot create the folder: {e}", shorten(&dir.display().to_string())))
+    })
+}
+
+/// `FIELD=LO:HI`: a numeric case field, its TOML key and its range.
+fn parse_param_range(s: &str) -> Result<(String, &'static str, f64, f64), CliError> {
+    let Some((name, range)) = s.split_once('=') else {
+        return Err(CliError::input(format!("--param {}: expected FIELD=LO:HI", shorten(s))));
+    };
+    let name = name.trim();
+    let Some(field) = sweptwing_core::fields::field(name).filter(|f| f.is_number()) else {
+        return Err(CliError::input(format!(
+            "--param {}: '{}' is not a numeric case field (give a TOML key or keyword such as sweep_deg or section.mu)",
+            shorten(s),
+            shorten(name)
+        )));
+    };
+    let Some((lo, hi)) = range.split_once(':') else {
+        return Err(CliError::input(format!("--param {}: expected FIELD=LO:HI", shorten(s))));
+    };
+    let (lo, hi) = (parse_number("--param", s, lo)?, parse_number("--param", s, hi)?);
+    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+        return Err(CliError::input(format!("--param {}: needs finite LO < HI", shorten(s))));
+    }
+    Ok((name.to_string(), field.key, lo, hi))
+}
+
+pub fn curves(
+    args: &CaseArgs,
+    out: &OutArgs,
+    param: &str,
+    options: sweptwing_core::curves::CurveOptions,
+) -> Result<(), CliError> {
+    let dest = Destination::new(out.output.as_deref())?;
+    let case = case_of(args, None)?;
+    let (name, key, lo, hi) = parse_param_range(param)?;
+    let request = ops::CurvesRequest { param: (name, lo, hi), options };
+    let r =
+        controlled(Some((options.seeds, "curves")), |c| ops::curves(&case, &request, c)).map_err(|e| match e.code {
+            2 if e.message.starts_with(key) => e.context("--param"),
+            _ => e,
+        })?;
     present(&r, out, &dest)
 }

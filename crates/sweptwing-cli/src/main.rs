@@ -3,6 +3,7 @@
 //! Exit codes: 0 success; 2 bad input (one line on stderr naming the file, key or option);
 //! 1 a computation that could not finish, with the reason.
 
+mod atlas_plot;
 mod commands;
 mod output;
 mod plot;
@@ -11,6 +12,7 @@ mod reproduce;
 use clap::{Args, Parser, Subcommand};
 use output::Format;
 use std::process::ExitCode;
+use sweptwing_core::curves::CurveOptions;
 
 #[derive(Parser)]
 #[command(
@@ -250,6 +252,44 @@ enum Command {
         /// Longest run at each point in τ (each stops earlier once its transient has settled).
         #[arg(long, default_value_t = 10_000.0)]
         tau_end: f64,
+        /// Also balance each periodic point's orbit (harmonic balance from the settled state, all
+        /// harmonics to 9) with its Floquet stability: columns hb_amplitude_deg, stable,
+        /// leading_multiplier.
+        #[arg(long)]
+        stability: bool,
+        /// Write SVG heat maps of amplitude_deg, mean_deg and reduced_frequency over the grid
+        /// into DIR (created if missing).
+        #[arg(long, value_name = "DIR")]
+        plot: Option<std::path::PathBuf>,
+        /// Draw the bifurcation curves of a CSV written by `sweptwing curves` over the heat maps.
+        #[arg(long, value_name = "FILE.csv", requires = "plot")]
+        curves: Option<std::path::PathBuf>,
+    },
+    /// Bifurcation curves over a case field and speed: the Hopf (flutter) curve and the folds,
+    /// branch points, period doublings and Neimark-Sacker curves of the limit cycles, by
+    /// continuation.
+    #[command(allow_negative_numbers = true)]
+    Curves {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        out: OutArgs,
+        /// The case field and its range: FIELD=LO:HI (LO < HI); FIELD is a numeric TOML key or
+        /// keyword (sweep_deg, mu, gamma_alpha, ...).
+        #[arg(long, default_value = "sweep_deg=0:60", value_name = "FIELD=LO:HI", allow_hyphen_values = true)]
+        param: String,
+        /// Highest harmonic H of the limit-cycle curves (1..=25).
+        #[arg(long, default_value_t = CurveOptions::default().harmonics, value_name = "H")]
+        harmonics: usize,
+        /// Highest speed ratio U/U_L of the seeding branches and of the curves.
+        #[arg(long, default_value_t = CurveOptions::default().to, value_name = "R")]
+        to: f64,
+        /// Param values (evenly spaced, ends included) whose branches seed the limit-cycle curves.
+        #[arg(long, default_value_t = CurveOptions::default().seeds, value_name = "N")]
+        seeds: usize,
+        /// Most points per curve.
+        #[arg(long, default_value_t = CurveOptions::default().max_points, value_name = "N")]
+        max_points: usize,
     },
     /// Every table and figure of Eken & Kaya (2015): CSV data, SVG plots and report.md.
     #[command(allow_negative_numbers = true)]
@@ -449,9 +489,13 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let b = commands::BifurcationArgs { from, to, points, direction, tau_end, batched };
             commands::bifurcation(&case, &sweep, &out, &b)
         }
-        Command::Atlas { case, out, param, speed_ratio, speed, dt, tau_end } => {
-            let a = commands::AtlasArgs { param, speed_ratio, speed, dt, tau_end };
+        Command::Atlas { case, out, param, speed_ratio, speed, dt, tau_end, stability, plot, curves } => {
+            let a = commands::AtlasArgs { param, speed_ratio, speed, dt, tau_end, stability, plot, curves };
             commands::atlas(&case, &out, &a)
+        }
+        Command::Curves { case, out, param, harmonics, to, seeds, max_points } => {
+            let options = CurveOptions { harmonics, to, seeds, max_points };
+            commands::curves(&case, &out, &param, options)
         }
         Command::Reproduce { out, quick } => reproduce::run(&out, quick),
         Command::Jumps { case, sweep, harmonics, out, to, step } => {

@@ -332,3 +332,151 @@ fn bad_atlas_input_exits_2_with_one_line() {
     assert_bad_input(&["atlas", "--param", "sweep_deg=0", "--speed", "1", "--speed-ratio", "1"], "--speed");
     assert_bad_input(&["atlas", "--param", "mu=1:2000:1", "--speed-ratio", "1:3:0.001"], "--param");
 }
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("sweptwing-cli-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn atlas_stability_adds_the_balanced_orbit_columns() {
+    let o = sweptwing(&[
+        "atlas",
+        "--param",
+        "sweep_deg=0,30",
+        "--speed-ratio",
+        "0.9,1.5",
+        "--stability",
+        "--format",
+        "csv",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    let lines: Vec<&str> = s.lines().collect();
+    assert!(lines[0].ends_with(",converged,hb_amplitude_deg,stable,leading_multiplier"), "{}", lines[0]);
+    assert_eq!(lines.len(), 1 + 4);
+    // Rest below flutter: nothing to balance; the settled LCO above it is stable.
+    assert!(lines[1].contains(",equilibrium,") && lines[1].ends_with(",true,,,"), "{s}");
+    let lco: Vec<&str> = lines[2].split(',').collect();
+    assert_eq!(lco[3], "lco", "{s}");
+    let (rk4, hb): (f64, f64) = (lco[4].parse().unwrap(), lco[11].parse().unwrap());
+    assert!((hb - rk4).abs() < 1e-3 * rk4, "{rk4} vs {hb}");
+    assert_eq!(lco[12], "true");
+    let mu: f64 = lco[13].parse().unwrap();
+    assert!(mu > 0.0 && mu < 1.0, "{mu}");
+    // JSON keys: the stability columns, with null where no orbit was balanced.
+    let o = sweptwing(&["atlas", "--param", "sweep_deg=0", "--speed-ratio", "0.9", "--stability", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let row = &v.as_array().unwrap()[0];
+    for key in ["hb_amplitude_deg", "stable", "leading_multiplier"] {
+        assert!(row[key].is_null(), "{key}: {row}");
+    }
+    // Without the flag the columns are absent.
+    let o = sweptwing(&["atlas", "--param", "sweep_deg=0", "--speed-ratio", "0.9", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v[0].get("stable").is_none() && v[0].get("hb_amplitude_deg").is_none(), "{v}");
+}
+
+#[test]
+fn atlas_plot_writes_heat_maps_with_labels_and_curves() {
+    let dir = temp_dir("atlas-plot");
+    let maps = dir.join("maps");
+    let curves = dir.join("curves.csv");
+    // A curves file as `sweptwing curves` writes it: two curves of two kinds.
+    std::fs::write(
+        &curves,
+        "curve,curve_id,sweep_deg,speed_ratio,speed,frequency_ratio,amplitude_deg,mean_deg,lyapunov,label\n\
+         hopf,0,0.0,1.0,3.6,0.6,0.0,0.0,-0.1,seed\n\
+         hopf,0,30.0,1.0,3.7,0.6,0.0,0.0,-0.1,\n\
+         hopf,0,60.0,1.0,4.0,0.6,0.0,0.0,-0.1,end\n\
+         fold,0,10.0,0.95,3.5,0.6,5.0,0.0,,seed\n\
+         fold,0,50.0,1.3,5.0,0.6,9.0,0.0,,end\n",
+    )
+    .unwrap();
+    let o = sweptwing(&[
+        "atlas",
+        "--param",
+        "sweep_deg=0:60:30",
+        "--speed-ratio",
+        "0.9,1.5",
+        "--plot",
+        maps.to_str().unwrap(),
+        "--curves",
+        curves.to_str().unwrap(),
+        "-o",
+        dir.join("atlas.csv").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (file, quantity) in [
+        ("atlas_amplitude.svg", "pitch amplitude θ_A (deg)"),
+        ("atlas_mean.svg", "mean pitch θ̄ (deg)"),
+        ("atlas_reduced_frequency.svg", "reduced frequency ω b/U∞ (–)"),
+    ] {
+        let svg = std::fs::read_to_string(maps.join(file)).unwrap();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{file}");
+        for text in [quantity, "sweep angle Λ (deg)", "speed ratio U/U_L"] {
+            assert!(svg.contains(text), "{file}: missing {text:?}");
+        }
+        // Rest has no frequency: grey cells, with their legend note (amplitude 0 is a value).
+        assert_eq!(svg.contains("no value: rest"), file == "atlas_reduced_frequency.svg", "{file}");
+        assert!(svg.contains("Hopf curve (linear flutter boundary)") && svg.contains("fold of LCOs"), "{file}");
+    }
+    // Bad curves files and plot folders are bad input naming the option.
+    std::fs::write(dir.join("bad.csv"), "a,b\n1,2\n").unwrap();
+    let bad = dir.join("bad.csv");
+    let atlas = |extra: &[&str]| {
+        let mut a = vec!["atlas", "--param", "sweep_deg=0", "--speed-ratio", "1.5"];
+        a.extend_from_slice(extra);
+        a.into_iter().map(String::from).collect::<Vec<_>>()
+    };
+    let run = |args: Vec<String>| assert_bad_input(&args.iter().map(String::as_str).collect::<Vec<_>>(), "--curves");
+    run(atlas(&["--plot", maps.to_str().unwrap(), "--curves", bad.to_str().unwrap()]));
+    run(atlas(&["--plot", maps.to_str().unwrap(), "--curves", dir.join("missing.csv").to_str().unwrap()]));
+    // --curves needs --plot.
+    let needs = atlas(&["--curves", curves.to_str().unwrap()]);
+    assert_bad_input(&needs.iter().map(String::as_str).collect::<Vec<_>>(), "--plot");
+    let over_mu = dir.join("mu.csv");
+    std::fs::write(&over_mu, "curve,curve_id,mu,speed_ratio,speed\nhopf,0,50,1,3\n").unwrap();
+    run(atlas(&["--plot", maps.to_str().unwrap(), "--curves", over_mu.to_str().unwrap()]));
+    let file = dir.join("a_file");
+    std::fs::write(&file, "x").unwrap();
+    assert_bad_input(
+        &atlas(&["--plot", file.to_str().unwrap()]).iter().map(String::as_str).collect::<Vec<_>>(),
+        "--plot",
+    );
+}
+
+#[test]
+fn curves_writes_its_header_and_checks_its_options() {
+    let o = sweptwing(&["curves", "--param", "sweep_deg=0:60", "--format", "csv"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        stdout(&o).lines().next(),
+        Some("curve,curve_id,sweep_deg,speed_ratio,speed,frequency_ratio,amplitude_deg,mean_deg,lyapunov,label")
+    );
+    let o = sweptwing(&["curves", "--param", "mu=20:100", "--seeds", "3", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(serde_json::from_str::<serde_json::Value>(&stdout(&o)).unwrap().is_array());
+    for (args, needle) in [
+        (&["--param", "sweep_deg"][..], "--param"),
+        (&["--param", "sweep_deg=0"], "--param"),
+        (&["--param", "sweep_deg=60:0"], "--param"),
+        (&["--param", "sweep_deg=0:x"], "--param"),
+        (&["--param", "no_such=0:1"], "--param"),
+        (&["--param", "sweep_deg=0:95"], "--param"),
+        (&["--harmonics", "0"], "--harmonics"),
+        (&["--harmonics", "26"], "--harmonics"),
+        (&["--to", "1"], "--to"),
+        (&["--to", "1000"], "--to"),
+        (&["--seeds", "0"], "--seeds"),
+        (&["--seeds", "x"], "--seeds"),
+        (&["--max-points", "1"], "--max-points"),
+        (&["--max-points", "10000000"], "--max-points"),
+    ] {
+        let mut a = vec!["curves"];
+        a.extend_from_slice(args);
+        assert_bad_input(&a, needle);
+    }
+}

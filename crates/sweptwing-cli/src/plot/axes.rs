@@ -91,7 +91,7 @@ pub(super) fn draw_figure(
 }
 
 /// Tick values as plotters will place them, and the number of decimals that shows them all exactly.
-fn tick_decimals(range: (f64, f64), max_ticks: usize) -> usize {
+pub(super) fn tick_decimals(range: (f64, f64), max_ticks: usize) -> usize {
     let ticks = RangedCoordf64::from(range.0..range.1).key_points(max_ticks);
     (0..=8)
         .find(|&d| {
@@ -101,7 +101,7 @@ fn tick_decimals(range: (f64, f64), max_ticks: usize) -> usize {
         .unwrap_or(8)
 }
 
-fn format_tick(v: f64, decimals: usize) -> String {
+pub(super) fn format_tick(v: f64, decimals: usize) -> String {
     let s = format!("{v:.decimals$}");
     // A true minus sign; no "-0.00" for a value that rounds to zero.
     match s.strip_prefix('-') {

@@ -10,6 +10,7 @@
 //! | [`line`] | line plots (flutter speed against sweep, LCO frequency, pitch time histories) and line pieces |
 //! | [`scatter`] | scatter plots (bifurcation diagrams of Poincaré points) and point series |
 //! | [`panels`] | grids of line-plot panels (one per sweep angle) in one SVG |
+//! | [`heatmap`] | heat maps of a quantity over a grid (atlases), with a colour bar and lines over them |
 //! | [`axes`] | the frame of one chart: title, axes, ticks, grid and the order of the layers |
 //! | [`markers`] | dotted vertical marker lines with labels (jump and shift speeds) |
 //! | [`legend`] | the legend box and the corner it goes in |
@@ -20,12 +21,14 @@
 
 mod axes;
 mod data;
+pub mod heatmap;
 mod legend;
 mod line;
 mod markers;
 mod panels;
 mod scatter;
 
+pub use heatmap::{atlas_map, heatmap};
 pub use line::line_plot;
 pub use panels::panels;
 pub use scatter::scatter_plot;
