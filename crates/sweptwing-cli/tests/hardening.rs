@@ -294,3 +294,24 @@ fn numerical_trouble_is_said_not_dressed_as_physics() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("equilibrium"), "{}", stderr(&o));
 }
+
+#[test]
+fn ctrl_c_stops_an_atlas_with_stability_and_keeps_whole_rows() {
+    let file = temp("atlas-stability.csv");
+    let args = [
+        "atlas",
+        "--param",
+        "sweep_deg=0:60:0.5",
+        "--speed-ratio",
+        "1.1:3:0.01",
+        "--stability",
+        "-o",
+        file.to_str().unwrap(),
+    ];
+    let (o, secs) = interrupt(spawn(&args), Duration::from_millis(800));
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(secs < PROMPT, "{secs} s from SIGINT to exit");
+    // The motion's eleven columns and the three of the balanced orbit.
+    let rows = assert_whole_csv(&file, 14);
+    assert!(rows < 121 * 191, "{rows} rows");
+}
