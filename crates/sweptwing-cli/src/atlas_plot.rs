@@ -140,7 +140,8 @@ fn param_label(key: &str) -> String {
     match sweptwing_core::fields::field(key) {
         Some(f) if f.key == "wing.sweep_deg" => "sweep angle Λ (deg)".into(),
         Some(f) if f.unit.is_empty() => f.doc.to_string(),
-        Some(f) => format!("{} ({})", f.doc, f.unit),
+        // The unit says it: "..., semichords (b)" reads "... (b)".
+        Some(f) => format!("{} ({})", f.doc.trim_end_matches(", semichords"), f.unit),
         None => key.to_string(),
     }
 }
