@@ -3,9 +3,10 @@
 //! from the operation's record (its columns as stated in the record's schema).
 
 use crate::case::case_arg;
-use crate::convert::{arg, float_array, lift_slope_of, py_shape};
+use crate::convert::{self, arg, float_array, lift_slope_of, py_shape};
 use crate::results::{
-    Bifurcation, Branch, Flutter, FlutterSweep, HarmonicBalance, Jumps, Lco, Simulation, Vg, table_dict,
+    Atlas, Bifurcation, Branch, Curves, Flutter, FlutterSweep, HarmonicBalance, Jumps, Lco, Simulation, Vg, schema_of,
+    table_dict,
 };
 use crate::{PyCase, core_err, interruptible};
 use num_complex::Complex64;
@@ -566,6 +567,162 @@ fn grid_sweep<'py>(
     Ok(out)
 }
 
+// ---------------------------------------------------------------------------------------------
+// Two-parameter maps: the atlas and the bifurcation curves
+
+/// A core error of an operation over `param`: a value of the field out of its range (the message
+/// starts with the field's TOML key) is said to come from `param`.
+fn param_err(key: &'static str) -> impl Fn(PyErr) -> PyErr {
+    move |e| {
+        Python::attach(|py| {
+            let msg = e.value(py).to_string();
+            if e.is_instance_of::<PyValueError>(py) && msg.starts_with(key) {
+                PyValueError::new_err(format!("param: {msg}"))
+            } else {
+                e
+            }
+        })
+    }
+}
+
+/// The atlas request of the Python arguments, and the name of its speed axis.
+fn atlas_request(
+    param: (&'static str, Vec<f64>),
+    speed_ratio: Option<&Bound<'_, PyAny>>,
+    speed: Option<&Bound<'_, PyAny>>,
+    dt: f64,
+    tau_end: f64,
+) -> PyResult<(&'static str, ops::AtlasRequest)> {
+    let values = |name: &str, v: &Bound<'_, PyAny>| -> PyResult<Vec<f64>> {
+        let v = float_array(name, v)?;
+        if v.is_empty() {
+            return Err(PyValueError::new_err(format!("{name}: give at least one value")));
+        }
+        Ok(v)
+    };
+    let (axis, speeds) = match (speed_ratio.filter(|v| !v.is_none()), speed.filter(|v| !v.is_none())) {
+        (Some(r), None) => ("speed_ratio", ops::AtlasSpeeds::Ratios(values("speed_ratio", r)?)),
+        (None, Some(u)) => ("speed", ops::AtlasSpeeds::Free(values("speed", u)?)),
+        (None, None) => {
+            return Err(PyValueError::new_err("speed_ratio, speed: give speed_ratio (U/U_L) or speed (U*) values"));
+        }
+        (Some(_), Some(_)) => {
+            return Err(PyValueError::new_err("speed_ratio, speed: give one of speed_ratio and speed, not both"));
+        }
+    };
+    if param.1.is_empty() {
+        return Err(PyValueError::new_err("param: give at least one value"));
+    }
+    // The request's defaults, then the settings given (fields added to the request keep their
+    // defaults here until Python exposes them).
+    let mut request = ops::AtlasRequest::at((param.0.to_string(), param.1), speeds);
+    request.dt = dt;
+    request.tau_end = tau_end;
+    Ok((axis, request))
+}
+
+/// The grid of an atlas as ``atlas`` reads its arguments, without running it: ``(param keyword,
+/// param values, speed axis name, speeds)``. For splitting an atlas into chunks of param
+/// values (``sweptwing.distributed.atlas``); raises what ``atlas`` raises for bad arguments.
+#[pyfunction]
+#[pyo3(signature = (param, *, speed_ratio = None, speed = None, dt = 0.05, tau_end = 10000.0))]
+fn _atlas_grid(
+    py: Python<'_>,
+    #[pyo3(from_py_with = convert::param_values)] param: (&'static str, Vec<f64>),
+    speed_ratio: Option<&Bound<'_, PyAny>>,
+    speed: Option<&Bound<'_, PyAny>>,
+    #[pyo3(from_py_with = arg::dt)] dt: f64,
+    #[pyo3(from_py_with = arg::tau_end)] tau_end: f64,
+) -> PyResult<(&'static str, Py<PyAny>, &'static str, Py<PyAny>)> {
+    let keyword = sweptwing_core::fields::field(param.0).map_or(param.0, |f| f.keyword);
+    let (axis, r) = atlas_request(param, speed_ratio, speed, dt, tau_end)?;
+    Ok((keyword, arr1(py, r.param.1), axis, arr1(py, r.speeds.values().to_vec())))
+}
+
+/// The atlas (``sweptwing atlas``): what the motion from the case's initial condition settles
+/// into at every point of the grid ``param`` × speed, the param outer and the speed inner.
+///
+/// ``param`` is ``(field, values)``: a numeric case field by keyword or TOML key (``"sweep_deg"``,
+/// ``"mu"``, ``"section.mu"``, ...) and a 1-D array of its values. The speeds are either
+/// ``speed_ratio`` (U/U_L, each relative to the flutter speed of its own param value; a value
+/// whose case has no flutter point gives rows of kind ``"no-flutter"`` with NaN, nothing run) or
+/// ``speed`` (free-stream U*, common to all values), a 1-D array; give one of them. ``dt`` and
+/// ``tau_end`` are the step and the longest run at each point, in τ. Every point equals
+/// :func:`lco` at that case and speed bit for bit. ``threads`` sizes a local pool (None: all
+/// cores). Releases the GIL; Ctrl-C stops it. :func:`sweptwing.atlas` presents the result as
+/// an xarray Dataset or a pandas DataFrame.
+#[pyfunction]
+#[pyo3(signature = (case, param, *, speed_ratio = None, speed = None, dt = 0.05, tau_end = 10000.0,
+                    threads = None))]
+#[allow(clippy::too_many_arguments)]
+fn atlas(
+    py: Python<'_>,
+    case: &Bound<'_, PyAny>,
+    #[pyo3(from_py_with = convert::param_values)] param: (&'static str, Vec<f64>),
+    speed_ratio: Option<&Bound<'_, PyAny>>,
+    speed: Option<&Bound<'_, PyAny>>,
+    #[pyo3(from_py_with = arg::dt)] dt: f64,
+    #[pyo3(from_py_with = arg::tau_end)] tau_end: f64,
+    #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
+) -> PyResult<Atlas> {
+    let c = case_arg(case, None, None)?;
+    let key = param.0;
+    let (axis, request) = atlas_request(param, speed_ratio, speed, dt, tau_end)?;
+    let param_values = arr1(py, request.param.1.clone());
+    let speed_values = arr1(py, request.speeds.values().to_vec());
+    let r = run_op(py, threads, move |control| ops::atlas(&c, &request, control)).map_err(param_err(key))?;
+    warn(py, &r)?;
+    let t = r.table();
+    Ok(Atlas {
+        param: t.columns[0].name.to_string(),
+        speed_axis: axis.to_string(),
+        param_values,
+        speeds: speed_values,
+        columns: table_dict(py, &t)?.unbind(),
+        schema: schema_of(t.columns),
+    })
+}
+
+/// Bifurcation curves in a case field and speed: the Hopf curve (the flutter boundary, with the
+/// first Lyapunov coefficient and its Bautin points) and the curves of the LCO bifurcations
+/// (folds, branch points, period doubling, Neimark–Sacker) seeded from one-parameter branches,
+/// each continued by pseudo-arclength.
+///
+/// ``param`` is ``(field, (lo, hi))``: a numeric case field by keyword or TOML key and its range,
+/// lo < hi. ``harmonics`` is the highest harmonic H of the LCO curves; ``to`` the highest speed
+/// ratio U/U_L of the seeding branches and the curves; ``seeds`` the param values (evenly spaced,
+/// ends included) whose branches seed the LCO curves; ``max_points`` the most points per curve.
+/// Releases the GIL; Ctrl-C stops it. :func:`sweptwing.curves` presents the result as a pandas
+/// DataFrame.
+#[pyfunction]
+#[pyo3(signature = (case, param, *, harmonics = 9, to = 3.0, seeds = 5, max_points = 400))]
+fn curves(
+    py: Python<'_>,
+    case: &Bound<'_, PyAny>,
+    #[pyo3(from_py_with = convert::param_range)] param: (&'static str, f64, f64),
+    #[pyo3(from_py_with = arg::harmonics)] harmonics: usize,
+    #[pyo3(from_py_with = arg::to)] to: f64,
+    #[pyo3(from_py_with = arg::seeds)] seeds: usize,
+    #[pyo3(from_py_with = arg::max_points)] max_points: usize,
+) -> PyResult<Curves> {
+    let c = case_arg(case, None, None)?;
+    let (key, lo, hi) = param;
+    let request = ops::CurvesRequest {
+        param: (key.to_string(), lo, hi),
+        options: sweptwing_core::curves::CurveOptions { harmonics, to, seeds, max_points },
+    };
+    let r = run_op(py, None, move |control| ops::curves(&c, &request, control)).map_err(param_err(key))?;
+    warn(py, &r)?;
+    let t = r.table();
+    Ok(Curves {
+        param: t.columns[2].name.to_string(),
+        range: (lo, hi),
+        columns: table_dict(py, &t)?.unbind(),
+        schema: schema_of(t.columns),
+        notes: t.notes.clone(),
+    })
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(flutter, m)?)?;
     m.add_function(wrap_pyfunction!(_flutter_timed, m)?)?;
@@ -578,5 +735,8 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(jumps, m)?)?;
     m.add_function(wrap_pyfunction!(bifurcation, m)?)?;
     m.add_function(wrap_pyfunction!(grid_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(atlas, m)?)?;
+    m.add_function(wrap_pyfunction!(_atlas_grid, m)?)?;
+    m.add_function(wrap_pyfunction!(curves, m)?)?;
     Ok(())
 }

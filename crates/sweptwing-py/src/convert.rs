@@ -222,6 +222,53 @@ pub fn lift_slope_of(v: &Bound<'_, PyAny>) -> PyResult<LiftSlope> {
     real("lift_slope", v).map(LiftSlope::Value)
 }
 
+/// The case field of a `param=` pair: a numeric field by keyword or TOML key, else `ValueError`
+/// naming `param` and listing the numeric keywords.
+fn param_field(obj: &Bound<'_, PyAny>) -> PyResult<&'static sweptwing_core::fields::Field> {
+    let Ok(name) = obj.cast::<PyString>() else {
+        return Err(bad(format!("param: the field name must be a str, got {}", describe(obj))));
+    };
+    let name = name.to_cow()?;
+    sweptwing_core::fields::field(&name).filter(|f| f.is_number()).ok_or_else(|| {
+        let numeric: Vec<&str> =
+            sweptwing_core::fields::FIELDS.iter().filter(|f| f.is_number()).map(|f| f.keyword).collect();
+        bad(format!("param: '{name}' is not a numeric case field (give one of {})", numeric.join(", ")))
+    })
+}
+
+/// A `(field, second)` pair (a tuple or list of two), else `ValueError` naming `param` with
+/// `example`.
+fn pair<'py>(obj: &Bound<'py, PyAny>, example: &str) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    let expected = || bad(format!("param: expected a pair {example}, got {}", describe(obj)));
+    if obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyDict>() {
+        return Err(expected());
+    }
+    let items: Vec<Bound<'py, PyAny>> =
+        obj.try_iter().map_err(|_| expected())?.collect::<PyResult<_>>().map_err(|_| expected())?;
+    match <[_; 2]>::try_from(items) {
+        Ok([a, b]) => Ok((a, b)),
+        Err(_) => Err(expected()),
+    }
+}
+
+/// `param=(field, values)`: a numeric case field and a 1-D array of its values; returns the
+/// field's TOML key (the core's name for it) and the values.
+pub fn param_values(obj: &Bound<'_, PyAny>) -> PyResult<(&'static str, Vec<f64>)> {
+    let (name, values) = pair(obj, "(field, values) such as ('sweep_deg', [0, 30, 60])")?;
+    let field = param_field(&name)?;
+    Ok((field.key, float_array("param", &values)?))
+}
+
+/// `param=(field, (lo, hi))`: a numeric case field and a range of it (checked by the core);
+/// returns the field's TOML key and the range.
+pub fn param_range(obj: &Bound<'_, PyAny>) -> PyResult<(&'static str, f64, f64)> {
+    let example = "(field, (lo, hi)) such as ('sweep_deg', (0, 60))";
+    let (name, range) = pair(obj, example)?;
+    let field = param_field(&name)?;
+    let (lo, hi) = pair(&range, example)?;
+    Ok((field.key, real("param", &lo)?, real("param", &hi)?))
+}
+
 /// One converter per argument name, for `#[pyo3(from_py_with = convert::arg::NAME)]`: the rule
 /// for each argument of the module, written once.
 pub mod arg {
@@ -269,6 +316,10 @@ pub mod arg {
         decay_stop -> bool = flag();
         /// Lockstep batches.
         batched -> bool = flag();
+        /// Parameter values that seed the LCO curves.
+        seeds -> usize = count(1, sweptwing_core::ops::limits::MAX_SWEEP_POINTS);
+        /// Most points per curve.
+        max_points -> usize = count(1, sweptwing_core::ops::limits::MAX_SWEEP_POINTS);
         /// The sweep direction of a bifurcation diagram.
         direction -> &'static str = choice(&["up", "down", "both", "from-rest", "from_rest"]);
         /// What a grid sweep computes.

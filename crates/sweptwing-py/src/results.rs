@@ -580,6 +580,153 @@ result_class! {
     }
 }
 
+// ---------------------------------------------------------------------------------------------
+// Tables whose first columns depend on the request (atlas, curves)
+
+/// `to_dict()` of a table held as columns: the CLI's JSON values, optional numbers as lists with
+/// None where the JSON has null (never NaN), everything else as held.
+fn json_columns<'py>(
+    py: Python<'py>,
+    columns: &Bound<'py, PyDict>,
+    schema: &[(String, String, String, String)],
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, _, kind, _) in schema {
+        let v = columns.get_item(name)?.ok_or_else(|| PyKeyError::new_err(format!("no column {name}")))?;
+        let v = if kind == kind_name(Kind::OptFloat) {
+            let xs: Vec<f64> = v.extract()?;
+            PyList::new(py, xs.into_iter().map(|x| if x.is_finite() { Some(x) } else { None }))?.into_any()
+        } else {
+            v
+        };
+        d.set_item(name, v)?;
+    }
+    Ok(d)
+}
+
+/// A record's column statement as `(name, unit, kind, meaning)` tuples.
+pub(crate) fn schema_of(columns: &[Column]) -> Vec<(String, String, String, String)> {
+    columns.iter().map(|c| (c.name.into(), c.unit.into(), kind_name(c.kind).into(), c.doc.into())).collect()
+}
+
+/// A table result whose columns are named by the request (the param column is named after the
+/// case field): the columns in a dict, the statement of each beside them. Rows are read by
+/// column (`r["sweep_deg"]`, `r.kind`); `to_dict()` gives the CLI's JSON values.
+macro_rules! table_class {
+    (
+        $(#[doc = $doc:literal])*
+        $name:ident {
+            $( $(#[doc = $fdoc:literal])* $field:ident : $ty:ty ),* $(,)?
+        }
+    ) => {
+        $(#[doc = $doc])*
+        #[pyclass(module = "sweptwing._core", frozen, get_all)]
+        pub struct $name {
+            $( $(#[doc = $fdoc])* pub $field: $ty, )*
+        }
+
+        impl $name {
+            /// Attribute names, in constructor order.
+            pub const FIELDS: &'static [&'static str] = &[$(stringify!($field)),*];
+
+            fn values<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+                Ok(vec![$( (&self.$field).into_bound_py_any(py)? ),*])
+            }
+        }
+
+        #[pymethods]
+        impl $name {
+            #[new]
+            #[pyo3(signature = ($($field),*))]
+            #[allow(clippy::too_many_arguments)]
+            fn __new__($($field: $ty),*) -> Self {
+                Self { $($field),* }
+            }
+
+            fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyType>, Bound<'py, PyTuple>)> {
+                let py = slf.py();
+                Ok((slf.get_type(), PyTuple::new(py, slf.get().values(py)?)?))
+            }
+
+            fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+                let names: Vec<&str> = self.schema.iter().map(|c| c.0.as_str()).collect();
+                Ok(format!("{}(rows={}, columns=[{}])", stringify!($name), self.__len__(py)?, names.join(", ")))
+            }
+
+            /// Rows (points).
+            fn __len__(&self, py: Python<'_>) -> PyResult<usize> {
+                match self.schema.first() {
+                    Some(c) => self.columns.bind(py).as_any().get_item(&c.0)?.len(),
+                    None => Ok(0),
+                }
+            }
+
+            /// One column by name.
+            fn __getitem__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+                self.columns.bind(py).get_item(name)?.ok_or_else(|| {
+                    let names: Vec<&str> = self.schema.iter().map(|c| c.0.as_str()).collect();
+                    PyKeyError::new_err(format!("no column '{name}' (columns: {})", names.join(", ")))
+                })
+            }
+
+            /// A column as an attribute.
+            fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+                self.columns.bind(py).get_item(name)?.ok_or_else(|| {
+                    pyo3::exceptions::PyAttributeError::new_err(format!(
+                        "'{}' has no attribute or column '{name}'",
+                        stringify!($name)
+                    ))
+                })
+            }
+
+            /// The CLI's JSON keys and values: one list or array per column.
+            fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+                json_columns(py, self.columns.bind(py), &self.schema)
+            }
+        }
+    };
+}
+
+table_class! {
+    /// The atlas (``sweptwing atlas``): the motion a run from the case's initial condition
+    /// settles into over a grid of one case field against speed, one row per grid point, the
+    /// param outer and the speed inner. Columns as :func:`sweptwing.atlas` presents them:
+    /// ``columns[name]`` numbers as numpy arrays (NaN where the CLI has null), counts as int64,
+    /// names and optional flags as lists; ``schema`` states each column's unit and meaning.
+    Atlas {
+        /// The param's keyword, the first column's name (``"sweep_deg"``, ``"mu"``, ...).
+        param: String,
+        /// The speed axis: ``"speed_ratio"`` (U/U_L of each param value's own flutter speed) or
+        /// ``"speed"`` (free-stream U*).
+        speed_axis: String,
+        /// The param values asked for, shape (n,).
+        param_values: Py<PyAny>,
+        /// The speeds asked for (on the speed axis), shape (m,).
+        speeds: Py<PyAny>,
+        /// The columns by name, in the order of ``schema``; each holds n·m rows.
+        columns: Py<PyDict>,
+        /// Each column as ``(name, unit, kind, meaning)``, in table order.
+        schema: Vec<(String, String, String, String)>,
+    }
+}
+
+table_class! {
+    /// Bifurcation curves in a case field and speed (:func:`sweptwing.curves`): one row per curve
+    /// point, the curves one after the other (Hopf first), each in arclength order.
+    Curves {
+        /// The param's keyword, the name of the third column (``"sweep_deg"``, ...).
+        param: String,
+        /// The param's range (lo, hi).
+        range: (f64, f64),
+        /// The columns by name, in the order of ``schema``.
+        columns: Py<PyDict>,
+        /// Each column as ``(name, unit, kind, meaning)``, in table order.
+        schema: Vec<(String, String, String, String)>,
+        /// One line per curve: its kind, points, and why each end stopped.
+        notes: Vec<String>,
+    }
+}
+
 fn kind_name(k: Kind) -> &'static str {
     match k {
         Kind::Float => "float",
@@ -632,5 +779,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Branch>()?;
     m.add_class::<Jumps>()?;
     m.add_class::<Bifurcation>()?;
+    m.add_class::<Atlas>()?;
+    m.add_class::<Curves>()?;
     Ok(())
 }

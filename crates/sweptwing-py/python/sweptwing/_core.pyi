@@ -7,9 +7,11 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
+    "Atlas",
     "Bifurcation",
     "Branch",
     "Case",
+    "Curves",
     "Flutter",
     "FlutterSweep",
     "HarmonicBalance",
@@ -18,12 +20,15 @@ __all__ = [
     "PRESETS",
     "Simulation",
     "Vg",
+    "_atlas_grid",
     "_fields",
     "_flutter_timed",
     "_schema",
     "__version__",
+    "atlas",
     "bifurcation",
     "branch",
+    "curves",
     "flutter",
     "flutter_sweep",
     "grid_sweep",
@@ -550,6 +555,68 @@ class Bifurcation:
     @property
     def converged(self) -> npt.NDArray[np.bool_]: ...
 
+_Column = Tuple[str, str, str, str]
+
+@final
+class Atlas:
+    """The atlas: the settled motion over a grid of one case field against speed, one row per
+    grid point (param outer, speed inner), held as columns."""
+
+    def __new__(
+        cls,
+        param: str,
+        speed_axis: str,
+        param_values: Any,
+        speeds: Any,
+        columns: Dict[str, Any],
+        schema: List[_Column],
+    ) -> Atlas: ...
+    def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
+    def __len__(self) -> int: ...
+    def __getitem__(self, name: str, /) -> Any: ...
+    def __getattribute__(self, name: str, /) -> Any: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @property
+    def param(self) -> str: ...
+    @property
+    def speed_axis(self) -> Literal["speed_ratio", "speed"]: ...
+    @property
+    def param_values(self) -> _FloatArray: ...
+    @property
+    def speeds(self) -> _FloatArray: ...
+    @property
+    def columns(self) -> Dict[str, Any]: ...
+    @property
+    def schema(self) -> List[_Column]: ...
+
+@final
+class Curves:
+    """Bifurcation curves in a case field and speed, one row per curve point, held as columns."""
+
+    def __new__(
+        cls,
+        param: str,
+        range: Tuple[float, float],
+        columns: Dict[str, Any],
+        schema: List[_Column],
+        notes: List[str],
+    ) -> Curves: ...
+    def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
+    def __len__(self) -> int: ...
+    def __getitem__(self, name: str, /) -> Any: ...
+    def __getattribute__(self, name: str, /) -> Any: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @property
+    def param(self) -> str: ...
+    @property
+    def range(self) -> Tuple[float, float]: ...
+    @property
+    def columns(self) -> Dict[str, Any]: ...
+    @property
+    def schema(self) -> List[_Column]: ...
+    @property
+    def notes(self) -> List[str]: ...
+
 def flutter(
     case: _CaseLike,
     *,
@@ -650,5 +717,32 @@ def grid_sweep(
     *,
     speed_ratio: Optional[float] = None,
 ) -> Dict[str, Any]: ...
+def atlas(
+    case: _CaseLike,
+    param: Tuple[str, _ArrayLike],
+    *,
+    speed_ratio: Optional[_ArrayLike] = None,
+    speed: Optional[_ArrayLike] = None,
+    dt: float = 0.05,
+    tau_end: float = 10000.0,
+    threads: Optional[int] = None,
+) -> Atlas: ...
+def _atlas_grid(
+    param: Tuple[str, _ArrayLike],
+    *,
+    speed_ratio: Optional[_ArrayLike] = None,
+    speed: Optional[_ArrayLike] = None,
+    dt: float = 0.05,
+    tau_end: float = 10000.0,
+) -> Tuple[str, _FloatArray, Literal["speed_ratio", "speed"], _FloatArray]: ...
+def curves(
+    case: _CaseLike,
+    param: Tuple[str, Tuple[float, float]],
+    *,
+    harmonics: int = 9,
+    to: float = 3.0,
+    seeds: int = 5,
+    max_points: int = 400,
+) -> Curves: ...
 def _schema() -> Dict[str, List[Tuple[str, str, str, str]]]: ...
 def _fields() -> List[Tuple[str, str, str, str]]: ...
