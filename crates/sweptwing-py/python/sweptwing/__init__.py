@@ -25,15 +25,21 @@ Results are small objects whose attribute names are the CLI's JSON keys, with ``
 arrays are numpy. Bad input raises ``ValueError`` naming the field; a computation that cannot
 finish raises ``RuntimeError``. Long computations release the GIL and stop on Ctrl-C.
 
+Maps over a case field and speed: :func:`atlas` (the settled motion on a grid, an xarray
+Dataset) and :func:`curves` (the bifurcation curves, a pandas DataFrame), drawn together by
+:func:`sweptwing.plot.atlas`.
+
 Submodules: :mod:`sweptwing.plot` (matplotlib helpers) and :mod:`sweptwing.distributed`
-(grid sweeps on a Dask cluster).
+(grid sweeps and atlases on a Dask cluster).
 """
 
 from ._core import (
     PRESETS,
+    Atlas,
     Bifurcation,
     Branch,
     Case,
+    Curves,
     Flutter,
     FlutterSweep,
     HarmonicBalance,
@@ -53,6 +59,7 @@ from ._core import (
     vg,
 )
 from . import distributed, plot
+from ._maps import atlas, curves
 
 #: Names of the eight states, the columns of ``Simulation.states``.
 STATE_NAMES = ("xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4")
@@ -60,9 +67,11 @@ STATE_NAMES = ("xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4")
 __all__ = [
     "PRESETS",
     "STATE_NAMES",
+    "Atlas",
     "Bifurcation",
     "Branch",
     "Case",
+    "Curves",
     "Flutter",
     "FlutterSweep",
     "HarmonicBalance",
@@ -71,8 +80,10 @@ __all__ = [
     "Simulation",
     "Vg",
     "__version__",
+    "atlas",
     "bifurcation",
     "branch",
+    "curves",
     "distributed",
     "flutter",
     "flutter_sweep",

@@ -3,7 +3,7 @@
 :func:`sweep` splits the Cartesian product of case-field axes into chunks that are themselves
 Cartesian products, runs each chunk's parallel sweep (the Rust core's ``grid_sweep`` on a local
 thread pool) on a Dask worker — or in this process when no client is given — and gathers the
-rows into one table in grid order.
+rows into one table in grid order. :func:`atlas` splits an atlas's param values the same way.
 
 Example::
 
@@ -30,7 +30,7 @@ import numpy as np
 from . import _core
 from ._core import PRESETS, Case
 
-__all__ = ["chunks", "sweep"]
+__all__ = ["atlas", "chunks", "sweep"]
 
 Axis = Tuple[str, "np.ndarray[Any, np.dtype[np.float64]]"]
 CaseLike = Union[Case, str, "os.PathLike[str]"]
@@ -169,3 +169,65 @@ def sweep(
         parts = [_run_chunk(case, [(n, v[:0]) for n, v in axes], what, speed_ratio, 1)]
     columns = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     return _table(columns)
+
+
+def _run_atlas_chunk(
+    case: Case, param: Axis, speeds: Dict[str, Any], options: Dict[str, Any], threads: Optional[int]
+) -> _core.Atlas:
+    """One chunk of param values of an atlas (runs on a worker)."""
+    return _core.atlas(case, param, **speeds, **options, threads=threads)
+
+
+def _concat_atlas(parts: Sequence[_core.Atlas]) -> _core.Atlas:
+    """The atlas of consecutive chunks of param values: their rows one after the other."""
+    first = parts[0]
+    columns: Dict[str, Any] = {}
+    for name, _, _, _ in first.schema:
+        cols = [p.columns[name] for p in parts]
+        columns[name] = sum(cols, []) if isinstance(cols[0], list) else np.concatenate(cols)
+    values = np.concatenate([np.asarray(p.param_values) for p in parts])
+    return _core.Atlas(first.param, first.speed_axis, values, first.speeds, columns, first.schema)
+
+
+def atlas(
+    case: CaseLike,
+    param: Tuple[str, Any],
+    client: Any = None,
+    *,
+    speed_ratio: Any = None,
+    speed: Any = None,
+    chunk_size: Optional[int] = None,
+    threads: Optional[int] = None,
+    **options: Any,
+) -> _core.Atlas:
+    """An atlas (:func:`sweptwing._core.atlas`, the arguments as there) with its param values
+    split into chunks that run on the workers of ``client``, a ``dask.distributed.Client``:
+    ``chunk_size`` param values per chunk (default: four chunks per worker), each chunk on a
+    local pool of ``threads`` threads (default: the worker's thread count). Every grid point is
+    computed independently, so the rows, concatenated in order, equal the local run's exactly.
+    Without a client the atlas runs here. ``options`` are the run settings (``dt``,
+    ``tau_end``), passed on unchanged. Returns the result object, :class:`sweptwing.Atlas`.
+    """
+    case = _as_case(case)
+    # Every argument checked here, before anything is sent.
+    keyword, values, axis, speeds = _core._atlas_grid(param, speed_ratio=speed_ratio, speed=speed, **options)
+    if chunk_size is not None and (isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1):
+        raise ValueError(f"chunk_size = {chunk_size!r}: must be an integer >= 1")
+    on_axis: Dict[str, Any] = {axis: speeds}
+    if client is None:
+        return _run_atlas_chunk(case, (keyword, values), on_axis, options, threads)
+    nthreads = dict(client.nthreads())
+    workers = max(len(nthreads), 1)
+    if threads is None:
+        threads = max(1, min(nthreads.values())) if nthreads else 1
+    size = max(1, math.ceil(len(values) / (4 * workers))) if chunk_size is None else chunk_size
+    futures = [
+        client.submit(_run_atlas_chunk, case, c[0], on_axis, options, threads, pure=False)
+        for c in chunks([(keyword, values)], size)
+    ]
+    try:
+        parts = client.gather(futures)
+    except BaseException:
+        client.cancel(futures)
+        raise
+    return _concat_atlas(parts)

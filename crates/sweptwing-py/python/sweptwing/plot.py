@@ -9,7 +9,9 @@ Each function draws one result on ``ax`` (a new figure's axes when None) and ret
 - :func:`branch`: an LCO branch, stable parts solid and unstable parts dashed, bifurcations
   marked, from :func:`sweptwing.branch`;
 - :func:`phase_portrait`: θ′ against θ (or any two states) of a :func:`sweptwing.simulate` run
-  or a :func:`sweptwing.harmonic_balance` orbit.
+  or a :func:`sweptwing.harmonic_balance` orbit;
+- :func:`atlas`: a heat map of one quantity of :func:`sweptwing.atlas` over the param and the
+  speed, with the bifurcation curves of :func:`sweptwing.curves` drawn over it.
 """
 
 from __future__ import annotations
@@ -18,9 +20,9 @@ from typing import Any, List, Optional, Tuple, Union
 
 import numpy as np
 
-from ._core import Bifurcation, Branch, FlutterSweep, HarmonicBalance, Simulation, Vg
+from ._core import Atlas, Bifurcation, Branch, Curves, FlutterSweep, HarmonicBalance, Simulation, Vg
 
-__all__ = ["bifurcation", "branch", "flutter_sweep", "phase_portrait", "vf", "vg"]
+__all__ = ["atlas", "bifurcation", "branch", "flutter_sweep", "phase_portrait", "vf", "vg"]
 
 STATES = ("xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4")
 _STATE_LABELS = {
@@ -190,4 +192,117 @@ def phase_portrait(
     unit = " (deg)" if degrees else ""
     ax.set_xlabel(_STATE_LABELS[x] + (unit if x in ("theta", "theta_rate") else ""))
     ax.set_ylabel(_STATE_LABELS[y] + (unit if y in ("theta", "theta_rate") else ""))
+    return ax
+
+
+_AXIS_LABELS = {"speed_ratio": "speed ratio U/U_L", "speed": _SPEED}
+#: The colour of each curve kind over an atlas.
+CURVE_COLORS = {
+    "hopf": "k",
+    "fold": "C3",
+    "branch-point": "C2",
+    "period-doubling": "C1",
+    "neimark-sacker": "C4",
+}
+
+
+def _label(name: str, unit: str) -> str:
+    base = _AXIS_LABELS.get(name, name)
+    return f"{base} ({unit})" if unit and unit != "U*" else base
+
+
+def _atlas_grid(data: Any, var: str) -> Tuple[str, Any, str, Any, Any, str, str]:
+    """(param, param values, speed axis, speeds, values of ``var`` shaped (param, speed), the
+    unit of ``var``, the unit of the param) from an atlas Dataset, DataFrame or result."""
+    if isinstance(data, Atlas):
+        stated = {name: (unit, kind) for name, unit, kind, _ in data.schema}
+        if var not in stated or var in (data.param, data.speed_axis):
+            raise ValueError(f"var = {var!r}: not a data column of the atlas (give one of "
+                             f"{', '.join(n for n in stated if n not in (data.param, data.speed_axis))})")
+        x, y = np.asarray(data.param_values), np.asarray(data.speeds)
+        z = np.asarray(data.columns[var], dtype=object if stated[var][1].startswith(("str", "bool |")) else None)
+        return data.param, x, data.speed_axis, y, z.reshape(len(x), len(y)), stated[var][0], stated[data.param][0]
+    attrs = getattr(data, "attrs", {})
+    param, axis = attrs.get("param"), attrs.get("speed_axis")
+    if param is None or axis is None:
+        raise ValueError("data: expected the Dataset or DataFrame that sweptwing.atlas returns (or a sweptwing.Atlas)")
+    if hasattr(data, "data_vars"):  # an xarray Dataset
+        if var not in data.data_vars:
+            raise ValueError(f"var = {var!r}: not a data variable of the atlas (give one of {', '.join(data.data_vars)})")
+        v = data[var].transpose(param, axis)
+        return (param, np.asarray(data[param]), axis, np.asarray(data[axis]), np.asarray(v.values),
+                v.attrs.get("units", ""), data[param].attrs.get("units", ""))
+    # A pandas DataFrame, one row per point in grid order (param outer, speed inner).
+    if var not in data.columns or var in (param, axis):
+        raise ValueError(f"var = {var!r}: not a data column of the atlas")
+    x = np.asarray(list(dict.fromkeys(data[param].tolist())), dtype=float)
+    y = np.asarray(data[axis])[: len(data) // max(len(x), 1)] if len(x) else np.zeros(0)
+    units = attrs.get("units", {})
+    return (param, x, axis, y, np.asarray(data[var]).reshape(len(x), len(y)), units.get(var, ""),
+            units.get(param, ""))
+
+
+def _curve_groups(curves: Any) -> List[Tuple[str, Any]]:
+    """The curves of a :func:`sweptwing.curves` DataFrame (or result) as (kind, columns) in
+    order of appearance, one per (curve, curve_id)."""
+    columns = curves.columns if isinstance(curves, Curves) else curves
+    kinds = list(columns["curve"])
+    ids = np.asarray(columns["curve_id"])
+    out: List[Tuple[str, Any]] = []
+    for key in dict.fromkeys(zip(kinds, ids.tolist())):
+        sel = np.array([k == key[0] for k in kinds], dtype=bool) & (ids == key[1])
+        out.append((key[0], sel))
+    return out
+
+
+def atlas(data: Any, var: str = "mean_deg", curves: Any = None, ax: Any = None, *, cmap: Any = None,
+          **style: Any) -> Any:
+    """A heat map of ``var`` (a data variable of :func:`sweptwing.atlas`: ``"mean_deg"``,
+    ``"amplitude_deg"``, ``"frequency_ratio"``, ``"kind"``, ...) over the param (x) and the
+    speed axis (y), with a colour bar labelled with its unit; names (``"kind"``) get one colour
+    each, labelled on the bar. ``data`` is the Dataset (or DataFrame) :func:`sweptwing.atlas`
+    returns, or its :class:`sweptwing.Atlas` result. With ``curves``, the DataFrame of
+    :func:`sweptwing.curves` over the same param, each curve (one per curve, curve_id) is drawn
+    over the map as a line against the same speed axis, with a legend by kind. ``style`` goes
+    to ``pcolormesh``."""
+    param, x, axis, y, z, unit, param_unit = _atlas_grid(data, var)
+    ax = _axes(ax)
+    categories: Optional[List[str]] = None
+    if z.dtype.kind in "OUSb":
+        values = ["-" if v is None else str(v) for v in z.ravel().tolist()]
+        categories = sorted(set(values))
+        z = np.asarray([categories.index(v) for v in values], dtype=float).reshape(z.shape)
+    else:
+        z = z.astype(float)
+    kw = {"shading": "nearest", **style}
+    if categories is not None:
+        from matplotlib import colormaps
+        from matplotlib.colors import BoundaryNorm, ListedColormap
+
+        base = colormaps[cmap or "tab10"]
+        kw["cmap"] = ListedColormap([base(i % base.N) for i in range(len(categories))])
+        kw["norm"] = BoundaryNorm(np.arange(len(categories) + 1) - 0.5, len(categories))
+    elif cmap is not None:
+        kw["cmap"] = cmap
+    mesh = ax.pcolormesh(x, y, z.T, **kw)
+    bar = ax.figure.colorbar(mesh, ax=ax)
+    if categories is not None:
+        bar.set_ticks(np.arange(len(categories)))
+        bar.set_ticklabels(categories)
+    bar.set_label(_label(var, unit))
+    if curves is not None:
+        columns = curves.columns if isinstance(curves, Curves) else curves
+        if param not in columns or axis not in columns:
+            raise ValueError(f"curves: expected the curves of sweptwing.curves over {param!r} (columns {param!r} "
+                             f"and {axis!r})")
+        cx, cy = np.asarray(columns[param], dtype=float), np.asarray(columns[axis], dtype=float)
+        seen = set()
+        for kind, sel in _curve_groups(curves):
+            label = None if kind in seen else kind
+            seen.add(kind)
+            ax.plot(cx[sel], cy[sel], "-", color=CURVE_COLORS.get(kind, "w"), lw=1.5, label=label)
+        if seen:
+            ax.legend(title="curves")
+    ax.set_xlabel(_label(param, param_unit))
+    ax.set_ylabel(_label(axis, ""))
     return ax
