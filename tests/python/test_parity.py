@@ -165,3 +165,59 @@ def test_bifurcation(swept):
             )
             py = sw.bifurcation(case, ratios, direction, tau_end=600.0).to_dict()
             assert_parity(j, py, f"bifurcation {case} {direction}")
+
+
+def cli_csv(*args: str):
+    r = subprocess.run([str(BIN), *args, "--format", "csv"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    import csv
+    import io
+
+    return list(csv.DictReader(io.StringIO(r.stdout)))
+
+
+def same_cell(cell: str, value, where: str) -> None:
+    """One CSV cell against one value of the DataFrame (or Dataset): empty for null (NaN or
+    None), true/false, integers and names as written, numbers bit for bit."""
+    if cell == "":
+        assert value is None or (isinstance(value, float) and math.isnan(value)), f"{where}: CSV empty, {value!r}"
+    elif cell in ("true", "false"):
+        assert isinstance(value, (bool, np.bool_)) and bool(value) == (cell == "true"), f"{where}: {cell} != {value!r}"
+    elif isinstance(value, str):
+        assert cell == value, f"{where}: {cell!r} != {value!r}"
+    elif isinstance(value, (int, np.integer)):
+        assert int(cell) == int(value), f"{where}: {cell} != {value!r}"
+    else:
+        assert bits(float(cell)) == bits(value), f"{where}: CSV {cell} != Python {float(value)!r}"
+
+
+@pytest.mark.parametrize("speeds", [("--speed-ratio", "speed_ratio", "1.1,1.5"), ("--speed", "speed", "7,9.5")])
+def test_atlas(swept, speeds, monkeypatch):
+    """The atlas as CSV and as Python's DataFrame (and Dataset): row by row, cell by cell; and
+    its JSON against to_dict()."""
+    pd = pytest.importorskip("pandas")
+    option, keyword, values = speeds
+    ratios = [float(v) for v in values.split(",")]
+    for case, param in [("lee-1997", ("sweep_deg", "0,30")), (swept, ("gamma_alpha", "20,80"))]:
+        args = ["atlas", "--case", case, "--param", f"{param[0]}={param[1]}", option, values, "--tau-end", "3000"]
+        grid = (param[0], [float(v) for v in param[1].split(",")])
+        kw = {keyword: ratios, "tau_end": 3000.0}
+        assert_parity(cli(*args), sw._core.atlas(case, grid, **kw).to_dict(), f"atlas {case} {option}")
+        rows = cli_csv(*args)
+        with monkeypatch.context() as m:
+            m.setitem(__import__("sys").modules, "xarray", None)
+            df = sw.atlas(case, grid, **kw)
+        assert isinstance(df, pd.DataFrame)
+        assert list(rows[0]) == list(df.columns)
+        assert len(rows) == len(df) == 4
+        for i, row in enumerate(rows):
+            for k, cell in row.items():
+                same_cell(cell, df[k].iloc[i], f"atlas {case} {option} [{i}].{k}")
+        xr = pytest.importorskip("xarray")
+        ds = sw.atlas(case, grid, **kw)
+        assert isinstance(ds, xr.Dataset)
+        for i, row in enumerate(rows):
+            point = ds.isel({param[0]: i // 2, keyword: i % 2})
+            for k, cell in row.items():
+                value = point[k].item()
+                same_cell(cell, value, f"atlas dataset {case} {option} [{i}].{k}")
