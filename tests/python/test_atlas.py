@@ -185,7 +185,7 @@ def test_curves_are_a_dataframe_with_the_record_columns(monkeypatch):
 def client():
     distributed = pytest.importorskip("dask.distributed")
     cluster = distributed.LocalCluster(
-        n_workers=2, processes=False, threads_per_worker=1, dashboard_address=None, silence_logs=40
+        n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None, silence_logs=40
     )
     c = distributed.Client(cluster)
     yield c
@@ -216,6 +216,11 @@ def test_cluster_atlas_over_more_values_and_free_speeds(client):
     local = sw.atlas(LEE, grid, speed=[7.0, 9.0], tau_end=TAU, threads=1)
     remote = sw.atlas(LEE, grid, speed=[7.0, 9.0], tau_end=TAU, client=client, chunk_size=2)
     xr.testing.assert_identical(remote, local)
+    # Errors the workers find come back as they are.
+    with pytest.raises(ValueError, match=r"^param: springs\.gamma_alpha"):
+        sw.atlas(LEE, ("gamma_alpha", [20.0, float("nan")]), speed=[7.0], client=client, chunk_size=1)
+    with pytest.raises(ValueError, match="speed_ratio, speed: give one"):
+        sw.atlas(LEE, grid, speed=[7.0], speed_ratio=[1.2], client=client)
     # A stiffer cubic pitch spring, a smaller LCO.
     a = local["amplitude_deg"].sel(speed=9.0).values
     assert a[0] > a[1] > a[2] > 0.0
@@ -292,3 +297,23 @@ def test_plot_atlas_from_a_dataframe_or_the_result(plt, raw, monkeypatch):
         mesh = ax.collections[0]
         np.testing.assert_array_equal(np.asarray(mesh.get_array()).reshape(2, 2),
                                       np.asarray(raw.amplitude_deg).reshape(2, 2).T)  # fmt: skip
+
+
+def test_param_values_without_a_flutter_point(plt):
+    """A centre of mass ahead of the elastic axis (x_α = −0.2): no flutter point up to the search
+    limit, so a speed ratio means nothing there: kind "no-flutter", NaN, nothing run; at a free
+    speed the point runs, with a NaN speed ratio."""
+    xr = pytest.importorskip("xarray")
+    grid = ("x_alpha", [-0.2, 0.25])
+    assert sw.flutter(LEE, sweep_deg=0.0).kind == "flutter"
+    assert sw.flutter(sw.Case.preset(LEE).replace(x_alpha=-0.2)).kind == "stable"
+    ds = sw.atlas(LEE, grid, speed_ratio=[1.2], tau_end=TAU)
+    assert isinstance(ds, xr.Dataset) and dict(ds.sizes) == {"x_alpha": 2, "speed_ratio": 1}
+    assert ds["kind"].values[:, 0].tolist() == ["no-flutter", "lco"]
+    assert np.isnan(ds["speed"].values[0, 0]) and np.isnan(ds["amplitude_deg"].values[0, 0])
+    assert ds["converged"].values[:, 0].tolist() == [None, True] and ds["period_k"].values[:, 0].tolist() == [0, 1]
+    free = sw.atlas(LEE, grid, speed=[7.0], tau_end=TAU)
+    assert np.isnan(free["speed_ratio"].values[0, 0]) and free["kind"].values[0, 0] != "no-flutter"
+    # One speed: the map is one cell high; names as categories.
+    ax = sw.plot.atlas(ds, "kind")
+    assert [t.get_text() for t in ax.figure.axes[1].get_yticklabels()] == ["lco", "no-flutter"]
