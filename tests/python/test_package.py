@@ -37,7 +37,8 @@ def test_stubs_match_the_compiled_module():
 def test_package_and_example_type_check():
     pytest.importorskip("mypy")
     r = subprocess.run(
-        [sys.executable, "-m", "mypy", "--no-error-summary", str(SOURCE), str(ROOT / "examples/quickstart.py")],
+        [sys.executable, "-m", "mypy", "--no-error-summary", str(SOURCE), str(ROOT / "examples/quickstart.py"),
+         str(ROOT / "examples/atlas.py")],  # fmt: skip
         capture_output=True,
         text=True,
         cwd=ROOT,
@@ -54,6 +55,19 @@ def test_quickstart_example_writes_a_png(tmp_path):
     )
     assert r.returncode == 0, r.stderr
     assert "U* =" in r.stdout and "m/s" in r.stdout
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_atlas_example_writes_a_png(tmp_path):
+    pytest.importorskip("matplotlib")
+    pytest.importorskip("xarray")
+    out = tmp_path / "atlas.png"
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    r = subprocess.run(
+        [sys.executable, str(ROOT / "examples/atlas.py"), str(out)], capture_output=True, text=True, env=env
+    )
+    assert r.returncode == 0, r.stderr
+    assert "LCO pitch amplitude" in r.stdout and "curve points" in r.stdout
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
