@@ -155,7 +155,8 @@ def test_atlas_errors_name_the_argument(kwargs, message):
         ({"to": "far"}, r"to: expected a number"),
         ({"seeds": 0}, r"seeds = 0: must be between 1"),
         ({"seeds": 2.0}, r"seeds: expected an integer, got float"),
-        ({"max_points": -1}, r"max_points = -1: must be between 1"),
+        ({"max_points": 1}, r"max_points = 1: must be between 2"),
+        ({"max_points": -1}, r"max_points = -1: must be between 2"),
     ],
 )
 def test_curves_errors_name_the_argument(kwargs, message):
@@ -317,3 +318,9 @@ def test_param_values_without_a_flutter_point(plt):
     # One speed: the map is one cell high; names as categories.
     ax = sw.plot.atlas(ds, "kind")
     assert [t.get_text() for t in ax.figure.axes[1].get_yticklabels()] == ["lco", "no-flutter"]
+    # The DataFrame keeps the grid asked for (its speed_ratio column is NaN at x_α = −0.2).
+    raw = sw._core.atlas(LEE, grid, speed_ratio=[1.2], tau_end=TAU)
+    df = sw._maps.table_frame(raw)
+    assert np.isnan(df["speed_ratio"][0]) and df.attrs["grid"] == {"x_alpha": [-0.2, 0.25], "speed_ratio": [1.2]}
+    ax = sw.plot.atlas(df, "amplitude_deg")
+    assert np.isfinite(ax.collections[0].get_coordinates()).all()

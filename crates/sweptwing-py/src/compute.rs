@@ -587,7 +587,7 @@ fn param_err(key: &'static str) -> impl Fn(PyErr) -> PyErr {
 
 /// The atlas request of the Python arguments, and the name of its speed axis.
 fn atlas_request(
-    param: (&'static str, Vec<f64>),
+    param: (convert::Field, Vec<f64>),
     speed_ratio: Option<&Bound<'_, PyAny>>,
     speed: Option<&Bound<'_, PyAny>>,
     dt: f64,
@@ -615,7 +615,7 @@ fn atlas_request(
     }
     // The request's defaults, then the settings given (fields added to the request keep their
     // defaults here until Python exposes them).
-    let mut request = ops::AtlasRequest::at((param.0.to_string(), param.1), speeds);
+    let mut request = ops::AtlasRequest::at((param.0.key.to_string(), param.1), speeds);
     request.dt = dt;
     request.tau_end = tau_end;
     Ok((axis, request))
@@ -628,13 +628,13 @@ fn atlas_request(
 #[pyo3(signature = (param, *, speed_ratio = None, speed = None, dt = 0.05, tau_end = 10000.0))]
 fn _atlas_grid(
     py: Python<'_>,
-    #[pyo3(from_py_with = convert::param_values)] param: (&'static str, Vec<f64>),
+    #[pyo3(from_py_with = convert::param_values)] param: (convert::Field, Vec<f64>),
     speed_ratio: Option<&Bound<'_, PyAny>>,
     speed: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = arg::dt)] dt: f64,
     #[pyo3(from_py_with = arg::tau_end)] tau_end: f64,
 ) -> PyResult<(&'static str, Py<PyAny>, &'static str, Py<PyAny>)> {
-    let keyword = sweptwing_core::fields::field(param.0).map_or(param.0, |f| f.keyword);
+    let keyword = param.0.keyword;
     let (axis, r) = atlas_request(param, speed_ratio, speed, dt, tau_end)?;
     Ok((keyword, arr1(py, r.param.1), axis, arr1(py, r.speeds.values().to_vec())))
 }
@@ -658,7 +658,7 @@ fn _atlas_grid(
 fn atlas(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
-    #[pyo3(from_py_with = convert::param_values)] param: (&'static str, Vec<f64>),
+    #[pyo3(from_py_with = convert::param_values)] param: (convert::Field, Vec<f64>),
     speed_ratio: Option<&Bound<'_, PyAny>>,
     speed: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = arg::dt)] dt: f64,
@@ -666,15 +666,15 @@ fn atlas(
     #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
 ) -> PyResult<Atlas> {
     let c = case_arg(case, None, None)?;
-    let key = param.0;
+    let field = param.0;
     let (axis, request) = atlas_request(param, speed_ratio, speed, dt, tau_end)?;
     let param_values = arr1(py, request.param.1.clone());
     let speed_values = arr1(py, request.speeds.values().to_vec());
-    let r = run_op(py, threads, move |control| ops::atlas(&c, &request, control)).map_err(param_err(key))?;
+    let r = run_op(py, threads, move |control| ops::atlas(&c, &request, control)).map_err(param_err(field.key))?;
     warn(py, &r)?;
     let t = r.table();
     Ok(Atlas {
-        param: t.columns[0].name.to_string(),
+        param: field.keyword.to_string(),
         speed_axis: axis.to_string(),
         param_values,
         speeds: speed_values,
@@ -699,23 +699,23 @@ fn atlas(
 fn curves(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
-    #[pyo3(from_py_with = convert::param_range)] param: (&'static str, f64, f64),
+    #[pyo3(from_py_with = convert::param_range)] param: (convert::Field, f64, f64),
     #[pyo3(from_py_with = arg::harmonics)] harmonics: usize,
     #[pyo3(from_py_with = arg::to)] to: f64,
     #[pyo3(from_py_with = arg::seeds)] seeds: usize,
     #[pyo3(from_py_with = arg::max_points)] max_points: usize,
 ) -> PyResult<Curves> {
     let c = case_arg(case, None, None)?;
-    let (key, lo, hi) = param;
+    let (field, lo, hi) = param;
     let request = ops::CurvesRequest {
-        param: (key.to_string(), lo, hi),
+        param: (field.key.to_string(), lo, hi),
         options: sweptwing_core::curves::CurveOptions { harmonics, to, seeds, max_points },
     };
-    let r = run_op(py, None, move |control| ops::curves(&c, &request, control)).map_err(param_err(key))?;
+    let r = run_op(py, None, move |control| ops::curves(&c, &request, control)).map_err(param_err(field.key))?;
     warn(py, &r)?;
     let t = r.table();
     Ok(Curves {
-        param: t.columns[2].name.to_string(),
+        param: field.keyword.to_string(),
         range: (lo, hi),
         columns: table_dict(py, &t)?.unbind(),
         schema: schema_of(t.columns),

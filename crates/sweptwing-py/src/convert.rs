@@ -224,7 +224,7 @@ pub fn lift_slope_of(v: &Bound<'_, PyAny>) -> PyResult<LiftSlope> {
 
 /// The case field of a `param=` pair: a numeric field by keyword or TOML key, else `ValueError`
 /// naming `param` and listing the numeric keywords.
-fn param_field(obj: &Bound<'_, PyAny>) -> PyResult<&'static sweptwing_core::fields::Field> {
+fn param_field(obj: &Bound<'_, PyAny>) -> PyResult<Field> {
     let Ok(name) = obj.cast::<PyString>() else {
         return Err(bad(format!("param: the field name must be a str, got {}", describe(obj))));
     };
@@ -251,22 +251,23 @@ fn pair<'py>(obj: &Bound<'py, PyAny>, example: &str) -> PyResult<(Bound<'py, PyA
     }
 }
 
-/// `param=(field, values)`: a numeric case field and a 1-D array of its values; returns the
-/// field's TOML key (the core's name for it) and the values.
-pub fn param_values(obj: &Bound<'_, PyAny>) -> PyResult<(&'static str, Vec<f64>)> {
+/// A case field as the registry states it.
+pub type Field = &'static sweptwing_core::fields::Field;
+
+/// `param=(field, values)`: a numeric case field and a 1-D array of its values.
+pub fn param_values(obj: &Bound<'_, PyAny>) -> PyResult<(Field, Vec<f64>)> {
     let (name, values) = pair(obj, "(field, values) such as ('sweep_deg', [0, 30, 60])")?;
     let field = param_field(&name)?;
-    Ok((field.key, float_array("param", &values)?))
+    Ok((field, float_array("param", &values)?))
 }
 
-/// `param=(field, (lo, hi))`: a numeric case field and a range of it (checked by the core);
-/// returns the field's TOML key and the range.
-pub fn param_range(obj: &Bound<'_, PyAny>) -> PyResult<(&'static str, f64, f64)> {
+/// `param=(field, (lo, hi))`: a numeric case field and a range of it (checked by the core).
+pub fn param_range(obj: &Bound<'_, PyAny>) -> PyResult<(Field, f64, f64)> {
     let example = "(field, (lo, hi)) such as ('sweep_deg', (0, 60))";
     let (name, range) = pair(obj, example)?;
     let field = param_field(&name)?;
     let (lo, hi) = pair(&range, example)?;
-    Ok((field.key, real("param", &lo)?, real("param", &hi)?))
+    Ok((field, real("param", &lo)?, real("param", &hi)?))
 }
 
 /// One converter per argument name, for `#[pyo3(from_py_with = convert::arg::NAME)]`: the rule
@@ -318,8 +319,8 @@ pub mod arg {
         batched -> bool = flag();
         /// Parameter values that seed the LCO curves.
         seeds -> usize = count(1, sweptwing_core::ops::limits::MAX_SWEEP_POINTS);
-        /// Most points per curve.
-        max_points -> usize = count(1, sweptwing_core::ops::limits::MAX_SWEEP_POINTS);
+        /// Most points per curve (a curve has two ends).
+        max_points -> usize = count(2, sweptwing_core::ops::limits::MAX_SWEEP_POINTS);
         /// The sweep direction of a bifurcation diagram.
         direction -> &'static str = choice(&["up", "down", "both", "from-rest", "from_rest"]);
         /// What a grid sweep computes.

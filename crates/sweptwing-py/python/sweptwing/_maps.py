@@ -57,14 +57,20 @@ def atlas_dataset(result: Atlas) -> Any:
 
 def table_frame(result: Union[Atlas, Curves]) -> Any:
     """An atlas or curves result as a pandas DataFrame, one row per table row and the record's
-    columns in order; ``attrs`` holds the param keyword (and the atlas's speed axis) and each
-    column's unit and meaning."""
+    columns in order; ``attrs`` holds the param keyword (for an atlas also its speed axis and
+    ``grid``, the param values and speeds asked for) and each column's unit and meaning."""
     import pandas as pd  # type: ignore[import-untyped,unused-ignore]
 
     frame = pd.DataFrame({name: _values(result.columns[name], kind) for name, _, kind, _ in result.schema})
     frame.attrs["param"] = result.param
     if isinstance(result, Atlas):
         frame.attrs["speed_axis"] = result.speed_axis
+        # The grid as asked for (a speed ratio column is NaN where a param value has no flutter
+        # point).
+        frame.attrs["grid"] = {
+            result.param: np.asarray(result.param_values).tolist(),
+            result.speed_axis: np.asarray(result.speeds).tolist(),
+        }
     frame.attrs["units"] = {name: unit for name, unit, _, _ in result.schema}
     frame.attrs["descriptions"] = {name: doc for name, _, _, doc in result.schema}
     return frame

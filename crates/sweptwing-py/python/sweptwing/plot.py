@@ -235,8 +235,9 @@ def _atlas_grid(data: Any, var: str) -> Tuple[str, Any, str, Any, Any, str, str]
     # A pandas DataFrame, one row per point in grid order (param outer, speed inner).
     if var not in data.columns or var in (param, axis):
         raise ValueError(f"var = {var!r}: not a data column of the atlas")
-    x = np.asarray(list(dict.fromkeys(data[param].tolist())), dtype=float)
-    y = np.asarray(data[axis])[: len(data) // max(len(x), 1)] if len(x) else np.zeros(0)
+    grid = attrs.get("grid", {})
+    x = np.asarray(grid.get(param, list(dict.fromkeys(data[param].tolist()))), dtype=float)
+    y = np.asarray(grid.get(axis, np.asarray(data[axis])[: len(data) // max(len(x), 1)]), dtype=float)
     units = attrs.get("units", {})
     return (param, x, axis, y, np.asarray(data[var]).reshape(len(x), len(y)), units.get(var, ""),
             units.get(param, ""))
