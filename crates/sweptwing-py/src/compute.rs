@@ -592,6 +592,7 @@ fn atlas_request(
     speed: Option<&Bound<'_, PyAny>>,
     dt: f64,
     tau_end: f64,
+    stability: bool,
 ) -> PyResult<(&'static str, ops::AtlasRequest)> {
     let values = |name: &str, v: &Bound<'_, PyAny>| -> PyResult<Vec<f64>> {
         let v = float_array(name, v)?;
@@ -618,6 +619,7 @@ fn atlas_request(
     let mut request = ops::AtlasRequest::at((param.0.key.to_string(), param.1), speeds);
     request.dt = dt;
     request.tau_end = tau_end;
+    request.stability = stability;
     Ok((axis, request))
 }
 
@@ -625,7 +627,7 @@ fn atlas_request(
 /// param values, speed axis name, speeds)``. For splitting an atlas into chunks of param
 /// values (``sweptwing.distributed.atlas``); raises what ``atlas`` raises for bad arguments.
 #[pyfunction]
-#[pyo3(signature = (param, *, speed_ratio = None, speed = None, dt = 0.05, tau_end = 10000.0))]
+#[pyo3(signature = (param, *, speed_ratio = None, speed = None, dt = 0.05, tau_end = 10000.0, stability = false))]
 fn _atlas_grid(
     py: Python<'_>,
     #[pyo3(from_py_with = convert::param_values)] param: (convert::Field, Vec<f64>),
@@ -633,9 +635,10 @@ fn _atlas_grid(
     speed: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = arg::dt)] dt: f64,
     #[pyo3(from_py_with = arg::tau_end)] tau_end: f64,
+    #[pyo3(from_py_with = arg::stability)] stability: bool,
 ) -> PyResult<(&'static str, Py<PyAny>, &'static str, Py<PyAny>)> {
     let keyword = param.0.keyword;
-    let (axis, r) = atlas_request(param, speed_ratio, speed, dt, tau_end)?;
+    let (axis, r) = atlas_request(param, speed_ratio, speed, dt, tau_end, stability)?;
     Ok((keyword, arr1(py, r.param.1), axis, arr1(py, r.speeds.values().to_vec())))
 }
 
@@ -648,12 +651,14 @@ fn _atlas_grid(
 /// whose case has no flutter point gives rows of kind ``"no-flutter"`` with NaN, nothing run) or
 /// ``speed`` (free-stream U*, common to all values), a 1-D array; give one of them. ``dt`` and
 /// ``tau_end`` are the step and the longest run at each point, in τ. Every point equals
-/// :func:`lco` at that case and speed bit for bit. ``threads`` sizes a local pool (None: all
-/// cores). Releases the GIL; Ctrl-C stops it. :func:`sweptwing.atlas` presents the result as
-/// an xarray Dataset or a pandas DataFrame.
+/// :func:`lco` at that case and speed bit for bit. With ``stability``, each periodic point also
+/// gets its harmonic-balance orbit (all harmonics, H = 9) and Floquet stability: columns
+/// ``hb_amplitude_deg``, ``stable`` and ``leading_multiplier``. ``threads`` sizes a local pool
+/// (None: all cores). Releases the GIL; Ctrl-C stops it. :func:`sweptwing.atlas` presents the
+/// result as an xarray Dataset or a pandas DataFrame.
 #[pyfunction]
 #[pyo3(signature = (case, param, *, speed_ratio = None, speed = None, dt = 0.05, tau_end = 10000.0,
-                    threads = None))]
+                    stability = false, threads = None))]
 #[allow(clippy::too_many_arguments)]
 fn atlas(
     py: Python<'_>,
@@ -663,11 +668,12 @@ fn atlas(
     speed: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = arg::dt)] dt: f64,
     #[pyo3(from_py_with = arg::tau_end)] tau_end: f64,
+    #[pyo3(from_py_with = arg::stability)] stability: bool,
     #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
 ) -> PyResult<Atlas> {
     let c = case_arg(case, None, None)?;
     let field = param.0;
-    let (axis, request) = atlas_request(param, speed_ratio, speed, dt, tau_end)?;
+    let (axis, request) = atlas_request(param, speed_ratio, speed, dt, tau_end, stability)?;
     let param_values = arr1(py, request.param.1.clone());
     let speed_values = arr1(py, request.speeds.values().to_vec());
     let r = run_op(py, threads, move |control| ops::atlas(&c, &request, control)).map_err(param_err(field.key))?;

@@ -569,7 +569,6 @@ fn cycle_curve(
             lyapunov: None,
             label: None,
         });
-        control.tick();
     }
     label_points(&mut points, &zs, seed_at, param);
     Ok(Curve { kind: seed.kind, points, ends })
@@ -580,7 +579,8 @@ fn cycle_curve(
 /// branches (odd harmonics up to H) at `options.seeds` evenly spaced values: folds,
 /// symmetry-breaking branch points, period doublings and torus bifurcations. A seed on a curve
 /// already continued is skipped; a seed where the curve's system cannot be solved is listed
-/// in [`Curves::skipped`] with the reason. A stop returns [`Error::Interrupted`].
+/// in [`Curves::skipped`] with the reason. The control ticks once per seed value; a stop returns
+/// [`Error::Interrupted`].
 pub fn curves(
     case: &Case,
     field: &'static Field,
@@ -641,6 +641,8 @@ pub fn curves(
                 Err(e) => skipped.push(Skipped { kind: seed.kind, value, reason: std::format!("{e}") }),
             }
         }
+        // Progress: one tick per seed value.
+        control.tick();
     }
     Ok(Curves { curves: out, skipped })
 }

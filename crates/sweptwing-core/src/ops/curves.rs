@@ -150,4 +150,3 @@ pub fn curves(case: &Case, request: &CurvesRequest, control: &Control<'_>) -> Re
     let found = crate::curves::curves(case, field, (lo, hi), &request.options, control)?;
     Ok(CurvesRecord { param: field.key, curves: found.curves, skipped: found.skipped })
 }
-

@@ -725,6 +725,7 @@ def atlas(
     speed: Optional[_ArrayLike] = None,
     dt: float = 0.05,
     tau_end: float = 10000.0,
+    stability: bool = False,
     threads: Optional[int] = None,
 ) -> Atlas: ...
 def _atlas_grid(
@@ -734,6 +735,7 @@ def _atlas_grid(
     speed: Optional[_ArrayLike] = None,
     dt: float = 0.05,
     tau_end: float = 10000.0,
+    stability: bool = False,
 ) -> Tuple[str, _FloatArray, Literal["speed_ratio", "speed"], _FloatArray]: ...
 def curves(
     case: _CaseLike,

@@ -98,6 +98,7 @@ def atlas(
     speed: Any = None,
     dt: float = 0.05,
     tau_end: float = 10000.0,
+    stability: bool = False,
     client: Any = None,
     chunk_size: Optional[int] = None,
     threads: Optional[int] = None,
@@ -111,7 +112,9 @@ def atlas(
     Give the speeds as ``speed_ratio`` (U/U_L, each relative to the flutter speed of its own param
     value; a value whose case has no flutter point gives kind ``"no-flutter"`` and NaN, nothing
     run) or as ``speed`` (free-stream U*, common to every value). ``dt`` and ``tau_end`` are the
-    step and the longest run at each point, in τ.
+    step and the longest run at each point, in τ. With ``stability``, each periodic point also
+    gets its harmonic-balance orbit (all harmonics, H = 9) and Floquet stability (data variables
+    ``hb_amplitude_deg``, ``stable``, ``leading_multiplier``).
 
     With a ``dask.distributed.Client`` as ``client`` the param values are split into chunks
     (``chunk_size`` values each; default four chunks per worker) that run on the workers, each
@@ -136,6 +139,7 @@ def atlas(
         threads=threads,
         dt=dt,
         tau_end=tau_end,
+        stability=stability,
     )
     return _present_atlas(result)
 

@@ -206,7 +206,7 @@ def atlas(
     local pool of ``threads`` threads (default: the worker's thread count). Every grid point is
     computed independently, so the rows, concatenated in order, equal the local run's exactly.
     Without a client the atlas runs here. ``options`` are the run settings (``dt``,
-    ``tau_end``), passed on unchanged. Returns the result object, :class:`sweptwing.Atlas`.
+    ``tau_end``, ``stability``), passed on unchanged. Returns the result object, :class:`sweptwing.Atlas`.
     """
     case = _as_case(case)
     # Every argument checked here, before anything is sent.
