@@ -207,3 +207,138 @@ fn a_stop_interrupts_the_curves() {
     let r = ops::CurvesRequest { param: ("sweep_deg".into(), 0.0, 60.0), options: CurveOptions::default() };
     assert!(matches!(ops::curves(&Case::eken_kaya_2015(), &r, &Control::stop_on(&stop)), Err(Error::Interrupted)));
 }
+
+/// Distance from (x, y) to the polyline `line`, in grid cells (`dx`, `dy` one cell).
+fn cells_to(line: &[(f64, f64)], (x, y): (f64, f64), (dx, dy): (f64, f64)) -> f64 {
+    let p = (x / dx, y / dy);
+    let mut best = f64::INFINITY;
+    for w in line.windows(2) {
+        let (a, b) = ((w[0].0 / dx, w[0].1 / dy), (w[1].0 / dx, w[1].1 / dy));
+        let (ux, uy) = (b.0 - a.0, b.1 - a.1);
+        let len2 = ux * ux + uy * uy;
+        let t = if len2 > 0.0 { (((p.0 - a.0) * ux + (p.1 - a.1) * uy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+        let (cx, cy) = (a.0 + t * ux - p.0, a.1 + t * uy - p.1);
+        best = best.min((cx * cx + cy * cy).sqrt());
+    }
+    best
+}
+
+/// Grid against curves: every change of kind, or of symmetry (|mean| from below 0.01° to
+/// above 0.5°), between neighbouring points of an atlas from rest lies within one grid cell of
+/// a computed curve, except where the continuation shows two stable attractors: the symmetric
+/// orbit stable on its branch while the run from rest settled on an asymmetric one. Those
+/// cells are listed.
+fn grid_against_curves(sweep_step: f64, ratio_step: f64) {
+    use sweptwing_core::ops::{AtlasRequest, AtlasSpeeds};
+    let case = Case::eken_kaya_2015();
+    let ns = (60.0 / sweep_step).round() as usize;
+    let nr = (2.0 / ratio_step).round() as usize;
+    let sweeps = ops::linspace(0.0, 60.0, ns + 1);
+    let ratios = ops::linspace(1.0, 3.0, nr + 1);
+    let request = AtlasRequest::at(("sweep_deg".into(), sweeps.clone()), AtlasSpeeds::Ratios(ratios.clone()));
+    let atlas = ops::atlas(&case, &request, &Control::NONE).unwrap();
+    let curves = run(&case, "sweep_deg", 0.0, 60.0);
+    let lines: Vec<Vec<(f64, f64)>> =
+        curves.curves.iter().map(|c| c.points.iter().map(|p| (p.value, p.speed_ratio)).collect()).collect();
+    // The symmetric orbit's leading Floquet exponent along its branch (odd harmonics) at each
+    // sweep, interpolated between the branch's points.
+    let leading: Vec<Vec<(f64, f64)>> = sweeps
+        .iter()
+        .map(|&s| {
+            let b = branch(&swept(&case, s), &BranchOptions { to: 3.0, ..BranchOptions::default() }).unwrap();
+            b.points.iter().filter_map(|p| Some((p.speed_ratio, p.leading_exponent?))).collect()
+        })
+        .collect();
+    let symmetric_stable_at = |i: usize, r: f64| -> bool {
+        leading[i].windows(2).any(|w| {
+            let ((ra, ga), (rb, gb)) = (w[0], w[1]);
+            ra <= r && r <= rb && ga + (gb - ga) * (r - ra) / (rb - ra) < 0.0
+        })
+    };
+    let at = |i: usize, j: usize| &atlas.points[i * ratios.len() + j];
+    let state = |i: usize, j: usize| -> (&'static str, Option<bool>) {
+        let l = at(i, j).lco.unwrap();
+        let m = l.mean_deg.abs();
+        let symmetric = if m < 0.01 {
+            Some(true)
+        } else if m > 0.5 {
+            Some(false)
+        } else {
+            None
+        };
+        (l.kind.as_str(), if l.kind == sweptwing_core::lco::LcoKind::Lco { symmetric } else { None })
+    };
+    let cell = (sweep_step, ratio_step);
+    let (mut changes, mut coexisting, mut far) = (0, Vec::new(), Vec::new());
+    for i in 0..sweeps.len() {
+        for j in 0..ratios.len() {
+            for (k, l) in [(i + 1, j), (i, j + 1)] {
+                if k >= sweeps.len() || l >= ratios.len() {
+                    continue;
+                }
+                let (a, b) = (state(i, j), state(k, l));
+                let symmetry_changed = matches!((a.1, b.1), (Some(x), Some(y)) if x != y);
+                if a.0 == b.0 && !symmetry_changed {
+                    continue;
+                }
+                changes += 1;
+                let mid = (0.5 * (sweeps[i] + sweeps[k]), 0.5 * (ratios[j] + ratios[l]));
+                let d = lines.iter().map(|line| cells_to(line, mid, cell)).fold(f64::INFINITY, f64::min);
+                if d <= 1.0 {
+                    continue;
+                }
+                let asymmetric_from_rest = [(i, j), (k, l)].into_iter().any(|(p, q)| state(p, q).1 == Some(false));
+                let both_stable = [(i, j), (k, l)]
+                    .into_iter()
+                    .filter(|&(p, q)| state(p, q).1 == Some(false))
+                    .all(|(p, q)| symmetric_stable_at(p, ratios[q]));
+                if symmetry_changed && asymmetric_from_rest && both_stable {
+                    coexisting.push(mid);
+                } else {
+                    far.push((mid, a, b, d));
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{} × {} atlas: {changes} changes between neighbours, {} where a stable symmetric and an asymmetric \
+         attractor coexist: {coexisting:?}",
+        sweeps.len(),
+        ratios.len(),
+        coexisting.len()
+    );
+    assert!(changes > 0);
+    assert!(far.is_empty(), "changes more than one cell from every curve: {far:?}");
+    // The coexistence cells lie in the bistable band between the asymmetric fold curve and the
+    // symmetry-breaking curve.
+    let ratio_at = |kind: CurveKind, p: f64| -> Vec<f64> {
+        curves
+            .curves
+            .iter()
+            .filter(|c| c.kind == kind)
+            .flat_map(|c| c.points.windows(2))
+            .filter(|w| (w[0].value - p) * (w[1].value - p) <= 0.0 && w[0].value != w[1].value)
+            .map(|w| {
+                w[0].speed_ratio + (w[1].speed_ratio - w[0].speed_ratio) * (p - w[0].value) / (w[1].value - w[0].value)
+            })
+            .collect()
+    };
+    for &(p, r) in &coexisting {
+        let folds = ratio_at(CurveKind::Fold, p);
+        let bps = ratio_at(CurveKind::BranchPoint, p);
+        assert!(
+            folds.iter().any(|&f| f - ratio_step <= r) && bps.iter().any(|&b| r <= b + ratio_step),
+            "({p}, {r}): not between a fold {folds:?} and the branch point {bps:?}"
+        );
+    }
+}
+
+#[test]
+fn a_coarse_grid_against_the_curves() {
+    grid_against_curves(10.0, 0.1);
+}
+
+#[test]
+fn the_default_grid_against_the_curves() {
+    grid_against_curves(1.0, 0.02);
+}

@@ -8,9 +8,9 @@
 //!
 //! the tangent solving [∂F/∂z; t_oldᵀ] t = [0; 1]. The step grows after a fast corrector,
 //! shrinks after a slow one and is halved after a failure (or a tangent that turned by more than
-//! [`MIN_TANGENT_COSINE`]), as in [`crate::continuation`]. The unknown `param` (the curve's
-//! parameter, scaled to [0, 1] over its range) ends the curve where it leaves the range: the
-//! last point is then solved with the parameter fixed on the bound.
+//! [`MIN_TANGENT_COSINE`]), as in [`crate::continuation`]. The unknown `param` (a curve's
+//! parameter, scaled to [0, 1] over its range, or a branch's speed) ends the walk where it
+//! leaves its bounds: the last point is then solved with it fixed on the bound.
 
 use super::CurveEnd;
 use crate::continuation::{
@@ -152,11 +152,13 @@ fn land<S: System + ?Sized>(
     Ok(zl)
 }
 
-/// Where a walk may go: the parameter's index among the unknowns (confined to [0, 1]), the
-/// steps, and the parameter values where a point is solved exactly when a step passes them.
+/// Where a walk may go: the parameter's index among the unknowns and the bounds it is confined
+/// to, the steps, and the parameter values where a point is solved exactly when a step passes
+/// them.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Route<'l> {
     pub param: usize,
+    pub bounds: (f64, f64),
     pub steps: Steps,
     pub landmarks: &'l [f64],
 }
@@ -207,8 +209,9 @@ pub(crate) fn walk<S: System + ?Sized>(
             continue;
         };
         // Past an end of the range: land on it.
-        let out = zn[param] < 0.0 || zn[param] > 1.0;
-        let (a, b) = (z[param], zn[param].clamp(0.0, 1.0));
+        let (lo, hi) = route.bounds;
+        let out = zn[param] < lo || zn[param] > hi;
+        let (a, b) = (z[param], zn[param].clamp(lo, hi));
         for &l in route.landmarks {
             if ((a < l && l < b) || (b < l && l < a))
                 && let Ok(zl) = land(&*sys, &z, &t, param, l)
@@ -219,7 +222,7 @@ pub(crate) fn walk<S: System + ?Sized>(
         }
         if out {
             // Start from the point inside, moved along the tangent onto the bound.
-            let bound = if zn[param] < 0.0 { 0.0 } else { 1.0 };
+            let bound = if zn[param] < lo { lo } else { hi };
             if let Ok(zl) = land(&*sys, &z, &t, param, bound) {
                 sys.accepted(zl.as_slice())?;
                 points.push(zl);

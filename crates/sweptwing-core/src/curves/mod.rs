@@ -99,6 +99,9 @@ pub enum CurveEnd {
     MaxPoints,
     /// Another mode's flutter speed fell below this Hopf curve's: it is no longer the lowest.
     Superseded,
+    /// The asymmetric orbits merged into the symmetric one (the curve met the branch-point
+    /// curve).
+    Symmetric,
 }
 
 impl CurveEnd {
@@ -111,6 +114,7 @@ impl CurveEnd {
             Self::StepTooSmall => "step-too-small",
             Self::MaxPoints => "max-points",
             Self::Superseded => "superseded",
+            Self::Symmetric => "symmetric",
         }
     }
 
@@ -123,6 +127,7 @@ impl CurveEnd {
             Self::StepTooSmall => "end-step-too-small",
             Self::MaxPoints => "end-max-points",
             Self::Superseded => "end-superseded",
+            Self::Symmetric => "end-symmetric",
         }
     }
 }
@@ -302,12 +307,12 @@ fn both_ways<S: System>(
 ) -> Result<Traced, Error> {
     let n = sys.unknowns();
     let s0 = z0[route.param];
-    let back = if s0 > 0.0 {
+    let back = if s0 > route.bounds.0 {
         walk(sys, z0, &unit(n, route.param, -1.0), route, &mut domain, control)?
     } else {
         Walk { points: std::vec![z0.clone()], end: CurveEnd::Range }
     };
-    let ahead = if s0 < 1.0 {
+    let ahead = if s0 < route.bounds.1 {
         walk(sys, z0, &unit(n, route.param, 1.0), route, &mut domain, control)?
     } else {
         Walk { points: std::vec![z0.clone()], end: CurveEnd::Range }
@@ -362,7 +367,7 @@ fn hopf_curve(family: &Family, seeds: &[f64], steps: Steps, control: &Control<'_
         let fl = flutter_of(&family.system(z[2]).ok()?, &FlutterOptions::default()).ok()?;
         (fl.speed < family.speed(z[1]) * (1.0 - SUPERSEDED_TOL)).then_some(CurveEnd::Superseded)
     };
-    let route = Route { param: 2, steps, landmarks: seeds };
+    let route = Route { param: 2, bounds: (0.0, 1.0), steps, landmarks: seeds };
     let Traced { points: zs, seed, ends } = both_ways(&mut sys, &z0, &route, &mut superseded, control)?;
     let mut points = Vec::with_capacity(zs.len());
     let mut l1s = Vec::with_capacity(zs.len());
@@ -509,6 +514,102 @@ fn seeds_at(family: &Family, s: f64, options: &CurveOptions, control: &Control<'
     Ok(seeds)
 }
 
+/// The largest even-harmonic coefficient (the constant included) of all-harmonic unknowns: zero
+/// for a symmetric orbit.
+fn even_content(layout: &Layout, u: &[f64]) -> f64 {
+    cycles::even_slots(layout).iter().fold(0.0, |m: f64, &i| m.max(u[i].abs()))
+}
+
+/// Relative size of the first step off the symmetric orbit onto the asymmetric branch, along
+/// the even block's null vector.
+pub const SWITCH_STEP: f64 = 1e-2;
+
+/// The balance at one parameter value in z = (u, v), u all-harmonic, v the scaled speed: a
+/// branch in speed.
+struct SpeedBranch<'a> {
+    family: &'a Family,
+    layout: Layout,
+    s: f64,
+}
+
+impl System for SpeedBranch<'_> {
+    fn unknowns(&self) -> usize {
+        self.layout.unknowns() + 1
+    }
+    fn residual(&self, z: &[f64], r: &mut [f64]) -> Result<(), Error> {
+        let n = self.layout.unknowns();
+        let model = self.family.model(self.s, z[n])?;
+        crate::harmonic_balance::residual(&model, &self.layout, &z[..n], &mut r[..n]);
+        Ok(())
+    }
+}
+
+/// Branch switching at a symmetry-breaking point `bp` (solved, odd layout): the asymmetric
+/// branch leaves the symmetric one along the null vector v_E of the even block (at a pitchfork
+/// the speed is stationary), so it is started at u + δ v_E with δ = [`SWITCH_STEP`] × |u| and
+/// the projection on v_E fixed, then continued in speed on all harmonics up to the same H at
+/// the same parameter value. Its turning points in speed are folds of asymmetric LCOs: each
+/// becomes a fold seed on all harmonics.
+fn asymmetric_folds(
+    family: &Family,
+    boundary: &Boundary<'_>,
+    bp: &Seed,
+    options: &CurveOptions,
+    control: &Control<'_>,
+) -> Result<Vec<Seed>, Error> {
+    let odd = bp.layout;
+    let n = odd.unknowns();
+    let s = bp.z[n + 1];
+    let all = Layout::new(HarmonicSet::All, odd.order())?;
+    let na = all.unknowns();
+    let model = family.model(s, bp.z[n])?;
+    let base = cycles::embed_odd(&odd, &all, &bp.z.as_slice()[..n]);
+    let mut jac =
+        std::boxed::Box::new([[0.0; crate::harmonic_balance::MAX_UNKNOWNS]; crate::harmonic_balance::MAX_UNKNOWNS]);
+    crate::harmonic_balance::jacobian(&model, &all, &base[..na], &mut jac);
+    let evens = cycles::even_slots(&all);
+    let je = nalgebra::DMatrix::from_fn(evens.len(), evens.len(), |r, c| jac[evens[r]][evens[c]]);
+    let svd = je.svd(false, true);
+    let vt =
+        svd.v_t.ok_or(Error::NoConvergence { what: "even-block null vector", iterations: 1, residual: f64::NAN })?;
+    let null = vt.row(svd.singular_values.imin()).transpose();
+    let mut direction = DVector::zeros(na + 1);
+    for (k, &i) in evens.iter().enumerate() {
+        direction[i] = null[k];
+    }
+    let size = bp.z.rows(0, n).amax();
+    let delta = SWITCH_STEP * size;
+    let mut z0 = DVector::from_iterator(na + 1, base[..na].iter().copied().chain([bp.z[n]]));
+    z0 += &direction * delta;
+    let mut sys = SpeedBranch { family, layout: all, s };
+    let fixed = direction.dot(&z0);
+    correct(&sys, &mut z0, &direction, fixed)?;
+    let ul = family.scaled(boundary.speed(s)?);
+    let route = Route {
+        param: na,
+        bounds: (TURNED_BACK_RATIO * ul, options.to * ul),
+        steps: Steps { first: SWITCH_STEP, max: MAX_STEP, min: MIN_STEP, max_points: options.max_points },
+        landmarks: &[],
+    };
+    let small =
+        |z: &DVector<f64>| (even_content(&all, &z.as_slice()[..na]) < AMPLITUDE_END).then_some(CurveEnd::Symmetric);
+    // Both ways from the start: at a subcritical pitchfork the branch runs back in speed first.
+    let mut folds = Vec::new();
+    for sign in [1.0, -1.0] {
+        let w = walk(&mut sys, &z0, &(&direction * sign), &route, small, control)?;
+        for i in turns(&w.points, na) {
+            let z = &w.points[i];
+            folds.push(Seed {
+                kind: CurveKind::Fold,
+                test: Test::Fold,
+                layout: all,
+                z: DVector::from_iterator(na + 2, z.iter().copied().chain([s])),
+            });
+        }
+    }
+    Ok(folds)
+}
+
 /// Whether `curve` passes through (value, speed ratio) within [`SAME_CURVE_TOL`].
 fn covers(curve: &Curve, value: f64, ratio: f64) -> bool {
     curve.points.windows(2).any(|w| {
@@ -549,10 +650,13 @@ fn cycle_curve(
         if z[a_slot] < AMPLITUDE_END {
             return Some(CurveEnd::Amplitude);
         }
+        if seed.layout.set() == HarmonicSet::All && even_content(&seed.layout, &z.as_slice()[..n]) < AMPLITUDE_END {
+            return Some(CurveEnd::Symmetric);
+        }
         let ratio = family.speed(z[n]) / boundary.speed(z[param]).ok()?;
         (!(TURNED_BACK_RATIO..=to).contains(&ratio)).then_some(CurveEnd::Speed)
     };
-    let route = Route { param, steps: ctx.steps, landmarks: ctx.landmarks };
+    let route = Route { param, bounds: (0.0, 1.0), steps: ctx.steps, landmarks: ctx.landmarks };
     let Traced { points: zs, seed: seed_at, ends } = both_ways(&mut sys, &seed.z, &route, domain, control)?;
     let mut points = Vec::with_capacity(zs.len());
     for z in &zs {
@@ -619,7 +723,9 @@ pub fn curves(
         out.push(h);
     }
     for &s in &ss {
-        for mut seed in seeds_at(&family, s, options, control)? {
+        // The branch's seeds, then the folds of the asymmetric branches they lead to.
+        let mut queue: std::collections::VecDeque<Seed> = seeds_at(&family, s, options, control)?.into();
+        while let Some(mut seed) = queue.pop_front() {
             // The seed solved at its parameter value, then checked against the curves so far.
             let param = seed.layout.unknowns() + 1;
             let mut sys = CycleSystem::new(&family, seed.layout, seed.test);
@@ -629,6 +735,18 @@ pub fn curves(
                 continue;
             }
             sys.accepted(seed.z.as_slice())?;
+            if seed.kind == CurveKind::BranchPoint {
+                // The asymmetric branch born here: its folds seed fold curves of asymmetric LCOs.
+                match asymmetric_folds(&family, &boundary, &seed, options, control) {
+                    Ok(folds) => queue.extend(folds),
+                    Err(Error::Interrupted) => return Err(Error::Interrupted),
+                    Err(e) => skipped.push(Skipped {
+                        kind: CurveKind::Fold,
+                        value: family.value(at),
+                        reason: std::format!("switching onto the asymmetric branch: {e}"),
+                    }),
+                }
+            }
             let value = family.value(seed.z[param]);
             let ratio = family.speed(seed.z[param - 1]) / boundary.speed(seed.z[param])?;
             if out.iter().any(|c: &Curve| c.kind == seed.kind && covers(c, value, ratio)) {
