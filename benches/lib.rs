@@ -31,3 +31,21 @@ pub fn batch_of<const N: usize>() -> Batch<N> {
     let (models, states) = lanes(N);
     Batch::<N>::new(&models, DEFAULT_DT, &states, &[false]).expect("valid batch")
 }
+
+/// The default atlas grid of `sweptwing atlas` and `reproduce`, coarsened: `n_sweep` sweep angles
+/// over 0–60° by `n_ratio` speed ratios over 1–3 (61 × 101 is the default).
+pub fn atlas_request(n_sweep: usize, n_ratio: usize) -> sweptwing_core::ops::AtlasRequest {
+    use sweptwing_core::ops::{AtlasRequest, AtlasSpeeds, linspace};
+    AtlasRequest::at(
+        ("sweep_deg".into(), linspace(0.0, 60.0, n_sweep)),
+        AtlasSpeeds::Ratios(linspace(1.0, 3.0, n_ratio)),
+    )
+}
+
+/// All curves of `eken-kaya-2015` over the sweep range 0–60° with the default settings.
+pub fn curves_request() -> sweptwing_core::ops::CurvesRequest {
+    sweptwing_core::ops::CurvesRequest {
+        param: ("sweep_deg".into(), 0.0, 60.0),
+        options: sweptwing_core::curves::CurveOptions::default(),
+    }
+}

@@ -14,6 +14,7 @@ use sweptwing_core::harmonic_balance::{HarmonicBalance, HarmonicSet, HbOptions, 
 use sweptwing_core::integrate::{self, DEFAULT_DT, Rk4, initial_state};
 use sweptwing_core::lco::{self, LcoKind, LcoOptions};
 use sweptwing_core::model::{Aeroelastic, Model, State};
+use sweptwing_core::ops::Control;
 use sweptwing_core::{Case, FlutterOptions};
 
 /// Clock ticks per second of /proc's CPU times (USER_HZ, 100 on Linux).
@@ -173,6 +174,22 @@ fn main() {
             assert_eq!(b.end, BranchEnd::Reached);
             measure(iters, reps, || {
                 black_box(branch(black_box(&case), black_box(&o)).expect("continues"));
+            })
+        }
+        grid if grid.starts_with("atlas/") => {
+            // atlas/<sweeps>x<ratios>: the eken-kaya-2015 atlas from rest over 0–60° × 1–3.
+            let (ns, nr) = grid["atlas/".len()..].split_once('x').expect("atlas/NxM");
+            let request = sweptwing_benches::atlas_request(ns.parse().expect("N"), nr.parse().expect("M"));
+            let case = Case::eken_kaya_2015();
+            measure(iters, reps, || {
+                black_box(sweptwing_core::ops::atlas(&case, black_box(&request), &Control::NONE).expect("runs"));
+            })
+        }
+        "curves/eken-kaya-2015-sweep0-60" => {
+            let request = sweptwing_benches::curves_request();
+            let case = Case::eken_kaya_2015();
+            measure(iters, reps, || {
+                black_box(sweptwing_core::ops::curves(&case, black_box(&request), &Control::NONE).expect("continues"));
             })
         }
         _ => panic!("unknown benchmark {name}"),

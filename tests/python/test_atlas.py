@@ -324,3 +324,18 @@ def test_param_values_without_a_flutter_point(plt):
     assert np.isnan(df["speed_ratio"][0]) and df.attrs["grid"] == {"x_alpha": [-0.2, 0.25], "speed_ratio": [1.2]}
     ax = sw.plot.atlas(df, "amplitude_deg")
     assert np.isfinite(ax.collections[0].get_coordinates()).all()
+
+
+def test_curves_have_the_hopf_and_branch_point_curves():
+    """The real curves of eken-kaya-2015 over 40-60°: the Hopf curve is the flutter boundary
+    (sw.flutter at each of its sweeps), and the symmetry-breaking curve passes the half-period
+    shooting value at 60° (1.6855 within 2e-3)."""
+    pytest.importorskip("pandas")
+    df = sw.curves("eken-kaya-2015", param=("sweep_deg", (40.0, 60.0)), seeds=3)
+    hopf = df[df.curve == "hopf"]
+    assert len(hopf) > 5 and (hopf.speed_ratio == 1.0).all() and hopf.lyapunov.notna().all()
+    for sweep, speed in zip(hopf.sweep_deg[::4], hopf.speed[::4]):
+        f = sw.flutter("eken-kaya-2015", sweep_deg=float(sweep))
+        assert abs(speed - f.speed) < 1e-8 * f.speed
+    bp = df[(df.curve == "branch-point") & (df.sweep_deg == 60.0)]
+    assert len(bp) == 1 and abs(bp.speed_ratio.iloc[0] - 1.6855) < 2e-3

@@ -221,3 +221,19 @@ def test_atlas(swept, speeds, monkeypatch):
             for k, cell in row.items():
                 value = point[k].item()
                 same_cell(cell, value, f"atlas dataset {case} {option} [{i}].{k}")
+
+
+def test_curves():
+    """The curves as JSON and as Python's result object, value for value."""
+    args = ["curves", "--case", "eken-kaya-2015", "--param", "sweep_deg=40:60", "--seeds", "3"]
+    py = sw._core.curves("eken-kaya-2015", ("sweep_deg", (40.0, 60.0)), seeds=3).to_dict()
+    assert len(py["curve"]) > 0
+    assert_parity(cli(*args), py, "curves")
+
+
+def test_atlas_with_stability():
+    args = ["atlas", "--case", "lee-1997", "--param", "sweep_deg=0,30", "--speed-ratio", "1.5,2", "--stability",
+            "--tau-end", "5000"]  # fmt: skip
+    py = sw._core.atlas("lee-1997", ("sweep_deg", [0.0, 30.0]), speed_ratio=[1.5, 2.0], stability=True, tau_end=5000.0)
+    assert "leading_multiplier" in py.to_dict()
+    assert_parity(cli(*args), py.to_dict(), "atlas --stability")
