@@ -404,7 +404,24 @@ pub(crate) fn finish(meter: &Meter, out: &Outcome, model: &Model, options: &LcoO
         StopReason::Decayed => Ok(at_rest(true)),
         StopReason::Sink | StopReason::EndTime => {
             if meter.count < 2 * o.block {
-                // Too few cycles to measure: the motion is (nearly) at rest or far too slow.
+                // Too few cycles to measure. At the τ limit the motion neither decayed to rest nor
+                // settled: a transient still growing or drifting, reported as such (aperiodic, not
+                // converged, nothing measured), never as rest.
+                if out.reason == StopReason::EndTime {
+                    return Ok(Lco {
+                        kind: LcoKind::Aperiodic,
+                        amplitude_deg: f64::NAN,
+                        mean_deg: f64::NAN,
+                        plunge_amplitude: f64::NAN,
+                        plunge_mean: f64::NAN,
+                        frequency_ratio: None,
+                        period_k: 0,
+                        converged: false,
+                        tau_end: out.tau,
+                        state,
+                    });
+                }
+                // The caller's sink stopped the run first: the motion is (nearly) at rest.
                 return Ok(at_rest(false));
             }
             let tol = if meter.settled { o.rel_tol } else { o.distinct_tol };
