@@ -207,3 +207,25 @@ fn a_stop_interrupts_the_curves() {
     let r = ops::CurvesRequest { param: ("sweep_deg".into(), 0.0, 60.0), options: CurveOptions::default() };
     assert!(matches!(ops::curves(&Case::eken_kaya_2015(), &r, &Control::stop_on(&stop)), Err(Error::Interrupted)));
 }
+
+/// `CurvesRecord::speed_ratios_at`: the curve's own point at a seed or range end, linear between
+/// points elsewhere, nothing where no curve of the kind reaches.
+#[test]
+fn the_curves_record_reads_a_curve_at_a_param_value() {
+    let request = ops::CurvesRequest { param: ("sweep_deg".into(), 0.0, 60.0), options: CurveOptions::default() };
+    let record = ops::curves(&Case::eken_kaya_2015(), &request, &Control::NONE).unwrap();
+    let bp = record.curves.iter().find(|c| c.kind == CurveKind::BranchPoint).unwrap();
+    let end = bp.points.iter().find(|p| p.value == 60.0).unwrap();
+    assert_eq!(record.speed_ratios_at(CurveKind::BranchPoint, 60.0), vec![end.speed_ratio]);
+    assert!((end.speed_ratio - 1.6847).abs() < 1e-3, "{}", end.speed_ratio);
+    // Between two points: between their speed ratios.
+    let (p, q) = (bp.points[bp.points.len() / 2], bp.points[bp.points.len() / 2 + 1]);
+    let mid = 0.5 * (p.value + q.value);
+    let at = record.speed_ratios_at(CurveKind::BranchPoint, mid);
+    assert_eq!(at.len(), 1, "{at:?}");
+    assert!((at[0] - 0.5 * (p.speed_ratio + q.speed_ratio)).abs() < 1e-12);
+    // The curve starts near 20.7° (at U/U_L = 3): nothing at 0°; the Hopf curve is at 1.
+    assert!(record.speed_ratios_at(CurveKind::BranchPoint, 0.0).is_empty());
+    let hopf = record.speed_ratios_at(CurveKind::Hopf, 30.0);
+    assert!(hopf.len() == 1 && (hopf[0] - 1.0).abs() < 1e-9, "{hopf:?}");
+}

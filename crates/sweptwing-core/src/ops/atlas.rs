@@ -111,7 +111,7 @@ impl AtlasPoint {
     /// reduced time τ = U_n t/b uses: per unit τ the frequency is (ω/ω_α)/U_n* = 2π/T_τ).
     /// `None` when there is no oscillation (rest, divergence, no run).
     pub fn reduced_frequency(&self) -> Option<f64> {
-        Some(self.lco?.frequency_ratio? / self.speed?)
+        Some(super::reduced_frequency(self.lco?.frequency_ratio?, self.speed?))
     }
 }
 

@@ -29,6 +29,29 @@ pub struct CurvesRecord {
     pub skipped: Vec<crate::curves::Skipped>,
 }
 
+impl CurvesRecord {
+    /// The speed ratios U/U_L where the curves of `kind` cross the param value `value`, in curve
+    /// order: a curve point at `value` itself (a seed or a range end) as it is, otherwise linear
+    /// between the two points either side. Empty when no curve of that kind reaches `value`.
+    pub fn speed_ratios_at(&self, kind: crate::curves::CurveKind, value: f64) -> Vec<f64> {
+        let mut out = Vec::new();
+        for c in self.curves.iter().filter(|c| c.kind == kind) {
+            for (i, p) in c.points.iter().enumerate() {
+                if p.value == value {
+                    out.push(p.speed_ratio);
+                    continue;
+                }
+                let Some(q) = c.points.get(i + 1) else { continue };
+                if q.value != value && (p.value - value) * (q.value - value) < 0.0 {
+                    let t = (value - p.value) / (q.value - p.value);
+                    out.push(p.speed_ratio + t * (q.speed_ratio - p.speed_ratio));
+                }
+            }
+        }
+        out
+    }
+}
+
 const COLUMNS: [Column; 10] = [
     col("curve", "", Text, "hopf, fold, branch-point, period-doubling or neimark-sacker"),
     col("curve_id", "", Int, "which curve of its kind (0, 1, ...): rows of one curve are in arclength order"),

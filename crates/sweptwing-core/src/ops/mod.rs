@@ -65,6 +65,13 @@ pub use time_domain::{
     SimulateRequest, SimulateStop, lco, lco_sweep, simulate,
 };
 
+/// The reduced frequency ω b/U∞ of an oscillation of frequency ratio ω/ω_α at free-stream speed
+/// U* = U∞/(b ω_α): its angular frequency per unit free-stream reduced time U∞ t/b,
+/// ω b/U∞ = (ω/ω_α)/U* (not per unit of the model's τ = U_n t/b, U_n = U∞ cos Λ).
+pub fn reduced_frequency(frequency_ratio: f64, speed: f64) -> f64 {
+    frequency_ratio / speed
+}
+
 /// `n` points from `a` to `b`, both included (`a + (b − a) i/(n − 1)`); one point is `a`.
 pub fn linspace(a: f64, b: f64, n: usize) -> std::vec::Vec<f64> {
     match n {

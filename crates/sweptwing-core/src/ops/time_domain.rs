@@ -399,6 +399,12 @@ impl LcoSweepRecord {
     pub fn jumps(&self) -> Vec<f64> {
         crate::sweep::sweep_jumps(&self.points, crate::continuation::JumpOptions::default().threshold)
     }
+
+    /// The reduced frequency ω b/U∞ of a point of this sweep ([`super::reduced_frequency`] at
+    /// its free-stream speed U* = (U/U_L) U*_L); `None` without oscillation.
+    pub fn reduced_frequency(&self, point: &crate::sweep::SweepPoint) -> Option<f64> {
+        Some(super::reduced_frequency(point.lco.frequency_ratio?, point.speed_ratio * self.flutter_speed))
+    }
 }
 
 impl Record for LcoSweepRecord {
