@@ -5,7 +5,7 @@
 use crate::CliError;
 use crate::plot::{Series, Style, atlas_map, heatmap};
 use std::path::{Path, PathBuf};
-use sweptwing_core::ops::Table;
+use sweptwing_core::ops::{self, CurvesRecord, Table};
 
 /// The speed axis an atlas was computed on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,12 +25,21 @@ impl SpeedAxis {
     }
 }
 
-/// The maps drawn: column, file name, title and the colour bar's label (quantity and unit).
+/// The maps drawn: column, file name after the prefix (`atlas_amplitude.svg` for the prefix
+/// `atlas`), title and the colour bar's label (quantity and unit).
 pub const MAPS: [(&str, &str, &str, &str); 3] = [
-    ("amplitude_deg", "atlas_amplitude.svg", "LCO pitch amplitude", "pitch amplitude θ_A (deg)"),
-    ("mean_deg", "atlas_mean.svg", "mean pitch of the settled motion", "mean pitch θ̄ (deg)"),
-    ("reduced_frequency", "atlas_reduced_frequency.svg", "reduced frequency", "reduced frequency ω b/U∞ (–)"),
+    ("amplitude_deg", "amplitude.svg", "LCO pitch amplitude", "pitch amplitude θ_A (deg)"),
+    ("mean_deg", "mean.svg", "mean pitch of the settled motion", "mean pitch θ̄ (deg)"),
+    ("reduced_frequency", "reduced_frequency.svg", "reduced frequency", "reduced frequency ω b/U∞ (–)"),
 ];
+
+/// Where the maps go: the folder, the files' prefix (`atlas` gives `atlas_amplitude.svg`, ...)
+/// and a note added to every title (empty for none).
+pub struct Target<'a> {
+    pub dir: &'a Path,
+    pub prefix: &'a str,
+    pub title_note: &'a str,
+}
 
 /// The grey cells' legend entry.
 pub const NULL_NOTE: &str = "no value: rest (no oscillation), divergent, or no flutter point";
@@ -117,6 +126,23 @@ pub fn read_curves(path: &Path) -> Result<Vec<CurveLine>, CliError> {
     Ok(out)
 }
 
+/// The curves of an `ops::curves` record as the lines drawn over a map (what `read_curves` reads
+/// back from its CSV).
+pub fn curve_lines(record: &CurvesRecord) -> Vec<CurveLine> {
+    let param = ops::curves_columns(record.param)[2].name.to_string();
+    record
+        .curves
+        .iter()
+        .map(|c| CurveLine {
+            kind: c.kind.as_str().to_string(),
+            param: param.clone(),
+            value: c.points.iter().map(|p| p.value).collect(),
+            speed_ratio: c.points.iter().map(|p| p.speed_ratio).collect(),
+            speed: c.points.iter().map(|p| p.speed).collect(),
+        })
+        .collect()
+}
+
 /// The curves as lines against `axis`, one legend entry per kind.
 pub fn curve_series(curves: &[CurveLine], axis: SpeedAxis) -> Vec<Series> {
     let mut seen: Vec<&str> = vec![];
@@ -146,9 +172,9 @@ fn param_label(key: &str) -> String {
     }
 }
 
-/// Writes the three heat maps of `table` (an atlas over the field `key`) into `dir`, with
-/// `curves` drawn over them; returns the files written. A curves file over another field is bad
-/// input; a drawing or write failure is exit 1.
+/// Writes the three heat maps of `table` (an atlas over the field `key`) into `dir` as
+/// `atlas_*.svg`, with `curves` drawn over them; returns the files written. A curves file over
+/// another field is bad input; a drawing or write failure is exit 1.
 pub fn write(
     table: &Table,
     key: &str,
@@ -156,6 +182,18 @@ pub fn write(
     speeds: &[f64],
     curves: Option<&[CurveLine]>,
     dir: &Path,
+) -> Result<Vec<PathBuf>, CliError> {
+    write_to(table, key, axis, speeds, curves, &Target { dir, prefix: "atlas", title_note: "" })
+}
+
+/// [`write`] into `target`: its folder, file prefix and title note.
+pub fn write_to(
+    table: &Table,
+    key: &str,
+    axis: SpeedAxis,
+    speeds: &[f64],
+    curves: Option<&[CurveLine]>,
+    target: &Target<'_>,
 ) -> Result<Vec<PathBuf>, CliError> {
     let param = table.columns.first().map_or("", |c| c.name);
     let lines = match curves {
@@ -177,13 +215,13 @@ pub fn write(
     let mut written = vec![];
     for (column, file, title, quantity) in MAPS {
         let mut map = atlas_map(table, column, speeds).map_err(CliError::compute)?;
-        map.title = title.into();
+        map.title = if target.title_note.is_empty() { title.into() } else { format!("{title}, {}", target.title_note) };
         map.x_label = param_label(key);
         map.y_label = axis.label().into();
         map.quantity = quantity.into();
         map.null_note = NULL_NOTE.into();
         map.curves = lines.clone();
-        let path = dir.join(file);
+        let path = target.dir.join(format!("{}_{file}", target.prefix));
         heatmap(&map, &path).map_err(CliError::compute)?;
         written.push(path);
     }

@@ -2,12 +2,14 @@
 //! built-in case, as CSV data, SVG plots and a report that says what matches and what does not.
 
 use crate::CliError;
+use crate::atlas_plot::{self, SpeedAxis};
 use crate::output::{Format, render};
 use crate::plot::{Figure, Marker, Series, Style, line_plot, panels, scatter_plot};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use sweptwing_core::continuation::Label;
+use sweptwing_core::continuation::{Branch, BranchPoint, Label};
+use sweptwing_core::curves::{CurveKind, CurveOptions};
 use sweptwing_core::lco::LcoKind;
 use sweptwing_core::model::idx;
 use sweptwing_core::ops::schema::{Kind, col};
@@ -37,25 +39,57 @@ struct Grids {
     fig5_points: usize,
     fig5_tau: f64,
     harmonics: usize,
+    /// The atlas's sweep step (deg) over 0..60 and U/U_L step over 1..3.
+    atlas_sweep_step: f64,
+    atlas_ratio_step: f64,
 }
 
-const FULL: Grids = Grids { fig2_step_deg: 1.0, fig3_step: 0.02, fig5_points: 400, fig5_tau: 10_000.0, harmonics: 9 };
-const QUICK: Grids = Grids { fig2_step_deg: 5.0, fig3_step: 0.1, fig5_points: 60, fig5_tau: 4_000.0, harmonics: 7 };
+const FULL: Grids = Grids {
+    fig2_step_deg: 1.0,
+    fig3_step: 0.02,
+    fig5_points: 400,
+    fig5_tau: 10_000.0,
+    harmonics: 9,
+    atlas_sweep_step: 1.0,
+    atlas_ratio_step: 0.02,
+};
+const QUICK: Grids = Grids {
+    fig2_step_deg: 5.0,
+    fig3_step: 0.1,
+    fig5_points: 60,
+    fig5_tau: 4_000.0,
+    harmonics: 7,
+    atlas_sweep_step: 5.0,
+    atlas_ratio_step: 0.1,
+};
 
 const SWEEPS: [f64; 4] = [0.0, 30.0, 45.0, 60.0];
 
 /// What the report says about one comparison with the paper.
 struct Finding {
+    /// The report's section it belongs to.
+    section: Section,
     what: String,
     paper: String,
     ours: String,
-    verdict: &'static str,
+    verdict: String,
+}
+
+/// The report's sections with findings.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Section {
+    /// The paper's tables and figures.
+    Paper,
+    /// The sweep × speed atlas and the bifurcation curves.
+    Atlas,
 }
 
 struct Out {
     dir: PathBuf,
     files: Vec<String>,
     findings: Vec<Finding>,
+    /// The section new findings go to.
+    section: Section,
 }
 
 impl Out {
@@ -75,8 +109,8 @@ impl Out {
         result.map_err(CliError::compute)
     }
 
-    fn find(&mut self, what: &str, paper: String, ours: String, verdict: &'static str) {
-        self.findings.push(Finding { what: what.into(), paper, ours, verdict });
+    fn find(&mut self, what: &str, paper: String, ours: String, verdict: impl Into<String>) {
+        self.findings.push(Finding { section: self.section, what: what.into(), paper, ours, verdict: verdict.into() });
     }
 }
 
@@ -90,13 +124,15 @@ pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
     let started = Instant::now();
     std::fs::create_dir_all(dir).map_err(|e| CliError::input(format!("{}: cannot create: {e}", dir.display())))?;
     let g = if quick { &QUICK } else { &FULL };
-    let mut out = Out { dir: dir.to_path_buf(), files: Vec::new(), findings: Vec::new() };
+    let mut out = Out { dir: dir.to_path_buf(), files: Vec::new(), findings: Vec::new(), section: Section::Paper };
     let case = Case::eken_kaya_2015();
     table_2(&mut out, &case)?;
     figure_2(&mut out, &case, g)?;
-    figure_3(&mut out, g)?;
+    let at60 = figure_3(&mut out, g)?;
     figure_4(&mut out)?;
     figure_5(&mut out, g)?;
+    out.section = Section::Atlas;
+    atlas_section(&mut out, g, &at60)?;
     report(&mut out, &case, quick, started.elapsed().as_secs_f64())?;
     eprintln!("wrote {} files to {} in {:.1} s", out.files.len(), dir.display(), started.elapsed().as_secs_f64());
     Ok(())
@@ -196,21 +232,109 @@ fn figure_2(out: &mut Out, case: &Case, g: &Grids) -> Result<(), CliError> {
 
 const FIG3_COLUMNS: &[Column] = &[
     col("sweep_deg", "deg", Kind::Float, "sweep angle Λ"),
-    col("method", "", Kind::Text, "rk4 (from rest) or hb (the continued branch)"),
+    col(
+        "method",
+        "",
+        Kind::Text,
+        "rk4 (from rest), hb-odd / hb-all (the branch continued from the flutter point with odd or all harmonics), \
+         hb-all-rk4 (all harmonics balanced from the motion rk4 settled into)",
+    ),
     col("speed_ratio", "", Kind::Float, "U/U_L"),
     col("frequency_ratio", "", Kind::OptFloat, "ω/ω_α"),
+    col("reduced_frequency", "", Kind::OptFloat, "ω b/U∞ = (ω/ω_α)/U*: per unit free-stream reduced time U∞ t/b"),
     col("amplitude_deg", "deg", Kind::OptFloat, "half the peak-to-peak of θ"),
     col("mean_deg", "deg", Kind::OptFloat, "mean of θ"),
     col("stable", "", Kind::OptBool, "Floquet stability (hb)"),
-    col("label", "", Kind::OptText, "bifurcation label (hb)"),
+    col("label", "", Kind::OptText, "bifurcation label (hb-odd, hb-all)"),
 ];
 
-fn figure_3(out: &mut Out, g: &Grids) -> Result<(), CliError> {
+/// What Fig. 3's runs at 60° say about the symmetry breaking there.
+#[derive(Default)]
+struct SymmetryAt60 {
+    /// The symmetry-breaking points the all-harmonic branch labels (U/U_L).
+    branch_points: Vec<f64>,
+    /// The largest |mean| of θ on the odd-harmonic branch, degrees.
+    odd_mean: f64,
+    /// RK4 from rest: (U/U_L, mean of θ in degrees).
+    rk4: Vec<(f64, f64)>,
+    /// All harmonics balanced from the settled RK4 motion: (U/U_L, mean of θ in degrees).
+    settled: Vec<(f64, f64)>,
+    /// Jumps between neighbouring RK4 speeds.
+    jumps: usize,
+}
+
+/// A continued branch's points as the stable and unstable pieces of a line: (x, y) each, NaN
+/// where the other piece is drawn.
+type Pieces = ([Vec<f64>; 2], [Vec<f64>; 2]);
+
+fn stability_pieces(points: &[&BranchPoint], y: impl Fn(&BranchPoint) -> f64) -> Pieces {
+    let (mut stable, mut unstable) = ([vec![], vec![]], [vec![], vec![]]);
+    for p in points {
+        let (on, off) =
+            if p.stable == Some(false) { (&mut unstable, &mut stable) } else { (&mut stable, &mut unstable) };
+        on[0].push(p.speed_ratio);
+        on[1].push(y(p));
+        off[0].push(f64::NAN);
+        off[1].push(f64::NAN);
+    }
+    (stable, unstable)
+}
+
+/// One Fig. 3 panel: RK4 points, the all-harmonic branch (solid where stable, dashed where not)
+/// and the odd-harmonic branch over it (black dashes: symmetric orbits by construction).
+#[allow(clippy::too_many_arguments)]
+fn fig3_panel(
+    title: String,
+    y_label: &str,
+    colour: usize,
+    harmonics: usize,
+    rk: (Vec<f64>, Vec<f64>),
+    all: Pieces,
+    odd: (Vec<f64>, Vec<f64>),
+    markers: Vec<Marker>,
+) -> Figure {
+    let ([sx, sy], [ux, uy]) = all;
+    Figure {
+        title,
+        x_label: "U/U_L".into(),
+        y_label: y_label.into(),
+        series: vec![
+            Series { label: "RK4".into(), x: rk.0, y: rk.1, style: Style::Points, colour },
+            Series {
+                label: format!("HB all harmonics (H = {harmonics}), stable"),
+                x: sx,
+                y: sy,
+                style: Style::Solid,
+                colour,
+            },
+            Series { label: "HB all harmonics, unstable".into(), x: ux, y: uy, style: Style::Dashed, colour },
+            Series { label: "HB odd harmonics".into(), x: odd.0, y: odd.1, style: Style::Dashed, colour: 6 },
+        ],
+        markers,
+    }
+}
+
+fn hb_row(sweep: f64, method: &'static str, p: &BranchPoint) -> Vec<Value> {
+    vec![
+        Value::float(sweep),
+        Value::text(method),
+        Value::float(p.speed_ratio),
+        Value::float(p.frequency_ratio),
+        Value::float(ops::reduced_frequency(p.frequency_ratio, p.speed)),
+        Value::float(p.amplitude_deg),
+        Value::float(p.mean_deg),
+        Value::opt_bool(p.stable),
+        p.label.map_or(Value::Null, |l| Value::text(l.as_str())),
+    ]
+}
+
+fn figure_3(out: &mut Out, g: &Grids) -> Result<SymmetryAt60, CliError> {
     let n = ((2.0 - 1.02) / g.fig3_step).round() as usize;
     let ratios: Vec<f64> = (0..=n).map(|i| 1.02 + (2.0 - 1.02) * i as f64 / n as f64).collect();
     let mut rows = Vec::new();
-    let mut figs = Vec::new();
+    let (mut figs, mut reduced) = (Vec::new(), Vec::new());
     let mut at_15 = Vec::new();
+    let mut at60 = SymmetryAt60::default();
     for (k, &sweep) in SWEEPS.iter().enumerate() {
         let case = eken(sweep);
         // RK4 from rest at every speed, in parallel.
@@ -222,6 +346,7 @@ fn figure_3(out: &mut Out, g: &Grids) -> Result<(), CliError> {
                 Value::text("rk4"),
                 Value::float(p.speed_ratio),
                 Value::opt(p.lco.frequency_ratio),
+                Value::opt(sweep_record.reduced_frequency(p)),
                 Value::float(p.lco.amplitude_deg),
                 Value::float(p.lco.mean_deg),
                 Value::Null,
@@ -229,41 +354,60 @@ fn figure_3(out: &mut Out, g: &Grids) -> Result<(), CliError> {
             ]);
         }
         if let Some(p) = rk.iter().min_by(|a, b| (a.speed_ratio - 1.5).abs().total_cmp(&(b.speed_ratio - 1.5).abs())) {
-            at_15.push((sweep, p.lco.frequency_ratio.unwrap_or(f64::NAN)));
+            let nan = f64::NAN;
+            at_15.push((
+                sweep,
+                p.speed_ratio,
+                p.lco.frequency_ratio.unwrap_or(nan),
+                sweep_record.reduced_frequency(p).unwrap_or(nan),
+            ));
         }
-        let request = ops::BranchRequest {
-            to: 2.0,
-            harmonics: ops::Harmonics { harmonics: g.harmonics, all: true },
-            ..ops::BranchRequest::default()
+        // The branch from the flutter point with all harmonics and with the odd ones only.
+        let branch_of = |all: bool| {
+            let request = ops::BranchRequest {
+                to: 2.0,
+                harmonics: ops::Harmonics { harmonics: g.harmonics, all },
+                ..ops::BranchRequest::default()
+            };
+            op(|c| ops::branch(&case, &request, c)).map(|r| r.branch)
         };
-        let b = op(|c| ops::branch(&case, &request, c))?.branch;
-        let (mut stable_x, mut stable_y, mut unstable_x, mut unstable_y) = (vec![], vec![], vec![], vec![]);
-        let mut markers = Vec::new();
-        for p in b.points.iter().filter(|p| p.speed_ratio >= 1.0) {
+        let (b, odd) = (branch_of(true)?, branch_of(false)?);
+        let shown =
+            |b: &'_ Branch| -> Vec<BranchPoint> { b.points.iter().filter(|p| p.speed_ratio >= 1.0).cloned().collect() };
+        let (all_pts, odd_pts) = (shown(&b), shown(&odd));
+        rows.extend(odd_pts.iter().map(|p| hb_row(sweep, "hb-odd", p)));
+        rows.extend(all_pts.iter().map(|p| hb_row(sweep, "hb-all", p)));
+        // All harmonics balanced from the motion each RK4 run settled into: the asymmetric
+        // orbit where RK4 found one.
+        let mut settled = Vec::new();
+        for p in rk.iter().filter(|p| p.lco.kind == LcoKind::Lco) {
+            let request = ops::HbRequest {
+                speed: Speed::Ratio(p.speed_ratio),
+                harmonics: ops::Harmonics { harmonics: g.harmonics, all: true },
+                ..Default::default()
+            };
+            let r = match op(|c| ops::hb(&case, &request, c)) {
+                Ok(r) => r,
+                Err(e) if e.code == 130 => return Err(e),
+                // No balance from this start: no row.
+                Err(_) => continue,
+            };
+            let (e, w) = (r.solution.extent(), r.solution.frequency_ratio());
+            settled.push((p.speed_ratio, e.mean.to_degrees()));
             rows.push(vec![
                 Value::float(sweep),
-                Value::text("hb"),
+                Value::text("hb-all-rk4"),
                 Value::float(p.speed_ratio),
-                Value::float(p.frequency_ratio),
-                Value::float(p.amplitude_deg),
-                Value::float(p.mean_deg),
-                Value::opt_bool(p.stable),
-                p.label.map_or(Value::Null, |l| Value::text(l.as_str())),
+                Value::float(w),
+                Value::float(ops::reduced_frequency(w, r.speed.speed)),
+                Value::float(e.amplitude.to_degrees()),
+                Value::float(e.mean.to_degrees()),
+                Value::Bool(r.stable),
+                Value::Null,
             ]);
-            match p.stable {
-                Some(false) => {
-                    unstable_x.push(p.speed_ratio);
-                    unstable_y.push(p.frequency_ratio);
-                    stable_x.push(f64::NAN);
-                    stable_y.push(f64::NAN);
-                }
-                _ => {
-                    stable_x.push(p.speed_ratio);
-                    stable_y.push(p.frequency_ratio);
-                    unstable_x.push(f64::NAN);
-                    unstable_y.push(f64::NAN);
-                }
-            }
+        }
+        let mut markers = Vec::new();
+        for p in all_pts.iter() {
             if let Some(l) = p.label.filter(|l| *l != Label::Hopf) {
                 markers.push(Marker { x: p.label_at.unwrap_or(p.speed_ratio), label: format!("{} (HB)", l.as_str()) });
             }
@@ -272,57 +416,82 @@ fn figure_3(out: &mut Out, g: &Grids) -> Result<(), CliError> {
             markers.push(Marker { x: j, label: "RK4 jump".into() });
         }
         if sweep == 60.0 {
-            let bp: Vec<f64> =
-                b.points.iter().filter(|p| p.label == Some(Label::BranchPoint)).filter_map(|p| p.label_at).collect();
-            let jumps = sweep_record.jumps();
-            out.find(
-                "Fig. 3b: jump phenomena at 60°",
-                "jumps at U/U_L = 1.55 and 1.75".into(),
-                format!(
-                    "no jump in frequency ({} RK4 jumps); a symmetry-breaking branch point at {} where the oscillation's mean leaves zero",
-                    jumps.len(),
-                    bp.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(", ")
-                ),
-                "differs",
-            );
+            at60 = SymmetryAt60 {
+                branch_points: all_pts
+                    .iter()
+                    .filter(|p| p.label == Some(Label::BranchPoint))
+                    .filter_map(|p| p.label_at)
+                    .collect(),
+                odd_mean: odd_pts.iter().fold(0.0, |m, p| m.max(p.mean_deg.abs())),
+                rk4: rk.iter().map(|p| (p.speed_ratio, p.lco.mean_deg)).collect(),
+                settled,
+                jumps: sweep_record.jumps().len(),
+            };
         }
-        figs.push(Figure {
-            title: format!("Λ = {sweep}°"),
-            x_label: "U/U_L".into(),
-            y_label: "ω/ω_α".into(),
-            series: vec![
-                Series {
-                    label: "RK4".into(),
-                    x: rk.iter().map(|p| p.speed_ratio).collect(),
-                    y: rk.iter().map(|p| p.lco.frequency_ratio.unwrap_or(f64::NAN)).collect(),
-                    style: Style::Points,
-                    colour: k,
-                },
-                Series {
-                    label: format!("HB (H = {}), stable", g.harmonics),
-                    x: stable_x,
-                    y: stable_y,
-                    style: Style::Solid,
-                    colour: k,
-                },
-                Series { label: "HB, unstable".into(), x: unstable_x, y: unstable_y, style: Style::Dashed, colour: k },
-            ],
+        let all_ref: Vec<&BranchPoint> = all_pts.iter().collect();
+        let rk_x: Vec<f64> = rk.iter().map(|p| p.speed_ratio).collect();
+        let odd_x: Vec<f64> = odd_pts.iter().map(|p| p.speed_ratio).collect();
+        figs.push(fig3_panel(
+            format!("Λ = {sweep}°"),
+            "ω/ω_α",
+            k,
+            g.harmonics,
+            (rk_x.clone(), rk.iter().map(|p| p.lco.frequency_ratio.unwrap_or(f64::NAN)).collect()),
+            stability_pieces(&all_ref, |p| p.frequency_ratio),
+            (odd_x.clone(), odd_pts.iter().map(|p| p.frequency_ratio).collect()),
+            markers.clone(),
+        ));
+        let k_of = |p: &BranchPoint| ops::reduced_frequency(p.frequency_ratio, p.speed);
+        reduced.push(fig3_panel(
+            format!("Λ = {sweep}°"),
+            "reduced frequency ω b/U∞",
+            k,
+            g.harmonics,
+            (rk_x, rk.iter().map(|p| sweep_record.reduced_frequency(p).unwrap_or(f64::NAN)).collect()),
+            stability_pieces(&all_ref, k_of),
+            (odd_x, odd_pts.iter().map(k_of).collect()),
             markers,
-        });
+        ));
     }
     out.table("fig3_lco_frequency.csv", &figure_table(FIG3_COLUMNS, rows), Format::Csv)?;
     let p = out.dir.join("fig3a_lco_frequency_0deg.svg");
     out.figure("fig3a_lco_frequency_0deg.svg", line_plot(&figs[0], &p))?;
     let p = out.dir.join("fig3b_lco_frequency_swept.svg");
     out.figure("fig3b_lco_frequency_swept.svg", panels(&figs[1..], 3, &p))?;
-    let decreasing = at_15.windows(2).all(|w| w[1].1 < w[0].1);
+    let p = out.dir.join("fig3c_reduced_frequency.svg");
+    out.figure("fig3c_reduced_frequency.svg", panels(&reduced, 2, &p))?;
+    // The paper's "frequencies decrease with sweep", in both measures: ω/ω_α at every sweep, and
+    // ω b/U∞ from 30° on.
+    let falls = |v: &[f64]| v.windows(2).all(|w| w[1] < w[0]);
+    let rises = |v: &[f64]| v.windows(2).all(|w| w[1] > w[0]);
+    let w: Vec<f64> = at_15.iter().map(|a| a.2).collect();
+    let kf: Vec<f64> = at_15.iter().filter(|a| a.0 >= 30.0).map(|a| a.3).collect();
+    let list = |v: &[f64]| at_15.iter().zip(v).map(|(a, x)| format!("{}°: {x:.4}", a.0)).collect::<Vec<_>>().join(", ");
+    let kall: Vec<f64> = at_15.iter().map(|a| a.3).collect();
     out.find(
-        "Fig. 3: LCO frequency against sweep at U/U_L = 1.5",
+        "Fig. 3: LCO frequency against sweep at U/U_L = 1.5, as ω/ω_α and as ω b/U∞",
         "frequencies decrease with increasing sweep".into(),
-        at_15.iter().map(|(s, w)| format!("{s}°: {w:.4}")).collect::<Vec<_>>().join(", "),
-        if decreasing { "matches" } else { "differs: ours increase with sweep" },
+        format!(
+            "at U/U_L = {:.3}: ω/ω_α {}; ω b/U∞ {}",
+            at_15.first().map_or(f64::NAN, |a| a.1),
+            list(&w),
+            list(&kall)
+        ),
+        match (falls(&w), falls(&kf), rises(&w)) {
+            (true, _, _) => "matches: ω/ω_α decreases with sweep",
+            (false, true, true) => "matches for ω b/U∞ (decreasing from 30° on); ω/ω_α rises with sweep",
+            (false, true, false) => "matches for ω b/U∞ (decreasing from 30° on), not for ω/ω_α",
+            (false, false, true) => "differs: ω/ω_α rises with sweep and ω b/U∞ does not fall from 30° on",
+            (false, false, false) => "differs: neither measure falls with sweep",
+        },
     );
-    Ok(())
+    out.find(
+        "Fig. 3b: jump phenomena at 60°",
+        "jumps at U/U_L = 1.55 and 1.75".into(),
+        format!("{} jumps between neighbouring RK4 speeds (see the atlas section: the branch point)", at60.jumps),
+        if at60.jumps > 0 { "matches: RK4 jumps" } else { "differs: no jump in RK4 frequency or amplitude" },
+    );
+    Ok(at60)
 }
 
 const FIG4_COLUMNS: &[Column] = &[
@@ -476,6 +645,187 @@ fn figure_5(out: &mut Out, g: &Grids) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The atlas of one lift slope over the grid, and its curves over sweep.
+struct AtlasRun {
+    record: ops::AtlasRecord,
+    curves: ops::CurvesRecord,
+}
+
+impl AtlasRun {
+    /// The grid point nearest (sweep, U/U_L).
+    fn at(&self, sweep: f64, ratio: f64) -> Option<&ops::AtlasPoint> {
+        let d = |p: &ops::AtlasPoint| (p.value - sweep).abs() + (p.speed_ratio.unwrap_or(f64::INFINITY) - ratio).abs();
+        self.record.points.iter().min_by(|a, b| d(a).total_cmp(&d(b)))
+    }
+
+    /// The settled motion's mean of θ at the grid point nearest (sweep, U/U_L), degrees (NaN
+    /// without a settled motion: not run, or divergent).
+    fn mean(&self, sweep: f64, ratio: f64) -> f64 {
+        self.at(sweep, ratio)
+            .and_then(|p| p.lco)
+            .filter(|l| l.kind != LcoKind::Divergent)
+            .map_or(f64::NAN, |l| l.mean_deg)
+    }
+
+    /// The largest |mean| of θ at `sweep`'s grid points up to U/U_L = `to`, degrees.
+    fn largest_mean(&self, sweep: f64, to: f64) -> f64 {
+        let nearest = self.at(sweep, to).map_or(sweep, |p| p.value);
+        self.record
+            .points
+            .iter()
+            .filter(|p| p.value == nearest && p.speed_ratio.is_some_and(|r| r <= to + 1e-9))
+            .filter_map(|p| p.lco.filter(|l| l.kind != LcoKind::Divergent))
+            .fold(0.0, |m, l| m.max(l.mean_deg.abs()))
+    }
+
+    /// The symmetry-breaking branch point's U/U_L at `sweep` from the curve (the lowest, if the
+    /// curve crosses more than once).
+    fn branch_point(&self, sweep: f64) -> Option<f64> {
+        self.curves.speed_ratios_at(CurveKind::BranchPoint, sweep).into_iter().min_by(f64::total_cmp)
+    }
+}
+
+/// The mean θ̄ bounded by a magnitude that is zero or nearly: `θ̄ = 0°` or `θ̄ within ±1.2e-7°`
+/// (no `|` in the report's table cells).
+fn within(x: f64) -> String {
+    if x == 0.0 { "θ̄ = 0°".into() } else { format!("θ̄ within ±{x:.1e}°") }
+}
+
+/// `a` to `b` by `step`, both ends included.
+fn grid(a: f64, b: f64, step: f64) -> Vec<f64> {
+    ops::linspace(a, b, ((b - a) / step).round() as usize + 1)
+}
+
+fn atlas_section(out: &mut Out, g: &Grids, at60: &SymmetryAt60) -> Result<(), CliError> {
+    let sweeps = grid(0.0, 60.0, g.atlas_sweep_step);
+    let ratios = grid(1.0, 3.0, g.atlas_ratio_step);
+    let mut runs = Vec::new();
+    for (name, slope, note) in [("3d", LiftSlope::ThreeD, "3-D lift slope"), ("2pi", LiftSlope::TwoPi, "C_Lα = 2π")] {
+        let mut case = Case::eken_kaya_2015();
+        case.aero.lift_slope = slope;
+        let request =
+            ops::AtlasRequest::at(("sweep_deg".into(), sweeps.clone()), ops::AtlasSpeeds::Ratios(ratios.clone()));
+        let record = op(|c| ops::atlas(&case, &request, c))?;
+        let table = record.table();
+        out.table(&format!("atlas_{name}.csv"), &table, Format::Csv)?;
+        let request = ops::CurvesRequest { param: ("sweep_deg".into(), 0.0, 60.0), options: CurveOptions::default() };
+        let curves = op(|c| ops::curves(&case, &request, c))?;
+        out.table(&format!("curves_{name}.csv"), &curves.table(), Format::Csv)?;
+        let lines = atlas_plot::curve_lines(&curves);
+        let prefix = format!("atlas_{name}");
+        let target = atlas_plot::Target { dir: &out.dir, prefix: &prefix, title_note: note };
+        let written = atlas_plot::write_to(&table, record.param, SpeedAxis::Ratio, &ratios, Some(&lines), &target)?;
+        for p in written {
+            out.files.push(p.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned()));
+        }
+        runs.push(AtlasRun { record, curves });
+    }
+    let (three, two) = (&runs[0], &runs[1]);
+    let fmt = |x: Option<f64>| x.map_or("none".to_string(), |x| format!("{x:.4}"));
+
+    // The jumps at 60° and the branch point.
+    let bp = three.branch_point(60.0);
+    let past = |v: &[(f64, f64)]| -> Vec<(f64, f64)> { v.iter().copied().filter(|p| p.0 >= 1.75).collect() };
+    let (rk_past, hb_past) = (past(&at60.rk4), past(&at60.settled));
+    let before =
+        bp.map_or(0.0, |bp| at60.rk4.iter().filter(|p| p.0 < bp - 0.02).fold(0.0, |m: f64, p| m.max(p.1.abs())));
+    let off = |v: &[(f64, f64)]| !v.is_empty() && v.iter().all(|p| p.1.abs() > 0.5);
+    let show = |v: &[(f64, f64)]| {
+        let last = v.len().saturating_sub(1);
+        [v.first(), v.get(last)]
+            .iter()
+            .flatten()
+            .map(|p| format!("θ̄ = {:+.2}° at {:.2}", p.1, p.0))
+            .collect::<Vec<_>>()
+            .join(" … ")
+    };
+    let bracketed = bp.is_some_and(|b| 1.55 < b && b < 1.75);
+    out.find(
+        "Fig. 3b at 60°: the jumps at 1.55 and 1.75 and the symmetry-breaking branch point",
+        "jumps at U/U_L = 1.55 and 1.75 that harmonic balance fails to capture".into(),
+        format!(
+            "branch point at U/U_L = {} (curve; the all-harmonic branch labels {}); odd-harmonic HB: {} \
+             on its whole branch; RK4: {} below the branch point, from 1.75 on {}; all harmonics balanced \
+             from RK4's settled motion, from 1.75 on: {}",
+            fmt(bp),
+            at60.branch_points.iter().map(|x| format!("{x:.4}")).collect::<Vec<_>>().join(", "),
+            within(at60.odd_mean),
+            within(before),
+            show(&rk_past),
+            show(&hb_past)
+        ),
+        if bracketed && at60.odd_mean < 1e-6 && before < 0.01 && off(&rk_past) && off(&hb_past) {
+            "explained: 1.55 < U_BP/U_L < 1.75; odd-harmonic balance, symmetric by construction, cannot follow \
+             the asymmetric LCO past it, RK4 and all-harmonic balance do"
+        } else if bracketed {
+            "in part: 1.55 < U_BP/U_L < 1.75, but the means do not show the symmetry breaking as stated"
+        } else {
+            "differs: the branch point lies outside 1.55–1.75"
+        },
+    );
+
+    // Fig. 4's pattern with 2π in the nonlinear runs.
+    let sym: Vec<(f64, f64)> = [0.0, 30.0].iter().map(|&s| (s, two.largest_mean(s, 2.5))).collect();
+    let asym: Vec<(f64, f64, f64)> = [45.0, 60.0].iter().map(|&s| (s, two.mean(s, 2.0), two.mean(s, 2.5))).collect();
+    let three_at_2: Vec<(f64, f64)> = [45.0, 60.0].iter().map(|&s| (s, three.mean(s, 2.0))).collect();
+    let bps: Vec<(f64, Option<f64>)> = SWEEPS.iter().map(|&s| (s, two.branch_point(s))).collect();
+    let pattern = sym.iter().all(|p| p.1 < 0.01) && asym.iter().all(|p| p.1.abs() < 0.01 && p.2.abs() > 0.5);
+    let curve_agrees = bps
+        .iter()
+        .all(|(s, b)| if *s >= 45.0 { b.is_some_and(|b| 2.0 < b && b < 2.5) } else { b.is_none_or(|b| b > 2.5) });
+    out.find(
+        "Fig. 4 with C_Lα = 2π in the nonlinear runs: symmetric at 0° and 30°, asymmetric at 45° and 60° at 2.5",
+        "symmetric at 0° and 30°; asymmetric at 45° and 60° at U/U_L = 2.5 (not at 2.0)".into(),
+        format!(
+            "2π atlas up to 2.5: {}; θ̄ at 2.0 and 2.5: {}; 2π branch point: {}; 3-D atlas, θ̄ at 2.0: {}",
+            sym.iter().map(|(s, m)| format!("{s}° {}", within(*m))).collect::<Vec<_>>().join(", "),
+            asym.iter().map(|(s, a, b)| format!("{s}° {a:+.3}°, {b:+.2}°")).collect::<Vec<_>>().join("; "),
+            bps.iter().map(|(s, b)| format!("{s}° {}", fmt(*b))).collect::<Vec<_>>().join(", "),
+            three_at_2.iter().map(|(s, m)| format!("{s}° {m:+.2}°")).collect::<Vec<_>>().join(", ")
+        ),
+        format!(
+            "{}{}",
+            match (pattern, curve_agrees) {
+                (true, true) => "matches with 2π, on the atlas and the branch-point curve",
+                (true, false) => "matches on the 2π atlas; the branch-point curve differs",
+                (false, true) => "the 2π curve matches, the atlas grid points do not",
+                (false, false) => "differs with 2π too",
+            },
+            if three_at_2.iter().all(|p| p.1.abs() > 0.5) {
+                "; the 3-D slope breaks the symmetry at 45° and 60° already at 2.0"
+            } else {
+                ""
+            }
+        ),
+    );
+
+    // The paper's three onsets of asymmetry at 60°.
+    let bp2 = two.branch_point(60.0);
+    let in_jumps = |b: Option<f64>| b.is_some_and(|b| 1.55 < b && b < 1.75);
+    let in_fig4 = |b: Option<f64>| b.is_some_and(|b| 2.0 < b && b < 2.5);
+    let near_37 = |b: Option<f64>| b.is_some_and(|b| (b - 3.7).abs() < 0.2);
+    let mut supported = Vec::new();
+    for (what, test) in [
+        ("1.55–1.75 (Fig. 3b)", &in_jumps as &dyn Fn(Option<f64>) -> bool),
+        ("2.0–2.5 (Fig. 4)", &in_fig4),
+        ("≈ 3.7 (Fig. 5)", &near_37),
+    ] {
+        let by: Vec<&str> = [("3-D", bp), ("2π", bp2)].iter().filter(|(_, b)| test(*b)).map(|(n, _)| *n).collect();
+        supported.push(if by.is_empty() {
+            format!("{what}: neither slope")
+        } else {
+            format!("{what}: the {} slope", by.join(" and "))
+        });
+    }
+    out.find(
+        "The onset of asymmetry at 60°: the paper's three statements",
+        "1.55–1.75 (Fig. 3b jumps), between 2.0 and 2.5 (Fig. 4), about 3.7 (Fig. 5)".into(),
+        format!("branch point at 60°: {} with the 3-D slope, {} with 2π", fmt(bp), fmt(bp2)),
+        format!("one onset cannot be all three; supported: {}", supported.join("; ")),
+    );
+    Ok(())
+}
+
 fn report(out: &mut Out, case: &Case, quick: bool, seconds: f64) -> Result<(), CliError> {
     let mut md = String::new();
     let _ = writeln!(md, "# Eken & Kaya (2015) reproduced by sweptwing {}\n", env!("CARGO_PKG_VERSION"));
@@ -485,10 +835,25 @@ fn report(out: &mut Out, case: &Case, quick: bool, seconds: f64) -> Result<(), C
         if quick { "coarse grids: `--quick`" } else { "full grids" },
         if quick { "quick" } else { "full" }
     );
-    let _ = writeln!(md, "## What matches and what differs\n\n| item | paper | ours | verdict |\n|---|---|---|---|");
-    for f in &out.findings {
-        let _ = writeln!(md, "| {} | {} | {} | {} |", f.what, f.paper, f.ours, f.verdict);
-    }
+    let findings = |md: &mut String, section: Section| {
+        let _ = writeln!(md, "| item | paper | ours | verdict |\n|---|---|---|---|");
+        for f in out.findings.iter().filter(|f| f.section == section) {
+            let _ = writeln!(md, "| {} | {} | {} | {} |", f.what, f.paper, f.ours, f.verdict);
+        }
+    };
+    let _ = writeln!(md, "## What matches and what differs\n");
+    findings(&mut md, Section::Paper);
+    let _ = writeln!(md, "\n## Beyond the paper: the sweep × speed atlas\n");
+    let _ = writeln!(
+        md,
+        "The motion settled from the case's initial condition (RK4) over sweep 0–60° against U/U_L 1–3, once \
+         with the 3-D lift slope (the case's) and once with C_Lα = 2π in the nonlinear runs \
+         (`atlas_3d.csv`, `atlas_2pi.csv`; maps `atlas_3d_*.svg`, `atlas_2pi_*.svg`), with the bifurcation curves \
+         over sweep drawn on the maps (`curves_3d.csv`, `curves_2pi.csv`): the Hopf curve (U/U_L = 1) and the \
+         symmetry-breaking branch point of the symmetric LCO, past which the settled oscillation's mean leaves \
+         zero. The paper's statements these numbers decide:\n"
+    );
+    findings(&mut md, Section::Atlas);
     let _ = writeln!(md, "\n## Table 2\n");
     md.push_str(&std::fs::read_to_string(out.dir.join("table2.md")).unwrap_or_default());
     let _ = writeln!(md, "\n## Figures\n");
