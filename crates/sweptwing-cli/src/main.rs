@@ -291,7 +291,7 @@ enum Command {
         #[arg(long, default_value_t = CurveOptions::default().max_points, value_name = "N")]
         max_points: usize,
     },
-    /// Every table and figure of Eken & Kaya (2015): CSV data, SVG plots and report.md.
+    /// Every table and figure of Eken & Kaya (2015) and a sweep × speed atlas: CSV data, SVG plots and report.md.
     #[command(allow_negative_numbers = true)]
     Reproduce {
         /// Output folder.

@@ -1,5 +1,8 @@
 //! `sweptwing reproduce`: every table and figure of Eken & Kaya (2015) regenerated from the
-//! built-in case, as CSV data, SVG plots and a report that says what matches and what does not.
+//! built-in case, as CSV data, SVG plots and a report that says what matches and what does not;
+//! and a section beyond the paper: the atlas of the settled motion over sweep × U/U_L for both
+//! lift slopes with the Hopf and symmetry-breaking curves over its heat maps, and the verdicts
+//! on the paper's statements those numbers decide.
 
 use crate::CliError;
 use crate::atlas_plot::{self, SpeedAxis};
@@ -280,35 +283,45 @@ fn stability_pieces(points: &[&BranchPoint], y: impl Fn(&BranchPoint) -> f64) ->
     (stable, unstable)
 }
 
-/// One Fig. 3 panel: RK4 points, the all-harmonic branch (solid where stable, dashed where not)
-/// and the odd-harmonic branch over it (black dashes: symmetric orbits by construction).
-#[allow(clippy::too_many_arguments)]
+/// The lines of one Fig. 3 panel, (x, y) each: RK4 from rest, the all-harmonic branch in its
+/// stable and unstable pieces, the odd-harmonic branch, and all harmonics balanced from RK4's
+/// settled motion.
+struct Fig3Lines {
+    rk: (Vec<f64>, Vec<f64>),
+    all: Pieces,
+    odd: (Vec<f64>, Vec<f64>),
+    settled: (Vec<f64>, Vec<f64>),
+}
+
+/// One Fig. 3 panel: under everything the balance from the settled motion (orange: it follows
+/// RK4 onto the asymmetric LCO past a branch point), the all-harmonic branch (solid where
+/// stable, dashed where not), the odd-harmonic branch over it (black dashes: symmetric orbits by
+/// construction), and the RK4 points on top.
 fn fig3_panel(
     title: String,
     y_label: &str,
     colour: usize,
     harmonics: usize,
-    rk: (Vec<f64>, Vec<f64>),
-    all: Pieces,
-    odd: (Vec<f64>, Vec<f64>),
+    l: Fig3Lines,
     markers: Vec<Marker>,
 ) -> Figure {
-    let ([sx, sy], [ux, uy]) = all;
+    let ([sx, sy], [ux, uy]) = l.all;
     Figure {
         title,
         x_label: "U/U_L".into(),
         y_label: y_label.into(),
         series: vec![
-            Series { label: "RK4".into(), x: rk.0, y: rk.1, style: Style::Points, colour },
             Series {
-                label: format!("HB all harmonics (H = {harmonics}), stable"),
-                x: sx,
-                y: sy,
+                label: "HB all, from RK4's orbit".into(),
+                x: l.settled.0,
+                y: l.settled.1,
                 style: Style::Solid,
-                colour,
+                colour: 4,
             },
-            Series { label: "HB all harmonics, unstable".into(), x: ux, y: uy, style: Style::Dashed, colour },
-            Series { label: "HB odd harmonics".into(), x: odd.0, y: odd.1, style: Style::Dashed, colour: 6 },
+            Series { label: format!("HB all harmonics (H = {harmonics})"), x: sx, y: sy, style: Style::Solid, colour },
+            Series { label: "HB all, unstable".into(), x: ux, y: uy, style: Style::Dashed, colour },
+            Series { label: "HB odd harmonics".into(), x: l.odd.0, y: l.odd.1, style: Style::Dashed, colour: 6 },
+            Series { label: "RK4".into(), x: l.rk.0, y: l.rk.1, style: Style::Points, colour },
         ],
         markers,
     }
@@ -380,6 +393,7 @@ fn figure_3(out: &mut Out, g: &Grids) -> Result<SymmetryAt60, CliError> {
         // All harmonics balanced from the motion each RK4 run settled into: the asymmetric
         // orbit where RK4 found one.
         let mut settled = Vec::new();
+        let (mut settled_x, mut settled_w, mut settled_k) = (vec![], vec![], vec![]);
         for p in rk.iter().filter(|p| p.lco.kind == LcoKind::Lco) {
             let request = ops::HbRequest {
                 speed: Speed::Ratio(p.speed_ratio),
@@ -394,6 +408,9 @@ fn figure_3(out: &mut Out, g: &Grids) -> Result<SymmetryAt60, CliError> {
             };
             let (e, w) = (r.solution.extent(), r.solution.frequency_ratio());
             settled.push((p.speed_ratio, e.mean.to_degrees()));
+            settled_x.push(p.speed_ratio);
+            settled_w.push(w);
+            settled_k.push(ops::reduced_frequency(w, r.speed.speed));
             rows.push(vec![
                 Value::float(sweep),
                 Value::text("hb-all-rk4"),
@@ -436,9 +453,12 @@ fn figure_3(out: &mut Out, g: &Grids) -> Result<SymmetryAt60, CliError> {
             "ω/ω_α",
             k,
             g.harmonics,
-            (rk_x.clone(), rk.iter().map(|p| p.lco.frequency_ratio.unwrap_or(f64::NAN)).collect()),
-            stability_pieces(&all_ref, |p| p.frequency_ratio),
-            (odd_x.clone(), odd_pts.iter().map(|p| p.frequency_ratio).collect()),
+            Fig3Lines {
+                rk: (rk_x.clone(), rk.iter().map(|p| p.lco.frequency_ratio.unwrap_or(f64::NAN)).collect()),
+                all: stability_pieces(&all_ref, |p| p.frequency_ratio),
+                odd: (odd_x.clone(), odd_pts.iter().map(|p| p.frequency_ratio).collect()),
+                settled: (settled_x.clone(), settled_w),
+            },
             markers.clone(),
         ));
         let k_of = |p: &BranchPoint| ops::reduced_frequency(p.frequency_ratio, p.speed);
@@ -447,9 +467,12 @@ fn figure_3(out: &mut Out, g: &Grids) -> Result<SymmetryAt60, CliError> {
             "reduced frequency ω b/U∞",
             k,
             g.harmonics,
-            (rk_x, rk.iter().map(|p| sweep_record.reduced_frequency(p).unwrap_or(f64::NAN)).collect()),
-            stability_pieces(&all_ref, k_of),
-            (odd_x, odd_pts.iter().map(k_of).collect()),
+            Fig3Lines {
+                rk: (rk_x, rk.iter().map(|p| sweep_record.reduced_frequency(p).unwrap_or(f64::NAN)).collect()),
+                all: stability_pieces(&all_ref, k_of),
+                odd: (odd_x, odd_pts.iter().map(k_of).collect()),
+                settled: (settled_x, settled_k),
+            },
             markers,
         ));
     }
