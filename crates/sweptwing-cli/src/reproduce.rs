@@ -846,6 +846,50 @@ fn atlas_section(out: &mut Out, g: &Grids, at60: &SymmetryAt60) -> Result<(), Cl
         format!("branch point at 60°: {} with the 3-D slope, {} with 2π", fmt(bp), fmt(bp2)),
         format!("one onset cannot be all three; supported: {}", supported.join("; ")),
     );
+
+    // Where the motion from rest is asymmetric below the branch-point curve (no curve at a sweep:
+    // the branch point lies above U/U_L = 3 there).
+    for (run, name) in [(three, "3-D"), (two, "2π")] {
+        let below: Vec<(f64, f64)> = run
+            .record
+            .points
+            .iter()
+            .filter_map(|p| {
+                let (r, l) = (p.speed_ratio?, p.lco?);
+                let bp = run.branch_point(p.value).unwrap_or(f64::INFINITY);
+                (l.kind != LcoKind::Divergent && l.mean_deg.abs() > 0.5 && r < bp - 1e-9).then_some((p.value, r))
+            })
+            .collect();
+        let asymmetric = run
+            .record
+            .points
+            .iter()
+            .filter(|p| p.lco.is_some_and(|l| l.kind != LcoKind::Divergent && l.mean_deg.abs() > 0.5))
+            .count();
+        let span = |f: fn(f64, f64) -> f64| below.iter().map(|p| p.0).fold(below.first().map_or(0.0, |p| p.0), f);
+        let lowest = below.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
+        out.find(
+            &format!("Beyond the paper ({name} slope): asymmetric motion from rest below the branch-point curve"),
+            "—".into(),
+            match lowest {
+                Some((s, r)) => format!(
+                    "{} of {asymmetric} asymmetric grid points (θ̄ beyond ±0.5°) lie below the curve, at sweeps \
+                     {}–{}°; the lowest at U/U_L = {r:.2}, {s}°",
+                    below.len(),
+                    span(f64::min),
+                    span(f64::max)
+                ),
+                None => format!("none of {asymmetric} asymmetric grid points (θ̄ beyond ±0.5°) lies below the curve"),
+            },
+            if below.is_empty() {
+                "the branch point is where the motion from rest turns asymmetric"
+            } else {
+                "asymmetric LCOs are reached from rest below the branch point of the symmetric one: they \
+                 exist beside it there (whether the symmetric LCO is still stable there, and by what route the \
+                 asymmetric ones arise, this run does not decide)"
+            },
+        );
+    }
     Ok(())
 }
 
