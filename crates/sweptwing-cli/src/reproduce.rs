@@ -868,6 +868,14 @@ fn atlas_section(out: &mut Out, g: &Grids, at60: &SymmetryAt60) -> Result<(), Cl
             .count();
         let span = |f: fn(f64, f64) -> f64| below.iter().map(|p| p.0).fold(below.first().map_or(0.0, |p| p.0), f);
         let lowest = below.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
+        // In the bistable band: at or above (within a grid cell) a fold curve of the asymmetric
+        // LCOs at that sweep, below the branch point.
+        let in_band = below
+            .iter()
+            .filter(|&&(sweep, r)| {
+                run.curves.speed_ratios_at(CurveKind::Fold, sweep).iter().any(|&f| f - g.atlas_ratio_step <= r)
+            })
+            .count();
         out.find(
             &format!("Beyond the paper ({name} slope): asymmetric motion from rest below the branch-point curve"),
             "—".into(),
@@ -882,11 +890,20 @@ fn atlas_section(out: &mut Out, g: &Grids, at60: &SymmetryAt60) -> Result<(), Cl
                 None => format!("none of {asymmetric} asymmetric grid points (θ̄ beyond ±0.5°) lies below the curve"),
             },
             if below.is_empty() {
-                "the branch point is where the motion from rest turns asymmetric"
+                "the branch point is where the motion from rest turns asymmetric".to_string()
+            } else if in_band == below.len() {
+                format!(
+                    "explained: all {in_band} lie between a fold curve of the asymmetric LCOs and the branch point; the \
+                     pitchfork is subcritical there, the asymmetric branch turns back to that fold, and between the two \
+                     a stable asymmetric LCO coexists with the stable symmetric one (the run from rest lands on \
+                     either, by its basin)"
+                )
             } else {
-                "asymmetric LCOs are reached from rest below the branch point of the symmetric one: they \
-                 exist beside it there (whether the symmetric LCO is still stable there, and by what route the \
-                 asymmetric ones arise, this run does not decide)"
+                format!(
+                    "{in_band} of them lie between a fold curve of the asymmetric LCOs and the branch point (a \
+                     subcritical pitchfork: the two LCOs coexist there); the other {} no computed curve accounts for",
+                    below.len() - in_band
+                )
             },
         );
     }
@@ -916,9 +933,11 @@ fn report(out: &mut Out, case: &Case, quick: bool, seconds: f64) -> Result<(), C
         "The motion settled from the case's initial condition (RK4) over sweep 0–60° against U/U_L 1–3, once \
          with the 3-D lift slope (the case's) and once with C_Lα = 2π in the nonlinear runs \
          (`atlas_3d.csv`, `atlas_2pi.csv`; maps `atlas_3d_*.svg`, `atlas_2pi_*.svg`), with the bifurcation curves \
-         over sweep drawn on the maps (`curves_3d.csv`, `curves_2pi.csv`): the Hopf curve (U/U_L = 1) and the \
+         over sweep drawn on the maps (`curves_3d.csv`, `curves_2pi.csv`): the Hopf curve (U/U_L = 1), the \
          symmetry-breaking branch point of the symmetric LCO, past which the settled oscillation's mean leaves \
-         zero. The paper's statements these numbers decide:\n"
+         zero, and the fold of the asymmetric LCOs born there (where the pitchfork is subcritical, the band \
+         between the fold and the branch point holds a stable symmetric and a stable asymmetric LCO). The \
+         paper's statements these numbers decide:\n"
     );
     findings(&mut md, Section::Atlas);
     let _ = writeln!(md, "\n## Table 2\n");

@@ -593,18 +593,64 @@ fn asymmetric_folds(
     };
     let small =
         |z: &DVector<f64>| (even_content(&all, &z.as_slice()[..na]) < AMPLITUDE_END).then_some(CurveEnd::Symmetric);
-    // Both ways from the start: at a subcritical pitchfork the branch runs back in speed first.
+    // Away from the symmetric orbit (the other way leads through it onto the mirror image, the
+    // same orbits half a period apart).
     let mut folds = Vec::new();
-    for sign in [1.0, -1.0] {
-        let w = walk(&mut sys, &z0, &(&direction * sign), &route, small, control)?;
-        for i in turns(&w.points, na) {
-            let z = &w.points[i];
-            folds.push(Seed {
-                kind: CurveKind::Fold,
-                test: Test::Fold,
+    let seed_of = |kind, test, z: &DVector<f64>| Seed {
+        kind,
+        test,
+        layout: all,
+        z: DVector::from_iterator(na + 2, z.iter().copied().chain([s])),
+    };
+    {
+        let w = walk(&mut sys, &z0, &direction, &route, small, control)?;
+        let turning = turns(&w.points, na);
+        for &i in &turning {
+            folds.push(seed_of(CurveKind::Fold, Test::Fold, &w.points[i]));
+        }
+        // Period doubling and torus bifurcations of the asymmetric LCOs: the leading Floquet
+        // exponent's real part changes sign away from the folds.
+        let mut last: Option<(f64, usize)> = None;
+        for (i, z) in w.points.iter().enumerate() {
+            let (fourier, omega) = crate::harmonic_balance::unpack(&all, &z.as_slice()[..na]);
+            let model = family.model(s, z[na])?;
+            let orbit = crate::harmonic_balance::HarmonicBalance {
                 layout: all,
-                z: DVector::from_iterator(na + 2, z.iter().copied().chain([s])),
-            });
+                fourier,
+                omega,
+                speed_normal: model.speed_normal(),
+                residual: 0.0,
+                iterations: 0,
+            };
+            let Ok(m) = crate::floquet::monodromy_exponents(&model, &orbit) else { continue };
+            let lead = crate::floquet::leading_real_part(&m.exponents);
+            if let Some((prev, j)) = last
+                && prev * lead < 0.0
+                && !turning.iter().any(|&t| t.abs_diff(i) <= crate::continuation::NEAR_FOLD_POINTS)
+            {
+                let ph = crate::floquet::phase_mode(&m.exponents);
+                let im = m
+                    .exponents
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| *k != ph)
+                    .max_by(|a, b| a.1.re.total_cmp(&b.1.re))
+                    .map_or(0.0, |(_, e)| e.im.abs());
+                let tol = crate::continuation::CLASSIFY_FREQUENCY_TOL * omega;
+                let kind = if (im - 0.5 * omega).abs() < tol {
+                    Some(CurveKind::PeriodDoubling)
+                } else if im >= tol {
+                    Some(CurveKind::NeimarkSacker)
+                } else {
+                    None
+                };
+                if let Some(kind) = kind {
+                    let (ga, gb) = (prev.abs(), lead.abs());
+                    let zg = &w.points[j] + (z - &w.points[j]) * (ga / (ga + gb));
+                    folds.push(seed_of(kind, Test::Floquet, &zg));
+                }
+            }
+            last = Some((lead, i));
         }
     }
     Ok(folds)
