@@ -40,6 +40,25 @@ pub(crate) enum Test {
     Floquet,
 }
 
+/// The tests that are bordered: of which matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Bordered {
+    /// ∂R/∂u.
+    Fold,
+    /// The even block J_E.
+    Symmetry,
+}
+
+impl Test {
+    fn bordered(self) -> Option<Bordered> {
+        match self {
+            Test::Fold => Some(Bordered::Fold),
+            Test::Symmetry => Some(Bordered::Symmetry),
+            Test::Floquet => None,
+        }
+    }
+}
+
 /// Borders of a bordered test function.
 #[derive(Debug, Clone)]
 struct Borders {
@@ -158,25 +177,24 @@ impl<'a> CycleSystem<'a> {
     }
 
     /// The matrix a bordered test is taken of.
-    fn tested(&self, z: &[f64]) -> Result<DMatrix<f64>, Error> {
+    fn tested(&self, z: &[f64], kind: Bordered) -> Result<DMatrix<f64>, Error> {
         let n = self.layout.unknowns();
         let model = self.family.model(z[n + 1], z[n])?;
-        match self.test {
-            Test::Fold => Ok(balance_jacobian(&model, &self.layout, &z[..n])),
-            Test::Symmetry => even_block(&model, &self.layout, &z[..n]),
-            Test::Floquet => unreachable!("the Floquet test is not bordered"),
+        match kind {
+            Bordered::Fold => Ok(balance_jacobian(&model, &self.layout, &z[..n])),
+            Bordered::Symmetry => even_block(&model, &self.layout, &z[..n]),
         }
     }
 
     /// wᵀ T(z; e): the residual whose derivative in e is the tested matrix, along the direction
     /// e, dotted with w. For a fold T = R(u + e), for the branch point the even rows of the
     /// all-harmonic residual about the symmetric orbit with the even perturbation e.
-    fn projected(&self, z: &[f64], e: &DVector<f64>, w: &DVector<f64>) -> Result<f64, Error> {
+    fn projected(&self, z: &[f64], e: &DVector<f64>, w: &DVector<f64>, kind: Bordered) -> Result<f64, Error> {
         let n = self.layout.unknowns();
         let model = self.family.model(z[n + 1], z[n])?;
         let mut r = [0.0; MAX_UNKNOWNS];
-        match self.test {
-            Test::Fold => {
+        match kind {
+            Bordered::Fold => {
                 let mut u = [0.0; MAX_UNKNOWNS];
                 for i in 0..n {
                     u[i] = z[i] + e[i];
@@ -184,7 +202,7 @@ impl<'a> CycleSystem<'a> {
                 residual(&model, &self.layout, &u[..n], &mut r[..n]);
                 Ok((0..n).map(|i| w[i] * r[i]).sum())
             }
-            Test::Symmetry => {
+            Bordered::Symmetry => {
                 let all = Layout::new(HarmonicSet::All, perturbation_order(&self.layout))?;
                 let mut v = embed_odd(&self.layout, &all, &z[..n]);
                 let slots = even_slots(&all);
@@ -194,15 +212,14 @@ impl<'a> CycleSystem<'a> {
                 residual(&model, &all, &v[..all.unknowns()], &mut r[..all.unknowns()]);
                 Ok(slots.iter().enumerate().map(|(k, &i)| w[k] * r[i]).sum())
             }
-            Test::Floquet => unreachable!("the Floquet test is not bordered"),
         }
     }
 
     /// ∂g/∂z of a bordered test, g_z = −wᵀ (∂J/∂z) v (Govaerts 2000, §3.3), with wᵀ J(z) v a
     /// central difference of [`Self::projected`] along v, itself differenced in each z_j: four
     /// cheap residuals per unknown instead of a Jacobian.
-    fn bordered_gradient(&self, z: &[f64]) -> Result<DVector<f64>, Error> {
-        let j = self.tested(z)?;
+    fn bordered_gradient(&self, z: &[f64], kind: Bordered) -> Result<DVector<f64>, Error> {
+        let j = self.tested(z, kind)?;
         let (v, w) = {
             let mut borders = self.borders.borrow_mut();
             let b = borders.get_or_insert_with(|| initial_borders(&j));
@@ -221,9 +238,9 @@ impl<'a> CycleSystem<'a> {
         for c in 0..z.len() {
             let h = MIXED_STEP * z[c].abs().max(1.0);
             zz[c] = z[c] + h;
-            let plus = self.projected(&zz, &e, &w)? - self.projected(&zz, &me, &w)?;
+            let plus = self.projected(&zz, &e, &w, kind)? - self.projected(&zz, &me, &w, kind)?;
             zz[c] = z[c] - h;
-            let minus = self.projected(&zz, &e, &w)? - self.projected(&zz, &me, &w)?;
+            let minus = self.projected(&zz, &e, &w, kind)? - self.projected(&zz, &me, &w, kind)?;
             zz[c] = z[c];
             grad[c] = -(plus - minus) / (4.0 * h * MIXED_STEP) * size;
         }
@@ -255,7 +272,7 @@ impl<'a> CycleSystem<'a> {
 
     /// The test function g at z.
     pub fn test_value(&self, z: &[f64]) -> Result<f64, Error> {
-        if self.test == Test::Floquet {
+        let Some(kind) = self.test.bordered() else {
             let n = self.layout.unknowns();
             let model = self.family.model(z[n + 1], z[n])?;
             // One step count for the whole curve (twice the rule's at its first point), so that
@@ -273,8 +290,8 @@ impl<'a> CycleSystem<'a> {
             let period = 2.0 * core::f64::consts::PI / orbit.omega;
             let exponents = crate::floquet::multipliers(&phi)?.map(|mu| mu.ln() / period);
             return Ok(crate::floquet::leading_real_part(&exponents));
-        }
-        let j = self.tested(z)?;
+        };
+        let j = self.tested(z, kind)?;
         let mut borders = self.borders.borrow_mut();
         let b = borders.get_or_insert_with(|| initial_borders(&j));
         bordered(&j, b).map(|(g, _, _)| g).ok_or(Error::NoConvergence {
@@ -305,9 +322,9 @@ impl System for CycleSystem<'_> {
         let ju = balance_jacobian(&model, &self.layout, &z[..n]);
         j.view_mut((0, 0), (n, n)).copy_from(&ju);
         difference_jacobian(&Rows { sys: self }, z, j, n..n + 2)?;
-        let row = match self.test {
-            Test::Fold | Test::Symmetry => self.bordered_gradient(z)?,
-            Test::Floquet => self.floquet_gradient(z)?,
+        let row = match self.test.bordered() {
+            Some(kind) => self.bordered_gradient(z, kind)?,
+            None => self.floquet_gradient(z)?,
         };
         j.view_mut((n, 0), (1, n + 2)).copy_from(&row.transpose());
         Ok(())
@@ -321,10 +338,8 @@ impl System for CycleSystem<'_> {
     }
 
     fn accepted(&mut self, z: &[f64]) -> Result<(), Error> {
-        if self.test == Test::Floquet {
-            return Ok(());
-        }
-        let j = self.tested(z)?;
+        let Some(kind) = self.test.bordered() else { return Ok(()) };
+        let j = self.tested(z, kind)?;
         let mut borders = self.borders.borrow_mut();
         let b = borders.get_or_insert_with(|| initial_borders(&j));
         if let Some((_, v, w)) = bordered(&j, b) {
