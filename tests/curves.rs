@@ -364,3 +364,20 @@ fn the_curves_record_reads_a_curve_at_a_param_value() {
     let hopf = record.speed_ratios_at(CurveKind::Hopf, 30.0);
     assert!(hopf.len() == 1 && (hopf[0] - 1.0).abs() < 1e-9, "{hopf:?}");
 }
+
+/// A stop after the Hopf curve and the first seed value keeps the curves finished.
+#[test]
+fn a_later_stop_keeps_the_curves_done() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let stop = AtomicBool::new(false);
+    let tick = || stop.store(true, Ordering::Relaxed);
+    let control = Control { progress: Some(&tick), stop: Some(&stop) };
+    let r = ops::CurvesRequest { param: ("sweep_deg".into(), 0.0, 60.0), options: CurveOptions::default() };
+    let record = ops::curves(&Case::eken_kaya_2015(), &r, &control).unwrap();
+    assert!(record.interrupted);
+    assert!(record.curves.iter().any(|c| c.kind == CurveKind::Hopf));
+    let full = ops::curves(&Case::eken_kaya_2015(), &r, &Control::NONE).unwrap();
+    assert!(!full.interrupted && record.curves.len() < full.curves.len());
+    assert_eq!(record.curves[0], full.curves[0], "the Hopf curve is kept whole");
+    assert!(ops::Record::table(&record).warnings[0].starts_with("interrupted"));
+}

@@ -729,8 +729,9 @@ fn cycle_curve(
 /// branches (odd harmonics up to H) at `options.seeds` evenly spaced values: folds,
 /// symmetry-breaking branch points, period doublings and torus bifurcations. A seed on a curve
 /// already continued is skipped; a seed where the curve's system cannot be solved is listed
-/// in [`Curves::skipped`] with the reason. The control ticks once per seed value; a stop returns
-/// [`Error::Interrupted`].
+/// in [`Curves::skipped`] with the reason. The control ticks once per seed value; a stop during
+/// the Hopf curve returns [`Error::Interrupted`], a later one the curves finished so far
+/// ([`Curves::interrupted`]).
 pub fn curves(
     case: &Case,
     field: &'static Field,
@@ -768,9 +769,17 @@ pub fn curves(
     if let Some(h) = hopf {
         out.push(h);
     }
-    for &s in &ss {
+    let mut interrupted = false;
+    'seeds: for &s in &ss {
         // The branch's seeds, then the folds of the asymmetric branches they lead to.
-        let mut queue: std::collections::VecDeque<Seed> = seeds_at(&family, s, options, control)?.into();
+        let mut queue: std::collections::VecDeque<Seed> = match seeds_at(&family, s, options, control) {
+            Ok(seeds) => seeds.into(),
+            Err(Error::Interrupted) => {
+                interrupted = true;
+                break 'seeds;
+            }
+            Err(e) => return Err(e),
+        };
         while let Some(mut seed) = queue.pop_front() {
             // The seed solved at its parameter value, then checked against the curves so far.
             let param = seed.layout.unknowns() + 1;
@@ -785,7 +794,10 @@ pub fn curves(
                 // The asymmetric branch born here: its folds seed fold curves of asymmetric LCOs.
                 match asymmetric_folds(&family, &boundary, &seed, options, control) {
                     Ok(folds) => queue.extend(folds),
-                    Err(Error::Interrupted) => return Err(Error::Interrupted),
+                    Err(Error::Interrupted) => {
+                        interrupted = true;
+                        break 'seeds;
+                    }
                     Err(e) => skipped.push(Skipped {
                         kind: CurveKind::Fold,
                         value: family.value(at),
@@ -801,14 +813,17 @@ pub fn curves(
             let ctx = Context { family: &family, boundary: &boundary, options, steps, landmarks: &ss };
             match cycle_curve(&ctx, sys, &seed, control) {
                 Ok(c) => out.push(c),
-                Err(Error::Interrupted) => return Err(Error::Interrupted),
+                Err(Error::Interrupted) => {
+                    interrupted = true;
+                    break 'seeds;
+                }
                 Err(e) => skipped.push(Skipped { kind: seed.kind, value, reason: std::format!("{e}") }),
             }
         }
         // Progress: one tick per seed value.
         control.tick();
     }
-    Ok(Curves { curves: out, skipped })
+    Ok(Curves { curves: out, skipped, interrupted })
 }
 
 /// The curves of a range, and the seeds that started none.
@@ -818,6 +833,9 @@ pub struct Curves {
     pub curves: Vec<Curve>,
     /// Seeds whose curve could not be solved.
     pub skipped: Vec<Skipped>,
+    /// A stop came after the Hopf curve: the curves finished before it are kept, the curve being
+    /// continued and the seeds not reached are not.
+    pub interrupted: bool,
 }
 
 /// A bifurcation of a one-parameter branch that started no curve.

@@ -27,6 +27,8 @@ pub struct CurvesRecord {
     pub curves: Vec<Curve>,
     /// Seeds that started no curve ([`crate::curves::Skipped`]).
     pub skipped: Vec<crate::curves::Skipped>,
+    /// Stopped before every seed was followed: the curves finished are kept.
+    pub interrupted: bool,
 }
 
 impl CurvesRecord {
@@ -147,6 +149,13 @@ impl Record for CurvesRecord {
             }))
             .collect()
     }
+    fn warnings(&self) -> Vec<String> {
+        if self.interrupted {
+            std::vec!["interrupted: the curves finished are kept, the rest of the seeds were not followed".into()]
+        } else {
+            Vec::new()
+        }
+    }
     fn table(&self) -> Table {
         Table {
             columns: curves_columns(self.param),
@@ -171,5 +180,5 @@ pub fn curves(case: &Case, request: &CurvesRequest, control: &Control<'_>) -> Re
     field.check(lo)?;
     field.check(hi)?;
     let found = crate::curves::curves(case, field, (lo, hi), &request.options, control)?;
-    Ok(CurvesRecord { param: field.key, curves: found.curves, skipped: found.skipped })
+    Ok(CurvesRecord { param: field.key, curves: found.curves, skipped: found.skipped, interrupted: found.interrupted })
 }
