@@ -341,6 +341,13 @@ impl Record for LcoRecord {
         if self.lco.converged {
             return Vec::new();
         }
+        if self.lco.amplitude_deg.is_nan() {
+            return vec![format!(
+                "not settled by tau = {}: too few cycles to measure (a transient still growing or drifting); \
+                 give a longer tau_end",
+                Shown(self.tau_limit)
+            )];
+        }
         vec![format!("not settled by tau = {}: the figures are those of the last cycles", Shown(self.tau_limit))]
     }
 }
