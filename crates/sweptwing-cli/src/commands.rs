@@ -467,6 +467,17 @@ pub struct AtlasArgs {
     pub curves: Option<std::path::PathBuf>,
 }
 
+/// The numeric case field `name` of the `--param` value `s`.
+fn numeric_field(s: &str, name: &str) -> Result<&'static sweptwing_core::fields::Field, CliError> {
+    sweptwing_core::fields::field(name).filter(|f| f.is_number()).ok_or_else(|| {
+        CliError::input(format!(
+            "--param {}: '{}' is not a numeric case field (give a TOML key or keyword such as sweep_deg or section.mu)",
+            shorten(s),
+            shorten(name)
+        ))
+    })
+}
+
 /// `FIELD=A:B:STEP` (or `FIELD=A,B,C`, `FIELD=A`): a numeric case field, its TOML key and its
 /// values.
 fn parse_param(s: &str) -> Result<(String, &'static str, Vec<f64>), CliError> {
@@ -474,13 +485,7 @@ fn parse_param(s: &str) -> Result<(String, &'static str, Vec<f64>), CliError> {
         return Err(CliError::input(format!("--param {}: expected FIELD=A:B:STEP", shorten(s))));
     };
     let name = name.trim();
-    let Some(field) = sweptwing_core::fields::field(name).filter(|f| f.is_number()) else {
-        return Err(CliError::input(format!(
-            "--param {}: '{}' is not a numeric case field (give a TOML key or keyword such as sweep_deg or section.mu)",
-            shorten(s),
-            shorten(name)
-        )));
-    };
+    let field = numeric_field(s, name)?;
     Ok((name.to_string(), field.key, parse_range_step("--param", values)?))
 }
 
@@ -549,13 +554,7 @@ fn parse_param_range(s: &str) -> Result<(String, &'static str, f64, f64), CliErr
         return Err(CliError::input(format!("--param {}: expected FIELD=LO:HI", shorten(s))));
     };
     let name = name.trim();
-    let Some(field) = sweptwing_core::fields::field(name).filter(|f| f.is_number()) else {
-        return Err(CliError::input(format!(
-            "--param {}: '{}' is not a numeric case field (give a TOML key or keyword such as sweep_deg or section.mu)",
-            shorten(s),
-            shorten(name)
-        )));
-    };
+    let field = numeric_field(s, name)?;
     let Some((lo, hi)) = range.split_once(':') else {
         return Err(CliError::input(format!("--param {}: expected FIELD=LO:HI", shorten(s))));
     };

@@ -198,6 +198,12 @@ pub const MIN_STEP: f64 = 1e-7;
 /// below this (radians): the orbit has shrunk onto the equilibrium.
 pub const AMPLITUDE_END: f64 = 1e-4;
 
+/// A Bautin point is located to this in s (the parameter over its range): ~1e-12 of the range.
+pub const BAUTIN_TOL: f64 = 1e-12;
+
+/// Most Brent iterations locating a Bautin point (each a Hopf point and its l₁; ~10 suffice).
+pub const BAUTIN_MAX_ITERATIONS: usize = 60;
+
 /// A Hopf point is superseded when the case's flutter speed lies below it by more than this
 /// fraction: another mode has become the lowest.
 pub const SUPERSEDED_TOL: f64 = 1e-7;
@@ -369,27 +375,26 @@ fn hopf_curve(family: &Family, seeds: &[f64], steps: Steps, control: &Control<'_
     };
     let route = Route { param: 2, bounds: (0.0, 1.0), steps, landmarks: seeds };
     let Traced { points: zs, seed, ends } = both_ways(&mut sys, &z0, &route, &mut superseded, control)?;
-    let mut points = Vec::with_capacity(zs.len());
-    let mut l1s = Vec::with_capacity(zs.len());
-    for z in &zs {
+    // A Hopf point of z = (ω, v, s), its l₁ and label.
+    let point = |z: &DVector<f64>, lyapunov: Option<f64>, label: Option<CurveLabel>| -> Result<CurvePoint, Error> {
         let model = family.model(z[2], z[1])?;
-        let l1 = hopf::lyapunov(&model, z[0]).ok();
-        l1s.push(l1);
-        points.push(CurvePoint {
+        Ok(CurvePoint {
             value: family.value(z[2]),
             speed_ratio: 1.0,
             speed: family.speed(z[1]),
             frequency_ratio: z[0] * model.speed_normal(),
             amplitude_deg: 0.0,
             mean_deg: 0.0,
-            lyapunov: l1,
-            label: None,
-        });
-    }
+            lyapunov,
+            label,
+        })
+    };
+    let l1_at = |z: &DVector<f64>| -> Result<f64, Error> { hopf::lyapunov(&family.model(z[2], z[1])?, z[0]) };
+    let l1s: Vec<Option<f64>> = zs.iter().map(|z| l1_at(z).ok()).collect();
     // Bautin points: l₁ changes sign between neighbours; located by Brent's method on s, each
     // trial a Hopf point at fixed s.
-    let mut out = Vec::with_capacity(points.len());
-    for i in 0..points.len() {
+    let mut out = Vec::with_capacity(zs.len());
+    for i in 0..zs.len() {
         if i > 0
             && let (Some(a), Some(b)) = (l1s[i - 1], l1s[i])
             && a * b < 0.0
@@ -397,27 +402,18 @@ fn hopf_curve(family: &Family, seeds: &[f64], steps: Steps, control: &Control<'_
             let at = |s: f64| -> Result<(DVector<f64>, f64), Error> {
                 let mut z = &zs[i - 1] + (&zs[i] - &zs[i - 1]) * ((s - zs[i - 1][2]) / (zs[i][2] - zs[i - 1][2]));
                 correct(&sys, &mut z, &unit(3, 2, 1.0), s)?;
-                let l1 = hopf::lyapunov(&family.model(z[2], z[1])?, z[0])?;
+                let l1 = l1_at(&z)?;
                 Ok((z, l1))
             };
             let (sa, sb) = (zs[i - 1][2], zs[i][2]);
-            let root = crate::math::brent(|s| Ok::<_, Error>(at(s)?.1), sa, sb, a, b, 1e-12, 60)?;
-            if let Some(s) = root {
+            if let Some(s) =
+                crate::math::brent(|s| Ok::<_, Error>(at(s)?.1), sa, sb, a, b, BAUTIN_TOL, BAUTIN_MAX_ITERATIONS)?
+            {
                 let (z, l1) = at(s)?;
-                let model = family.model(z[2], z[1])?;
-                out.push(CurvePoint {
-                    value: family.value(z[2]),
-                    speed_ratio: 1.0,
-                    speed: family.speed(z[1]),
-                    frequency_ratio: z[0] * model.speed_normal(),
-                    amplitude_deg: 0.0,
-                    mean_deg: 0.0,
-                    lyapunov: Some(l1),
-                    label: Some(CurveLabel::Bautin),
-                });
+                out.push(point(&z, Some(l1), Some(CurveLabel::Bautin))?);
             }
         }
-        out.push(points[i]);
+        out.push(point(&zs[i], l1s[i], None)?);
     }
     label_points(&mut out, &zs, seed, 2);
     Ok(Some(Curve { kind: CurveKind::Hopf, points: out, ends }))
