@@ -364,18 +364,19 @@ pub fn simulate(
     }
 }
 
-pub fn lco(
-    args: &CaseArgs,
-    sweep: &SweepArg,
-    speed: &SpeedArgs,
-    out: &OutArgs,
-    dt: f64,
-    tau_end: f64,
-    max_steps: u64,
-) -> Result<(), CliError> {
+/// Settings of `lco`, as typed.
+pub struct LcoArgs {
+    pub dt: f64,
+    pub tau_end: f64,
+    pub max_steps: u64,
+    pub lyapunov: bool,
+}
+
+pub fn lco(args: &CaseArgs, sweep: &SweepArg, speed: &SpeedArgs, out: &OutArgs, a: LcoArgs) -> Result<(), CliError> {
     let dest = Destination::new(out.output.as_deref())?;
     let case = case_of(args, sweep.sweep_deg)?;
-    let request = ops::LcoRequest { speed: speed_of(speed), dt, tau_end, max_steps };
+    let LcoArgs { dt, tau_end, max_steps, lyapunov } = a;
+    let request = ops::LcoRequest { speed: speed_of(speed), dt, tau_end, max_steps, lyapunov };
     let r = controlled(None, |c| ops::lco(&case, &request, c))?;
     present(&r, out, &dest)
 }

@@ -164,6 +164,10 @@ enum Command {
         /// Most RK4 steps.
         #[arg(long, default_value_t = sweptwing_core::ops::limits::MAX_STEPS, value_name = "N")]
         max_steps: u64,
+        /// Also the largest Lyapunov exponent of the settled motion (Benettin), per unit τ:
+        /// > 0 chaos, ≈ 0 a limit cycle or torus, < 0 rest.
+        #[arg(long)]
+        lyapunov: bool,
     },
     /// The limit cycle by Newton harmonic balance, with its Floquet stability.
     #[command(allow_negative_numbers = true)]
@@ -472,8 +476,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let run = commands::SimulateArgs { dt, tau_end, every, decay_stop: !no_decay_stop, max_rows, max_steps };
             commands::simulate(&case, &sweep, &speed, &run, format, output.as_deref())
         }
-        Command::Lco { case, sweep, speed, out, dt, tau_end, max_steps } => {
-            commands::lco(&case, &sweep, &speed, &out, dt, tau_end, max_steps)
+        Command::Lco { case, sweep, speed, out, dt, tau_end, max_steps, lyapunov } => {
+            commands::lco(&case, &sweep, &speed, &out, commands::LcoArgs { dt, tau_end, max_steps, lyapunov })
         }
         Command::Hb { case, sweep, speed, harmonics, out } => commands::hb(&case, &sweep, &speed, &harmonics, &out),
         Command::Branch { case, sweep, harmonics, out, to, no_stability } => {

@@ -168,6 +168,11 @@ fn lco_json_has_the_documented_keys() {
     assert_eq!(v["kind"], "lco");
     assert!((v["amplitude_deg"].as_f64().unwrap() / 8.1357 - 1.0).abs() < 1e-3);
     assert_eq!(v["period_k"], 1);
+    assert!(v.get("lyapunov").is_none(), "only with --lyapunov");
+    let o = sweptwing(&["lco", "--case", "lee-1997", "--speed-ratio", "1.5", "--lyapunov", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(v["lyapunov"].as_f64().unwrap().abs() < 1e-3, "zero on a limit cycle: {v}");
 }
 
 #[test]

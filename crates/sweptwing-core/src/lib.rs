@@ -61,6 +61,7 @@ pub mod integrate;
 #[cfg(feature = "std")]
 pub mod io;
 pub mod lco;
+pub mod lyapunov;
 mod math;
 pub mod model;
 pub mod modes;

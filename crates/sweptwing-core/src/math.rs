@@ -25,6 +25,10 @@ pub(crate) fn sqrt(x: f64) -> f64 {
     libm::sqrt(x)
 }
 #[inline]
+pub(crate) fn ln(x: f64) -> f64 {
+    libm::log(x)
+}
+#[inline]
 pub(crate) fn exp(x: f64) -> f64 {
     libm::exp(x)
 }

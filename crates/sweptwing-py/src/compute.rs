@@ -277,7 +277,7 @@ fn lco(
     #[pyo3(from_py_with = arg::max_steps)] max_steps: u64,
 ) -> PyResult<Lco> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let request = ops::LcoRequest { speed: speed_of(speed_ratio, speed)?, dt, tau_end, max_steps };
+    let request = ops::LcoRequest { speed: speed_of(speed_ratio, speed)?, dt, tau_end, max_steps, lyapunov: false };
     let r = run_op(py, None, move |control| ops::lco(&c, &request, control))?;
     let extras = [
         ("plunge_mean", r.lco.plunge_mean.into_pyobject(py)?.into_any()),

@@ -1,7 +1,7 @@
 //! Time-domain operations: a time history by RK4, and the motion it settles into.
 
 use super::limits::{MAX_ROWS, MAX_STEPS, check};
-use super::schema::{CONVERGED, Column, Kind::*, Record, SPEED, SPEED_RATIO, Value, col};
+use super::schema::{CONVERGED, Column, Kind::*, Record, SPEED, SPEED_RATIO, Table, Value, col};
 use super::speed::{Speed, SpeedPoint, resolve_speed};
 use crate::case::Case;
 use crate::control::Control;
@@ -275,12 +275,14 @@ pub struct LcoRequest {
     pub tau_end: f64,
     /// Cap on the steps.
     pub max_steps: u64,
+    /// Also the largest Lyapunov exponent of the settled motion ([`crate::lyapunov`]).
+    pub lyapunov: bool,
 }
 
 impl Default for LcoRequest {
     fn default() -> Self {
         let o = LcoOptions::default();
-        Self { speed: Speed::Ratio(1.0), dt: o.dt, tau_end: o.tau_max, max_steps: MAX_STEPS }
+        Self { speed: Speed::Ratio(1.0), dt: o.dt, tau_end: o.tau_max, max_steps: MAX_STEPS, lyapunov: false }
     }
 }
 
@@ -293,7 +295,18 @@ pub struct LcoRecord {
     pub lco: Lco,
     /// The longest run asked for, τ.
     pub tau_limit: f64,
+    /// The largest Lyapunov exponent of the settled motion per unit τ, when asked for (`None` as
+    /// well for a divergent run).
+    pub lyapunov: Option<Option<f64>>,
 }
+
+/// The `lyapunov` column of [`LcoRecord`] (present when asked for).
+pub const LYAPUNOV: Column = col(
+    "lyapunov",
+    "1/τ",
+    OptFloat,
+    "largest Lyapunov exponent of the settled motion (Benettin): > 0 chaos, ≈ 0 a limit cycle or torus, < 0 rest",
+);
 
 /// The columns every LCO-like record starts with (`lco`, `hb`).
 pub(crate) const MOTION_COLUMNS: [Column; 7] = [
@@ -320,22 +333,45 @@ impl Record for LcoRecord {
         SPEED_RATIO,
     ];
     const SINGLE: bool = true;
+    fn table(&self) -> Table {
+        const WITH_LYAPUNOV: [Column; 11] = {
+            let mut c = [LYAPUNOV; 11];
+            let mut i = 0;
+            while i < 10 {
+                c[i] = <LcoRecord as Record>::COLUMNS[i];
+                i += 1;
+            }
+            c
+        };
+        Table {
+            columns: if self.lyapunov.is_some() { &WITH_LYAPUNOV } else { Self::COLUMNS },
+            single: true,
+            rows: self.rows(),
+            notes: self.notes(),
+            warnings: self.warnings(),
+        }
+    }
     fn rows(&self) -> Vec<Vec<Value>> {
         let m = &self.lco;
         let divergent = m.kind == LcoKind::Divergent;
         let unless_divergent = |x: f64| if divergent { Value::Null } else { Value::float(x) };
-        vec![vec![
-            Value::text(m.kind.as_str()),
-            unless_divergent(m.amplitude_deg),
-            unless_divergent(m.mean_deg),
-            unless_divergent(m.plunge_amplitude),
-            Value::opt(m.frequency_ratio),
-            Value::int(m.period_k),
-            Value::float(m.tau_end),
-            Value::Bool(m.converged),
-            Value::float(self.speed.speed),
-            Value::opt(self.speed.speed_ratio),
-        ]]
+        vec![
+            vec![
+                Value::text(m.kind.as_str()),
+                unless_divergent(m.amplitude_deg),
+                unless_divergent(m.mean_deg),
+                unless_divergent(m.plunge_amplitude),
+                Value::opt(m.frequency_ratio),
+                Value::int(m.period_k),
+                Value::float(m.tau_end),
+                Value::Bool(m.converged),
+                Value::float(self.speed.speed),
+                Value::opt(self.speed.speed_ratio),
+            ]
+            .into_iter()
+            .chain(self.lyapunov.map(Value::opt))
+            .collect(),
+        ]
     }
     fn notes(&self) -> Vec<String> {
         if self.lco.converged {
@@ -365,8 +401,21 @@ pub fn lco(case: &Case, request: &LcoRequest, control: &Control<'_>) -> Result<L
     let sys = Aeroelastic::new(case)?;
     let speed = resolve_speed(&sys, request.speed)?;
     let options = LcoOptions { dt: request.dt, tau_max: request.tau_end, ..LcoOptions::default() };
-    let lco = measure_controlled(&sys.at_speed(speed.speed)?, &initial_state(case), true, &options, control)?;
-    Ok(LcoRecord { speed, lco, tau_limit: request.tau_end })
+    let model = sys.at_speed(speed.speed)?;
+    let lco = measure_controlled(&model, &initial_state(case), true, &options, control)?;
+    let lyapunov = if !request.lyapunov {
+        None
+    } else if lco.kind == LcoKind::Divergent {
+        Some(None)
+    } else {
+        let o = crate::lyapunov::LyapunovOptions {
+            dt: request.dt,
+            transient: crate::lyapunov::DEFAULT_TRANSIENT,
+            duration: crate::lyapunov::DEFAULT_DURATION,
+        };
+        Some(Some(crate::lyapunov::model_exponent(&model, &lco.state, &o)?))
+    };
+    Ok(LcoRecord { speed, lco, tau_limit: request.tau_end, lyapunov })
 }
 
 /// The motion settled into at each of several speed ratios, each run from the case's initial
@@ -439,6 +488,7 @@ impl Record for LcoSweepRecord {
                     },
                     lco: p.lco,
                     tau_limit: 0.0,
+                    lyapunov: None,
                 }
                 .rows()
                 .remove(0);
