@@ -339,3 +339,12 @@ def test_curves_have_the_hopf_and_branch_point_curves():
         assert abs(speed - f.speed) < 1e-8 * f.speed
     bp = df[(df.curve == "branch-point") & (df.sweep_deg == 60.0)]
     assert len(bp) == 1 and abs(bp.speed_ratio.iloc[0] - 1.6855) < 2e-3
+
+
+def test_lco_lyapunov_exponent():
+    """sw.lco(..., lyapunov=True): zero on a limit cycle, negative at rest, None unless asked."""
+    assert sw.lco(LEE, 1.5).lyapunov is None
+    assert abs(sw.lco(LEE, 1.5, lyapunov=True).lyapunov) < 1e-3
+    assert sw.lco(LEE, 0.8, lyapunov=True).lyapunov < 0
+    with pytest.raises(ValueError, match="lyapunov"):
+        sw.lco(LEE, 1.5, lyapunov="yes")

@@ -260,10 +260,12 @@ fn simulate(
 /// The motion a run from the case's initial condition settles into (``sweptwing lco``): kind,
 /// θ amplitude and mean in degrees, ξ amplitude, ω/ω_α, period, measured once the transient has
 /// settled (or at ``tau_end``, in τ). The speed is ``speed_ratio`` = U/U_L or ``speed`` = U*.
-/// A divergent motion has None for its amplitudes and mean. Releases the GIL; Ctrl-C stops it.
+/// A divergent motion has None for its amplitudes and mean. With ``lyapunov``, also the largest
+/// Lyapunov exponent of the settled motion per unit τ (``.lyapunov``: > 0 chaos, ≈ 0 a limit
+/// cycle, < 0 rest). Releases the GIL; Ctrl-C stops it.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, *, speed = None, dt = 0.05, tau_end = 10000.0,
-                    sweep_deg = None, lift_slope = None, max_steps = 10_000_000_000))]
+                    sweep_deg = None, lift_slope = None, max_steps = 10_000_000_000, lyapunov = false))]
 #[allow(clippy::too_many_arguments)]
 fn lco(
     py: Python<'_>,
@@ -275,13 +277,15 @@ fn lco(
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = arg::max_steps)] max_steps: u64,
+    #[pyo3(from_py_with = arg::lyapunov)] lyapunov: bool,
 ) -> PyResult<Lco> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let request = ops::LcoRequest { speed: speed_of(speed_ratio, speed)?, dt, tau_end, max_steps, lyapunov: false };
+    let request = ops::LcoRequest { speed: speed_of(speed_ratio, speed)?, dt, tau_end, max_steps, lyapunov };
     let r = run_op(py, None, move |control| ops::lco(&c, &request, control))?;
     let extras = [
         ("plunge_mean", r.lco.plunge_mean.into_pyobject(py)?.into_any()),
         ("state", PyArray1::from_slice(py, &r.lco.state).into_any()),
+        ("lyapunov", r.lyapunov.flatten().into_pyobject(py)?.into_any()),
     ];
     result(py, &r, &extras, Lco::from_dict)
 }

@@ -315,6 +315,8 @@ pub mod arg {
         stability -> bool = flag();
         /// Stop a run once at rest.
         decay_stop -> bool = flag();
+        /// The largest Lyapunov exponent of the settled motion.
+        lyapunov -> bool = flag();
         /// Lockstep batches.
         batched -> bool = flag();
         /// Parameter values that seed the LCO curves.

@@ -380,6 +380,10 @@ result_class! {
         plunge_mean: f64,
         /// The final state [ξ, ξ′, θ, θ′, w1..w4], shape (8,).
         state: Py<PyAny>,
+        /// The largest Lyapunov exponent of the settled motion per unit τ (Benettin): > 0 chaos,
+        /// ≈ 0 a limit cycle or torus, < 0 rest. None unless asked for (``lyapunov=True``) and
+        /// when divergent.
+        lyapunov: Option<f64>,
     }
     methods {
         /// The CLI's keys.

@@ -315,6 +315,7 @@ class Lco:
         speed_ratio: Optional[float],
         plunge_mean: float,
         state: Any,
+        lyapunov: Optional[float],
     ) -> Lco: ...
     def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
     def to_dict(self) -> Dict[str, Any]: ...
@@ -342,6 +343,8 @@ class Lco:
     def plunge_mean(self) -> float: ...
     @property
     def state(self) -> _FloatArray: ...
+    @property
+    def lyapunov(self) -> Optional[float]: ...
 
 @final
 class HarmonicBalance:
@@ -664,6 +667,7 @@ def lco(
     sweep_deg: Optional[float] = None,
     lift_slope: Optional[_LiftSlopeLike] = None,
     max_steps: int = 10000000000,
+    lyapunov: bool = False,
 ) -> Lco: ...
 def harmonic_balance(
     case: _CaseLike,
