@@ -111,7 +111,7 @@ pub(crate) fn embed_odd(odd: &Layout, all: &Layout, u: &[f64]) -> [f64; MAX_UNKN
     v
 }
 
-/// The highest harmonic of the perturbations in [`even_block`]: the orbit's M plus
+/// The highest harmonic of the perturbations in `even_block`: the orbit's M plus
 /// [`HILL_EXTRA_HARMONICS`], as in Hill's method. A perturbation of an orbit with harmonics up to
 /// M needs a few more to resolve the multiplier: at 30° (3-D slope, H = 9, a 91° orbit) the
 /// branch point moves by 6e-3 in U/U_L from M to M + 4, and by 2e-5 from M + 4 to M + 8.
@@ -384,7 +384,7 @@ pub const FLOQUET_STEP: f64 = 1e-4;
 /// monodromy matrix, is smooth only to its integration error, far above rounding.
 pub const FLOQUET_CORRECTOR_TOL: f64 = 1e-8;
 
-/// Step of the mixed second differences of [`CycleSystem::bordered_gradient`], in the direction
+/// Step of the mixed second differences of `CycleSystem::bordered_gradient`, in the direction
 /// and in each unknown: about ε^¼, which balances truncation (∝ h²) against rounding (∝ ε/h²).
 pub const MIXED_STEP: f64 = 1e-4;
 

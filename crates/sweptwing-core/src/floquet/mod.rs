@@ -1,5 +1,5 @@
 //! Stability of periodic orbits: Floquet exponents of a limit cycle, by the monodromy matrix
-//! (the default, [`monodromy`]) or by Hill's method (the cross-check, [`hill`], std only).
+//! (the default, [`monodromy`](mod@monodromy)) or by Hill's method (the cross-check, [`hill`], std only).
 //!
 //! A perturbation y of the orbit obeys the variational equations y′ = A(τ) y with A = ∂F/∂X
 //! along the orbit, periodic with period T = 2π/ω. Floquet: y = e^(στ) p(τ), p periodic; the

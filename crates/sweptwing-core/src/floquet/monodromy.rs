@@ -325,7 +325,7 @@ pub fn flow_monodromy(model: &Model, x0: &State, period: f64, steps: usize) -> R
 const EXTREME_SAMPLES: usize = 256;
 
 /// The fastest oscillation ω_max = max |Im λ| of the Jacobian along `orbit`, per τ: at the
-/// orbit's largest deflections |ξ|, |θ| (sampled at [`EXTREME_SAMPLES`] phases), where hardening
+/// orbit's largest deflections |ξ|, |θ| (sampled at `EXTREME_SAMPLES` phases), where hardening
 /// springs are stiffest, and at rest, where softening ones are.
 pub fn fastest_frequency(model: &Model, orbit: &impl Orbit) -> f64 {
     use crate::model::idx;
