@@ -237,3 +237,11 @@ def test_atlas_with_stability():
     py = sw._core.atlas("lee-1997", ("sweep_deg", [0.0, 30.0]), speed_ratio=[1.5, 2.0], stability=True, tau_end=5000.0)
     assert "leading_multiplier" in py.to_dict()
     assert_parity(cli(*args), py.to_dict(), "atlas --stability")
+
+
+def test_lco_lyapunov():
+    """lco --lyapunov and sw.lco(lyapunov=True): the same exponent, bit for bit."""
+    j = cli("lco", "--case", "lee-1997", "--speed-ratio", "1.5", "--lyapunov")
+    py = sw.lco("lee-1997", 1.5, lyapunov=True)
+    same(j["lyapunov"], py.lyapunov, "lco --lyapunov")
+    assert_parity({k: v for k, v in j.items() if k != "lyapunov"}, py.to_dict(), "lco --lyapunov (the rest)")
