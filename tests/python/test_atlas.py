@@ -153,10 +153,11 @@ def test_atlas_errors_name_the_argument(kwargs, message):
         ({"param": ("sweep_deg", (0.0, 120.0))}, r"^param: wing\.sweep_deg"),
         ({"harmonics": 0}, r"harmonics = 0: must be between 1 and 25"),
         ({"to": "far"}, r"to: expected a number"),
-        ({"seeds": 0}, r"seeds = 0: must be between 1"),
+        ({"seeds": 0}, r"seeds = 0: must be between 2 and 101"),
+        ({"seeds": 1}, r"seeds = 1: must be between 2 and 101"),
         ({"seeds": 2.0}, r"seeds: expected an integer, got float"),
-        ({"max_points": 1}, r"max_points = 1: must be between 2"),
-        ({"max_points": -1}, r"max_points = -1: must be between 2"),
+        ({"max_points": 2}, r"max_points = 2: must be between 3 and 100000"),
+        ({"max_points": -1}, r"max_points = -1: must be between 3"),
     ],
 )
 def test_curves_errors_name_the_argument(kwargs, message):

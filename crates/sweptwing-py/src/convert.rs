@@ -320,9 +320,9 @@ pub mod arg {
         /// Lockstep batches.
         batched -> bool = flag();
         /// Parameter values that seed the LCO curves.
-        seeds -> usize = count(1, sweptwing_core::ops::limits::MAX_SWEEP_POINTS);
+        seeds -> usize = count(sweptwing_core::curves::MIN_SEEDS, sweptwing_core::curves::MAX_SEEDS);
         /// Most points per curve (a curve has two ends).
-        max_points -> usize = count(2, sweptwing_core::ops::limits::MAX_SWEEP_POINTS);
+        max_points -> usize = count(sweptwing_core::curves::MIN_CURVE_POINTS, sweptwing_core::curves::MAX_CURVE_POINTS);
         /// The sweep direction of a bifurcation diagram.
         direction -> &'static str = choice(&["up", "down", "both", "from-rest", "from_rest"]);
         /// What a grid sweep computes.

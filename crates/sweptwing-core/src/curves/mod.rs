@@ -854,10 +854,10 @@ fn check_options(o: &CurveOptions) -> Result<(), Error> {
             allowed: "must be a speed ratio within 1 < to <= 100",
         });
     }
-    if !(2..=MAX_SEEDS).contains(&o.seeds) {
+    if !(MIN_SEEDS..=MAX_SEEDS).contains(&o.seeds) {
         return Err(Error::InvalidArgument { name: "seeds", value: o.seeds as f64, allowed: "must be 2..=101" });
     }
-    if !(3..=MAX_CURVE_POINTS).contains(&o.max_points) {
+    if !(MIN_CURVE_POINTS..=MAX_CURVE_POINTS).contains(&o.max_points) {
         return Err(Error::InvalidArgument {
             name: "max_points",
             value: o.max_points as f64,
@@ -866,6 +866,12 @@ fn check_options(o: &CurveOptions) -> Result<(), Error> {
     }
     Ok(())
 }
+
+/// Fewest seed values: the two ends of the range.
+pub const MIN_SEEDS: usize = 2;
+
+/// Fewest points per curve: a start and a step each way.
+pub const MIN_CURVE_POINTS: usize = 3;
 
 /// Most seed values: one branch each, so a hundred is a dense sampling of any range.
 pub const MAX_SEEDS: usize = 101;
