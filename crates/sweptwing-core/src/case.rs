@@ -53,6 +53,21 @@ pub const MAX_LINEAR_STIFFNESS: f64 = 1e8;
 /// cubics (10⁹ gives an LCO of 0.002°) are legitimate; the step check during the run tells the
 /// user the step they need.
 pub const MAX_CUBIC_STIFFNESS: f64 = 1e12;
+/// Largest |gap_start|, gap width and |preload| of a pitch law, degrees: control-surface
+/// freeplay in service is a fraction of a degree (certification limits are of that order); half
+/// a right angle is far outside the small-angle aerodynamics already.
+pub const MAX_GAP_DEG: f64 = 45.0;
+/// Largest |gap_start|, gap width and |preload| of a plunge law, semichords: LCO plunge
+/// amplitudes are O(1) semichords.
+pub const MAX_GAP_SEMICHORDS: f64 = 10.0;
+/// Largest inner stiffness ratio M of a piecewise law: a thousandfold stiffer inside the gap is
+/// a stop, not a spring; the step check tells the user the step it needs.
+pub const MAX_INNER_RATIO: f64 = 1e3;
+/// Largest |γ₅| of a polynomial law: the quintic term matches the linear one at γ₅^(−1/4),
+/// 1 mrad at 10¹².
+pub const MAX_QUINTIC_STIFFNESS: f64 = 1e12;
+/// The freeplay gap of `lee-1997-freeplay`, degrees (±0.25°).
+pub const FREEPLAY_GAP_DEG: f64 = 0.5;
 /// Sweep |Λ| must stay below this, degrees: at 90° no flow is normal to the elastic axis.
 pub const MAX_SWEEP_DEG: f64 = 90.0;
 /// Smallest span ratio l/b: a span of a twentieth of the chord is no strip.
@@ -104,19 +119,119 @@ pub struct Section {
     pub zeta_alpha: f64,
 }
 
-/// Restoring forces G_ξ(ξ) = β_ξ ξ + γ_ξ ξ³ and G_α(θ) = β_α θ + γ_α θ³ (Eqs. 16-17).
+/// Restoring forces G_ξ(ξ) = β_ξ ξ + e_ξ(ξ) and G_α(θ) = β_α θ + e_α(θ) (Eqs. 16-17), with the
+/// cubic e = γ x³ by default; [`Springs::pitch`] and [`Springs::plunge`] choose another law
+/// ([`crate::restoring`]). TOML: `[springs]` and the sub-tables `[springs.pitch]`,
+/// `[springs.plunge]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+#[cfg_attr(feature = "serde", serde(from = "serde_impls::SpringsToml", into = "serde_impls::SpringsToml"))]
 pub struct Springs {
-    /// Linear plunge stiffness factor β_ξ.
+    /// Linear plunge stiffness factor β_ξ (the outer stiffness of a piecewise law).
     pub beta_xi: f64,
-    /// Cubic plunge stiffness γ_ξ (positive hardens).
+    /// Cubic plunge stiffness γ_ξ (positive hardens); γ₃ of a polynomial law.
     pub gamma_xi: f64,
-    /// Linear pitch stiffness factor β_α.
+    /// Linear pitch stiffness factor β_α (the outer stiffness of a piecewise law).
     pub beta_alpha: f64,
-    /// Cubic pitch stiffness γ_α (positive hardens).
+    /// Cubic pitch stiffness γ_α (positive hardens); γ₃ of a polynomial law.
     pub gamma_alpha: f64,
+    /// The pitch law: lengths in degrees (`[springs.pitch]`).
+    pub pitch: SpringLaw,
+    /// The plunge law: lengths in semichords (`[springs.plunge]`).
+    pub plunge: SpringLaw,
+}
+
+/// Which restoring law a degree of freedom has (`kind` in `[springs.pitch]`, `[springs.plunge]`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+pub enum SpringKind {
+    /// β x + γ x³ (the paper's).
+    #[default]
+    Cubic,
+    /// β x + γ₃ x³ + γ₅ x⁵.
+    Polynomial,
+    /// Piecewise-linear: freeplay, bilinear, preload (Price, Alighanbari & Lee 1995).
+    Piecewise,
+}
+
+impl SpringKind {
+    /// The TOML spelling.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::Cubic => "cubic",
+            Self::Polynomial => "polynomial",
+            Self::Piecewise => "piecewise",
+        }
+    }
+
+    /// The kind by its TOML spelling.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "cubic" => Some(Self::Cubic),
+            "polynomial" => Some(Self::Polynomial),
+            "piecewise" => Some(Self::Piecewise),
+            _ => None,
+        }
+    }
+}
+
+/// One degree of freedom's law beyond the cubic, with its parameters. Lengths are in degrees
+/// for pitch (the `_deg` keys) and in semichords for plunge. The parameters a kind does not use
+/// stay 0 (checked by [`Case::validate`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SpringLaw {
+    /// The law.
+    pub kind: SpringKind,
+    /// γ₅ of the polynomial law.
+    pub gamma5: f64,
+    /// Start α_f of the gap (piecewise).
+    pub gap_start: f64,
+    /// Width δ ≥ 0 of the gap (piecewise).
+    pub gap_width: f64,
+    /// Inner stiffness ratio M (piecewise): 0 freeplay, 0 < M < 1 bilinear.
+    pub inner_ratio: f64,
+    /// Preload M₀ (piecewise), as a deflection of the outer spring.
+    pub preload: f64,
+}
+
+impl SpringLaw {
+    /// A centred freeplay of width `width` (in the degree of freedom's units).
+    pub fn freeplay(width: f64) -> Self {
+        Self { kind: SpringKind::Piecewise, gap_start: -0.5 * width, gap_width: width, ..Self::default() }
+    }
+
+    /// The law in the coordinate's own units: `scale` converts lengths (π/180 for pitch,
+    /// 1 for plunge); β and γ₃ come from `[springs]`.
+    pub fn law(&self, beta: f64, gamma3: f64, scale: f64) -> crate::restoring::Law {
+        use crate::restoring::{Law, Piecewise};
+        match self.kind {
+            SpringKind::Cubic => Law::Cubic { gamma: gamma3 },
+            SpringKind::Polynomial => Law::Polynomial { gamma3, gamma5: self.gamma5 },
+            SpringKind::Piecewise => Law::Piecewise(Piecewise {
+                beta,
+                start: self.gap_start * scale,
+                width: self.gap_width * scale,
+                inner: self.inner_ratio,
+                preload: self.preload * scale,
+            }),
+        }
+    }
+}
+
+impl Springs {
+    /// The laws of (plunge ξ, pitch θ) in the state's units (semichords, radians).
+    pub fn laws(&self) -> [crate::restoring::Law; 2] {
+        [
+            self.plunge.law(self.beta_xi, self.gamma_xi, 1.0),
+            self.pitch.law(self.beta_alpha, self.gamma_alpha, deg2rad(1.0)),
+        ]
+    }
+
+    /// Whether every law is smooth (no switching surfaces).
+    pub fn smooth(&self) -> bool {
+        self.pitch.kind != SpringKind::Piecewise && self.plunge.kind != SpringKind::Piecewise
+    }
 }
 
 /// Spanwise mode shapes of the single-mode Galerkin projection (MODEL.md §2).
@@ -223,7 +338,7 @@ pub struct Case {
 }
 
 /// Names of the built-in cases.
-pub const PRESETS: [&str; 2] = ["eken-kaya-2015", "lee-1997"];
+pub const PRESETS: [&str; 3] = ["eken-kaya-2015", "lee-1997", "lee-1997-freeplay"];
 
 impl Default for Section {
     /// Paper Table 1.
@@ -234,7 +349,14 @@ impl Default for Section {
 impl Default for Springs {
     /// Paper Table 1: hardening cubic spring in pitch only.
     fn default() -> Self {
-        Self { beta_xi: 1.0, gamma_xi: 0.0, beta_alpha: 1.0, gamma_alpha: 3.0 }
+        Self {
+            beta_xi: 1.0,
+            gamma_xi: 0.0,
+            beta_alpha: 1.0,
+            gamma_alpha: 3.0,
+            pitch: SpringLaw::default(),
+            plunge: SpringLaw::default(),
+        }
     }
 }
 impl Default for Wing {
@@ -297,7 +419,7 @@ impl Case {
                 zeta_xi: 0.0,
                 zeta_alpha: 0.0,
             },
-            springs: Springs { beta_xi: 1.0, gamma_xi: 0.0, beta_alpha: 1.0, gamma_alpha: 80.0 },
+            springs: Springs { gamma_alpha: 80.0, ..Springs::default() },
             wing: Wing { modes: ModeShapes::Section, sweep_deg: 0.0, ..Wing::default() },
             aero: Aero { lift_slope: LiftSlope::TwoPi, ..Aero::default() },
             reference: Reference { b_omega_alpha: None },
@@ -305,11 +427,21 @@ impl Case {
         }
     }
 
+    /// `lee-1997-freeplay`: the `lee-1997` section with a linear outer spring and pitch freeplay
+    /// from −0.25° to +0.25° (Price, Alighanbari & Lee 1995; Conner et al. 1997), α(0) = 1°.
+    pub fn lee_1997_freeplay() -> Self {
+        let mut case = Self::lee_1997();
+        case.springs.gamma_alpha = 0.0;
+        case.springs.pitch = SpringLaw::freeplay(FREEPLAY_GAP_DEG);
+        case
+    }
+
     /// A built-in case by name (see [`PRESETS`]).
     pub fn preset(name: &str) -> Option<Self> {
         match name {
             "eken-kaya-2015" => Some(Self::eken_kaya_2015()),
             "lee-1997" => Some(Self::lee_1997()),
+            "lee-1997-freeplay" => Some(Self::lee_1997_freeplay()),
             _ => None,
         }
     }
@@ -363,10 +495,11 @@ impl Case {
                         f.check(v)?;
                     }
                 }
-                Kind::Modes => {}
+                Kind::Choice { .. } => {}
             }
         }
         // Rules between fields.
+        self.check_spring_laws()?;
         let wg = &self.aero.wagner;
         if wg.psi1 + wg.psi2 >= 1.0 {
             return Err(invalid("aero.wagner.psi2", wg.psi2, "psi1 + psi2 must be < 1 (phi(0) > 0)"));
@@ -375,6 +508,52 @@ impl Case {
             return Err(invalid("aero.wagner.eps2", wg.eps2, "must differ from eps1"));
         }
         self.check_mass_matrix(&ModalConstants::new(self))
+    }
+
+    /// A law's parameters belong to its kind, and a piecewise law replaces the cubic term of its
+    /// degree of freedom (whose γ must then be 0).
+    fn check_spring_laws(&self) -> Result<(), Error> {
+        let sp = &self.springs;
+        let dofs = [
+            (
+                &sp.pitch,
+                "must be 0 with [springs.pitch] kind = \"piecewise\" (the piecewise law replaces the cubic term)",
+                ("springs.gamma_alpha", sp.gamma_alpha),
+                [
+                    "springs.pitch.gamma5",
+                    "springs.pitch.gap_start_deg",
+                    "springs.pitch.gap_width_deg",
+                    "springs.pitch.inner_ratio",
+                    "springs.pitch.preload_deg",
+                ],
+            ),
+            (
+                &sp.plunge,
+                "must be 0 with [springs.plunge] kind = \"piecewise\" (the piecewise law replaces the cubic term)",
+                ("springs.gamma_xi", sp.gamma_xi),
+                [
+                    "springs.plunge.gamma5",
+                    "springs.plunge.gap_start",
+                    "springs.plunge.gap_width",
+                    "springs.plunge.inner_ratio",
+                    "springs.plunge.preload",
+                ],
+            ),
+        ];
+        for (law, contradiction, (gamma_key, gamma), keys) in dofs {
+            let values = [law.gamma5, law.gap_start, law.gap_width, law.inner_ratio, law.preload];
+            if law.kind != SpringKind::Polynomial && values[0] != 0.0 {
+                return Err(invalid(keys[0], values[0], "applies only with kind = \"polynomial\""));
+            }
+            if law.kind != SpringKind::Piecewise {
+                if let Some(i) = (1..5).find(|&i| values[i] != 0.0) {
+                    return Err(invalid(keys[i], values[i], "applies only with kind = \"piecewise\""));
+                }
+            } else if gamma != 0.0 {
+                return Err(invalid(gamma_key, gamma, contradiction));
+            }
+        }
+        Ok(())
     }
 
     /// The symmetric structural mass matrix [[c3, c5 x_α], [c5 x_α, c4 r_α²]] (per m b² l) and
@@ -455,19 +634,26 @@ impl core::fmt::Display for LiftSlope {
     }
 }
 
-impl core::fmt::Display for ModeShapes {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.write_str(match self {
+impl ModeShapes {
+    /// The TOML spelling.
+    pub const fn as_str(self) -> &'static str {
+        match self {
             Self::Cantilever => "cantilever",
             Self::Section => "section",
-        })
+        }
+    }
+}
+
+impl core::fmt::Display for ModeShapes {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.as_str())
     }
 }
 
 #[cfg(feature = "serde")]
 mod serde_impls {
     //! `lift_slope` is `"2pi"`, `"3d"` or a number; `b_omega_alpha` a number or `"none"`.
-    use super::{LiftSlope, Reference};
+    use super::{LiftSlope, Reference, SpringKind, SpringLaw};
     use core::fmt;
     use serde::de::{self, Deserializer, MapAccess, Visitor};
     use serde::ser::{SerializeStruct, Serializer};
@@ -573,6 +759,135 @@ mod serde_impls {
     impl<'de> Deserialize<'de> for Reference {
         fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
             d.deserialize_struct("Reference", &["b_omega_alpha"], ReferenceVisitor)
+        }
+    }
+
+    /// `[springs]` as written in a file: the cubic keys and the optional law sub-tables.
+    #[derive(Serialize, Deserialize)]
+    #[serde(default, deny_unknown_fields)]
+    pub(super) struct SpringsToml {
+        beta_xi: f64,
+        gamma_xi: f64,
+        beta_alpha: f64,
+        gamma_alpha: f64,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        pitch: Option<PitchToml>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        plunge: Option<PlungeToml>,
+    }
+
+    impl Default for SpringsToml {
+        fn default() -> Self {
+            super::Springs::default().into()
+        }
+    }
+
+    /// `[springs.pitch]`: lengths in degrees. Keys a kind does not use may be omitted; given
+    /// with a value other than 0 they are refused by `Case::validate`, naming the key.
+    #[derive(Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub(super) struct PitchToml {
+        kind: SpringKind,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        gamma5: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        gap_start_deg: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        gap_width_deg: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        inner_ratio: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        preload_deg: Option<f64>,
+    }
+
+    /// `[springs.plunge]`: lengths in semichords.
+    #[derive(Serialize, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub(super) struct PlungeToml {
+        kind: SpringKind,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        gamma5: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        gap_start: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        gap_width: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        inner_ratio: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        preload: Option<f64>,
+    }
+
+    /// A law from a sub-table's values: an omitted gap start centres the gap on zero.
+    fn law_of(
+        kind: SpringKind,
+        gamma5: Option<f64>,
+        start: Option<f64>,
+        width: Option<f64>,
+        inner: Option<f64>,
+        preload: Option<f64>,
+    ) -> SpringLaw {
+        let gap_width = width.unwrap_or(0.0);
+        SpringLaw {
+            kind,
+            gamma5: gamma5.unwrap_or(0.0),
+            gap_start: start.unwrap_or(if kind == SpringKind::Piecewise { -0.5 * gap_width } else { 0.0 }),
+            gap_width,
+            inner_ratio: inner.unwrap_or(0.0),
+            preload: preload.unwrap_or(0.0),
+        }
+    }
+
+    /// The keys of a law that a file states: those its kind uses (and any other one set).
+    fn stated(l: &SpringLaw) -> [Option<f64>; 5] {
+        let poly = l.kind == SpringKind::Polynomial;
+        let pw = l.kind == SpringKind::Piecewise;
+        let keep = |used: bool, v: f64| if used || v != 0.0 { Some(v) } else { None };
+        [
+            keep(poly, l.gamma5),
+            keep(pw, l.gap_start),
+            keep(pw, l.gap_width),
+            keep(pw, l.inner_ratio),
+            keep(pw, l.preload),
+        ]
+    }
+
+    impl From<SpringsToml> for super::Springs {
+        fn from(t: SpringsToml) -> Self {
+            let pitch = t.pitch.map_or_else(SpringLaw::default, |p| {
+                law_of(p.kind, p.gamma5, p.gap_start_deg, p.gap_width_deg, p.inner_ratio, p.preload_deg)
+            });
+            let plunge = t.plunge.map_or_else(SpringLaw::default, |p| {
+                law_of(p.kind, p.gamma5, p.gap_start, p.gap_width, p.inner_ratio, p.preload)
+            });
+            Self {
+                beta_xi: t.beta_xi,
+                gamma_xi: t.gamma_xi,
+                beta_alpha: t.beta_alpha,
+                gamma_alpha: t.gamma_alpha,
+                pitch,
+                plunge,
+            }
+        }
+    }
+
+    impl From<super::Springs> for SpringsToml {
+        fn from(s: super::Springs) -> Self {
+            let pitch = (s.pitch != SpringLaw::default()).then(|| {
+                let [gamma5, gap_start_deg, gap_width_deg, inner_ratio, preload_deg] = stated(&s.pitch);
+                PitchToml { kind: s.pitch.kind, gamma5, gap_start_deg, gap_width_deg, inner_ratio, preload_deg }
+            });
+            let plunge = (s.plunge != SpringLaw::default()).then(|| {
+                let [gamma5, gap_start, gap_width, inner_ratio, preload] = stated(&s.plunge);
+                PlungeToml { kind: s.plunge.kind, gamma5, gap_start, gap_width, inner_ratio, preload }
+            });
+            Self {
+                beta_xi: s.beta_xi,
+                gamma_xi: s.gamma_xi,
+                beta_alpha: s.beta_alpha,
+                gamma_alpha: s.gamma_alpha,
+                pitch,
+                plunge,
+            }
         }
     }
 

@@ -30,8 +30,15 @@ pub enum Kind {
     },
     /// `"2pi"`, `"3d"` or a number per radian within the lift-slope range.
     LiftSlope,
-    /// `"cantilever"` or `"section"`.
-    Modes,
+    /// One of a few words (`wing.modes`, the springs' `kind`).
+    Choice {
+        /// Reads the field's word.
+        get: fn(&Case) -> &'static str,
+        /// Writes the field from its word; `false` for a word not among the choices.
+        set: fn(&mut Case, &str) -> bool,
+        /// The choices in words, for the error message.
+        choices: &'static str,
+    },
     /// b ω_α in m/s, or none.
     Reference,
 }
@@ -78,7 +85,7 @@ impl Field {
                     Err(Error::InvalidField { field: self.key, value: v, allowed: REFERENCE_RANGE })
                 }
             }
-            Kind::Modes => Ok(()),
+            Kind::Choice { .. } => Ok(()),
         }
     }
 
@@ -87,6 +94,9 @@ impl Field {
         matches!(self.kind, Kind::Number { .. } | Kind::LiftSlope)
     }
 }
+
+/// The springs' kinds in words.
+const SPRING_KINDS: &str = "must be 'cubic', 'polynomial' or 'piecewise'";
 
 /// The range of a lift slope given as a number.
 pub const LIFT_SLOPE_RANGE: &str = "must be within 0 < lift_slope <= 4 pi per rad";
@@ -113,7 +123,7 @@ macro_rules! number {
 }
 
 /// Every field of a case, in the order of the TOML tables.
-pub const FIELDS: [Field; 24] = [
+pub const FIELDS: [Field; 36] = [
     number!(
         "section.mu",
         "mu",
@@ -236,11 +246,157 @@ pub const FIELDS: [Field; 24] = [
         "must be finite with |gamma| <= 1e12"
     ),
     Field {
+        key: "springs.pitch.kind",
+        keyword: "pitch_kind",
+        unit: "",
+        doc: "pitch restoring law: cubic, polynomial or piecewise",
+        kind: Kind::Choice {
+            get: |c| c.springs.pitch.kind.as_str(),
+            set: |c, w| SpringKind::parse(w).map(|k| c.springs.pitch.kind = k).is_some(),
+            choices: SPRING_KINDS,
+        },
+    },
+    number!(
+        "springs.pitch.gamma5",
+        "pitch_gamma5",
+        "",
+        "quintic pitch stiffness γ₅ (polynomial law)",
+        springs.pitch.gamma5,
+        [-MAX_QUINTIC_STIFFNESS, MAX_QUINTIC_STIFFNESS],
+        false,
+        false,
+        "must be finite with |gamma5| <= 1e12"
+    ),
+    number!(
+        "springs.pitch.gap_start_deg",
+        "pitch_gap_start_deg",
+        "deg",
+        "start α_f of the pitch gap (piecewise law)",
+        springs.pitch.gap_start,
+        [-MAX_GAP_DEG, MAX_GAP_DEG],
+        false,
+        false,
+        "must be finite with |gap_start_deg| <= 45"
+    ),
+    number!(
+        "springs.pitch.gap_width_deg",
+        "pitch_gap_width_deg",
+        "deg",
+        "width δ of the pitch gap (piecewise law)",
+        springs.pitch.gap_width,
+        [0.0, MAX_GAP_DEG],
+        false,
+        false,
+        "must be within 0 <= gap_width_deg <= 45"
+    ),
+    number!(
+        "springs.pitch.inner_ratio",
+        "pitch_inner_ratio",
+        "",
+        "stiffness ratio M inside the pitch gap: 0 freeplay, 0 < M < 1 bilinear (piecewise law)",
+        springs.pitch.inner_ratio,
+        [0.0, MAX_INNER_RATIO],
+        false,
+        false,
+        "must be within 0 <= inner_ratio <= 1000"
+    ),
+    number!(
+        "springs.pitch.preload_deg",
+        "pitch_preload_deg",
+        "deg",
+        "pitch preload M₀ as a deflection of the outer spring (piecewise law)",
+        springs.pitch.preload,
+        [-MAX_GAP_DEG, MAX_GAP_DEG],
+        false,
+        false,
+        "must be finite with |preload_deg| <= 45"
+    ),
+    Field {
+        key: "springs.plunge.kind",
+        keyword: "plunge_kind",
+        unit: "",
+        doc: "plunge restoring law: cubic, polynomial or piecewise",
+        kind: Kind::Choice {
+            get: |c| c.springs.plunge.kind.as_str(),
+            set: |c, w| SpringKind::parse(w).map(|k| c.springs.plunge.kind = k).is_some(),
+            choices: SPRING_KINDS,
+        },
+    },
+    number!(
+        "springs.plunge.gamma5",
+        "plunge_gamma5",
+        "",
+        "quintic plunge stiffness γ₅ (polynomial law)",
+        springs.plunge.gamma5,
+        [-MAX_QUINTIC_STIFFNESS, MAX_QUINTIC_STIFFNESS],
+        false,
+        false,
+        "must be finite with |gamma5| <= 1e12"
+    ),
+    number!(
+        "springs.plunge.gap_start",
+        "plunge_gap_start",
+        "b",
+        "start of the plunge gap (piecewise law)",
+        springs.plunge.gap_start,
+        [-MAX_GAP_SEMICHORDS, MAX_GAP_SEMICHORDS],
+        false,
+        false,
+        "must be finite with |gap_start| <= 10 semichords"
+    ),
+    number!(
+        "springs.plunge.gap_width",
+        "plunge_gap_width",
+        "b",
+        "width of the plunge gap (piecewise law)",
+        springs.plunge.gap_width,
+        [0.0, MAX_GAP_SEMICHORDS],
+        false,
+        false,
+        "must be within 0 <= gap_width <= 10 semichords"
+    ),
+    number!(
+        "springs.plunge.inner_ratio",
+        "plunge_inner_ratio",
+        "",
+        "stiffness ratio inside the plunge gap (piecewise law)",
+        springs.plunge.inner_ratio,
+        [0.0, MAX_INNER_RATIO],
+        false,
+        false,
+        "must be within 0 <= inner_ratio <= 1000"
+    ),
+    number!(
+        "springs.plunge.preload",
+        "plunge_preload",
+        "b",
+        "plunge preload as a deflection of the outer spring (piecewise law)",
+        springs.plunge.preload,
+        [-MAX_GAP_SEMICHORDS, MAX_GAP_SEMICHORDS],
+        false,
+        false,
+        "must be finite with |preload| <= 10 semichords"
+    ),
+    Field {
         key: "wing.modes",
         keyword: "modes",
         unit: "",
         doc: "mode shapes: cantilever or section",
-        kind: Kind::Modes,
+        kind: Kind::Choice {
+            get: |c| c.wing.modes.as_str(),
+            set: |c, w| match w {
+                "cantilever" => {
+                    c.wing.modes = ModeShapes::Cantilever;
+                    true
+                }
+                "section" => {
+                    c.wing.modes = ModeShapes::Section;
+                    true
+                }
+                _ => false,
+            },
+            choices: "must be 'cantilever' or 'section'",
+        },
     },
     number!(
         "wing.sweep_deg",

@@ -72,10 +72,37 @@ fn parse(text: &str, path: &str) -> Result<Case, CaseError> {
             Some(span) => line_column(text, span.start),
             None => (1, 1),
         };
-        CaseError::Parse { path: path.into(), line, column, message: e.message().replace('\n', " ") }
+        let message = e.message().replace('\n', " ");
+        let message = match e.span().and_then(|span| key_at(text, span.start)) {
+            Some(key) if !message.contains(&key) => format!("{key}: {message}"),
+            _ => message,
+        };
+        CaseError::Parse { path: path.into(), line, column, message }
     })?;
     case.validate().map_err(|source| CaseError::Invalid { path: path.into(), source })?;
     Ok(case)
+}
+
+/// The dotted key an error's position lies on: the last table header before it, and the key
+/// of its line (`springs.pitch.kind`), or the table alone on a header line (`springs.pitch`).
+fn key_at(text: &str, offset: usize) -> Option<String> {
+    let offset = offset.min(text.len());
+    let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line = text[start..].split('\n').next().unwrap_or("").trim();
+    let header = |l: &str| {
+        let l = l.trim();
+        (l.starts_with('[') && !l.starts_with("[["))
+            .then(|| l.trim_matches(|c| c == '[' || c == ']').trim().to_string())
+    };
+    if let Some(table) = header(line) {
+        return Some(table);
+    }
+    let key = line.split('=').next().map(str::trim).filter(|k| !k.is_empty() && !k.starts_with('#'))?;
+    let table = text[..start].lines().rev().find_map(header);
+    Some(match table {
+        Some(t) => format!("{t}.{key}"),
+        None => key.to_string(),
+    })
 }
 
 fn line_column(text: &str, offset: usize) -> (usize, usize) {

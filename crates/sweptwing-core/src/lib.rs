@@ -3,7 +3,8 @@
 //! The no-alloc numerical core of **sweptwing**: the two-degree-of-freedom (plunge ξ, pitch α)
 //! swept cantilever wing of Eken & Kaya (2015) with strip theory normal to the elastic axis,
 //! single-mode Galerkin projection, Wagner unsteady aerodynamics (R. T. Jones approximation,
-//! four lag states) and cubic springs.
+//! four lag states) and nonlinear springs: cubic, fifth-order polynomial, and piecewise-linear
+//! (freeplay, bilinear, preload).
 //!
 //! The equations follow the project's model spec (`docs/MODEL.md`): section numbers below (§)
 //! refer to it, equation numbers (Eq.) to the paper.
@@ -14,6 +15,8 @@
 //! - [`fields`]: the registry of the case's fields (key, keyword, unit, range, meaning);
 //! - [`modes`]: cantilever mode shapes and the modal constants c1..c13 (§2);
 //! - [`aero`]: the Wagner function and the 3-D lift slope (§3);
+//! - [`restoring`]: the springs' restoring laws: cubic, polynomial, piecewise-linear (freeplay,
+//!   bilinear, preload);
 //! - [`model`]: the coefficients A1..A12, B1..B12, the 8-state right-hand side and the
 //!   linear matrix J(U_n*) (§4);
 //! - [`integrate`]: fixed-step RK4 on the 8-state system, stop conditions, Poincaré sections,
@@ -68,6 +71,7 @@ pub mod modes;
 #[cfg(feature = "std")]
 pub mod ops;
 pub mod paper;
+pub mod restoring;
 pub mod settle;
 pub mod simd;
 pub mod stability_region;

@@ -33,6 +33,10 @@ pub(crate) fn exp(x: f64) -> f64 {
     libm::exp(x)
 }
 #[inline]
+pub(crate) fn asin(x: f64) -> f64 {
+    libm::asin(x)
+}
+#[inline]
 pub(crate) fn abs(x: f64) -> f64 {
     libm::fabs(x)
 }

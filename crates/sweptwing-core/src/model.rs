@@ -17,6 +17,7 @@
 use crate::case::Case;
 use crate::error::Error;
 use crate::modes::ModalConstants;
+use crate::restoring::{ABOVE, BELOW, INSIDE, Law, Region};
 use core::f64::consts::PI;
 use nalgebra::SMatrix;
 use num_complex::Complex64;
@@ -191,6 +192,20 @@ pub struct Model {
     gamma: [f64; 2],
     omega_ratio: f64,
     wagner: crate::case::Wagner,
+    laws: [Law; 2],
+    /// M⁻¹ diag(−A11, −B11): accelerations per unit restoring excess e_ξ, e_θ.
+    map: [[f64; 2]; 2],
+    /// The quintic terms like `cubic` (zero unless a law is polynomial).
+    quintic: [[f64; 2]; 2],
+    /// Whether `quintic` has a non-zero entry.
+    has_quintic: bool,
+    /// Whether a law is piecewise (the state space has switching surfaces).
+    piecewise: bool,
+    /// Per degree of freedom, its piecewise law's (p_r, q_r) by region (zero for smooth laws).
+    affine: [[(f64, f64); 3]; 2],
+    /// Per degree of freedom, its switching surfaces (±∞ for smooth laws, so that every
+    /// coordinate is "inside").
+    surfaces: [[f64; 2]; 2],
 }
 
 impl Model {
@@ -217,7 +232,33 @@ impl Model {
             [inv[1][0] * fa[0] + inv[1][1] * fb[0], inv[1][0] * fa[1] + inv[1][1] * fb[1]],
         ];
         let w = case.aero.wagner;
+        let laws = sp.laws();
+        let map = [[b[1] * -a[10] / det, -a[1] * -b[10] / det], [-b[0] * -a[10] / det, a[0] * -b[10] / det]];
+        let mut quintic = [[0.0; 2]; 2];
+        let mut affine = [[(0.0, 0.0); 3]; 2];
+        let mut surfaces = [[f64::NEG_INFINITY, f64::INFINITY]; 2];
+        for (d, law) in laws.iter().enumerate() {
+            match law {
+                Law::Polynomial { gamma5, .. } => {
+                    for r in 0..2 {
+                        quintic[r][d] = map[r][d] * gamma5;
+                    }
+                }
+                Law::Piecewise(p) => {
+                    affine[d] = [p.affine(BELOW), p.affine(INSIDE), p.affine(ABOVE)];
+                    surfaces[d] = p.surfaces();
+                }
+                Law::Cubic { .. } => {}
+            }
+        }
         Self {
+            laws,
+            map,
+            quintic,
+            has_quintic: quintic.iter().flatten().any(|&v| v != 0.0),
+            piecewise: !sp.smooth(),
+            affine,
+            surfaces,
             coefficients: co,
             speed_normal,
             rows,
@@ -264,8 +305,78 @@ impl Model {
     }
 
     /// F(X) with the forcing accelerations `drive` = (d_ξ, d_θ) already evaluated at this τ.
+    /// Piecewise laws are evaluated in the regions X lies in ([`Model::rhs_in`]).
     #[inline(always)]
     pub fn rhs(&self, x: &State, drive: [f64; 2]) -> State {
+        if self.piecewise { self.rhs_in(x, drive, self.regions(x)) } else { self.rhs_smooth(x, drive) }
+    }
+
+    /// F(X) with every piecewise law evaluated on the affine piece of the given region, also
+    /// where X lies outside it: the smooth extension of one region's vector field, which a
+    /// step that locates the switching surfaces integrates ([`crate::integrate`]). For smooth
+    /// springs this is [`Model::rhs`].
+    #[inline(always)]
+    pub fn rhs_in(&self, x: &State, drive: [f64; 2], regions: [Region; 2]) -> State {
+        let mut f = self.rhs_smooth(x, drive);
+        let e = self.piecewise_excess(x, regions);
+        let m = &self.map;
+        f[1] += m[0][0] * e[0] + m[0][1] * e[1];
+        f[3] += m[1][0] * e[0] + m[1][1] * e[1];
+        f
+    }
+
+    /// The piecewise laws' excess e = p_r + q_r x per degree of freedom in `regions` (zero for
+    /// smooth laws).
+    #[inline(always)]
+    fn piecewise_excess(&self, x: &State, regions: [Region; 2]) -> [f64; 2] {
+        let (xi, th) = (x[idx::XI], x[idx::THETA]);
+        let (p0, q0) = self.affine[0][regions[0] as usize];
+        let (p1, q1) = self.affine[1][regions[1] as usize];
+        [p0 + q0 * xi, p1 + q1 * th]
+    }
+
+    /// The regions of ξ and θ relative to their laws' switching surfaces
+    /// ([`crate::restoring::INSIDE`] for a smooth law).
+    #[inline(always)]
+    pub fn regions(&self, x: &State) -> [Region; 2] {
+        let region = |v: f64, s: [f64; 2]| {
+            if v < s[0] {
+                BELOW
+            } else if v > s[1] {
+                ABOVE
+            } else {
+                INSIDE
+            }
+        };
+        [region(x[idx::XI], self.surfaces[0]), region(x[idx::THETA], self.surfaces[1])]
+    }
+
+    /// Whether a law is piecewise, so that the state space has switching surfaces.
+    #[inline(always)]
+    pub fn is_piecewise(&self) -> bool {
+        self.piecewise
+    }
+
+    /// The switching surfaces of degree of freedom `dof` (0 plunge ξ, 1 pitch θ), in the
+    /// state's units; `None` for a smooth law.
+    pub fn surfaces(&self, dof: usize) -> Option<[f64; 2]> {
+        self.laws[dof].piecewise().map(|p| p.surfaces())
+    }
+
+    /// The restoring laws of (plunge ξ, pitch θ), in the state's units.
+    pub fn laws(&self) -> &[Law; 2] {
+        &self.laws
+    }
+
+    /// M⁻¹ diag(−A11, −B11): the accelerations `[ξ″, θ″][a]` per unit restoring excess of
+    /// degree of freedom `d`.
+    pub fn excess_map(&self) -> [[f64; 2]; 2] {
+        self.map
+    }
+
+    /// F(X) of the smooth springs: the cubic (and quintic) terms, as written out below.
+    #[inline(always)]
+    fn rhs_smooth(&self, x: &State, drive: [f64; 2]) -> State {
         let (xi, th) = (x[0], x[2]);
         let (xi3, th3) = (xi * xi * xi, th * th * th);
         let r = &self.rows;
@@ -286,7 +397,7 @@ impl Model {
             + r[1][5] * x[5]
             + r[1][6] * x[6]
             + r[1][7] * x[7];
-        [
+        let mut f = [
             x[1],
             lin0 + c[0][0] * xi3 + c[0][1] * th3 + drive[0],
             x[3],
@@ -295,7 +406,14 @@ impl Model {
             th - self.eps[1] * x[5],
             xi - self.eps[0] * x[6],
             xi - self.eps[1] * x[7],
-        ]
+        ];
+        if self.has_quintic {
+            let (xi5, th5) = (xi3 * xi * xi, th3 * th * th);
+            let q = &self.quintic;
+            f[1] += q[0][0] * xi5 + q[0][1] * th5;
+            f[3] += q[1][0] * xi5 + q[1][1] * th5;
+        }
+        f
     }
 
     /// The variational equations' right-hand side y′ = A y with A = J(U_n*) + the springs'
@@ -360,13 +478,56 @@ impl Model {
     }
 
     /// The nonlinear springs' tangent stiffness in the accelerations at X:
-    /// `t[a][d]` = ∂(ξ″, θ″)_a / ∂(ξ, θ)_d of the spring terms, 3 c_ad x_d² for the cubic springs
-    /// c_aξ ξ³ + c_aθ θ³. It depends on X through the deflections ξ and θ only.
+    /// `t[a][d]` = ∂(ξ″, θ″)_a / ∂(ξ, θ)_d of the spring terms beyond the linear ones:
+    /// 3 c_ad x_d² for the cubic springs c_aξ ξ³ + c_aθ θ³, 5 c⁽⁵⁾_ad x_d⁴ more for the quintic
+    /// ones, and m_ad q_r for a piecewise law in region r (its slope there, inside the gap on a
+    /// surface). It depends on X through the deflections ξ and θ only.
     #[inline]
     pub fn spring_tangent(&self, x: &State) -> [[f64; 2]; 2] {
+        self.spring_tangent_in(x, self.regions(x))
+    }
+
+    /// [`Model::spring_tangent`] with the piecewise laws on the pieces of `regions`.
+    #[inline]
+    pub fn spring_tangent_in(&self, x: &State, regions: [Region; 2]) -> [[f64; 2]; 2] {
         let (xi, th) = (x[idx::XI], x[idx::THETA]);
         let c = &self.cubic;
-        [[3.0 * c[0][0] * xi * xi, 3.0 * c[0][1] * th * th], [3.0 * c[1][0] * xi * xi, 3.0 * c[1][1] * th * th]]
+        let mut t =
+            [[3.0 * c[0][0] * xi * xi, 3.0 * c[0][1] * th * th], [3.0 * c[1][0] * xi * xi, 3.0 * c[1][1] * th * th]];
+        if self.has_quintic {
+            let q = &self.quintic;
+            let (xi4, th4) = (xi * xi * xi * xi, th * th * th * th);
+            for a in 0..2 {
+                t[a][0] += 5.0 * q[a][0] * xi4;
+                t[a][1] += 5.0 * q[a][1] * th4;
+            }
+        }
+        if self.piecewise {
+            let slope = [self.affine[0][regions[0] as usize].1, self.affine[1][regions[1] as usize].1];
+            for a in 0..2 {
+                for d in 0..2 {
+                    t[a][d] += self.map[a][d] * slope[d];
+                }
+            }
+        }
+        t
+    }
+
+    /// The linear system of one region of the piecewise laws: X′ = J_r X + c_r, with J_r the
+    /// outer J plus the region's slopes and c_r its constant terms p_r in the accelerations.
+    /// For smooth springs it is (J, 0), the linearisation at the origin.
+    pub fn region_system(&self, regions: [Region; 2]) -> (LinearMatrix, State) {
+        let mut j = self.linear_matrix();
+        let t = self.spring_tangent_in(&[0.0; STATE_DIM], regions);
+        let e = self.piecewise_excess(&[0.0; STATE_DIM], regions);
+        let mut c = [0.0; STATE_DIM];
+        for (a, row) in [idx::XI_RATE, idx::THETA_RATE].into_iter().enumerate() {
+            for (d, col) in [idx::XI, idx::THETA].into_iter().enumerate() {
+                j[(row, col)] += t[a][d];
+            }
+            c[row] = self.map[a][0] * e[0] + self.map[a][1] * e[1];
+        }
+        (j, c)
     }
 
     /// J(U_n*): X′ = J X for the linear system (γ = 0, no forcing).

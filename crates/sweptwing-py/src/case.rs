@@ -6,7 +6,7 @@ use pyo3::exceptions::{PyFileNotFoundError, PyIsADirectoryError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 use std::hash::{Hash, Hasher};
-use sweptwing_core::case::{Case, LiftSlope, ModeShapes, PRESETS};
+use sweptwing_core::case::{Case, LiftSlope, PRESETS};
 
 use sweptwing_core::fields::{FIELDS, Kind};
 
@@ -34,10 +34,7 @@ fn value_of(case: &Case, keyword: &str) -> Value {
     };
     match f.kind {
         Kind::Number { get, .. } => Value::Num(get(case)),
-        Kind::Modes => Value::Str(match case.wing.modes {
-            ModeShapes::Cantilever => "cantilever",
-            ModeShapes::Section => "section",
-        }),
+        Kind::Choice { get, .. } => Value::Str(get(case)),
         Kind::LiftSlope => match case.aero.lift_slope {
             LiftSlope::TwoPi => Value::Str("2pi"),
             LiftSlope::ThreeD => Value::Str("3d"),
@@ -63,19 +60,12 @@ pub fn set_field(case: &mut Case, key: &str, v: &Bound<'_, PyAny>) -> PyResult<(
     };
     let kind = sweptwing_core::fields::field(keyword).map(|f| f.kind);
     match (keyword, kind) {
-        (_, Some(Kind::Modes)) => {
+        (_, Some(Kind::Choice { set, choices, .. })) => {
             let s: Option<String> =
                 v.cast::<PyString>().ok().map(|s| s.to_cow().map(|c| c.into_owned())).transpose()?;
-            case.wing.modes = match s.as_deref() {
-                Some("cantilever") => ModeShapes::Cantilever,
-                Some("section") => ModeShapes::Section,
-                _ => {
-                    return Err(PyValueError::new_err(format!(
-                        "modes = {}: must be 'cantilever' or 'section'",
-                        v.repr()?
-                    )));
-                }
-            };
+            if !s.is_some_and(|w| set(case, &w)) {
+                return Err(PyValueError::new_err(format!("{keyword} = {}: {choices}", v.repr()?)));
+            }
         }
         (_, Some(Kind::LiftSlope)) => case.aero.lift_slope = lift_slope_of(v)?,
         (_, Some(Kind::Reference)) => {
@@ -290,10 +280,7 @@ impl PyCase {
     /// (2-D typical section).
     #[getter]
     fn modes(&self) -> &'static str {
-        match self.inner.wing.modes {
-            ModeShapes::Cantilever => "cantilever",
-            ModeShapes::Section => "section",
-        }
+        self.inner.wing.modes.as_str()
     }
     /// Sweep angle Λ of the elastic axis, degrees (positive swept back).
     #[getter]
