@@ -381,6 +381,14 @@ pub fn lco(args: &CaseArgs, sweep: &SweepArg, speed: &SpeedArgs, out: &OutArgs, 
     present(&r, out, &dest)
 }
 
+pub fn equilibria(args: &CaseArgs, sweep: &SweepArg, speed: &SpeedArgs, out: &OutArgs) -> Result<(), CliError> {
+    let dest = Destination::new(out.output.as_deref())?;
+    let case = case_of(args, sweep.sweep_deg)?;
+    let request = ops::EquilibriaRequest { speed: speed_of(speed) };
+    let r = controlled(None, |c| ops::equilibria(&case, &request, c))?;
+    present(&r, out, &dest)
+}
+
 pub fn hb(
     args: &CaseArgs,
     sweep: &SweepArg,

@@ -169,6 +169,19 @@ enum Command {
         #[arg(long)]
         lyapunov: bool,
     },
+    /// Static equilibria (isolated, or a continuum across a freeplay gap) and the linear
+    /// stability of each region of the piecewise springs: stable, flutter, divergence or neutral.
+    #[command(allow_negative_numbers = true)]
+    Equilibria {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        sweep: SweepArg,
+        #[command(flatten)]
+        speed: SpeedArgs,
+        #[command(flatten)]
+        out: OutArgs,
+    },
     /// The limit cycle by Newton harmonic balance, with its Floquet stability.
     #[command(allow_negative_numbers = true)]
     Hb {
@@ -479,6 +492,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Lco { case, sweep, speed, out, dt, tau_end, max_steps, lyapunov } => {
             commands::lco(&case, &sweep, &speed, &out, commands::LcoArgs { dt, tau_end, max_steps, lyapunov })
         }
+        Command::Equilibria { case, sweep, speed, out } => commands::equilibria(&case, &sweep, &speed, &out),
         Command::Hb { case, sweep, speed, harmonics, out } => commands::hb(&case, &sweep, &speed, &harmonics, &out),
         Command::Branch { case, sweep, harmonics, out, to, no_stability } => {
             commands::branch(&case, &sweep, &harmonics, &out, to, !no_stability)

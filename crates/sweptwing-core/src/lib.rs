@@ -28,6 +28,8 @@
 //! - [`lco`]: limit-cycle measurement and classification from a run;
 //! - [`settle`]: many limit-cycle measurements in lockstep on the batched integrator, lanes
 //!   refilled from a queue;
+//! - [`equilibria`]: static equilibria (isolated or a continuum in a gap) and the linear
+//!   stability of each region's system;
 //! - [`flutter`]: linear flutter and divergence, root tracking for V-g data;
 //! - [`harmonic_balance`]: periodic orbits by Newton harmonic balance;
 //! - [`floquet`]: their stability (Hill's method, monodromy matrix);
@@ -55,6 +57,7 @@ pub mod continuation;
 pub mod control;
 #[cfg(feature = "std")]
 pub mod curves;
+pub mod equilibria;
 mod error;
 pub mod fields;
 pub mod floquet;

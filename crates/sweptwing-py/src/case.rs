@@ -276,6 +276,68 @@ impl PyCase {
     fn gamma_alpha(&self) -> f64 {
         self.inner.springs.gamma_alpha
     }
+    /// Pitch restoring law: ``"cubic"`` (β θ + γ θ³, the paper's), ``"polynomial"`` (adds
+    /// ``pitch_gamma5``) or ``"piecewise"`` (freeplay, bilinear, preload: Price, Alighanbari &
+    /// Lee 1995).
+    #[getter]
+    fn pitch_kind(&self) -> &'static str {
+        self.inner.springs.pitch.kind.as_str()
+    }
+    /// Quintic pitch stiffness γ₅ (polynomial law).
+    #[getter]
+    fn pitch_gamma5(&self) -> f64 {
+        self.inner.springs.pitch.gamma5
+    }
+    /// Start α_f of the pitch gap, degrees (piecewise law).
+    #[getter]
+    fn pitch_gap_start_deg(&self) -> f64 {
+        self.inner.springs.pitch.gap_start
+    }
+    /// Width δ of the pitch gap, degrees (piecewise law).
+    #[getter]
+    fn pitch_gap_width_deg(&self) -> f64 {
+        self.inner.springs.pitch.gap_width
+    }
+    /// Stiffness ratio M inside the pitch gap: 0 freeplay, 0 < M < 1 bilinear (piecewise law).
+    #[getter]
+    fn pitch_inner_ratio(&self) -> f64 {
+        self.inner.springs.pitch.inner_ratio
+    }
+    /// Pitch preload M₀ as a deflection of the outer spring, degrees (piecewise law).
+    #[getter]
+    fn pitch_preload_deg(&self) -> f64 {
+        self.inner.springs.pitch.preload
+    }
+    /// Plunge restoring law: ``"cubic"``, ``"polynomial"`` or ``"piecewise"``.
+    #[getter]
+    fn plunge_kind(&self) -> &'static str {
+        self.inner.springs.plunge.kind.as_str()
+    }
+    /// Quintic plunge stiffness γ₅ (polynomial law).
+    #[getter]
+    fn plunge_gamma5(&self) -> f64 {
+        self.inner.springs.plunge.gamma5
+    }
+    /// Start of the plunge gap, semichords (piecewise law).
+    #[getter]
+    fn plunge_gap_start(&self) -> f64 {
+        self.inner.springs.plunge.gap_start
+    }
+    /// Width of the plunge gap, semichords (piecewise law).
+    #[getter]
+    fn plunge_gap_width(&self) -> f64 {
+        self.inner.springs.plunge.gap_width
+    }
+    /// Stiffness ratio inside the plunge gap (piecewise law).
+    #[getter]
+    fn plunge_inner_ratio(&self) -> f64 {
+        self.inner.springs.plunge.inner_ratio
+    }
+    /// Plunge preload as a deflection of the outer spring, semichords (piecewise law).
+    #[getter]
+    fn plunge_preload(&self) -> f64 {
+        self.inner.springs.plunge.preload
+    }
     /// Spanwise mode shapes: ``"cantilever"`` (first bending and torsion modes) or ``"section"``
     /// (2-D typical section).
     #[getter]

@@ -5,8 +5,8 @@
 use crate::case::case_arg;
 use crate::convert::{self, arg, float_array, lift_slope_of, py_shape};
 use crate::results::{
-    Atlas, Bifurcation, Branch, Curves, Flutter, FlutterSweep, HarmonicBalance, Jumps, Lco, Simulation, Vg, schema_of,
-    table_dict,
+    Atlas, Bifurcation, Branch, Curves, Equilibria, Flutter, FlutterSweep, HarmonicBalance, Jumps, Lco, Simulation, Vg,
+    schema_of, table_dict,
 };
 use crate::{PyCase, core_err, interruptible};
 use num_complex::Complex64;
@@ -733,6 +733,27 @@ fn curves(
     })
 }
 
+/// Static equilibria of the case at one speed — isolated points, or a continuum across a
+/// freeplay gap with no stiffness and no angle-dependent aerodynamic moment — and the linear
+/// stability of each region of its piecewise springs (stable, flutter, divergence or neutral).
+/// Give ``speed_ratio`` (U/U_L) or ``speed`` (U*) (``sweptwing equilibria``).
+#[pyfunction]
+#[pyo3(signature = (case, speed_ratio = None, *, speed = None, sweep_deg = None, lift_slope = None))]
+fn equilibria(
+    py: Python<'_>,
+    case: &Bound<'_, PyAny>,
+    #[pyo3(from_py_with = arg::speed_ratio)] speed_ratio: Option<f64>,
+    #[pyo3(from_py_with = arg::speed)] speed: Option<f64>,
+    #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
+    lift_slope: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Equilibria> {
+    let c = case_arg(case, sweep_deg, lift_slope)?;
+    let request = ops::EquilibriaRequest { speed: speed_of(speed_ratio, speed)? };
+    let r = run_op(py, None, move |control| ops::equilibria(&c, &request, control))?;
+    let t = r.table();
+    Ok(Equilibria { columns: table_dict(py, &t)?.unbind(), schema: schema_of(t.columns), notes: t.notes.clone() })
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(flutter, m)?)?;
     m.add_function(wrap_pyfunction!(_flutter_timed, m)?)?;
@@ -748,5 +769,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(atlas, m)?)?;
     m.add_function(wrap_pyfunction!(_atlas_grid, m)?)?;
     m.add_function(wrap_pyfunction!(curves, m)?)?;
+    m.add_function(wrap_pyfunction!(equilibria, m)?)?;
     Ok(())
 }

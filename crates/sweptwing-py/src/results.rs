@@ -731,6 +731,22 @@ table_class! {
     }
 }
 
+table_class! {
+    /// Static equilibria and the linear systems of the springs' regions
+    /// (:func:`sweptwing.equilibria`, ``sweptwing equilibria``): one row per equilibrium (a
+    /// ``point``, or a ``continuum`` with both ends), then one per ``region``, with the
+    /// stability of its linearisation. ``columns[name]`` as numpy arrays or lists; ``schema``
+    /// states each column's unit and meaning.
+    Equilibria {
+        /// The columns by name, in the order of ``schema``.
+        columns: Py<PyDict>,
+        /// Each column as ``(name, unit, kind, meaning)``, in table order.
+        schema: Vec<(String, String, String, String)>,
+        /// What the rows mean (continua, unstable regions).
+        notes: Vec<String>,
+    }
+}
+
 fn kind_name(k: Kind) -> &'static str {
     match k {
         Kind::Float => "float",
@@ -785,5 +801,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Bifurcation>()?;
     m.add_class::<Atlas>()?;
     m.add_class::<Curves>()?;
+    m.add_class::<Equilibria>()?;
     Ok(())
 }

@@ -26,6 +26,7 @@
 //! | [`grid()`] | [`GridRequest`] | [`GridRecord`] |
 //! | [`atlas()`] | [`AtlasRequest`] | [`AtlasRecord`] |
 //! | [`curves()`] | [`CurvesRequest`] | [`CurvesRecord`] |
+//! | [`equilibria()`] | [`EquilibriaRequest`] | [`EquilibriaRecord`] |
 
 pub mod limits;
 pub mod schema;
@@ -34,6 +35,7 @@ mod atlas;
 mod case;
 mod curves;
 mod diagram;
+mod equilibria;
 mod grid;
 mod linear;
 mod periodic;
@@ -49,6 +51,7 @@ pub use atlas::{
 pub use case::{Overrides, PresetsRecord, prepare, preset_description, presets};
 pub use curves::{CurvesRecord, CurvesRequest, curves, curves_columns};
 pub use diagram::{BifurcationRecord, BifurcationRequest, Direction, bifurcation};
+pub use equilibria::{EquilibriaRecord, EquilibriaRequest, equilibria};
 pub use grid::{GridRecord, GridRequest, grid};
 pub use linear::{
     FlutterRecord, FlutterRequest, FlutterSweepRecord, FlutterSweepRequest, FlutterSweepRow, Table2Record, VgRecord,

@@ -1,8 +1,9 @@
 """sweptwing: nonlinear aeroelastic analysis of swept wings.
 
 Linear flutter boundaries and limit-cycle oscillations (LCO) of a two-degree-of-freedom
-(plunge ξ = h/b, pitch θ) swept cantilever wing with cubic springs in Wagner unsteady
-aerodynamics, after Eken & Kaya (2015), on a compiled Rust core.
+(plunge ξ = h/b, pitch θ) swept cantilever wing with nonlinear springs (cubic, fifth-order
+polynomial, or piecewise-linear: freeplay, bilinear, preload) in Wagner unsteady aerodynamics,
+after Eken & Kaya (2015), on a compiled Rust core.
 
 Quick start::
 
@@ -20,14 +21,15 @@ speed; time is reduced time τ = U_n t/b; angles are in degrees where the name e
 and in radians in state vectors [ξ, ξ′, θ, θ′, w1, w2, w3, w4]; frequencies are ω/ω_α.
 
 Every function takes a case as a :class:`Case`, a preset name (``"eken-kaya-2015"``,
-``"lee-1997"``) or a TOML file path, plus the overrides ``sweep_deg=`` and ``lift_slope=``.
+``"lee-1997"``, ``"lee-1997-freeplay"``) or a TOML file path, plus the overrides ``sweep_deg=`` and ``lift_slope=``.
 Results are small objects whose attribute names are the CLI's JSON keys, with ``to_dict()``;
 arrays are numpy. Bad input raises ``ValueError`` naming the field; a computation that cannot
 finish raises ``RuntimeError``. Long computations release the GIL and stop on Ctrl-C.
 
 Maps over a case field and speed: :func:`atlas` (the settled motion on a grid, an xarray
 Dataset) and :func:`curves` (the bifurcation curves, a pandas DataFrame), drawn together by
-:func:`sweptwing.plot.atlas`.
+:func:`sweptwing.plot.atlas`. Springs with gaps: :func:`equilibria` (static equilibria, a
+continuum across a freeplay gap, and the linear stability of each region's system).
 
 Submodules: :mod:`sweptwing.plot` (matplotlib helpers) and :mod:`sweptwing.distributed`
 (grid sweeps and atlases on a Dask cluster).
@@ -40,6 +42,7 @@ from ._core import (
     Branch,
     Case,
     Curves,
+    Equilibria,
     Flutter,
     FlutterSweep,
     HarmonicBalance,
@@ -50,6 +53,7 @@ from ._core import (
     __version__,
     bifurcation,
     branch,
+    equilibria,
     flutter,
     flutter_sweep,
     harmonic_balance,
@@ -72,6 +76,7 @@ __all__ = [
     "Branch",
     "Case",
     "Curves",
+    "Equilibria",
     "Flutter",
     "FlutterSweep",
     "HarmonicBalance",
@@ -85,6 +90,7 @@ __all__ = [
     "branch",
     "curves",
     "distributed",
+    "equilibria",
     "flutter",
     "flutter_sweep",
     "harmonic_balance",

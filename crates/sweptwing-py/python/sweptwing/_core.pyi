@@ -100,6 +100,42 @@ class Case:
     def gamma_alpha(self) -> float:
         """Cubic pitch stiffness γ_α."""
     @property
+    def pitch_kind(self) -> Literal["cubic", "polynomial", "piecewise"]:
+        """Pitch restoring law."""
+    @property
+    def pitch_gamma5(self) -> float:
+        """Quintic pitch stiffness γ₅ (polynomial law)."""
+    @property
+    def pitch_gap_start_deg(self) -> float:
+        """Start α_f of the pitch gap, degrees (piecewise law)."""
+    @property
+    def pitch_gap_width_deg(self) -> float:
+        """Width δ of the pitch gap, degrees (piecewise law)."""
+    @property
+    def pitch_inner_ratio(self) -> float:
+        """Stiffness ratio M inside the pitch gap (piecewise law)."""
+    @property
+    def pitch_preload_deg(self) -> float:
+        """Pitch preload M₀, degrees (piecewise law)."""
+    @property
+    def plunge_kind(self) -> Literal["cubic", "polynomial", "piecewise"]:
+        """Plunge restoring law."""
+    @property
+    def plunge_gamma5(self) -> float:
+        """Quintic plunge stiffness γ₅ (polynomial law)."""
+    @property
+    def plunge_gap_start(self) -> float:
+        """Start of the plunge gap, semichords (piecewise law)."""
+    @property
+    def plunge_gap_width(self) -> float:
+        """Width of the plunge gap, semichords (piecewise law)."""
+    @property
+    def plunge_inner_ratio(self) -> float:
+        """Stiffness ratio inside the plunge gap (piecewise law)."""
+    @property
+    def plunge_preload(self) -> float:
+        """Plunge preload, semichords (piecewise law)."""
+    @property
     def modes(self) -> Literal["cantilever", "section"]:
         """Spanwise mode shapes."""
     @property
@@ -620,6 +656,27 @@ class Curves:
     @property
     def notes(self) -> List[str]: ...
 
+class Equilibria:
+    """Static equilibria and the springs' region systems, one row each, held as columns."""
+
+    def __new__(
+        cls,
+        columns: Dict[str, Any],
+        schema: List[_Column],
+        notes: List[str],
+    ) -> Equilibria: ...
+    def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
+    def __len__(self) -> int: ...
+    def __getitem__(self, name: str, /) -> Any: ...
+    def __getattribute__(self, name: str, /) -> Any: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @property
+    def columns(self) -> Dict[str, Any]: ...
+    @property
+    def schema(self) -> List[_Column]: ...
+    @property
+    def notes(self) -> List[str]: ...
+
 def flutter(
     case: _CaseLike,
     *,
@@ -750,5 +807,13 @@ def curves(
     seeds: int = 5,
     max_points: int = 400,
 ) -> Curves: ...
+def equilibria(
+    case: _CaseLike,
+    speed_ratio: Optional[float] = None,
+    *,
+    speed: Optional[float] = None,
+    sweep_deg: Optional[float] = None,
+    lift_slope: Optional[Union[float, str]] = None,
+) -> Equilibria: ...
 def _schema() -> Dict[str, List[Tuple[str, str, str, str]]]: ...
 def _fields() -> List[Tuple[str, str, str, str]]: ...
