@@ -20,7 +20,7 @@ KEYWORDS = [
 
 
 def test_presets_and_defaults(eken, lee):
-    assert sw.PRESETS == ("eken-kaya-2015", "lee-1997")
+    assert sw.PRESETS == ("eken-kaya-2015", "lee-1997", "lee-1997-freeplay")
     assert sw.Case() == eken
     assert eken.mu == 37.8 and eken.a == -0.2 and eken.x_alpha == 0.12 and eken.r_alpha == 0.526
     assert eken.omega_ratio == 0.136 and eken.gamma_alpha == 3.0 and eken.sweep_deg == 0.0
@@ -183,3 +183,34 @@ def test_functions_take_presets_files_and_overrides(tmp_path: pathlib.Path, eken
         sw.flutter(eken, lift_slope="flat")
     with pytest.raises(ValueError, match="sweep_deg: expected a number, got str 'thirty'"):
         sw.flutter(eken, sweep_deg="thirty")  # type: ignore[arg-type]
+
+
+def test_spring_laws_by_keyword_and_in_toml(tmp_path):
+    """The spring laws' keywords set the [springs.pitch] / [springs.plunge] tables; the TOML
+    round trip keeps them; contradictions and bad values name the key."""
+    c = sw.Case.preset("lee-1997").replace(
+        gamma_alpha=0.0, pitch_kind="piecewise", pitch_gap_start_deg=-0.5, pitch_gap_width_deg=1.0
+    )
+    assert (c.pitch_kind, c.pitch_gap_start_deg, c.pitch_gap_width_deg, c.pitch_inner_ratio) == (
+        "piecewise",
+        -0.5,
+        1.0,
+        0.0,
+    )
+    assert "[springs.pitch]" in c.to_toml() and "[springs.plunge]" not in c.to_toml()
+    p = tmp_path / "c.toml"
+    p.write_text(c.to_toml())
+    assert sw.Case.from_toml(p) == c
+    poly = sw.Case.preset("eken-kaya-2015").replace(pitch_kind="polynomial", pitch_gamma5=-2.0)
+    assert (poly.pitch_gamma5, poly.gamma_alpha) == (-2.0, 3.0)
+    fp = sw.Case.preset("lee-1997-freeplay")
+    assert (fp.pitch_kind, fp.pitch_gap_start_deg, fp.pitch_gap_width_deg, fp.gamma_alpha) == ("piecewise", -0.25, 0.5, 0.0)
+    for bad, key in [
+        ({"pitch_kind": "freeplay"}, "pitch_kind"),
+        ({"gamma_alpha": 0.0, "pitch_kind": "piecewise", "pitch_gap_width_deg": -1.0}, "gap_width_deg"),
+        ({"pitch_kind": "piecewise", "pitch_gap_width_deg": 0.5}, "gamma_alpha"),
+        ({"pitch_gap_width_deg": 0.5}, "pitch.gap_width_deg"),
+        ({"plunge_gamma5": 1.0}, "plunge.gamma5"),
+    ]:
+        with pytest.raises(ValueError, match=key):
+            sw.Case.preset("lee-1997").replace(**bad)

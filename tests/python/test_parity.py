@@ -245,3 +245,23 @@ def test_lco_lyapunov():
     py = sw.lco("lee-1997", 1.5, lyapunov=True)
     same(j["lyapunov"], py.lyapunov, "lco --lyapunov")
     assert_parity({k: v for k, v in j.items() if k != "lyapunov"}, py.to_dict(), "lco --lyapunov (the rest)")
+
+
+def test_equilibria(tmp_path):
+    """sweptwing equilibria and sw.equilibria: the same rows, on the freeplay preset (a
+    continuum across the gap), on a preloaded bilinear case from a file (isolated points) and on
+    a cubic case, by speed ratio and by speed."""
+    bilinear = tmp_path / "bilinear.toml"
+    bilinear.write_text(
+        sw.Case.preset("lee-1997-freeplay")
+        .replace(a=-0.3, pitch_inner_ratio=0.3, pitch_preload_deg=0.2)
+        .to_toml()
+    )
+    for case, args, kwargs in [
+        ("lee-1997-freeplay", ["--speed-ratio", "0.55"], {"speed_ratio": 0.55}),
+        (str(bilinear), ["--speed-ratio", "0.8"], {"speed_ratio": 0.8}),
+        ("lee-1997", ["--speed", "3"], {"speed": 3.0}),
+    ]:
+        py = sw.equilibria(case, **kwargs).to_dict()
+        assert len(py["what"]) > 0
+        assert_parity(cli("equilibria", "--case", case, *args), py, f"equilibria {case}")

@@ -12,6 +12,7 @@ __all__ = [
     "Branch",
     "Case",
     "Curves",
+    "Equilibria",
     "Flutter",
     "FlutterSweep",
     "HarmonicBalance",
@@ -29,6 +30,7 @@ __all__ = [
     "bifurcation",
     "branch",
     "curves",
+    "equilibria",
     "flutter",
     "flutter_sweep",
     "grid_sweep",
@@ -656,6 +658,7 @@ class Curves:
     @property
     def notes(self) -> List[str]: ...
 
+@final
 class Equilibria:
     """Static equilibria and the springs' region systems, one row each, held as columns."""
 
