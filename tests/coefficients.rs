@@ -22,6 +22,29 @@ const TOLERANCE: f64 = 1e-12;
 struct Fixture {
     generator: String,
     cases: Vec<Entry>,
+    piecewise: Vec<PiecewiseEntry>,
+}
+
+/// A piecewise-linear restoring law with the affine pieces (p_r, q_r) of its excess
+/// e = G − βx per region (below, in, above the gap) and its describing function at one amplitude,
+/// as the derivation reads them off Price, Alighanbari & Lee's form.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PiecewiseEntry {
+    law: PiecewiseInputs,
+    affine: [[f64; 2]; 3],
+    amplitude: f64,
+    describing: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PiecewiseInputs {
+    beta: f64,
+    start: f64,
+    width: f64,
+    inner: f64,
+    preload: f64,
 }
 
 #[derive(Deserialize)]
@@ -140,5 +163,25 @@ fn coefficients_match_the_derivation() {
         assert_close(n, forcing('A'), &co.a12, &entry.a12);
         assert_close(n, |i| format!("B{}", i + 1), &co.b, &entry.b);
         assert_close(n, forcing('B'), &co.b12, &entry.b12);
+    }
+}
+
+#[test]
+fn piecewise_laws_match_the_derivation() {
+    use sweptwing_core::restoring::{Law, Piecewise};
+    let f = fixture();
+    assert_eq!(f.piecewise.len(), 8);
+    assert!(f.piecewise.iter().any(|e| e.law.inner == 0.0) && f.piecewise.iter().any(|e| e.law.inner > 1.0));
+    for (n, e) in f.piecewise.iter().enumerate() {
+        let l = &e.law;
+        let p = Piecewise { beta: l.beta, start: l.start, width: l.width, inner: l.inner, preload: l.preload };
+        for r in 0..3u8 {
+            let (a, b) = p.affine(r);
+            assert_close(n, |i| format!("region {r} {}", ["p", "q"][i]), &[a, b], &e.affine[r as usize]);
+        }
+        // The describing function is for a centred gap without preload.
+        let centred = Law::Piecewise(Piecewise { start: -0.5 * l.width, preload: 0.0, ..p });
+        let got = centred.describing_stiffness(e.amplitude).unwrap();
+        assert_close(n, |_| "describing function".into(), &[got], &[e.describing]);
     }
 }

@@ -47,6 +47,15 @@ Steps, one function each:
    A12, B12. The stiffness from V gives A11 = c3(ω̄/U_n*)², B11 = c4/U_n*² (the linear
    structural stiffness is β times these).
 
+6. Restoring laws (``restoring_laws``). The piecewise-linear law of Price, Alighanbari & Lee
+   (1995) is typed once, as they write G(x)/β region by region; the affine pieces of the
+   excess e(x) = G(x) − βx that the model evaluates (e = p_r + q_r x in region r) are read off
+   it, its continuity at both switching surfaces is proven (so the vector field does not jump
+   and the saltation matrix of the monodromy is the identity), and its describing function
+   (the first-harmonic equivalent stiffness of G over β for x = A sin φ about a centred gap,
+   N(A) = (1/(πAβ))∫₀^{2π} G(A sin φ) sin φ dφ, arc by arc) is integrated symbolically. The fixture holds
+   p_r, q_r and N(A) at random parameter sets.
+
 Numbers: c1..c13 for the cantilever modes (mpmath.quad at 30 digits) and for section modes
 (φ_h = φ_α = 1), and the coefficients evaluated from the derived expressions at 30 digits.
 
@@ -350,6 +359,56 @@ COEFFICIENT_NAMES = (
 )
 
 
+# ---------------------------------------------------------------- step 6: restoring laws
+
+beta_s, start_s, width_s, inner_s, preload_s, x_s = sp.symbols("beta alpha_f delta M M_0 x", real=True)
+amp_s, phi_s = sp.symbols("A phi", positive=True)
+PIECEWISE_PARAMETERS = (beta_s, start_s, width_s, inner_s, preload_s)
+
+
+def price_law():
+    """G(x)/β of Price, Alighanbari & Lee (1995), region by region: below, in and above the gap."""
+    return (
+        preload_s + (x_s - start_s),
+        preload_s + inner_s * (x_s - start_s),
+        preload_s + inner_s * width_s + (x_s - start_s - width_s),
+    )
+
+
+def restoring_laws():
+    """The affine pieces (p_r, q_r) of e(x) = G(x) − βx, checked continuous at the surfaces, and
+    the describing function N(A) of a centred gap without preload."""
+    pieces = []
+    for g in price_law():
+        e = sp.expand(beta_s * g - beta_s * x_s)
+        q = sp.diff(e, x_s)
+        p = sp.simplify(e - q * x_s)
+        assert sp.diff(q, x_s) == 0, e
+        pieces.append((p, q))
+    below, inside, above = price_law()
+    for left, right, surface in ((below, inside, start_s), (inside, above, start_s + width_s)):
+        assert sp.simplify((left - right).subs(x_s, surface)) == 0, "G jumps at a switching surface"
+    # Describing function over a whole period: the motion x = A sin φ is in the gap while
+    # |sin φ| < δ/(2A), above it around φ = π/2 and below it around 3π/2. (The law is not odd
+    # about the gap's centre when M ≠ 0: G/β = Mδ/2 there. The constant is the mean of G and
+    # does not enter the first harmonic.)
+    centred = {start_s: -width_s / 2, preload_s: 0}
+    phi_c = sp.asin(width_s / (2 * amp_s))
+    arcs = (
+        (inside, 0, phi_c),
+        (above, phi_c, sp.pi - phi_c),
+        (inside, sp.pi - phi_c, sp.pi + phi_c),
+        (below, sp.pi + phi_c, 2 * sp.pi - phi_c),
+        (inside, 2 * sp.pi - phi_c, 2 * sp.pi),
+    )
+    first = sum(
+        sp.integrate(g.subs(centred).subs(x_s, amp_s * sp.sin(phi_s)) * sp.sin(phi_s), (phi_s, lo, hi))
+        for g, lo, hi in arcs
+    )
+    describing = sp.simplify(first / (sp.pi * amp_s))
+    return pieces, describing
+
+
 # ---------------------------------------------------------------- MODEL.md, for comparison only
 
 
@@ -496,7 +555,29 @@ def build_fixture(derived):
                 "b12": [values["B12xi"], values["B12theta"]],
             }
         )
-    return {"generator": GENERATOR, "cases": cases}
+    pieces, describing = restoring_laws()
+    affine = [sp.lambdify(PIECEWISE_PARAMETERS, [p, q], "mpmath") for p, q in pieces]
+    n_of = sp.lambdify((width_s, inner_s, amp_s), describing, "mpmath")
+    laws = []
+    for _ in range(CASES):
+        law = {
+            "beta": round(rng.uniform(0.2, 3.0), 6),
+            "start": round(rng.uniform(-0.05, 0.02), 6),
+            "width": round(rng.uniform(0.001, 0.05), 6),
+            "inner": round(rng.choice([0.0, rng.uniform(0.0, 1.5)]), 6),
+            "preload": round(rng.uniform(-0.01, 0.01), 6),
+        }
+        args = [mpmath.mpf(law[k]) for k in ("beta", "start", "width", "inner", "preload")]
+        amplitude = round(law["width"] / 2 * rng.uniform(1.0, 8.0), 6)
+        laws.append(
+            {
+                "law": law,
+                "affine": [[float(v) for v in f(*args)] for f in affine],
+                "amplitude": amplitude,
+                "describing": float(n_of(args[2], args[3], mpmath.mpf(amplitude))),
+            }
+        )
+    return {"generator": GENERATOR, "cases": cases, "piecewise": laws}
 
 
 def fixture_differences(expected, found, where="fixture"):

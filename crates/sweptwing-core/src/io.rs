@@ -217,4 +217,53 @@ mod tests {
         let msg = Case::from_toml_str("[reference]\nb_omega_alpha = \"none\"\n").unwrap();
         assert_eq!(msg.reference.b_omega_alpha, None);
     }
+
+    /// Every bad spring table gets one line that names the key: an unknown kind, a negative
+    /// width, a key the kind does not use, a cubic γ beside a piecewise law, a missing kind.
+    #[test]
+    fn bad_spring_tables_name_the_key() {
+        let bad = [
+            ("[springs.pitch]\nkind = \"freeplay\"\n", "springs.pitch.kind"),
+            (
+                "[springs]\ngamma_alpha = 0\n[springs.pitch]\nkind = \"piecewise\"\ngap_width_deg = -0.5\n",
+                "springs.pitch.gap_width_deg",
+            ),
+            ("[springs.pitch]\nkind = \"piecewise\"\ngap_width_deg = 0.5\n", "springs.gamma_alpha"),
+            ("[springs.pitch]\nkind = \"cubic\"\ngap_width_deg = 0.5\n", "springs.pitch.gap_width_deg"),
+            ("[springs.pitch]\ngap_width_deg = 0.5\n", "springs.pitch: missing field `kind`"),
+            ("[springs.plunge]\nkind = \"polynomial\"\ngap = 1\n", "springs.plunge.gap"),
+            ("[springs.plunge]\nkind = \"piecewise\"\ngap_width_deg = 1\n", "springs.plunge.gap_width_deg"),
+            ("[springs.plunge]\nkind = \"cubic\"\ngamma5 = 1\n", "springs.plunge.gamma5"),
+            (
+                "[springs.pitch]\nkind = \"piecewise\"\ngap_width_deg = 0.5\ninner_ratio = -1\n[springs]\n",
+                "springs.pitch.inner_ratio",
+            ),
+        ];
+        for (text, key) in bad {
+            let msg = Case::from_toml_str(text).unwrap_err().to_string();
+            assert!(msg.contains(key) && !msg.contains('\n'), "{text:?}: {msg}");
+        }
+    }
+
+    /// A spring table states only the keys of its kind, an omitted start centres the gap, and
+    /// the preset's table reads back as the preset.
+    #[test]
+    fn spring_tables_read_and_write() {
+        let c = Case::from_toml_str(
+            "[springs]\ngamma_alpha = 0\n[springs.pitch]\nkind = \"piecewise\"\ngap_width_deg = 0.5\n",
+        )
+        .unwrap();
+        let fp = Case::lee_1997_freeplay();
+        assert_eq!(c.springs.pitch, fp.springs.pitch);
+        let text = Case::lee_1997_freeplay().to_toml();
+        assert!(
+            text.contains("[springs.pitch]\nkind = \"piecewise\"")
+                && !text.contains("gamma5")
+                && !text.contains("[springs.plunge]"),
+            "{text}"
+        );
+        let poly = Case::from_toml_str("[springs.pitch]\nkind = \"polynomial\"\ngamma5 = -4\n").unwrap();
+        assert_eq!((poly.springs.pitch.gamma5, poly.springs.gamma_alpha), (-4.0, 3.0));
+        assert!(!poly.to_toml().contains("gap_"));
+    }
 }

@@ -159,6 +159,9 @@ impl Law {
     /// harmonic motion x = A sin φ about the gap centre (the describing function of a
     /// freeplay or bilinear law, A ≥ δ/2): 1 − (1 − M)(2/π)(asin(δ/2A) + (δ/2A)√(1 − (δ/2A)²)).
     /// Only for the piecewise law with the gap centred on zero and no preload; `None` otherwise.
+    /// (With M ≠ 0 the law is not odd about the centre, G/β = Mδ/2 there: that constant is the
+    /// mean of G and does not enter the first harmonic.) The derivation script integrates N(A)
+    /// arc by arc and the fixture test holds this formula to it.
     pub fn describing_stiffness(&self, amplitude: f64) -> Option<f64> {
         let p = self.piecewise()?;
         if p.preload != 0.0 || crate::math::abs(p.start + 0.5 * p.width) > 1e-15 * p.width.max(1e-300) {
