@@ -41,6 +41,9 @@ struct Grids {
     fig3_step: f64,
     fig5_points: usize,
     fig5_tau: f64,
+    /// Speeds of the freeplay bifurcation diagram over 0.2..1 U_L, and its τ per speed.
+    freeplay_points: usize,
+    freeplay_tau: f64,
     harmonics: usize,
     /// The atlas's sweep step (deg) over 0..60 and U/U_L step over 1..3.
     atlas_sweep_step: f64,
@@ -52,6 +55,8 @@ const FULL: Grids = Grids {
     fig3_step: 0.02,
     fig5_points: 400,
     fig5_tau: 10_000.0,
+    freeplay_points: 321,
+    freeplay_tau: 12_000.0,
     harmonics: 9,
     atlas_sweep_step: 1.0,
     atlas_ratio_step: 0.02,
@@ -61,6 +66,8 @@ const QUICK: Grids = Grids {
     fig3_step: 0.1,
     fig5_points: 60,
     fig5_tau: 4_000.0,
+    freeplay_points: 41,
+    freeplay_tau: 5_000.0,
     harmonics: 7,
     atlas_sweep_step: 5.0,
     atlas_ratio_step: 0.1,
@@ -85,6 +92,8 @@ enum Section {
     Paper,
     /// The sweep × speed atlas and the bifurcation curves.
     Atlas,
+    /// Pitch freeplay on the `lee-1997` section.
+    Freeplay,
 }
 
 struct Out {
@@ -136,6 +145,8 @@ pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
     figure_5(&mut out, g)?;
     out.section = Section::Atlas;
     atlas_section(&mut out, g, &at60)?;
+    out.section = Section::Freeplay;
+    freeplay_section(&mut out, g)?;
     report(&mut out, &case, quick, started.elapsed().as_secs_f64())?;
     eprintln!("wrote {} files to {} in {:.1} s", out.files.len(), dir.display(), started.elapsed().as_secs_f64());
     Ok(())
@@ -910,6 +921,71 @@ fn atlas_section(out: &mut Out, g: &Grids, at60: &SymmetryAt60) -> Result<(), Cl
     Ok(())
 }
 
+/// `lee-1997-freeplay`: its bifurcation diagram from 0.2 to 1 U_L (each speed from α(0) = 1°),
+/// with the kinds the motion settles into, and its equilibria below flutter.
+fn freeplay_section(out: &mut Out, g: &Grids) -> Result<(), CliError> {
+    let case = Case::lee_1997_freeplay();
+    let n = g.freeplay_points;
+    let ratios: Vec<f64> = (0..n).map(|i| 0.2 + 0.8 * i as f64 / (n - 1) as f64).collect();
+    let request = ops::BifurcationRequest {
+        speed_ratios: ratios,
+        direction: ops::Direction::FromRest,
+        tau_end: g.freeplay_tau,
+        batched: false,
+    };
+    let record = op(|c| ops::bifurcation(&case, &request, c))?;
+    let t = record.table();
+    out.table("freeplay_bifurcation.csv", &t, Format::Csv)?;
+    // One series per kind, so that period-1, period-k, quasi-periodic and chaotic motion and
+    // rest read apart.
+    let mut by_kind: Vec<(&'static str, Vec<f64>, Vec<f64>)> = Vec::new();
+    for p in &record.points {
+        let kind = p.kind.as_str();
+        let k = match by_kind.iter().position(|(name, ..)| *name == kind) {
+            Some(k) => k,
+            None => {
+                by_kind.push((kind, Vec::new(), Vec::new()));
+                by_kind.len() - 1
+            }
+        };
+        for a in &p.alpha_deg {
+            by_kind[k].1.push(p.speed_ratio);
+            by_kind[k].2.push(*a);
+        }
+    }
+    let series = by_kind
+        .into_iter()
+        .enumerate()
+        .map(|(i, (kind, x, y))| Series { label: kind.to_string(), x, y, style: Style::Points, colour: i })
+        .collect();
+    let fig = Figure {
+        title: "Bifurcation diagram, lee-1997 with ±0.25° pitch freeplay".into(),
+        x_label: "U/U_L".into(),
+        y_label: "θ at its maxima (deg)".into(),
+        series,
+        markers: Vec::new(),
+    };
+    let p = out.dir.join("freeplay_bifurcation.svg");
+    out.figure("freeplay_bifurcation.svg", scatter_plot(&fig, &p))?;
+    // What the diagram shows, in numbers.
+    let lowest = record.points.iter().find(|p| p.kind == LcoKind::Lco).map(|p| p.speed_ratio);
+    out.find(
+        "freeplay LCOs below the linear flutter speed",
+        "exist below U_L (Price, Alighanbari & Lee 1995)".into(),
+        lowest.map_or("none found".into(), |r| format!("from U/U_L = {r:.3} up")),
+        if lowest.is_some_and(|r| r < 1.0) { "matches" } else { "differs" },
+    );
+    let multi = record.points.iter().filter(|p| p.alpha_deg.len() > 1).map(|p| p.speed_ratio);
+    let (lo, hi) = multi.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r), b.max(r)));
+    out.find(
+        "orbits with several maxima per period",
+        "below about 0.7 U_L".into(),
+        if lo.is_finite() { format!("U/U_L {lo:.3} to {hi:.3}") } else { "none".into() },
+        if lo.is_finite() && lo < 0.7 { "matches" } else { "differs" },
+    );
+    Ok(())
+}
+
 fn report(out: &mut Out, case: &Case, quick: bool, seconds: f64) -> Result<(), CliError> {
     let mut md = String::new();
     let _ = writeln!(md, "# Eken & Kaya (2015) reproduced by sweptwing {}\n", env!("CARGO_PKG_VERSION"));
@@ -940,6 +1016,14 @@ fn report(out: &mut Out, case: &Case, quick: bool, seconds: f64) -> Result<(), C
          paper's statements these numbers decide:\n"
     );
     findings(&mut md, Section::Atlas);
+    let _ = writeln!(md, "\n## Beyond the paper: pitch freeplay\n");
+    let _ = writeln!(
+        md,
+        "The `lee-1997` section with a linear outer spring and ±0.25° of pitch freeplay (`lee-1997-freeplay`), \
+         each speed from α(0) = 1° with the switching points located in every RK4 step \
+         (`freeplay_bifurcation.csv`, `freeplay_bifurcation.svg`):\n"
+    );
+    findings(&mut md, Section::Freeplay);
     let _ = writeln!(md, "\n## Table 2\n");
     md.push_str(&std::fs::read_to_string(out.dir.join("table2.md")).unwrap_or_default());
     let _ = writeln!(md, "\n## Figures\n");

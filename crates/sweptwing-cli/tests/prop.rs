@@ -146,7 +146,11 @@ enum Kind {
     Reference,
 }
 
-const TABLES: [&str; 7] = ["section", "springs", "wing", "aero", "aero.wagner", "reference", "initial"];
+const TABLES: [&str; 9] =
+    ["section", "springs", "wing", "aero", "aero.wagner", "reference", "initial", "springs.pitch", "springs.plunge"];
+/// Tables from this index on are optional: the presets do not have them, so they are written
+/// only when an edit puts a key in them (their keys' preset values are "").
+const OPTIONAL_TABLES: usize = 7;
 
 macro_rules! key {
     ($t:expr, $n:expr, $e:expr, $l:expr, $typ:expr) => {
@@ -159,7 +163,7 @@ macro_rules! key {
 
 /// Every key of a case file, with the two presets' values (as `case show` prints them) and
 /// typical physical values.
-const KEYS: [Key; 23] = [
+const KEYS: [Key; 35] = [
     key!(0, "mu", "37.8", "100.0", ["37.8", "100.0", "20.0", "5.0", "500.0", "1.0", "100"]),
     key!(0, "a", "-0.2", "-0.5", ["-0.5", "-0.2", "0.0", "0.3", "-1.0", "1.0"]),
     key!(0, "x_alpha", "0.12", "0.25", ["0.25", "0.12", "0.0", "-0.1", "0.5", "2.0"]),
@@ -189,6 +193,18 @@ const KEYS: [Key; 23] = [
     key!(4, "eps1", "0.0455", "0.0455", ["0.0455", "0.01", "1.0"]),
     key!(4, "eps2", "0.3", "0.3", ["0.3", "0.0455", "2.0"]),
     key!(5, "b_omega_alpha", "28.1587", "\"none\"", ["28.1587", "\"none\"", "10.0", "1.0"], Kind::Reference),
+    key!(7, "kind", "", "", ["\"piecewise\"", "\"polynomial\"", "\"cubic\""], Kind::Modes),
+    key!(7, "gamma5", "", "", ["0.0", "10.0", "-5.0", "1000.0"]),
+    key!(7, "gap_start_deg", "", "", ["-0.25", "0.0", "-1.0", "0.3"]),
+    key!(7, "gap_width_deg", "", "", ["0.5", "0.1", "1.0", "0.0", "5.0"]),
+    key!(7, "inner_ratio", "", "", ["0.0", "0.5", "1.0", "2.0"]),
+    key!(7, "preload_deg", "", "", ["0.0", "0.1", "-0.5"]),
+    key!(8, "kind", "", "", ["\"piecewise\"", "\"polynomial\"", "\"cubic\""], Kind::Modes),
+    key!(8, "gamma5", "", "", ["0.0", "10.0", "-5.0"]),
+    key!(8, "gap_start", "", "", ["-0.05", "0.0", "0.1"]),
+    key!(8, "gap_width", "", "", ["0.1", "0.01", "0.0", "1.0"]),
+    key!(8, "inner_ratio", "", "", ["0.0", "0.5", "1.0"]),
+    key!(8, "preload", "", "", ["0.0", "0.01", "-0.02"]),
 ];
 /// `[initial] alpha_deg`, kept apart so that `KEYS` lists the keys of the other tables.
 const ALPHA: Key = key!(6, "alpha_deg", "1.0", "1.0", ["1.0", "0.0", "5.0", "-3.0", "30.0", "89.0"]);
@@ -300,7 +316,10 @@ fn render_case(base: usize, edits: &[Edit]) -> (String, String) {
     if base < 2 {
         for i in 0..NKEYS {
             let k = key_at(i);
-            tables[k.table].push((k.name.to_string(), (if base == 0 { k.eken } else { k.lee }).to_string()));
+            let v = if base == 0 { k.eken } else { k.lee };
+            if !v.is_empty() {
+                tables[k.table].push((k.name.to_string(), v.to_string()));
+            }
         }
     }
     let mut raw = Vec::new();
@@ -334,6 +353,7 @@ fn render_case(base: usize, edits: &[Edit]) -> (String, String) {
             Edit::Duplicate(i) => {
                 let k = key_at(*i);
                 let v = if base == 1 { k.lee } else { k.eken };
+                let v = if v.is_empty() { k.typical[0] } else { v };
                 tables[k.table].push((k.name.to_string(), v.to_string()));
                 summary.push(format!("{}.{} twice", TABLES[k.table], k.name));
             }
@@ -345,7 +365,7 @@ fn render_case(base: usize, edits: &[Edit]) -> (String, String) {
     }
     let mut s = String::new();
     for (t, entries) in tables.iter().enumerate() {
-        if dropped[t] || (base == 2 && entries.is_empty()) {
+        if dropped[t] || ((base == 2 || t >= OPTIONAL_TABLES) && entries.is_empty()) {
             continue;
         }
         if !s.is_empty() {
@@ -395,8 +415,18 @@ fn junk() -> S<String> {
 }
 
 const CASE_NAMES: &[&str] = &["case.toml", "my case é.toml", "case", ".hidden.toml", "-case.toml"];
-const NAMES: &[&str] =
-    &["lee-1997", "eken-kaya-2015", "Lee-1997", "lee_1997", "", " lee-1997", "lee-1997 ", "eken-kaya", "/dev/null"];
+const NAMES: &[&str] = &[
+    "lee-1997",
+    "eken-kaya-2015",
+    "lee-1997-freeplay",
+    "Lee-1997",
+    "lee_1997",
+    "",
+    " lee-1997",
+    "lee-1997 ",
+    "eken-kaya",
+    "/dev/null",
+];
 
 fn case_src() -> S<CaseSrc> {
     let name = prop_oneof![12 => Just("case.toml"), 1 => proptest::sample::select(CASE_NAMES)];
@@ -616,6 +646,7 @@ fn command() -> S<Cmd> {
         ],
     );
     let hb = cmd("hb", &["hb"], Flag, true, vec![lift_slope(), sweep_deg(), speed(), harmonics(0.5)]);
+    let equilibria = cmd("equilibria", &["equilibria"], Flag, true, vec![lift_slope(), sweep_deg(), speed()]);
     let branch = cmd(
         "branch",
         &["branch"],
@@ -681,6 +712,7 @@ fn command() -> S<Cmd> {
         12 => simulate,
         10 => lco,
         10 => hb,
+        4 => equilibria,
         8 => branch,
         6 => jumps,
         10 => bifurcation,
@@ -1103,8 +1135,10 @@ fn expected_format(run: &Run, args: &[String]) -> Fmt {
 fn row_bound(run: &Run, args: &[String]) -> f64 {
     let f = |flag, default| num_arg(args, flag, default);
     match run.cmd {
-        "cases" => 2.0,
+        "cases" => sweptwing_core::case::PRESETS.len() as f64,
         "flutter" | "lco" | "hb" => 1.0,
+        // The equilibria (at most one per region and seed) and one row per region.
+        "equilibria" => (sweptwing_core::equilibria::MAX_EQUILIBRIA + sweptwing_core::equilibria::MAX_REGIONS) as f64,
         "flutter-sweep" if has(args, "--table2") => 4.0,
         "flutter-sweep" => {
             let spec = last_value(args, &["--sweep-deg"]).unwrap_or("0:60:1");

@@ -32,6 +32,7 @@ pub fn preset_description(name: &str) -> &'static str {
     match name {
         "eken-kaya-2015" => "Eken & Kaya (2015) Table 1 swept cantilever wing",
         "lee-1997" => "Lee, Gong & Wong (1997) two-dimensional typical section",
+        "lee-1997-freeplay" => "the lee-1997 section with ±0.25° pitch freeplay (Price, Alighanbari & Lee 1995)",
         _ => "",
     }
 }
