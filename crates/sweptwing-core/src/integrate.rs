@@ -24,6 +24,7 @@
 use crate::error::Error;
 use crate::math::{abs, brent, exp};
 use crate::model::{Model, State, idx};
+use crate::restoring::{ABOVE, BELOW, INSIDE, Region};
 use core::ops::ControlFlow;
 
 /// Below this the forcing's exponentials are flushed to zero: far under the rounding of any
@@ -99,6 +100,31 @@ pub const THETA_BOUND: f64 = 2.0 * core::f64::consts::PI;
 /// are O(1)); a motion that gets there has diverged.
 pub const XI_BOUND: f64 = 1e3;
 
+/// How [`Rk4`] treats the switching surfaces of a piecewise-linear spring law (module docs,
+/// "Switching surfaces"). Smooth springs have none: both give the same bits there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Switching {
+    /// Every step integrates the smooth field of the region it starts in and locates the
+    /// crossings inside the step ([`located_step`]): fourth order across the switches. The
+    /// default.
+    #[default]
+    Located,
+    /// Every RK4 stage evaluates the laws in the region its own state lies in
+    /// ([`Model::rhs`]), as if the law were smooth: no location, and a step that straddles a
+    /// switch has a local error O(dτ²) (second order globally). For order studies and
+    /// comparisons only.
+    Stepped,
+}
+
+/// Most switching-surface crossings [`located_step`] locates inside one step. A coordinate
+/// needs to travel at least the gap's width δ between two crossings of the same law (or to turn
+/// round, a grazing pass, which takes two), so more than four in one step means a step far too
+/// coarse for the gap or a coordinate chattering on a surface to rounding. At the cap the rest
+/// of the step is integrated in the region reached so far (the last trial sub-step is taken as
+/// it is) and the next step starts in the region its start state lies in, as a
+/// [`Switching::Stepped`] step would.
+pub const MAX_SWITCHES_PER_STEP: u32 = 4;
+
 /// A classical RK4 stepper for one model at one speed.
 #[derive(Debug, Clone, Copy)]
 pub struct Rk4 {
@@ -108,6 +134,12 @@ pub struct Rk4 {
     amp: [f64; 2],
     lag: [f64; 2],
     half: [f64; 2],
+    /// The model is piecewise and the stepper locates its switches.
+    located: bool,
+    /// Steps that located at least one crossing.
+    event_steps: u64,
+    /// Crossings located.
+    switches: u64,
 }
 
 impl Rk4 {
@@ -122,7 +154,35 @@ impl Rk4 {
         let w = *model.wagner();
         let amp = if forced { model.initial_forcing(x0[idx::XI], x0[idx::THETA]) } else { [0.0, 0.0] };
         let lag = if forced && amp != [0.0, 0.0] { [w.psi1 * w.eps1, w.psi2 * w.eps2] } else { [0.0, 0.0] };
-        Ok(Self { model, dt, steps: 0, amp, lag, half: [exp(-0.5 * w.eps1 * dt), exp(-0.5 * w.eps2 * dt)] })
+        Ok(Self {
+            located: model.is_piecewise(),
+            model,
+            dt,
+            steps: 0,
+            amp,
+            lag,
+            half: [exp(-0.5 * w.eps1 * dt), exp(-0.5 * w.eps2 * dt)],
+            event_steps: 0,
+            switches: 0,
+        })
+    }
+
+    /// The stepper with switching treatment `switching` ([`Switching::Located`] by default;
+    /// no effect on smooth springs).
+    pub fn with_switching(mut self, switching: Switching) -> Self {
+        self.located = self.model.is_piecewise() && switching == Switching::Located;
+        self
+    }
+
+    /// How the stepper treats switching surfaces (`Located` for a smooth model).
+    pub fn switching(&self) -> Switching {
+        if self.located || !self.model.is_piecewise() { Switching::Located } else { Switching::Stepped }
+    }
+
+    /// Steps so far that located at least one switching-surface crossing, and the crossings
+    /// located (both 0 for smooth springs or [`Switching::Stepped`]).
+    pub fn switch_counts(&self) -> (u64, u64) {
+        (self.event_steps, self.switches)
     }
 
     /// [`Rk4::new`] for a step the user chose: the step is first checked with [`check_step`]
@@ -170,6 +230,9 @@ impl Rk4 {
     /// Hermite interpolation inside the step needs.
     #[inline]
     pub fn step_with_slope(&mut self, x: &State) -> (State, State) {
+        if self.located {
+            return self.step_located(x);
+        }
         let h = self.dt;
         let m = &self.model;
         let [l0, l1] = self.lag;
@@ -192,6 +255,223 @@ impl Rk4 {
         self.lag = [if e0 < FORCING_FLUSH { 0.0 } else { e0 }, if e1 < FORCING_FLUSH { 0.0 } else { e1 }];
         (out, k1)
     }
+
+    /// [`Rk4::step_with_slope`] of a piecewise model with located switches ([`located_step`]).
+    /// The forcing's exponentials at the step's end are the plain step's (l·h·h), whatever
+    /// crossings the step located, so τ and the forcing stay on the grid of whole steps.
+    #[inline(never)]
+    fn step_located(&mut self, x: &State) -> (State, State) {
+        let (out, k1, n) = located_step(&self.model, self.dt, x, self.lag, self.half, self.amp);
+        if n > 0 {
+            self.event_steps += 1;
+            self.switches += n as u64;
+        }
+        let [l0, l1] = self.lag;
+        let [h0, h1] = self.half;
+        let (e0, e1) = (l0 * h0 * h0, l1 * h1 * h1);
+        self.steps += 1;
+        self.lag = [if e0 < FORCING_FLUSH { 0.0 } else { e0 }, if e1 < FORCING_FLUSH { 0.0 } else { e1 }];
+        (out, k1)
+    }
+}
+
+/// One classical RK4 step of length `h` from `x` with every stage on the smooth field of the
+/// piecewise laws' `regions` ([`Model::rhs_in`]), the initial-value forcing's exponentials at
+/// `lag` at the start and multiplied by `half` = e^(−ε h/2) per half step, `amp` its
+/// accelerations per unit φ′. Returns the end state, the first stage k1 and the exponentials at
+/// the end (not flushed). The operations of [`Rk4::step_with_slope`], with `rhs_in` for `rhs`.
+#[inline(always)]
+pub(crate) fn region_step(
+    m: &Model,
+    x: &State,
+    h: f64,
+    lag: [f64; 2],
+    half: [f64; 2],
+    amp: [f64; 2],
+    regions: [Region; 2],
+) -> (State, State, [f64; 2]) {
+    let [l0, l1] = lag;
+    let [h0, h1] = half;
+    let (m0, m1) = (l0 * h0, l1 * h1);
+    let (e0, e1) = (m0 * h0, m1 * h1);
+    let drive = |a: f64, b: f64| {
+        let s = a + b;
+        [amp[0] * s, amp[1] * s]
+    };
+    let d_mid = drive(m0, m1);
+    let k1 = m.rhs_in(x, drive(l0, l1), regions);
+    let t: State = core::array::from_fn(|i| x[i] + 0.5 * h * k1[i]);
+    let k2 = m.rhs_in(&t, d_mid, regions);
+    let t: State = core::array::from_fn(|i| x[i] + 0.5 * h * k2[i]);
+    let k3 = m.rhs_in(&t, d_mid, regions);
+    let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
+    let k4 = m.rhs_in(&t, drive(e0, e1), regions);
+    let sixth = h / 6.0;
+    let out: State = core::array::from_fn(|i| x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
+    (out, k1, [e0, e1])
+}
+
+/// One event-located RK4 step of a piecewise model (module docs, "Switching surfaces"): the
+/// trial step of length `h` on the field of the regions `x` lies in; while the trial's cubic
+/// Hermite interpolant of ξ or θ (with ξ′, θ′ as its slopes) leaves its region, the step is
+/// re-taken from its (sub-)start to the first crossing in the old region, that degree of
+/// freedom's region is switched to the neighbour in the direction of motion, and the rest of
+/// the step is a new trial in the new regions, up to [`MAX_SWITCHES_PER_STEP`] crossings. The
+/// forcing's exponentials are carried over each partial step of length h₁ by e^(−ε h₁/2)
+/// (`exp`, on event steps only) and over the remainder by the quotient of the step's factor and
+/// that one. Returns the end state, F(X) at the start (the first stage of the first trial, equal
+/// to [`Model::rhs`] at `x`) and the number of crossings located. A step without a crossing is
+/// exactly [`region_step`] (the same bits as the batch kernel's).
+#[inline]
+pub fn located_step(m: &Model, h: f64, x: &State, lag: [f64; 2], half: [f64; 2], amp: [f64; 2]) -> (State, State, u32) {
+    let mut regions = m.regions(x);
+    let (mut out, k1, _) = region_step(m, x, h, lag, half, amp, regions);
+    let surfaces = m.switching_surfaces();
+    let Some(mut next) = next_switch(x, &out, h, regions, surfaces) else {
+        return (out, k1, 0);
+    };
+    let eps = m.lag_rates();
+    let (mut xs, mut span, mut lag_s, mut half_s) = (*x, h, lag, half);
+    let mut n = 0;
+    loop {
+        let (t, dof, to) = next;
+        n += 1;
+        let h1 = t * span;
+        if h1 > 0.0 {
+            let forced = lag_s != [0.0, 0.0];
+            let half1 = if forced { [exp(-0.5 * eps[0] * h1), exp(-0.5 * eps[1] * h1)] } else { half_s };
+            let (xe, _, le) = region_step(m, &xs, h1, lag_s, half1, amp, regions);
+            xs = xe;
+            lag_s = le;
+            if forced {
+                half_s = [half_s[0] / half1[0], half_s[1] / half1[1]];
+            }
+            span -= h1;
+        }
+        regions[dof] = to;
+        if span <= 0.0 {
+            out = xs;
+            break;
+        }
+        out = region_step(m, &xs, span, lag_s, half_s, amp, regions).0;
+        if n >= MAX_SWITCHES_PER_STEP {
+            break;
+        }
+        match next_switch(&xs, &out, span, regions, surfaces) {
+            Some(s) => next = s,
+            None => break,
+        }
+    }
+    (out, k1, n)
+}
+
+/// The first switch inside a (sub-)step of length `h` from `x0` to the trial end `x1` in
+/// `regions`: (fraction of the step, degree of freedom, its new region), the earliest over the
+/// piecewise degrees of freedom (surfaces ±∞ for a smooth law, never switched).
+#[inline(always)]
+pub(crate) fn next_switch(
+    x0: &State,
+    x1: &State,
+    h: f64,
+    regions: [Region; 2],
+    surfaces: &[[f64; 2]; 2],
+) -> Option<(f64, usize, Region)> {
+    let mut best: Option<(f64, usize, Region)> = None;
+    for (d, c) in [idx::XI, idx::THETA].into_iter().enumerate() {
+        let s = surfaces[d];
+        if !s[0].is_finite() {
+            continue;
+        }
+        if let Some((t, to)) = first_switch(x0[c], x1[c], x0[c + 1], x1[c + 1], h, regions[d], s)
+            && best.is_none_or(|b| t < b.0)
+        {
+            best = Some((t, d, to));
+        }
+    }
+    best
+}
+
+/// The region of `v` relative to the surfaces `s` ([`crate::restoring::Piecewise::region`]).
+#[inline(always)]
+fn region_of(v: f64, s: [f64; 2]) -> Region {
+    if v < s[0] {
+        BELOW
+    } else if v > s[1] {
+        ABOVE
+    } else {
+        INSIDE
+    }
+}
+
+/// Where the cubic Hermite interpolant y(t) of one coordinate over a step of length `h`
+/// ((y0, d0) → (y1, d1), d the coordinate's rate) first leaves region `r` of the surfaces `s`:
+/// the fraction t and the neighbouring region it enters. When the rate changes sign inside the
+/// step, the interpolant's extremum t_e is checked too, so that a grazing pass (in and out of
+/// a region within the step, the same region at both ends) is found: the crossing lies in
+/// [0, t_e] if the extremum is beyond `r`, else in [t_e, 1]; y is monotone on either, so the
+/// root (Brent's method to [`CROSSING_TOL`]) is unique. `None` when y stays in `r`.
+#[inline(always)]
+fn first_switch(y0: f64, y1: f64, d0: f64, d1: f64, h: f64, r: Region, s: [f64; 2]) -> Option<(f64, Region)> {
+    let r_end = region_of(y1, s);
+    if r_end == r && d0 * d1 >= 0.0 {
+        return None;
+    }
+    let y = |t: f64| hermite(y0, y1, d0, d1, h, t);
+    let (a, b, target) = match (d0 * d1 < 0.0).then(|| extremum(y0, y1, d0, d1, h)) {
+        Some(te) => {
+            let r_ext = region_of(y(te), s);
+            if r_ext != r {
+                (0.0, te, r_ext)
+            } else if r_end != r {
+                (te, 1.0, r_end)
+            } else {
+                return None;
+            }
+        }
+        None => (0.0, 1.0, r_end),
+    };
+    let up = target > r;
+    let (level, to) = if up { (s[r as usize], r + 1) } else { (s[r as usize - 1], r - 1) };
+    let beyond = |v: f64| if up { region_of(v, s) > r } else { region_of(v, s) < r };
+    let (ya, yb) = (y(a), y(b));
+    // Already beyond at the bracket's start (a coordinate on the surface to rounding): now.
+    if beyond(ya) {
+        return Some((a, to));
+    }
+    if !beyond(yb) {
+        return Some((b, to));
+    }
+    let g = |t: f64| Ok::<f64, core::convert::Infallible>(y(t) - level);
+    let t = match brent(g, a, b, ya - level, yb - level, CROSSING_TOL, CROSSING_MAX_ITERATIONS) {
+        Ok(Some(t)) => t,
+        _ => b,
+    };
+    Some((t, to))
+}
+
+/// The fraction t ∈ (0, 1) where the cubic Hermite interpolant of (y0, d0) → (y1, d1) on a
+/// step of length `h` has its extremum, for rates d0, d1 of opposite signs: the one root of
+/// y′(t) = c + 2b t + 3a t² in (0, 1), with y = y0 + c t + b t² + a t³.
+#[inline]
+fn extremum(y0: f64, y1: f64, d0: f64, d1: f64, h: f64) -> f64 {
+    let c = h * d0;
+    let b = 3.0 * (y1 - y0) - 2.0 * h * d0 - h * d1;
+    let a = 2.0 * (y0 - y1) + h * d0 + h * d1;
+    // 3a t² + 2b t + c = 0; p′(0) and p′(1) have opposite signs, so exactly one root in (0, 1).
+    let (qa, qb) = (3.0 * a, 2.0 * b);
+    let disc = (qb * qb - 4.0 * qa * c).max(0.0);
+    let q = -0.5 * (qb + libm::copysign(crate::math::sqrt(disc), qb));
+    let r1 = if qa != 0.0 { q / qa } else { f64::NAN };
+    let r2 = if q != 0.0 { c / q } else { f64::NAN };
+    let inside = |t: f64| (0.0..=1.0).contains(&t);
+    let t = if inside(r1) {
+        r1
+    } else if inside(r2) {
+        r2
+    } else {
+        0.5
+    };
+    t.clamp(0.0, 1.0)
 }
 
 /// The initial state of a case's run: θ(0) from `initial.alpha_deg`, everything else zero

@@ -18,6 +18,7 @@
 use crate::error::Error;
 use crate::math::{ln, sqrt};
 use crate::model::{Model, STATE_DIM, State};
+use crate::restoring::Region;
 
 /// Steps between renormalisations of the tangent vector: |v| grows at most by e^(λ_max h K),
 /// far from overflow for any bounded motion resolved by the step h.
@@ -54,7 +55,28 @@ pub fn largest_exponent<const N: usize>(
     x0: &[f64; N],
     options: &LyapunovOptions,
 ) -> Result<f64, Error> {
+    check(options)?;
     let o = options;
+    let h = o.dt;
+    let step = |x: &mut [f64; N], v: &mut [f64; N]| {
+        let axpy = |a: &[f64; N], s: f64, b: &[f64; N]| core::array::from_fn::<f64, N, _>(|i| a[i] + s * b[i]);
+        let (k1x, k1v) = (rhs(x), jvp(x, v));
+        let (x2, v2) = (axpy(x, 0.5 * h, &k1x), axpy(v, 0.5 * h, &k1v));
+        let (k2x, k2v) = (rhs(&x2), jvp(&x2, &v2));
+        let (x3, v3) = (axpy(x, 0.5 * h, &k2x), axpy(v, 0.5 * h, &k2v));
+        let (k3x, k3v) = (rhs(&x3), jvp(&x3, &v3));
+        let (x4, v4) = (axpy(x, h, &k3x), axpy(v, h, &k3v));
+        let (k4x, k4v) = (rhs(&x4), jvp(&x4, &v4));
+        for i in 0..N {
+            x[i] += h / 6.0 * (k1x[i] + 2.0 * k2x[i] + 2.0 * k3x[i] + k4x[i]);
+            v[i] += h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
+        }
+    };
+    benettin(step, x0, o)
+}
+
+/// Checks `options` ([`Error::InvalidArgument`] naming the setting).
+fn check(o: &LyapunovOptions) -> Result<(), Error> {
     let positive = |name: &'static str, v: f64| {
         if v.is_finite() && v > 0.0 {
             Ok(())
@@ -75,6 +97,19 @@ pub fn largest_exponent<const N: usize>(
             allowed: "needs more than 1e9 steps: shorten it or take a longer dt",
         });
     }
+    Ok(())
+}
+
+/// Benettin's average with `step`(x, v) advancing the trajectory and its tangent by one step
+/// of `options.dt` (checked by the caller).
+fn benettin<const N: usize>(
+    mut step: impl FnMut(&mut [f64; N], &mut [f64; N]),
+    x0: &[f64; N],
+    options: &LyapunovOptions,
+) -> Result<f64, Error> {
+    let o = options;
+    let h = o.dt;
+    let steps = |t: f64| libm::ceil(t / o.dt);
     let (transient, blocks) = (steps(o.transient) as usize, (steps(o.duration) as usize).div_ceil(RENORMALISE_STEPS));
     let mut x = *x0;
     let mut v = [0.0; N];
@@ -82,21 +117,6 @@ pub fn largest_exponent<const N: usize>(
     for (i, vi) in v.iter_mut().enumerate() {
         *vi = 1.0 / sqrt(N as f64) * if i % 2 == 0 { 1.0 } else { -1.0 };
     }
-    let h = o.dt;
-    let step = |x: &mut [f64; N], v: &mut [f64; N]| {
-        let axpy = |a: &[f64; N], s: f64, b: &[f64; N]| core::array::from_fn::<f64, N, _>(|i| a[i] + s * b[i]);
-        let (k1x, k1v) = (rhs(x), jvp(x, v));
-        let (x2, v2) = (axpy(x, 0.5 * h, &k1x), axpy(v, 0.5 * h, &k1v));
-        let (k2x, k2v) = (rhs(&x2), jvp(&x2, &v2));
-        let (x3, v3) = (axpy(x, 0.5 * h, &k2x), axpy(v, 0.5 * h, &k2v));
-        let (k3x, k3v) = (rhs(&x3), jvp(&x3, &v3));
-        let (x4, v4) = (axpy(x, h, &k3x), axpy(v, h, &k3v));
-        let (k4x, k4v) = (rhs(&x4), jvp(&x4, &v4));
-        for i in 0..N {
-            x[i] += h / 6.0 * (k1x[i] + 2.0 * k2x[i] + 2.0 * k3x[i] + k4x[i]);
-            v[i] += h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
-        }
-    };
     let normalise = |v: &mut [f64; N]| -> f64 {
         let n = sqrt(v.iter().map(|a| a * a).sum());
         v.iter_mut().for_each(|a| *a /= n);
@@ -132,7 +152,19 @@ pub fn largest_exponent<const N: usize>(
 }
 
 /// The largest Lyapunov exponent of the aeroelastic model (unforced) from `x0`, per unit τ.
+///
+/// With a piecewise-linear spring the trajectory takes the event-located steps of
+/// [`crate::integrate::located_step`] and the tangent vector the same sub-steps, each on its
+/// region's Jacobian (the outer J plus the region's slope, [`Model::spring_tangent_in`]). No
+/// jump of the tangent is needed at a crossing: the saltation matrix
+/// S = I + (F⁺ − F⁻) nᵀ / (nᵀ F⁻) of a switching surface with normal n is the identity, since the
+/// restoring law is continuous there and so is F (F⁺ = F⁻ on the surface).
 pub fn model_exponent(model: &Model, x0: &State, options: &LyapunovOptions) -> Result<f64, Error> {
+    if model.is_piecewise() {
+        check(options)?;
+        let h = options.dt;
+        return benettin(|x: &mut State, v: &mut State| (*x, *v) = located_pair(model, h, x, v), x0, options);
+    }
     largest_exponent::<STATE_DIM>(
         |x| model.rhs(x, [0.0, 0.0]),
         |x, v| {
@@ -142,6 +174,52 @@ pub fn model_exponent(model: &Model, x0: &State, options: &LyapunovOptions) -> R
         x0,
         options,
     )
+}
+
+/// One RK4 step of length `h` of the trajectory `x` and its tangent `v` on the fields of
+/// `regions` (unforced).
+#[inline]
+fn region_pair_step(m: &Model, x: &State, v: &State, h: f64, regions: [Region; 2]) -> (State, State) {
+    let axpy = |a: &State, s: f64, b: &State| core::array::from_fn::<f64, STATE_DIM, _>(|i| a[i] + s * b[i]);
+    let f = |x: &State, v: &State| {
+        (m.rhs_in(x, [0.0, 0.0], regions), m.variational_rhs(v, &m.spring_tangent_in(x, regions)))
+    };
+    let (k1x, k1v) = f(x, v);
+    let (k2x, k2v) = f(&axpy(x, 0.5 * h, &k1x), &axpy(v, 0.5 * h, &k1v));
+    let (k3x, k3v) = f(&axpy(x, 0.5 * h, &k2x), &axpy(v, 0.5 * h, &k2v));
+    let (k4x, k4v) = f(&axpy(x, h, &k3x), &axpy(v, h, &k3v));
+    let sixth = h / 6.0;
+    (
+        core::array::from_fn(|i| x[i] + sixth * (k1x[i] + 2.0 * (k2x[i] + k3x[i]) + k4x[i])),
+        core::array::from_fn(|i| v[i] + sixth * (k1v[i] + 2.0 * (k2v[i] + k3v[i]) + k4v[i])),
+    )
+}
+
+/// [`crate::integrate::located_step`] (unforced) for the trajectory `x` with its tangent `v`
+/// carried along the same sub-steps.
+fn located_pair(m: &Model, h: f64, x: &State, v: &State) -> (State, State) {
+    let mut regions = m.regions(x);
+    let (mut xo, mut vo) = region_pair_step(m, x, v, h, regions);
+    let surfaces = m.switching_surfaces();
+    let (mut xs, mut vs, mut span) = (*x, *v, h);
+    let mut n = 0;
+    while let Some((t, dof, to)) = crate::integrate::next_switch(&xs, &xo, span, regions, surfaces) {
+        n += 1;
+        let h1 = t * span;
+        if h1 > 0.0 {
+            (xs, vs) = region_pair_step(m, &xs, &vs, h1, regions);
+            span -= h1;
+        }
+        regions[dof] = to;
+        if span <= 0.0 {
+            return (xs, vs);
+        }
+        (xo, vo) = region_pair_step(m, &xs, &vs, span, regions);
+        if n >= crate::integrate::MAX_SWITCHES_PER_STEP {
+            break;
+        }
+    }
+    (xo, vo)
 }
 
 #[cfg(test)]

@@ -351,6 +351,20 @@ impl Model {
         [region(x[idx::XI], self.surfaces[0]), region(x[idx::THETA], self.surfaces[1])]
     }
 
+    /// Per degree of freedom, its switching surfaces, ±∞ for a smooth law (whose coordinate is
+    /// always [`INSIDE`]).
+    #[inline(always)]
+    pub fn switching_surfaces(&self) -> &[[f64; 2]; 2] {
+        &self.surfaces
+    }
+
+    /// Per degree of freedom, its piecewise law's (p_r, q_r) of e = p_r + q_r x by region
+    /// (zero for a smooth law).
+    #[inline(always)]
+    pub fn affine_pieces(&self) -> &[[(f64, f64); 3]; 2] {
+        &self.affine
+    }
+
     /// Whether a law is piecewise, so that the state space has switching surfaces.
     #[inline(always)]
     pub fn is_piecewise(&self) -> bool {

@@ -1,0 +1,221 @@
+//! Time marching with piecewise-linear springs (freeplay, Price, Alighanbari & Lee 1995): the
+//! event-located RK4 step against the same step without location, exact limits and scalings
+//! of the piecewise law, the freeplay LCOs of lee-1997-freeplay, and their Lyapunov exponents.
+
+use sweptwing_core::Case;
+use sweptwing_core::case::{SpringKind, SpringLaw};
+use sweptwing_core::flutter::Speed;
+use sweptwing_core::integrate::{Rk4, Switching, initial_state};
+use sweptwing_core::lco::{Lco, LcoKind, LcoOptions, measure};
+use sweptwing_core::lyapunov::{DEFAULT_DURATION, DEFAULT_TRANSIENT, LyapunovOptions, model_exponent};
+use sweptwing_core::model::{Aeroelastic, Model, State, idx};
+use sweptwing_core::ops::{self, Control, LcoRequest};
+
+fn model_at_ratio(case: &Case, ratio: f64) -> Model {
+    let sys = Aeroelastic::new(case).unwrap();
+    let (u, _) = Speed::Ratio(ratio).resolve(&sys).unwrap();
+    sys.at_speed(u).unwrap()
+}
+
+/// The states of a forced run from `x0` with step `dt` to τ (a whole number of steps), every step.
+fn run(model: &Model, x0: &State, dt: f64, tau: f64, switching: Switching) -> Vec<State> {
+    let mut rk = Rk4::new(*model, dt, x0, true).unwrap().with_switching(switching);
+    let n = (tau / dt).round() as u64;
+    let mut x = *x0;
+    let mut out = vec![x];
+    for _ in 0..n {
+        x = rk.step(&x);
+        out.push(x);
+    }
+    out
+}
+
+fn max_err(a: &State, b: &State) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+fn freeplay_case(width_deg: f64, alpha0_deg: f64) -> Case {
+    let mut case = Case::lee_1997_freeplay();
+    case.springs.pitch = SpringLaw::freeplay(width_deg);
+    case.initial.alpha_deg = alpha0_deg;
+    case
+}
+
+/// Observed orders log₂(e(dτ)/e(dτ/2)) on lee-1997-freeplay at 0.8 U_L over a few periods
+/// (τ = 160, about five, with the pitch through the gap eight times a period), e the largest
+/// error over the states at the coarsest step's times, against a located run at 1/64 of the
+/// finest step. A crossing's error depends on where in its step it falls: the largest over
+/// the run is steadier than the end state's alone.
+fn orders(switching: Switching) -> (Vec<f64>, Vec<f64>) {
+    let case = Case::lee_1997_freeplay();
+    let model = model_at_ratio(&case, 0.8);
+    let x0 = initial_state(&case);
+    let tau = 160.0;
+    let dts = [0.1, 0.05, 0.025];
+    let exact = run(&model, &x0, dts[2] / 64.0, tau, Switching::Located);
+    let errs: Vec<f64> = dts
+        .iter()
+        .enumerate()
+        .map(|(i, &dt)| {
+            let r = run(&model, &x0, dt, tau, switching);
+            // Every 2^i-th state of this run is at the coarsest step's times; state k is at
+            // the fine run's state k · 2^(2−i) · 64.
+            let (stride, scale) = (1 << i, (1 << (2 - i)) * 64);
+            (0..r.len()).step_by(stride).map(|k| max_err(&r[k], &exact[k * scale])).fold(0.0, f64::max)
+        })
+        .collect();
+    let orders = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    (errs, orders)
+}
+
+#[test]
+fn located_steps_are_fourth_order_and_plain_steps_are_not() {
+    let (errs, located) = orders(Switching::Located);
+    eprintln!("located: errors {errs:?}, orders {located:.3?}");
+    let (errs_s, stepped) = orders(Switching::Stepped);
+    eprintln!("stepped: errors {errs_s:?}, orders {stepped:.3?}");
+    for o in &located {
+        assert!((3.8..4.2).contains(o), "located order {o} ({located:?})");
+    }
+    // Without location the order is erratic (each crossing's error depends on where in its
+    // step it falls) and low: over the whole range of steps it is below 3.
+    let overall = (errs_s[0] / errs_s[2]).log2() / 2.0;
+    eprintln!("stepped: overall order {overall:.3}");
+    assert!(overall < 3.0, "stepped orders {stepped:?}, overall {overall}");
+    // And location is what makes the difference: at the finest step it is far more accurate.
+    assert!(errs[2] < 1e-2 * errs_s[2], "{errs:?} vs {errs_s:?}");
+}
+
+#[test]
+fn unit_inner_ratio_without_offsets_is_the_linear_spring() {
+    let mut linear = Case::lee_1997();
+    linear.springs.gamma_alpha = 0.0;
+    let mut unit = linear;
+    unit.springs.pitch = SpringLaw {
+        kind: SpringKind::Piecewise,
+        gap_start: 0.0,
+        gap_width: 0.7,
+        inner_ratio: 1.0,
+        ..SpringLaw::default()
+    };
+    for ratio in [0.8, 1.2] {
+        let (a, b) = (model_at_ratio(&linear, ratio), model_at_ratio(&unit, ratio));
+        assert!(b.is_piecewise());
+        let x0 = initial_state(&linear);
+        let (ra, rb) = (run(&a, &x0, 0.05, 300.0, Switching::Located), run(&b, &x0, 0.05, 300.0, Switching::Located));
+        let scale = ra.iter().map(|x| x[idx::THETA].abs()).fold(0.0, f64::max);
+        let worst = ra.iter().zip(&rb).map(|(x, y)| max_err(x, y)).fold(0.0, f64::max);
+        eprintln!("M = 1 at {ratio} U_L: largest difference {worst:.3e} of max |θ| {scale:.3e}");
+        assert!(worst <= 1e-10 * scale, "{worst}");
+    }
+}
+
+#[test]
+fn quintic_law_without_quintic_term_is_the_cubic_law_bit_for_bit() {
+    let mut cubic = Case::eken_kaya_2015();
+    cubic.springs.gamma_alpha = 3.0;
+    let mut poly = cubic;
+    poly.springs.pitch = SpringLaw { kind: SpringKind::Polynomial, gamma5: 0.0, ..SpringLaw::default() };
+    for ratio in [1.3, 2.0] {
+        let (a, b) = (model_at_ratio(&cubic, ratio), model_at_ratio(&poly, ratio));
+        let x0 = initial_state(&cubic);
+        let (ra, rb) = (run(&a, &x0, 0.05, 300.0, Switching::Located), run(&b, &x0, 0.05, 300.0, Switching::Located));
+        assert!(ra.last().unwrap()[idx::THETA].abs() > 1e-3, "the run must move");
+        for (x, y) in ra.iter().zip(&rb) {
+            assert_eq!(x.map(f64::to_bits), y.map(f64::to_bits));
+        }
+    }
+}
+
+#[test]
+fn a_vanishing_gap_recovers_the_linear_system_in_proportion_to_its_width() {
+    let mut linear = Case::lee_1997();
+    linear.springs.gamma_alpha = 0.0;
+    let ratio = 0.8;
+    let lin = model_at_ratio(&linear, ratio);
+    let x0 = initial_state(&linear);
+    let (dt, tau) = (0.01, 100.0);
+    let reference = run(&lin, &x0, dt, tau, Switching::Located);
+    let mut per_width = Vec::new();
+    for width in [1e-2, 1e-4, 1e-6] {
+        let case = freeplay_case(width, linear.initial.alpha_deg);
+        let m = model_at_ratio(&case, ratio);
+        let r = run(&m, &x0, dt, tau, Switching::Located);
+        let worst = reference.iter().zip(&r).map(|(x, y)| max_err(x, y)).fold(0.0, f64::max);
+        let delta = width.to_radians();
+        eprintln!("δ = {width:e}°: largest difference {worst:.4e}, per unit δ {:.6}", worst / delta);
+        per_width.push(worst / delta);
+    }
+    // The difference is O(δ): its ratio to δ is the same at every width (to a few per cent,
+    // the O(δ²) part and the steps' differing rounding), and it is not zero.
+    for p in &per_width {
+        assert!(*p > 0.0 && (p / per_width[0] - 1.0).abs() < 0.05, "{per_width:?}");
+    }
+}
+
+fn measure_at(case: &Case, ratio: f64, options: &LcoOptions) -> (Model, Lco) {
+    let m = model_at_ratio(case, ratio);
+    let l = measure(&m, &initial_state(case), true, options).unwrap();
+    (m, l)
+}
+
+#[test]
+fn zero_preload_centred_gap_is_homogeneous() {
+    // G(λx; λδ) = λ G(x; δ) for every region (no preload, the gap centred on zero), and the
+    // rest of the system and the initial-value forcing are linear: the motion from λ X(0)
+    // with gap λδ is λ times the motion from X(0) with gap δ, crossing for crossing. The
+    // measurement's settling tolerance (1e-9 here) bounds the difference of the two amplitudes.
+    let o = LcoOptions { rel_tol: 1e-9, tau_max: 40_000.0, ..LcoOptions::default() };
+    let (_, small) = measure_at(&freeplay_case(0.1, 0.2), 0.8, &o);
+    let (_, large) = measure_at(&freeplay_case(1.0, 2.0), 0.8, &o);
+    eprintln!("amplitudes {:.12} and {:.12} degrees", small.amplitude_deg, large.amplitude_deg);
+    assert_eq!(small.kind, LcoKind::Lco);
+    assert_eq!(large.kind, LcoKind::Lco);
+    assert!(small.converged && large.converged);
+    let ratio = large.amplitude_deg / small.amplitude_deg;
+    assert!((ratio / 10.0 - 1.0).abs() < 1e-6, "ratio {ratio}");
+    assert!((large.frequency_ratio.unwrap() / small.frequency_ratio.unwrap() - 1.0).abs() < 1e-6);
+}
+
+#[test]
+fn below_flutter_freeplay_sustains_an_oscillation() {
+    let case = Case::lee_1997_freeplay();
+    let (_, l) = measure_at(&case, 0.55, &LcoOptions::default());
+    eprintln!("lee-1997-freeplay at 0.55 U_L: {l:?}");
+    assert_eq!(l.kind, LcoKind::Lco);
+    assert!(l.amplitude_deg > 0.25, "{}", l.amplitude_deg);
+}
+
+fn exponent_of(model: &Model, state: &State) -> f64 {
+    let o = LyapunovOptions { dt: 0.05, transient: DEFAULT_TRANSIENT, duration: DEFAULT_DURATION };
+    model_exponent(model, state, &o).unwrap()
+}
+
+#[test]
+fn period_one_freeplay_cycles_have_a_zero_exponent() {
+    let case = Case::lee_1997_freeplay();
+    for ratio in [0.75, 0.8] {
+        let (m, l) = measure_at(&case, ratio, &LcoOptions::default());
+        assert_eq!((l.kind, l.period_k), (LcoKind::Lco, 1), "at {ratio}: {l:?}");
+        let lambda = exponent_of(&m, &l.state);
+        eprintln!("lee-1997-freeplay at {ratio} U_L: amplitude {:.4}°, λ = {lambda:.3e} per τ", l.amplitude_deg);
+        assert!(lambda.abs() < 1e-3, "{lambda}");
+    }
+}
+
+/// Scan of lee-1997-freeplay from 0.2 to 0.7 U_L: kind, period and exponent (for the report).
+#[test]
+#[ignore]
+fn scan() {
+    let case = Case::lee_1997_freeplay();
+    for i in 0..=25 {
+        let ratio = 0.2 + 0.02 * i as f64;
+        let r = LcoRequest { speed: ops::Speed::Ratio(ratio), lyapunov: true, ..LcoRequest::default() };
+        let rec = ops::lco(&case, &r, &Control::NONE).unwrap();
+        let l = rec.lco;
+        eprintln!(
+            "{ratio:.2}: {:?} k={} amp={:.4} conv={} λ={:?}",
+            l.kind, l.period_k, l.amplitude_deg, l.converged, rec.lyapunov
+        );
+    }
+}
