@@ -203,6 +203,41 @@ fn period_one_freeplay_cycles_have_a_zero_exponent() {
     }
 }
 
+#[test]
+fn a_chaotic_window_below_flutter_is_classified_chaotic() {
+    // The scan below (0.2-0.7 U_L) finds lee-1997-freeplay aperiodic from 0.26 to 0.32 U_L
+    // (and at 0.48), with λ of 3·10⁻³ to 10⁻² per τ against |λ| ≤ 6·10⁻⁵ on its limit cycles.
+    let case = Case::lee_1997_freeplay();
+    for ratio in [0.28, 0.30] {
+        let r = LcoRequest { speed: ops::Speed::Ratio(ratio), lyapunov: true, ..LcoRequest::default() };
+        let rec = ops::lco(&case, &r, &Control::NONE).unwrap();
+        let lambda = rec.lyapunov.flatten().unwrap();
+        eprintln!(
+            "lee-1997-freeplay at {ratio} U_L: {:?}, amplitude {:.4}°, λ = {lambda:.3e}",
+            rec.lco.kind, rec.lco.amplitude_deg
+        );
+        assert!(lambda > 2.0 * sweptwing_core::lco::NEUTRAL_EXPONENT, "{lambda}");
+        assert_eq!(rec.lco.kind, LcoKind::Chaotic);
+        assert_eq!(rec.lco.kind.as_str(), "chaotic");
+        assert!(rec.lco.amplitude_deg.is_finite() && rec.lco.amplitude_deg > 0.25);
+        // Without the column asked for, the exponent is still computed to classify it.
+        let plain = ops::lco(&case, &LcoRequest { lyapunov: false, ..r }, &Control::NONE).unwrap();
+        assert_eq!(plain.lco.kind, LcoKind::Chaotic);
+        assert!(plain.lyapunov.is_none());
+    }
+}
+
+#[test]
+fn exponent_thresholds() {
+    use sweptwing_core::lco::{NEUTRAL_EXPONENT, kind_of_exponent};
+    assert_eq!(kind_of_exponent(10.0 * NEUTRAL_EXPONENT), LcoKind::Chaotic);
+    assert_eq!(kind_of_exponent(0.5 * NEUTRAL_EXPONENT), LcoKind::QuasiPeriodic);
+    assert_eq!(kind_of_exponent(-0.5 * NEUTRAL_EXPONENT), LcoKind::QuasiPeriodic);
+    assert_eq!(kind_of_exponent(-10.0 * NEUTRAL_EXPONENT), LcoKind::Aperiodic);
+    assert_eq!(kind_of_exponent(f64::NAN), LcoKind::Aperiodic);
+    assert_eq!(LcoKind::QuasiPeriodic.as_str(), "quasi-periodic");
+}
+
 /// Scan of lee-1997-freeplay from 0.2 to 0.7 U_L: kind, period and exponent (for the report).
 #[test]
 #[ignore]

@@ -10,6 +10,40 @@
 //! - Crossings are located inside the step by cubic Hermite interpolation between the step's end
 //!   points and slopes, which is O(dτ⁴) accurate like the step itself.
 //!
+//! Switching surfaces (piecewise-linear springs, [`crate::restoring`], issue 12): with
+//! G(x) = βx + e(x) and e(x) = p_r + q_r x in region r of x (below, in or above the gap), the
+//! field is X′ = F_r(X) = J_r X + c_r + d(τ) on each side of the surfaces ξ = ξ_s and
+//! θ = θ_s, with J_r the outer J plus the region's slope q_r in the acceleration rows and c_r
+//! its constant p_r ([`Model::region_system`]). F is continuous across a surface (so is G), but
+//! its derivative jumps there, and so does X″: a classical RK4 step whose stages straddle a
+//! surface has a local error O(dτ²) ([`Switching::Stepped`], second order globally). The
+//! located step ([`located_step`], [`Switching::Located`], the default) keeps the fourth order:
+//!
+//! 1. the trial step integrates F_r of the region r the step starts in, at every stage
+//!    ([`Model::rhs_in`], the smooth extension of that region's field beyond its surfaces);
+//! 2. if ξ or θ ends in another region, the crossing time is the root t* ∈ (0, 1) of
+//!    y(t) = y_s on the step's cubic Hermite interpolant of that coordinate, whose slopes are the
+//!    rates ξ′, θ′ at both ends (the next state components: no extra evaluation), by Brent's
+//!    method to [`CROSSING_TOL`]; its error O(dτ⁴) in t* costs only O(dτ⁸) in the state, as
+//!    F_r and the neighbour's field agree on the surface;
+//! 3. the step is re-taken from its start to t* dτ in the old region, that degree of freedom's
+//!    region is switched to the neighbour in the direction of motion, and the rest of the step,
+//!    (1 − t*) dτ, is a new trial in the new region; further crossings in the same step are
+//!    found the same way, up to [`MAX_SWITCHES_PER_STEP`];
+//! 4. the forcing's exponentials are carried over the partial step by e^(−ε t* dτ/2) per half
+//!    step (`exp`, only on event steps) and over the rest by the quotient of e^(−ε dτ/2) and
+//!    that; at the step's end they are the plain step's, and τ stays steps × dτ.
+//!
+//! Grazing (a coordinate that enters a region and leaves it again inside one step, the same
+//! region at both ends) is found as well: when the coordinate's rate changes sign in the step,
+//! the extremum of its Hermite interpolant is checked against the surfaces, and a crossing
+//! before it is located on [0, t_e]. A graze that the interpolant itself misses (the true
+//! extremum beyond a surface by less than the interpolant's O(dτ⁴) error) goes unlocated; its
+//! effect on the state is of the same order. A step with no crossing costs one region lookup
+//! and two compares more than a plain step; smooth springs take the plain step unchanged.
+//! Section crossings ([`Watch`]) are still interpolated between the step's ends, with an error
+//! O(dτ³) in a step that switched (the interpolant spans the jump of X″).
+//!
 //! Step-size safety (RK4's stability region, see [`crate::stability_region`]):
 //! - before a run, [`check_step`] (and [`Rk4::checked`], which every user-given dτ goes through)
 //!   refuses a step outside [`STEP_SAFETY`] × the stability limit of the linear system's fastest

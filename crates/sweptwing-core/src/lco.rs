@@ -20,7 +20,10 @@
 //! Classification: `equilibrium` (the run decayed to rest), `lco` (periodic with k ≤ block/2, to
 //! `rel_tol` when converged or to `distinct_tol` when the run ended first), `aperiodic` (no such
 //! period), `divergent` (left the bounds with a stable step: a physical divergence; a blow-up
-//! of the step itself is [`Error::NumericalInstability`]).
+//! of the step itself is [`Error::NumericalInstability`]). An aperiodic motion whose cycles were
+//! measured is then told apart by its largest Lyapunov exponent ([`classify_by_exponent`], which
+//! [`crate::ops::lco`] applies): `chaotic` (λ > [`NEUTRAL_EXPONENT`]), `quasi-periodic`
+//! (|λ| ≤ it) or still `aperiodic` (contracting, not settled).
 
 use crate::control::Control;
 use crate::error::Error;
@@ -44,10 +47,61 @@ pub enum LcoKind {
     Equilibrium,
     /// A limit cycle of period k (k pitch maxima per period).
     Lco,
-    /// Bounded motion without a short period (quasi-periodic or chaotic), or not settled.
+    /// Bounded motion without a period of at most block/2 cycles, not (yet) classified by its
+    /// Lyapunov exponent: a run that ended before it settled, a measurement made without the
+    /// exponent (the lockstep sweeps), or one whose exponent is clearly negative (still
+    /// decaying onto an attractor at the end of the run). See [`classify_by_exponent`].
     Aperiodic,
+    /// Bounded, not period-k, with a neutral largest Lyapunov exponent (|λ| ≤
+    /// [`NEUTRAL_EXPONENT`]): motion on a torus.
+    QuasiPeriodic,
+    /// Bounded, not period-k, with a positive largest Lyapunov exponent (λ >
+    /// [`NEUTRAL_EXPONENT`]): a strange attractor.
+    Chaotic,
     /// Left the bounds or became non-finite.
     Divergent,
+}
+
+/// The largest |λ| (per unit τ) taken as zero when an aperiodic motion is classified by its
+/// largest Lyapunov exponent ([`classify_by_exponent`]).
+///
+/// Benettin's finite-time average on a neutral attractor (a limit cycle or a torus) is not 0
+/// but ≈ ln(S)/T, S the swing of the tangent vector's length along the orbit and T the
+/// averaging time ([`crate::lyapunov::DEFAULT_DURATION`] = 2·10⁴ τ): on the presets' limit
+/// cycles, cubic and freeplay, |λ| ≤ 6·10⁻⁵ (ln S ≈ 1), and on the freeplay cycles of
+/// lee-1997-freeplay from 0.2 to 0.7 U_L as well. 10⁻³ is 15 times that, ln S = 20 over T,
+/// while the chaotic windows of lee-1997-freeplay (0.26-0.32 and 0.48 U_L, tests/freeplay_time.rs)
+/// give λ = 2.6·10⁻³ to 10⁻² per τ, above it. A shorter average widens the neutral band in
+/// proportion (20/T); the default is the one this is chosen for.
+pub const NEUTRAL_EXPONENT: f64 = 1e-3;
+
+/// The kind of a bounded motion without a short period from its largest Lyapunov exponent
+/// `lambda` per unit τ: [`LcoKind::Chaotic`] above [`NEUTRAL_EXPONENT`],
+/// [`LcoKind::QuasiPeriodic`] within ±[`NEUTRAL_EXPONENT`], [`LcoKind::Aperiodic`] below
+/// (contracting: a transient not yet settled) or when `lambda` is not finite.
+pub fn kind_of_exponent(lambda: f64) -> LcoKind {
+    if lambda > NEUTRAL_EXPONENT {
+        LcoKind::Chaotic
+    } else if lambda.abs() <= NEUTRAL_EXPONENT {
+        LcoKind::QuasiPeriodic
+    } else {
+        LcoKind::Aperiodic
+    }
+}
+
+/// Classifies a measurement `lco` of kind [`LcoKind::Aperiodic`] whose cycles were measured
+/// (a finite amplitude: enough cycles, no short period) by the largest Lyapunov exponent
+/// `lambda` of its motion ([`kind_of_exponent`]); every other measurement keeps its kind.
+pub fn classify_by_exponent(lco: &mut Lco, lambda: f64) {
+    if lco.kind == LcoKind::Aperiodic && lco.amplitude_deg.is_finite() {
+        lco.kind = kind_of_exponent(lambda);
+    }
+}
+
+/// Whether `lco` is worth an exponent for its classification ([`classify_by_exponent`]):
+/// aperiodic with its cycles measured.
+pub fn needs_exponent(lco: &Lco) -> bool {
+    lco.kind == LcoKind::Aperiodic && lco.amplitude_deg.is_finite()
 }
 
 impl LcoKind {
@@ -57,6 +111,8 @@ impl LcoKind {
             Self::Equilibrium => "equilibrium",
             Self::Lco => "lco",
             Self::Aperiodic => "aperiodic",
+            Self::QuasiPeriodic => "quasi-periodic",
+            Self::Chaotic => "chaotic",
             Self::Divergent => "divergent",
         }
     }

@@ -359,7 +359,7 @@ fn poincare_points(l: &crate::lco::Lco, mut maxima: Vec<f64>, o: &BifurcationOpt
             maxima.dedup_by(|a, b| (*a - *b).abs() <= tol);
             maxima
         }
-        LcoKind::Aperiodic => maxima,
+        LcoKind::Aperiodic | LcoKind::QuasiPeriodic | LcoKind::Chaotic => maxima,
     }
 }
 

@@ -353,9 +353,11 @@ result_class! {
 
 result_class! {
     /// The motion a time-domain run settles into (``sweptwing lco``): limit cycle, rest,
-    /// aperiodic motion or divergence, measured from the Poincaré section θ′ = 0.
+    /// quasi-periodic, chaotic or aperiodic motion, or divergence, measured from the Poincaré
+    /// section θ′ = 0 (aperiodic motion classified by its largest Lyapunov exponent).
     Lco <ops::LcoRecord> {
-        /// ``"lco"``, ``"equilibrium"``, ``"aperiodic"`` or ``"divergent"``.
+        /// ``"lco"``, ``"equilibrium"``, ``"quasi-periodic"``, ``"chaotic"``, ``"aperiodic"``
+        /// (bounded, not settled) or ``"divergent"``.
         kind: String,
         /// Half the peak-to-peak of θ, degrees (0 at rest, None when divergent).
         amplitude_deg: Option<f64>,

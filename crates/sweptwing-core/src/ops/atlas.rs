@@ -139,7 +139,12 @@ impl AtlasRecord {
 const MOTION: [Column; 10] = [
     col("speed_ratio", "", OptFloat, "U/U_L(param) (null when the point's case has no flutter point)"),
     col("speed", "U*", OptFloat, "free-stream speed U/(b ω_α) (null when not run: no flutter point)"),
-    col("kind", "", Text, "lco, equilibrium, aperiodic, divergent, or no-flutter (not run: no U_L)"),
+    col(
+        "kind",
+        "",
+        Text,
+        "lco, equilibrium, aperiodic (not period-k; not classified in a sweep), divergent, or no-flutter (not run: no U_L)",
+    ),
     MOTION_COLUMNS[1],
     MOTION_COLUMNS[2],
     MOTION_COLUMNS[3],

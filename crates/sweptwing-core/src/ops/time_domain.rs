@@ -310,7 +310,7 @@ pub const LYAPUNOV: Column = col(
 
 /// The columns every LCO-like record starts with (`lco`, `hb`).
 pub(crate) const MOTION_COLUMNS: [Column; 7] = [
-    col("kind", "", Text, "lco, equilibrium, aperiodic or divergent"),
+    col("kind", "", Text, "lco, equilibrium, quasi-periodic, chaotic, aperiodic (not settled) or divergent"),
     col("amplitude_deg", "deg", OptFloat, "half the peak-to-peak of θ (0 at rest, null when divergent)"),
     col("mean_deg", "deg", OptFloat, "time-averaged θ (null when divergent)"),
     col("plunge_amplitude", "b", OptFloat, "half the peak-to-peak of ξ = h/b"),
@@ -402,19 +402,22 @@ pub fn lco(case: &Case, request: &LcoRequest, control: &Control<'_>) -> Result<L
     let speed = resolve_speed(&sys, request.speed)?;
     let options = LcoOptions { dt: request.dt, tau_max: request.tau_end, ..LcoOptions::default() };
     let model = sys.at_speed(speed.speed)?;
-    let lco = measure_controlled(&model, &initial_state(case), true, &options, control)?;
-    let lyapunov = if !request.lyapunov {
-        None
-    } else if lco.kind == LcoKind::Divergent {
-        Some(None)
-    } else {
+    let mut lco = measure_controlled(&model, &initial_state(case), true, &options, control)?;
+    // The exponent when asked for, and always for an aperiodic motion with measured cycles,
+    // which it classifies (chaotic, quasi-periodic or still aperiodic).
+    let exponent = if lco.kind != LcoKind::Divergent && (request.lyapunov || crate::lco::needs_exponent(&lco)) {
         let o = crate::lyapunov::LyapunovOptions {
             dt: request.dt,
             transient: crate::lyapunov::DEFAULT_TRANSIENT,
             duration: crate::lyapunov::DEFAULT_DURATION,
         };
-        Some(Some(crate::lyapunov::model_exponent(&model, &lco.state, &o)?))
+        let l = crate::lyapunov::model_exponent(&model, &lco.state, &o)?;
+        crate::lco::classify_by_exponent(&mut lco, l);
+        Some(l)
+    } else {
+        None
     };
+    let lyapunov = request.lyapunov.then_some(exponent);
     Ok(LcoRecord { speed, lco, tau_limit: request.tau_end, lyapunov })
 }
 
