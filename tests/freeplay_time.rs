@@ -3,13 +3,17 @@
 //! of the piecewise law, the freeplay LCOs of lee-1997-freeplay, and their Lyapunov exponents.
 
 use sweptwing_core::Case;
+use sweptwing_core::batch::{Batch, BatchOptions, poincare_batch};
 use sweptwing_core::case::{SpringKind, SpringLaw};
 use sweptwing_core::flutter::Speed;
+use sweptwing_core::integrate::DEFAULT_DT;
 use sweptwing_core::integrate::{Rk4, Switching, initial_state};
 use sweptwing_core::lco::{Lco, LcoKind, LcoOptions, measure};
 use sweptwing_core::lyapunov::{DEFAULT_DURATION, DEFAULT_TRANSIENT, LyapunovOptions, model_exponent};
 use sweptwing_core::model::{Aeroelastic, Model, State, idx};
 use sweptwing_core::ops::{self, Control, LcoRequest};
+use sweptwing_core::settle::{Work, measure_all};
+use sweptwing_tests::run_single;
 
 fn model_at_ratio(case: &Case, ratio: f64) -> Model {
     let sys = Aeroelastic::new(case).unwrap();
@@ -236,6 +240,88 @@ fn exponent_thresholds() {
     assert_eq!(kind_of_exponent(-10.0 * NEUTRAL_EXPONENT), LcoKind::Aperiodic);
     assert_eq!(kind_of_exponent(f64::NAN), LcoKind::Aperiodic);
     assert_eq!(LcoKind::QuasiPeriodic.as_str(), "quasi-periodic");
+}
+
+/// Lanes of lee-1997-freeplay at 0.55, 0.75 and 0.85 U_L (LCOs), 0.3 (chaotic) and 1.1, with
+/// lee-1997 (cubic) and freeplay in plunge (eken-kaya-2015) mixed in.
+fn mixed_models() -> Vec<Model> {
+    let fp = Case::lee_1997_freeplay();
+    let mut plunge = Case::eken_kaya_2015();
+    plunge.springs.plunge = SpringLaw::freeplay(0.004);
+    vec![
+        model_at_ratio(&fp, 0.55),
+        model_at_ratio(&fp, 0.75),
+        model_at_ratio(&Case::lee_1997(), 1.5),
+        model_at_ratio(&fp, 0.85),
+        model_at_ratio(&fp, 0.3),
+        model_at_ratio(&plunge, 1.2),
+        model_at_ratio(&fp, 1.1),
+    ]
+}
+
+fn bits(x: &State) -> [u64; 8] {
+    x.map(f64::to_bits)
+}
+
+#[test]
+fn batch_lanes_that_switch_are_the_located_rk4_bit_for_bit() {
+    let models = mixed_models();
+    let x0 = initial_state(&Case::lee_1997_freeplay());
+    for forced in [true, false] {
+        let mut batch = Batch::<8>::new(&models, DEFAULT_DT, &[x0], &[forced]).unwrap();
+        let mut single: Vec<(Rk4, State)> =
+            models.iter().map(|m| (Rk4::new(*m, DEFAULT_DT, &x0, forced).unwrap(), x0)).collect();
+        for n in 1..=40_000u64 {
+            batch.step();
+            for (k, (rk, x)) in single.iter_mut().enumerate() {
+                *x = rk.step(x);
+                assert_eq!(bits(x), bits(&batch.state(k)), "lane {k}, step {n}");
+            }
+        }
+        let switched: Vec<u64> = single.iter().map(|(rk, _)| rk.switch_counts().1).collect();
+        eprintln!("forced {forced}: crossings located per lane {switched:?}");
+        assert!(switched.iter().filter(|&&c| c > 100).count() >= 5, "{switched:?}");
+    }
+}
+
+#[test]
+fn poincare_batch_on_switching_lanes_is_run_bit_for_bit() {
+    let models = mixed_models();
+    let x0 = initial_state(&Case::lee_1997_freeplay());
+    let (tau_end, transient) = (3000.0, 500.0);
+    let options = BatchOptions::<8>::new(tau_end, transient);
+    let mut batch = Batch::<8>::new(&models, DEFAULT_DT, &[x0], &[true]).unwrap();
+    let mut found: Vec<Vec<(f64, f64)>> = vec![Vec::new(); 8];
+    let out = poincare_batch(&mut batch, &options, |lane, tau, theta| found[lane].push((tau, theta))).unwrap();
+    for (k, m) in models.iter().enumerate() {
+        let (single, so) = run_single(m, &x0, true, tau_end, transient, options.theta_bound);
+        assert_eq!(found[k].len(), single.len(), "lane {k}");
+        for (a, b) in found[k].iter().zip(&single) {
+            assert_eq!((a.0.to_bits(), a.1.to_bits()), (b.0.to_bits(), b.1.to_bits()), "lane {k}");
+        }
+        assert_eq!((out[k].reason, out[k].steps, bits(&out[k].state)), (so.reason, so.steps, bits(&so.state)));
+        assert!(so.reason != sweptwing_core::integrate::StopReason::EndTime || !single.is_empty(), "lane {k}");
+    }
+}
+
+#[test]
+fn lockstep_settling_of_switching_lanes_is_the_single_measurement_bit_for_bit() {
+    let models = mixed_models();
+    let x0 = initial_state(&Case::lee_1997_freeplay());
+    let work: Vec<Work> = models.iter().map(|&model| Work { model, x0, forced: true }).collect();
+    let o = LcoOptions::default();
+    let mut got: Vec<Option<Lco>> = vec![None; work.len()];
+    measure_all::<4>(&work, &o, &Control::NONE, |k, r| got[k] = Some(r.unwrap()));
+    for (k, w) in work.iter().enumerate() {
+        let a = got[k].unwrap();
+        let b = measure(&w.model, &w.x0, w.forced, &o).unwrap();
+        eprintln!("item {k}: {:?} k={} amplitude {:.4}°", a.kind, a.period_k, a.amplitude_deg);
+        assert_eq!(a.kind, b.kind, "item {k}");
+        assert_eq!(a.period_k, b.period_k, "item {k}");
+        assert_eq!(a.amplitude_deg.to_bits(), b.amplitude_deg.to_bits(), "item {k}");
+        assert_eq!(a.tau_end.to_bits(), b.tau_end.to_bits(), "item {k}");
+        assert_eq!(bits(&a.state), bits(&b.state), "item {k}");
+    }
 }
 
 /// Scan of lee-1997-freeplay from 0.2 to 0.7 U_L: kind, period and exponent (for the report).

@@ -70,6 +70,8 @@ pub struct Batch<const N: usize = LANES> {
     steps: u64,
     /// The vector instructions the kernels run with.
     simd: Path,
+    /// Whether some lane's model is piecewise (the kernel with switching, module docs).
+    piecewise: bool,
     l: Lanes<N>,
 }
 
@@ -103,6 +105,20 @@ struct Lanes<const N: usize> {
     start_lag: [[f64; N]; 2],
     /// [`SETTLE`] mode: 1 where the lane's last step was flagged, else 0.
     flags: [f64; N],
+    /// Piecewise laws: e = p + q x per degree of freedom and region, `pw[dof][region][lane]`
+    /// as (p, q) in two arrays (zero for a smooth law).
+    pw_p: [[[f64; N]; 3]; 2],
+    /// See `pw_p`.
+    pw_q: [[[f64; N]; 3]; 2],
+    /// The accelerations per unit excess, `map[row][dof][lane]` ([`Model::excess_map`]).
+    map: [[[f64; N]; 2]; 2],
+    /// Switching surfaces, `surf[dof][surface][lane]` (±∞ for a smooth law).
+    surf: [[[f64; N]; 2]; 2],
+    /// Whether the lane's model is piecewise.
+    pw: [bool; N],
+    /// Where the last step of a piecewise lane has to be re-taken by the located step (its end
+    /// regions differ from its start ones, or a switched coordinate's rate changed sign).
+    redo: [bool; N],
 }
 
 /// Kernel mode of [`Lanes::advance`]: the step alone.
@@ -173,6 +189,7 @@ impl<const N: usize> Batch<N> {
             dt,
             steps: 0,
             simd: simd::selected(),
+            piecewise: false,
             l: Lanes {
                 x: [[0.0; N]; DIM],
                 rows: [[[0.0; N]; DIM]; 2],
@@ -186,6 +203,12 @@ impl<const N: usize> Batch<N> {
                 start: [[0.0; N]; 8],
                 start_lag: [[0.0; N]; 2],
                 flags: [0.0; N],
+                pw_p: [[[0.0; N]; 3]; 2],
+                pw_q: [[[0.0; N]; 3]; 2],
+                map: [[[0.0; N]; 2]; 2],
+                surf: [[[0.0; N]; 2]; 2],
+                pw: [false; N],
+                redo: [false; N],
             },
         };
         for j in 0..N {
@@ -236,6 +259,20 @@ impl<const N: usize> Batch<N> {
             self.l.lag[r][j] = lag[r];
             self.l.half[r][j] = half[r];
         }
+        let (pieces, map, surf) = (m.affine_pieces(), m.excess_map(), m.switching_surfaces());
+        for d in 0..2 {
+            for r in 0..3 {
+                self.l.pw_p[d][r][j] = pieces[d][r].0;
+                self.l.pw_q[d][r][j] = pieces[d][r].1;
+            }
+            for k in 0..2 {
+                self.l.map[d][k][j] = map[d][k];
+                self.l.surf[d][k][j] = surf[d][k];
+            }
+        }
+        self.l.pw[j] = m.is_piecewise();
+        self.l.redo[j] = false;
+        self.piecewise = self.l.pw.iter().any(|&p| p);
     }
 
     /// A batch of one case at several free-stream speeds U* (1 ≤ `speeds.len()` ≤ N), all from
@@ -335,14 +372,51 @@ impl<const N: usize> Batch<N> {
 
     /// [`Lanes::advance`] on the batch's [`simd`](Self::simd) path (without advancing the step
     /// count).
+    ///
+    /// A batch with a piecewise lane runs the kernel with switching (`PW`): every lane's laws
+    /// on the affine pieces of the regions its step starts in, the lanes flagged whose step
+    /// needs location; their step is then re-taken from the kept start state and forcing by
+    /// the scalar [`located_step`](crate::integrate::located_step), so that the lane is the
+    /// located [`Rk4`](crate::integrate::Rk4) run bit for bit. A batch of smooth lanes runs the
+    /// kernel without (`PW` = false), unchanged.
     #[inline(never)]
     fn advance<const MODE: u8>(&mut self, bounds: [f64; 2]) -> bool {
         let (l, dt) = (&mut self.l, self.dt);
-        simd::run(
+        if !self.piecewise {
+            return simd::run(
+                self.simd,
+                #[inline(always)]
+                move || l.advance::<MODE, false>(dt, bounds),
+            );
+        }
+        let event = simd::run(
             self.simd,
             #[inline(always)]
-            move || l.advance::<MODE>(dt, bounds),
-        )
+            move || l.advance::<MODE, true>(dt, bounds),
+        );
+        self.relocate();
+        event
+    }
+
+    /// Re-takes the last step of every lane flagged by the kernel with switching with the
+    /// scalar located step, from the lane's start state and forcing.
+    #[cold]
+    #[inline(never)]
+    fn relocate(&mut self) {
+        let dt = self.dt;
+        for j in 0..N {
+            if !self.l.redo[j] {
+                continue;
+            }
+            let x = self.start_state(j);
+            let lag = [self.l.start_lag[0][j], self.l.start_lag[1][j]];
+            let half = [self.l.half[0][j], self.l.half[1][j]];
+            let amp = [self.l.amp[0][j], self.l.amp[1][j]];
+            let (out, _, _) = crate::integrate::located_step(&self.models[j], dt, &x, lag, half, amp);
+            for (k, v) in out.iter().enumerate() {
+                self.l.x[k][j] = *v;
+            }
+        }
     }
 
     /// One RK4 step of every lane in [`SETTLE`] mode: keeps each lane's state and forcing
@@ -406,6 +480,36 @@ impl<const N: usize> Lanes<N> {
         ]
     }
 
+    /// [`Lanes::rhs`] with the piecewise laws of lane `j` on the affine pieces `(p, q)` of its
+    /// regions: [`Model::rhs_in`] operation for operation (the excess e = p + q x per degree of
+    /// freedom added to the accelerations as M⁻¹ diag(−A11, −B11) e), on piecewise lanes only.
+    #[inline(always)]
+    fn rhs_pw(&self, j: usize, x: &State, d0: f64, d1: f64, pq: [[f64; 2]; 2]) -> State {
+        let mut f = self.rhs(j, x, d0, d1);
+        let e = [pq[0][0] + pq[0][1] * x[idx::XI], pq[1][0] + pq[1][1] * x[idx::THETA]];
+        let m = &self.map;
+        let a0 = f[idx::XI_RATE] + (m[0][0][j] * e[0] + m[0][1][j] * e[1]);
+        let a1 = f[idx::THETA_RATE] + (m[1][0][j] * e[0] + m[1][1][j] * e[1]);
+        if self.pw[j] {
+            f[idx::XI_RATE] = a0;
+            f[idx::THETA_RATE] = a1;
+        }
+        f
+    }
+
+    /// The region (0 below, 1 inside, 2 above) of `v` relative to the surfaces `s0`, `s1`, as
+    /// [`Model::regions`].
+    #[inline(always)]
+    fn region(v: f64, s0: f64, s1: f64) -> usize {
+        if v < s0 {
+            0
+        } else if v > s1 {
+            2
+        } else {
+            1
+        }
+    }
+
     /// One step of every lane: `Rk4::step_with_slope` operation for operation, lane by lane in
     /// one loop the compiler vectorises across lanes. Inlined into each [`simd::run`] path (see
     /// `Batch::advance`), so it is compiled once per path.
@@ -417,8 +521,18 @@ impl<const N: usize> Lanes<N> {
     /// the lanes whose new state is outside the bounds (or not finite), or whose ξ′ or θ′ crossed
     /// zero in either direction, and returns whether it flagged any. With [`PLAIN`] it returns
     /// `false`.
+    ///
+    /// With `PW` (a batch with piecewise lanes), every stage evaluates the lane's piecewise laws
+    /// on the pieces of the regions its step starts in (chosen once per step), as the trial
+    /// step of [`located_step`](crate::integrate::located_step) does; the whole start state and
+    /// forcing are kept (as in [`SETTLE`] mode), and a piecewise lane is marked for the located
+    /// step (`redo`) when a coordinate with a switching law ends in another region or its rate
+    /// changed sign (a possible graze): a superset of the steps on which `located_step` locates
+    /// a crossing, so the re-taken ones give its bits and the others are its trial. A marked
+    /// lane also counts as an event in [`MAXIMA`] and is flagged in [`SETTLE`] mode, so that
+    /// the exact checks run on its located state.
     #[inline(always)]
-    fn advance<const MODE: u8>(&mut self, h: f64, bounds: [f64; 2]) -> bool {
+    fn advance<const MODE: u8, const PW: bool>(&mut self, h: f64, bounds: [f64; 2]) -> bool {
         let half_h = 0.5 * h;
         let sixth = h / 6.0;
         let mut event = false;
@@ -431,19 +545,56 @@ impl<const N: usize> Lanes<N> {
             let (s_start, s_mid, s_end) = (l0 + l1, m0 + m1, e0 + e1);
             let x: State = core::array::from_fn(|i| self.x[i][j]);
 
-            let k1 = self.rhs(j, &x, a0 * s_start, a1 * s_start);
-            let t: State = core::array::from_fn(|i| x[i] + half_h * k1[i]);
-            let k2 = self.rhs(j, &t, a0 * s_mid, a1 * s_mid);
-            let t: State = core::array::from_fn(|i| x[i] + half_h * k2[i]);
-            let k3 = self.rhs(j, &t, a0 * s_mid, a1 * s_mid);
-            let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
-            let k4 = self.rhs(j, &t, a0 * s_end, a1 * s_end);
+            let (k1, k2, k3, k4, start_regions);
+            if PW {
+                let r = [
+                    Self::region(x[idx::XI], self.surf[0][0][j], self.surf[0][1][j]),
+                    Self::region(x[idx::THETA], self.surf[1][0][j], self.surf[1][1][j]),
+                ];
+                let pq =
+                    [[self.pw_p[0][r[0]][j], self.pw_q[0][r[0]][j]], [self.pw_p[1][r[1]][j], self.pw_q[1][r[1]][j]]];
+                k1 = self.rhs_pw(j, &x, a0 * s_start, a1 * s_start, pq);
+                let t: State = core::array::from_fn(|i| x[i] + half_h * k1[i]);
+                k2 = self.rhs_pw(j, &t, a0 * s_mid, a1 * s_mid, pq);
+                let t: State = core::array::from_fn(|i| x[i] + half_h * k2[i]);
+                k3 = self.rhs_pw(j, &t, a0 * s_mid, a1 * s_mid, pq);
+                let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
+                k4 = self.rhs_pw(j, &t, a0 * s_end, a1 * s_end, pq);
+                start_regions = r;
+            } else {
+                k1 = self.rhs(j, &x, a0 * s_start, a1 * s_start);
+                let t: State = core::array::from_fn(|i| x[i] + half_h * k1[i]);
+                k2 = self.rhs(j, &t, a0 * s_mid, a1 * s_mid);
+                let t: State = core::array::from_fn(|i| x[i] + half_h * k2[i]);
+                k3 = self.rhs(j, &t, a0 * s_mid, a1 * s_mid);
+                let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
+                k4 = self.rhs(j, &t, a0 * s_end, a1 * s_end);
+                start_regions = [1, 1];
+            }
             let out: State = core::array::from_fn(|i| x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
             for i in 0..DIM {
                 self.x[i][j] = out[i];
             }
             self.lag[0][j] = if e0 < FORCING_FLUSH { 0.0 } else { e0 };
             self.lag[1][j] = if e1 < FORCING_FLUSH { 0.0 } else { e1 };
+            let mut redo = false;
+            if PW {
+                for i in 0..DIM {
+                    self.start[i][j] = x[i];
+                }
+                self.start_lag[0][j] = l0;
+                self.start_lag[1][j] = l1;
+                // As `integrate::first_switch` decides there is nothing to locate: the end in
+                // the start region and a rate that kept its sign (a NaN counts as a change).
+                let moved = |d: usize, c: usize| {
+                    let end = Self::region(out[c], self.surf[d][0][j], self.surf[d][1][j]);
+                    (end != start_regions[d]) | !(x[c + 1] * out[c + 1] >= 0.0)
+                };
+                let smooth_xi = !self.surf[0][0][j].is_finite();
+                let smooth_th = !self.surf[1][0][j].is_finite();
+                redo = self.pw[j] & ((!smooth_xi & moved(0, idx::XI)) | (!smooth_th & moved(1, idx::THETA)));
+                self.redo[j] = redo;
+            }
             if MODE == MAXIMA {
                 self.prev[0][j] = x[idx::THETA];
                 self.prev[1][j] = x[idx::THETA_RATE];
@@ -453,7 +604,7 @@ impl<const N: usize> Lanes<N> {
                 let sum = out[1..].iter().fold(out[0], |s, &v| s + v);
                 let inside = (abs(out[idx::THETA]) <= bounds[0]) & (abs(out[idx::XI]) <= bounds[1]) & sum.is_finite();
                 let falling = (x[idx::THETA_RATE] > 0.0) & (out[idx::THETA_RATE] <= 0.0);
-                event |= !inside | falling;
+                event |= !inside | falling | redo;
             }
             if MODE == SETTLE {
                 for i in 0..DIM {
@@ -468,7 +619,8 @@ impl<const N: usize> Lanes<N> {
                 let cross = |a: f64, b: f64| ((a < 0.0) & (b >= 0.0)) | ((a > 0.0) & (b <= 0.0));
                 let flag = !inside
                     | cross(x[idx::XI_RATE], out[idx::XI_RATE])
-                    | cross(x[idx::THETA_RATE], out[idx::THETA_RATE]);
+                    | cross(x[idx::THETA_RATE], out[idx::THETA_RATE])
+                    | redo;
                 self.flags[j] = if flag { 1.0 } else { 0.0 };
                 event |= flag;
             }
