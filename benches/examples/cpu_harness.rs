@@ -86,6 +86,48 @@ fn main() {
             assert!(x.iter().all(|v| v.is_finite() && v.abs() < 10.0));
             r
         }
+        "rk4_step/lee-1997-freeplay-0.8-located" | "rk4_step/lee-1997-freeplay-0.8-stepped" => {
+            // One step on the freeplay LCO at 0.8 U_L, averaged over the cycle: located (the
+            // default) or without location (every stage in its own region, as a smooth law).
+            let case = Case::lee_1997_freeplay();
+            let model = model_at_ratio(&case, 0.8);
+            let l = lco::measure(&model, &initial_state(&case), true, &LcoOptions::default()).expect("runs");
+            assert_eq!(l.kind, LcoKind::Lco);
+            let switching =
+                if name.ends_with("located") { integrate::Switching::Located } else { integrate::Switching::Stepped };
+            let mut rk = Rk4::new(model, DEFAULT_DT, &l.state, false).expect("valid").with_switching(switching);
+            let mut x = l.state;
+            let r = measure(iters, reps, || x = rk.step(black_box(&x)));
+            assert!(x.iter().all(|v| v.is_finite() && v.abs() < 10.0));
+            let (events, crossings) = rk.switch_counts();
+            let steps = (rk.tau() / rk.dt()).round();
+            eprintln!(
+                "{name}: {steps} steps, {events} with a located crossing ({:.2} %), {crossings} crossings",
+                100.0 * events as f64 / steps
+            );
+            r
+        }
+        "batch_step/freeplay-lanes8" => {
+            // Eight lanes of lee-1997-freeplay at 0.55-0.9 U_L (the kernel with switching), from
+            // their oscillations after τ = 2000; per batch step (eight trajectory steps).
+            let case = Case::lee_1997_freeplay();
+            let models: Vec<Model> = (0..8).map(|k| model_at_ratio(&case, 0.55 + 0.05 * k as f64)).collect();
+            let mut b = sweptwing_core::batch::Batch::<8>::new(&models, DEFAULT_DT, &[initial_state(&case)], &[true])
+                .expect("valid");
+            for _ in 0..40_000 {
+                b.step();
+            }
+            measure(iters, reps, || black_box(&mut b).step())
+        }
+        "lco_measure/lee-1997-freeplay-0.8" => {
+            let case = Case::lee_1997_freeplay();
+            let model = model_at_ratio(&case, 0.8);
+            let x0 = integrate::initial_state(&case);
+            let o = LcoOptions::default();
+            measure(iters, reps, || {
+                black_box(lco::measure(black_box(&model), black_box(&x0), true, black_box(&o)).expect("runs"));
+            })
+        }
         "lco_measure/lee-1997-ratio1.5" => {
             let case = Case::lee_1997();
             let model = model_at_ratio(&case, RATIO);

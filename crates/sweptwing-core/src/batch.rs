@@ -23,6 +23,17 @@
 //!   [`PoincareSection::PITCH_EXTREMA`](crate::integrate::PoincareSection::PITCH_EXTREMA)) to a
 //!   callback once the lane's transient is over, and stops a lane that diverges.
 //!
+//! - Piecewise-linear springs ([`crate::restoring`]): a batch with a piecewise lane runs the
+//!   kernel with switching. Each lane's laws are evaluated on the affine pieces (p, q) of the
+//!   regions its step starts in, chosen once per step (selects, so the loop still vectorises),
+//!   which is the trial step of [`located_step`](crate::integrate::located_step); the lanes
+//!   whose switched coordinate ends in another region or whose rate changed sign (a possible
+//!   graze) are flagged, and their step is re-taken by the scalar located step from the start
+//!   state and forcing kept for it. Every lane is thus the located
+//!   [`Rk4`](crate::integrate::Rk4) run bit for bit; smooth lanes in such a batch keep their
+//!   bits (the excess is added on piecewise lanes only). A batch of smooth lanes runs the
+//!   kernel without switching, unchanged.
+//!
 //! Lane count: the default [`LANES`] = 8. On the SSE2 path 4, 8 and 16 lanes cost the same per
 //! trajectory to within 3 %: the kernel is bound by its ~317 floating-point operations per
 //! trajectory step, two lanes per instruction, whatever the lane count. On the AVX2 path 8 and
@@ -114,11 +125,11 @@ struct Lanes<const N: usize> {
     map: [[[f64; N]; 2]; 2],
     /// Switching surfaces, `surf[dof][surface][lane]` (±∞ for a smooth law).
     surf: [[[f64; N]; 2]; 2],
-    /// Whether the lane's model is piecewise.
-    pw: [bool; N],
-    /// Where the last step of a piecewise lane has to be re-taken by the located step (its end
-    /// regions differ from its start ones, or a switched coordinate's rate changed sign).
-    redo: [bool; N],
+    /// 1 where the lane's model is piecewise, else 0.
+    pw: [f64; N],
+    /// 1 where the last step of a piecewise lane has to be re-taken by the located step (its
+    /// end regions differ from its start ones, or a switched coordinate's rate changed sign).
+    redo: [f64; N],
 }
 
 /// Kernel mode of [`Lanes::advance`]: the step alone.
@@ -207,8 +218,8 @@ impl<const N: usize> Batch<N> {
                 pw_q: [[[0.0; N]; 3]; 2],
                 map: [[[0.0; N]; 2]; 2],
                 surf: [[[0.0; N]; 2]; 2],
-                pw: [false; N],
-                redo: [false; N],
+                pw: [0.0; N],
+                redo: [0.0; N],
             },
         };
         for j in 0..N {
@@ -270,9 +281,9 @@ impl<const N: usize> Batch<N> {
                 self.l.surf[d][k][j] = surf[d][k];
             }
         }
-        self.l.pw[j] = m.is_piecewise();
-        self.l.redo[j] = false;
-        self.piecewise = self.l.pw.iter().any(|&p| p);
+        self.l.pw[j] = if m.is_piecewise() { 1.0 } else { 0.0 };
+        self.l.redo[j] = 0.0;
+        self.piecewise = self.l.pw.iter().any(|&p| p != 0.0);
     }
 
     /// A batch of one case at several free-stream speeds U* (1 ≤ `speeds.len()` ≤ N), all from
@@ -405,7 +416,7 @@ impl<const N: usize> Batch<N> {
     fn relocate(&mut self) {
         let dt = self.dt;
         for j in 0..N {
-            if !self.l.redo[j] {
+            if self.l.redo[j] == 0.0 {
                 continue;
             }
             let x = self.start_state(j);
@@ -484,30 +495,29 @@ impl<const N: usize> Lanes<N> {
     /// regions: [`Model::rhs_in`] operation for operation (the excess e = p + q x per degree of
     /// freedom added to the accelerations as M⁻¹ diag(−A11, −B11) e), on piecewise lanes only.
     #[inline(always)]
-    fn rhs_pw(&self, j: usize, x: &State, d0: f64, d1: f64, pq: [[f64; 2]; 2]) -> State {
+    fn rhs_pw(&self, j: usize, x: &State, d0: f64, d1: f64, pq: [[f64; 2]; 2], pw: bool) -> State {
         let mut f = self.rhs(j, x, d0, d1);
         let e = [pq[0][0] + pq[0][1] * x[idx::XI], pq[1][0] + pq[1][1] * x[idx::THETA]];
         let m = &self.map;
         let a0 = f[idx::XI_RATE] + (m[0][0][j] * e[0] + m[0][1][j] * e[1]);
         let a1 = f[idx::THETA_RATE] + (m[1][0][j] * e[0] + m[1][1][j] * e[1]);
-        if self.pw[j] {
-            f[idx::XI_RATE] = a0;
-            f[idx::THETA_RATE] = a1;
-        }
+        f[idx::XI_RATE] = if pw { a0 } else { f[idx::XI_RATE] };
+        f[idx::THETA_RATE] = if pw { a1 } else { f[idx::THETA_RATE] };
         f
     }
 
-    /// The region (0 below, 1 inside, 2 above) of `v` relative to the surfaces `s0`, `s1`, as
-    /// [`Model::regions`].
+    /// The region of `v` relative to the surfaces of degree of freedom `d` as
+    /// [`Model::regions`] decides it, as (below, above) (neither: inside), and the affine piece
+    /// (p, q) there, by selects (no indexing, so that the loop vectorises).
     #[inline(always)]
-    fn region(v: f64, s0: f64, s1: f64) -> usize {
-        if v < s0 {
-            0
-        } else if v > s1 {
-            2
-        } else {
-            1
-        }
+    fn piece(&self, j: usize, d: usize, v: f64) -> [f64; 2] {
+        let (below, above) = (v < self.surf[d][0][j], v > self.surf[d][1][j]);
+        let pick = |a: &[[f64; N]; 3]| {
+            let (lo, mid, hi) = (a[0][j], a[1][j], a[2][j]);
+            let outer = if below { lo } else { hi };
+            if below | above { outer } else { mid }
+        };
+        [pick(&self.pw_p[d]), pick(&self.pw_q[d])]
     }
 
     /// One step of every lane: `Rk4::step_with_slope` operation for operation, lane by lane in
@@ -536,6 +546,26 @@ impl<const N: usize> Lanes<N> {
         let half_h = 0.5 * h;
         let sixth = h / 6.0;
         let mut event = false;
+        // With switching, first (in loops of their own, which vectorise) the start state and
+        // forcing kept, and every lane's pieces (p, q) of ξ and θ at the start.
+        let mut pieces = [[0.0; N]; 4];
+        if PW {
+            for j in 0..N {
+                for i in 0..DIM {
+                    self.start[i][j] = self.x[i][j];
+                }
+                self.start_lag[0][j] = self.lag[0][j];
+                self.start_lag[1][j] = self.lag[1][j];
+            }
+            for j in 0..N {
+                let [p0, q0] = self.piece(j, 0, self.x[idx::XI][j]);
+                let [p1, q1] = self.piece(j, 1, self.x[idx::THETA][j]);
+                pieces[0][j] = p0;
+                pieces[1][j] = q0;
+                pieces[2][j] = p1;
+                pieces[3][j] = q1;
+            }
+        }
         for j in 0..N {
             let (l0, l1) = (self.lag[0][j], self.lag[1][j]);
             let (h0, h1) = (self.half[0][j], self.half[1][j]);
@@ -545,22 +575,17 @@ impl<const N: usize> Lanes<N> {
             let (s_start, s_mid, s_end) = (l0 + l1, m0 + m1, e0 + e1);
             let x: State = core::array::from_fn(|i| self.x[i][j]);
 
-            let (k1, k2, k3, k4, start_regions);
+            let (k1, k2, k3, k4);
             if PW {
-                let r = [
-                    Self::region(x[idx::XI], self.surf[0][0][j], self.surf[0][1][j]),
-                    Self::region(x[idx::THETA], self.surf[1][0][j], self.surf[1][1][j]),
-                ];
-                let pq =
-                    [[self.pw_p[0][r[0]][j], self.pw_q[0][r[0]][j]], [self.pw_p[1][r[1]][j], self.pw_q[1][r[1]][j]]];
-                k1 = self.rhs_pw(j, &x, a0 * s_start, a1 * s_start, pq);
+                let pw = self.pw[j] != 0.0;
+                let pq = [[pieces[0][j], pieces[1][j]], [pieces[2][j], pieces[3][j]]];
+                k1 = self.rhs_pw(j, &x, a0 * s_start, a1 * s_start, pq, pw);
                 let t: State = core::array::from_fn(|i| x[i] + half_h * k1[i]);
-                k2 = self.rhs_pw(j, &t, a0 * s_mid, a1 * s_mid, pq);
+                k2 = self.rhs_pw(j, &t, a0 * s_mid, a1 * s_mid, pq, pw);
                 let t: State = core::array::from_fn(|i| x[i] + half_h * k2[i]);
-                k3 = self.rhs_pw(j, &t, a0 * s_mid, a1 * s_mid, pq);
+                k3 = self.rhs_pw(j, &t, a0 * s_mid, a1 * s_mid, pq, pw);
                 let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
-                k4 = self.rhs_pw(j, &t, a0 * s_end, a1 * s_end, pq);
-                start_regions = r;
+                k4 = self.rhs_pw(j, &t, a0 * s_end, a1 * s_end, pq, pw);
             } else {
                 k1 = self.rhs(j, &x, a0 * s_start, a1 * s_start);
                 let t: State = core::array::from_fn(|i| x[i] + half_h * k1[i]);
@@ -569,7 +594,6 @@ impl<const N: usize> Lanes<N> {
                 k3 = self.rhs(j, &t, a0 * s_mid, a1 * s_mid);
                 let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
                 k4 = self.rhs(j, &t, a0 * s_end, a1 * s_end);
-                start_regions = [1, 1];
             }
             let out: State = core::array::from_fn(|i| x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
             for i in 0..DIM {
@@ -577,24 +601,6 @@ impl<const N: usize> Lanes<N> {
             }
             self.lag[0][j] = if e0 < FORCING_FLUSH { 0.0 } else { e0 };
             self.lag[1][j] = if e1 < FORCING_FLUSH { 0.0 } else { e1 };
-            let mut redo = false;
-            if PW {
-                for i in 0..DIM {
-                    self.start[i][j] = x[i];
-                }
-                self.start_lag[0][j] = l0;
-                self.start_lag[1][j] = l1;
-                // As `integrate::first_switch` decides there is nothing to locate: the end in
-                // the start region and a rate that kept its sign (a NaN counts as a change).
-                let moved = |d: usize, c: usize| {
-                    let end = Self::region(out[c], self.surf[d][0][j], self.surf[d][1][j]);
-                    (end != start_regions[d]) | !(x[c + 1] * out[c + 1] >= 0.0)
-                };
-                let smooth_xi = !self.surf[0][0][j].is_finite();
-                let smooth_th = !self.surf[1][0][j].is_finite();
-                redo = self.pw[j] & ((!smooth_xi & moved(0, idx::XI)) | (!smooth_th & moved(1, idx::THETA)));
-                self.redo[j] = redo;
-            }
             if MODE == MAXIMA {
                 self.prev[0][j] = x[idx::THETA];
                 self.prev[1][j] = x[idx::THETA_RATE];
@@ -604,7 +610,7 @@ impl<const N: usize> Lanes<N> {
                 let sum = out[1..].iter().fold(out[0], |s, &v| s + v);
                 let inside = (abs(out[idx::THETA]) <= bounds[0]) & (abs(out[idx::XI]) <= bounds[1]) & sum.is_finite();
                 let falling = (x[idx::THETA_RATE] > 0.0) & (out[idx::THETA_RATE] <= 0.0);
-                event |= !inside | falling | redo;
+                event |= !inside | falling;
             }
             if MODE == SETTLE {
                 for i in 0..DIM {
@@ -619,10 +625,35 @@ impl<const N: usize> Lanes<N> {
                 let cross = |a: f64, b: f64| ((a < 0.0) & (b >= 0.0)) | ((a > 0.0) & (b <= 0.0));
                 let flag = !inside
                     | cross(x[idx::XI_RATE], out[idx::XI_RATE])
-                    | cross(x[idx::THETA_RATE], out[idx::THETA_RATE])
-                    | redo;
+                    | cross(x[idx::THETA_RATE], out[idx::THETA_RATE]);
                 self.flags[j] = if flag { 1.0 } else { 0.0 };
                 event |= flag;
+            }
+        }
+        if PW {
+            // The lanes to re-take, as `integrate::first_switch` decides there is nothing to
+            // locate: the end in the start region and a rate that kept its sign (a NaN counts
+            // as a change). A smooth law's surfaces are ±∞: its coordinate never changes
+            // region, and its rate is not looked at.
+            let mut any = false;
+            for j in 0..N {
+                let moved = |d: usize, c: usize| {
+                    let (s0, s1) = (self.surf[d][0][j], self.surf[d][1][j]);
+                    let (a, b) = (self.start[c][j], self.x[c][j]);
+                    let switching = s0 > f64::NEG_INFINITY;
+                    ((a < s0) != (b < s0))
+                        | ((a > s1) != (b > s1))
+                        | (switching & !(self.start[c + 1][j] * self.x[c + 1][j] >= 0.0))
+                };
+                let redo = (self.pw[j] != 0.0) & (moved(0, idx::XI) | moved(1, idx::THETA));
+                self.redo[j] = if redo { 1.0 } else { 0.0 };
+                if MODE == SETTLE && redo {
+                    self.flags[j] = 1.0;
+                }
+                any |= redo;
+            }
+            if MODE != PLAIN {
+                event |= any;
             }
         }
         event

@@ -355,7 +355,7 @@ pub(crate) fn region_step(
 /// (`exp`, on event steps only) and over the remainder by the quotient of the step's factor and
 /// that one. Returns the end state, F(X) at the start (the first stage of the first trial, equal
 /// to [`Model::rhs`] at `x`) and the number of crossings located. A step without a crossing is
-/// exactly [`region_step`] (the same bits as the batch kernel's).
+/// exactly its trial step (the same bits as the batch kernel's).
 #[inline]
 pub fn located_step(m: &Model, h: f64, x: &State, lag: [f64; 2], half: [f64; 2], amp: [f64; 2]) -> (State, State, u32) {
     let mut regions = m.regions(x);

@@ -17,6 +17,9 @@
 //!   [`Rk4`](crate::integrate::Rk4) at the settled state. A lane whose item is done takes the
 //!   next item, so every lane stays busy until the queue is empty.
 //!
+//! Piecewise-linear springs need nothing here: the batch re-takes a switching lane's step with
+//! the located step itself ([`crate::batch`]) and flags it, so its watch sees the located state.
+//!
 //! Nothing here allocates: the per-lane state is in fixed arrays, the queue is a callback, and
 //! results go to callbacks. Parallelism over several lockstep runs lives in the std layer
 //! ([`crate::sweep`]).
