@@ -641,9 +641,8 @@ impl<const N: usize> Lanes<N> {
                     let (s0, s1) = (self.surf[d][0][j], self.surf[d][1][j]);
                     let (a, b) = (self.start[c][j], self.x[c][j]);
                     let switching = s0 > f64::NEG_INFINITY;
-                    ((a < s0) != (b < s0))
-                        | ((a > s1) != (b > s1))
-                        | (switching & !(self.start[c + 1][j] * self.x[c + 1][j] >= 0.0))
+                    let rates = self.start[c + 1][j] * self.x[c + 1][j];
+                    ((a < s0) != (b < s0)) | ((a > s1) != (b > s1)) | (switching & ((rates < 0.0) | rates.is_nan()))
                 };
                 let redo = (self.pw[j] != 0.0) & (moved(0, idx::XI) | moved(1, idx::THETA));
                 self.redo[j] = if redo { 1.0 } else { 0.0 };
