@@ -162,3 +162,43 @@ fn time_domain_run_lco_and_flutter_do_not_allocate() {
     drop(v);
     assert!(count >= 1, "the counting allocator missed an allocation");
 }
+
+#[test]
+fn freeplay_located_runs_batches_and_exponents_do_not_allocate() {
+    let case = Case::lee_1997_freeplay();
+    let (count, (switches, lco, settled, lambda)) = allocations_during(|| {
+        let sys = Aeroelastic::new(&case).unwrap();
+        let (u, _) = Speed::Ratio(0.8).resolve(&sys).unwrap();
+        let model = sys.at_speed(u).unwrap();
+        let x0 = integrate::initial_state(&case);
+        // A located run through the gap, with both sections.
+        let mut rk = Rk4::new(model, integrate::DEFAULT_DT, &x0, true).unwrap();
+        let sections = [PoincareSection::PITCH_EXTREMA, PoincareSection::PLUNGE_EXTREMA];
+        let options = RunOptions { tau_end: 5000.0, every: 100, sections: &sections, ..RunOptions::default() };
+        let mut tally = Tally::default();
+        integrate::run(&mut rk, &x0, &options, &mut tally).unwrap();
+        let lco = lco::measure(&model, &x0, true, &LcoOptions::default()).unwrap();
+        // Switching lanes in lockstep.
+        let speeds = [0.55, 0.6, 0.7, 0.75, 0.8, 0.85];
+        let work: [Work; 6] =
+            core::array::from_fn(|k| Work { model: sys.at_speed(speeds[k] * u / 0.8).unwrap(), x0, forced: true });
+        let mut settled = [None; 6];
+        let mut items = work.iter().copied().enumerate();
+        settle::<4>(
+            &LcoOptions::default(),
+            None,
+            &sweptwing_core::Control::NONE,
+            || items.next(),
+            |_, _| {},
+            |k, r| settled[k] = Some(r.unwrap().kind),
+        );
+        let o = sweptwing_core::lyapunov::LyapunovOptions { dt: 0.05, transient: 100.0, duration: 2000.0 };
+        let lambda = sweptwing_core::lyapunov::model_exponent(&model, &lco.state, &o).unwrap();
+        black_box((rk.switch_counts().1, lco, settled, lambda))
+    });
+    assert!(switches > 100, "{switches} crossings located");
+    assert_eq!(lco.kind, LcoKind::Lco);
+    assert!(settled.iter().all(|k| *k == Some(LcoKind::Lco)), "{settled:?}");
+    assert!(lambda.is_finite());
+    assert_eq!(count, 0, "allocations during the freeplay runs");
+}
