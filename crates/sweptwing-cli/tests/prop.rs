@@ -1103,7 +1103,7 @@ fn expected_format(run: &Run, args: &[String]) -> Fmt {
 fn row_bound(run: &Run, args: &[String]) -> f64 {
     let f = |flag, default| num_arg(args, flag, default);
     match run.cmd {
-        "cases" => 2.0,
+        "cases" => sweptwing_core::case::PRESETS.len() as f64,
         "flutter" | "lco" | "hb" => 1.0,
         "flutter-sweep" if has(args, "--table2") => 4.0,
         "flutter-sweep" => {

@@ -16,7 +16,8 @@
 //! θ = θ_s, with J_r the outer J plus the region's slope q_r in the acceleration rows and c_r
 //! its constant p_r ([`Model::region_system`]). F is continuous across a surface (so is G), but
 //! its derivative jumps there, and so does X″: a classical RK4 step whose stages straddle a
-//! surface has a local error O(dτ²) ([`Switching::Stepped`], second order globally). The
+//! surface has a local error O(dτ²) ([`Switching::Stepped`]: at most second order globally, an
+//! erratic 1.6 measured on lee-1997-freeplay, tests/freeplay_time.rs). The
 //! located step ([`located_step`], [`Switching::Located`], the default) keeps the fourth order:
 //!
 //! 1. the trial step integrates F_r of the region r the step starts in, at every stage
@@ -145,7 +146,8 @@ pub enum Switching {
     Located,
     /// Every RK4 stage evaluates the laws in the region its own state lies in
     /// ([`Model::rhs`]), as if the law were smooth: no location, and a step that straddles a
-    /// switch has a local error O(dτ²) (second order globally). For order studies and
+    /// switch has a local error O(dτ²) (at most second order globally, and erratic: each crossing's
+    /// error depends on where in its step it falls). For order studies and
     /// comparisons only.
     Stepped,
 }
@@ -1003,6 +1005,29 @@ fn locate(step: &StepEnds<'_>, s: &PoincareSection, section: usize, rising: bool
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A graze: y = t − t² on one step rises from inside the gap to 0.25 and falls back, so
+    /// both ends are inside; the pass above the surface at 0.2 is found before the extremum, at
+    /// t − t² = 0.2, and the way back after it.
+    #[test]
+    fn grazing_passes_are_located() {
+        let s = [-1.0, 0.2];
+        let (y0, y1, d0, d1, h) = (0.0, 0.0, 1.0, -1.0, 1.0);
+        assert!((extremum(y0, y1, d0, d1, h) - 0.5).abs() < 1e-15);
+        let (t, to) = first_switch(y0, y1, d0, d1, h, INSIDE, s).unwrap();
+        assert_eq!(to, ABOVE);
+        assert!((t - 0.5 * (1.0 - 0.2f64.sqrt())).abs() < 1e-14, "{t}");
+        // From above, the same interpolant leaves again after its extremum.
+        let (t2, back) = first_switch(y0, y1, d0, d1, h, ABOVE, s).unwrap();
+        assert_eq!(back, INSIDE);
+        assert!((t2 - 0.5 * (1.0 + 0.2f64.sqrt())).abs() < 1e-14, "{t2}");
+        // Below the surface all the way: nothing to locate.
+        assert_eq!(first_switch(y0, y1, d0, d1, h, INSIDE, [-1.0, 0.3]), None);
+        // A plain crossing without a turn.
+        let (t3, up) = first_switch(0.0, 1.0, 1.0, 1.0, 1.0, INSIDE, s).unwrap();
+        assert_eq!(up, ABOVE);
+        assert!((t3 - 0.2).abs() < 1e-14);
+    }
 
     #[test]
     fn hermite_reproduces_cubics() {

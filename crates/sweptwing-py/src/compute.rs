@@ -262,7 +262,8 @@ fn simulate(
 /// settled (or at ``tau_end``, in τ). The speed is ``speed_ratio`` = U/U_L or ``speed`` = U*.
 /// A divergent motion has None for its amplitudes and mean. With ``lyapunov``, also the largest
 /// Lyapunov exponent of the settled motion per unit τ (``.lyapunov``: > 0 chaos, ≈ 0 a limit
-/// cycle, < 0 rest). Releases the GIL; Ctrl-C stops it.
+/// cycle, < 0 rest); a motion without a short period is classified ``"chaotic"`` or
+/// ``"quasi-periodic"`` by it either way. Releases the GIL; Ctrl-C stops it.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, *, speed = None, dt = 0.05, tau_end = 10000.0,
                     sweep_deg = None, lift_slope = None, max_steps = 10_000_000_000, lyapunov = false))]
