@@ -267,8 +267,11 @@ fn bits(x: &State) -> [u64; 8] {
 fn batch_lanes_that_switch_are_the_located_rk4_bit_for_bit() {
     let models = mixed_models();
     let x0 = initial_state(&Case::lee_1997_freeplay());
-    for forced in [true, false] {
+    let paths: Vec<_> = sweptwing_core::simd::Path::ALL.into_iter().filter(|p| p.is_supported()).collect();
+    // Every SIMD path the CPU has gives the same bits.
+    for (path, forced) in paths.iter().flat_map(|&p| [(p, true), (p, false)]) {
         let mut batch = Batch::<8>::new(&models, DEFAULT_DT, &[x0], &[forced]).unwrap();
+        batch.set_simd(path).unwrap();
         let mut single: Vec<(Rk4, State)> =
             models.iter().map(|m| (Rk4::new(*m, DEFAULT_DT, &x0, forced).unwrap(), x0)).collect();
         for n in 1..=40_000u64 {
@@ -279,7 +282,7 @@ fn batch_lanes_that_switch_are_the_located_rk4_bit_for_bit() {
             }
         }
         let switched: Vec<u64> = single.iter().map(|(rk, _)| rk.switch_counts().1).collect();
-        eprintln!("forced {forced}: crossings located per lane {switched:?}");
+        eprintln!("forced {forced}, {path:?}: crossings located per lane {switched:?}");
         assert!(switched.iter().filter(|&&c| c > 100).count() >= 5, "{switched:?}");
     }
 }
