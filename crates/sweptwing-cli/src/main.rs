@@ -165,8 +165,7 @@ enum Command {
         #[arg(long, default_value_t = sweptwing_core::ops::limits::MAX_STEPS, value_name = "N")]
         max_steps: u64,
         /// Also the largest Lyapunov exponent of the settled motion (Benettin), per unit τ:
-        /// > 0 chaos, ≈ 0 a limit cycle or torus, < 0 rest. (A motion without a short period
-        /// is classified chaotic or quasi-periodic by it either way.)
+        /// > 0 chaos, ≈ 0 a limit cycle or torus, < 0 rest.
         #[arg(long)]
         lyapunov: bool,
     },
