@@ -23,6 +23,17 @@
 //!   [`PoincareSection::PITCH_EXTREMA`](crate::integrate::PoincareSection::PITCH_EXTREMA)) to a
 //!   callback once the lane's transient is over, and stops a lane that diverges.
 //!
+//! - Piecewise-linear springs ([`crate::restoring`]): a batch with a piecewise lane runs the
+//!   kernel with switching. Each lane's laws are evaluated on the affine pieces (p, q) of the
+//!   regions its step starts in, chosen once per step (selects, so the loop still vectorises),
+//!   which is the trial step of [`located_step`](crate::integrate::located_step); the lanes
+//!   whose switched coordinate ends in another region or whose rate changed sign (a possible
+//!   graze) are flagged, and their step is re-taken by the scalar located step from the start
+//!   state and forcing kept for it. Every lane is thus the located
+//!   [`Rk4`](crate::integrate::Rk4) run bit for bit; smooth lanes in such a batch keep their
+//!   bits (the excess is added on piecewise lanes only). A batch of smooth lanes runs the
+//!   kernel without switching, unchanged.
+//!
 //! Lane count: the default [`LANES`] = 8. On the SSE2 path 4, 8 and 16 lanes cost the same per
 //! trajectory to within 3 %: the kernel is bound by its ~317 floating-point operations per
 //! trajectory step, two lanes per instruction, whatever the lane count. On the AVX2 path 8 and
@@ -70,6 +81,8 @@ pub struct Batch<const N: usize = LANES> {
     steps: u64,
     /// The vector instructions the kernels run with.
     simd: Path,
+    /// Whether some lane's model is piecewise (the kernel with switching, module docs).
+    piecewise: bool,
     l: Lanes<N>,
 }
 
@@ -103,6 +116,20 @@ struct Lanes<const N: usize> {
     start_lag: [[f64; N]; 2],
     /// [`SETTLE`] mode: 1 where the lane's last step was flagged, else 0.
     flags: [f64; N],
+    /// Piecewise laws: e = p + q x per degree of freedom and region, `pw[dof][region][lane]`
+    /// as (p, q) in two arrays (zero for a smooth law).
+    pw_p: [[[f64; N]; 3]; 2],
+    /// See `pw_p`.
+    pw_q: [[[f64; N]; 3]; 2],
+    /// The accelerations per unit excess, `map[row][dof][lane]` ([`Model::excess_map`]).
+    map: [[[f64; N]; 2]; 2],
+    /// Switching surfaces, `surf[dof][surface][lane]` (±∞ for a smooth law).
+    surf: [[[f64; N]; 2]; 2],
+    /// 1 where the lane's model is piecewise, else 0.
+    pw: [f64; N],
+    /// 1 where the last step of a piecewise lane has to be re-taken by the located step (its
+    /// end regions differ from its start ones, or a switched coordinate's rate changed sign).
+    redo: [f64; N],
 }
 
 /// Kernel mode of [`Lanes::advance`]: the step alone.
@@ -173,6 +200,7 @@ impl<const N: usize> Batch<N> {
             dt,
             steps: 0,
             simd: simd::selected(),
+            piecewise: false,
             l: Lanes {
                 x: [[0.0; N]; DIM],
                 rows: [[[0.0; N]; DIM]; 2],
@@ -186,6 +214,12 @@ impl<const N: usize> Batch<N> {
                 start: [[0.0; N]; 8],
                 start_lag: [[0.0; N]; 2],
                 flags: [0.0; N],
+                pw_p: [[[0.0; N]; 3]; 2],
+                pw_q: [[[0.0; N]; 3]; 2],
+                map: [[[0.0; N]; 2]; 2],
+                surf: [[[0.0; N]; 2]; 2],
+                pw: [0.0; N],
+                redo: [0.0; N],
             },
         };
         for j in 0..N {
@@ -236,6 +270,20 @@ impl<const N: usize> Batch<N> {
             self.l.lag[r][j] = lag[r];
             self.l.half[r][j] = half[r];
         }
+        let (pieces, map, surf) = (m.affine_pieces(), m.excess_map(), m.switching_surfaces());
+        for d in 0..2 {
+            for r in 0..3 {
+                self.l.pw_p[d][r][j] = pieces[d][r].0;
+                self.l.pw_q[d][r][j] = pieces[d][r].1;
+            }
+            for k in 0..2 {
+                self.l.map[d][k][j] = map[d][k];
+                self.l.surf[d][k][j] = surf[d][k];
+            }
+        }
+        self.l.pw[j] = if m.is_piecewise() { 1.0 } else { 0.0 };
+        self.l.redo[j] = 0.0;
+        self.piecewise = self.l.pw.iter().any(|&p| p != 0.0);
     }
 
     /// A batch of one case at several free-stream speeds U* (1 ≤ `speeds.len()` ≤ N), all from
@@ -335,14 +383,51 @@ impl<const N: usize> Batch<N> {
 
     /// [`Lanes::advance`] on the batch's [`simd`](Self::simd) path (without advancing the step
     /// count).
+    ///
+    /// A batch with a piecewise lane runs the kernel with switching (`PW`): every lane's laws
+    /// on the affine pieces of the regions its step starts in, the lanes flagged whose step
+    /// needs location; their step is then re-taken from the kept start state and forcing by
+    /// the scalar [`located_step`](crate::integrate::located_step), so that the lane is the
+    /// located [`Rk4`](crate::integrate::Rk4) run bit for bit. A batch of smooth lanes runs the
+    /// kernel without (`PW` = false), unchanged.
     #[inline(never)]
     fn advance<const MODE: u8>(&mut self, bounds: [f64; 2]) -> bool {
         let (l, dt) = (&mut self.l, self.dt);
-        simd::run(
+        if !self.piecewise {
+            return simd::run(
+                self.simd,
+                #[inline(always)]
+                move || l.advance::<MODE, false>(dt, bounds),
+            );
+        }
+        let event = simd::run(
             self.simd,
             #[inline(always)]
-            move || l.advance::<MODE>(dt, bounds),
-        )
+            move || l.advance::<MODE, true>(dt, bounds),
+        );
+        self.relocate();
+        event
+    }
+
+    /// Re-takes the last step of every lane flagged by the kernel with switching with the
+    /// scalar located step, from the lane's start state and forcing.
+    #[cold]
+    #[inline(never)]
+    fn relocate(&mut self) {
+        let dt = self.dt;
+        for j in 0..N {
+            if self.l.redo[j] == 0.0 {
+                continue;
+            }
+            let x = self.start_state(j);
+            let lag = [self.l.start_lag[0][j], self.l.start_lag[1][j]];
+            let half = [self.l.half[0][j], self.l.half[1][j]];
+            let amp = [self.l.amp[0][j], self.l.amp[1][j]];
+            let (out, _, _) = crate::integrate::located_step(&self.models[j], dt, &x, lag, half, amp);
+            for (k, v) in out.iter().enumerate() {
+                self.l.x[k][j] = *v;
+            }
+        }
     }
 
     /// One RK4 step of every lane in [`SETTLE`] mode: keeps each lane's state and forcing
@@ -406,6 +491,35 @@ impl<const N: usize> Lanes<N> {
         ]
     }
 
+    /// [`Lanes::rhs`] with the piecewise laws of lane `j` on the affine pieces `(p, q)` of its
+    /// regions: [`Model::rhs_in`] operation for operation (the excess e = p + q x per degree of
+    /// freedom added to the accelerations as M⁻¹ diag(−A11, −B11) e), on piecewise lanes only.
+    #[inline(always)]
+    fn rhs_pw(&self, j: usize, x: &State, d0: f64, d1: f64, pq: [[f64; 2]; 2], pw: bool) -> State {
+        let mut f = self.rhs(j, x, d0, d1);
+        let e = [pq[0][0] + pq[0][1] * x[idx::XI], pq[1][0] + pq[1][1] * x[idx::THETA]];
+        let m = &self.map;
+        let a0 = f[idx::XI_RATE] + (m[0][0][j] * e[0] + m[0][1][j] * e[1]);
+        let a1 = f[idx::THETA_RATE] + (m[1][0][j] * e[0] + m[1][1][j] * e[1]);
+        f[idx::XI_RATE] = if pw { a0 } else { f[idx::XI_RATE] };
+        f[idx::THETA_RATE] = if pw { a1 } else { f[idx::THETA_RATE] };
+        f
+    }
+
+    /// The region of `v` relative to the surfaces of degree of freedom `d` as
+    /// [`Model::regions`] decides it, as (below, above) (neither: inside), and the affine piece
+    /// (p, q) there, by selects (no indexing, so that the loop vectorises).
+    #[inline(always)]
+    fn piece(&self, j: usize, d: usize, v: f64) -> [f64; 2] {
+        let (below, above) = (v < self.surf[d][0][j], v > self.surf[d][1][j]);
+        let pick = |a: &[[f64; N]; 3]| {
+            let (lo, mid, hi) = (a[0][j], a[1][j], a[2][j]);
+            let outer = if below { lo } else { hi };
+            if below | above { outer } else { mid }
+        };
+        [pick(&self.pw_p[d]), pick(&self.pw_q[d])]
+    }
+
     /// One step of every lane: `Rk4::step_with_slope` operation for operation, lane by lane in
     /// one loop the compiler vectorises across lanes. Inlined into each [`simd::run`] path (see
     /// `Batch::advance`), so it is compiled once per path.
@@ -417,11 +531,41 @@ impl<const N: usize> Lanes<N> {
     /// the lanes whose new state is outside the bounds (or not finite), or whose ξ′ or θ′ crossed
     /// zero in either direction, and returns whether it flagged any. With [`PLAIN`] it returns
     /// `false`.
+    ///
+    /// With `PW` (a batch with piecewise lanes), every stage evaluates the lane's piecewise laws
+    /// on the pieces of the regions its step starts in (chosen once per step), as the trial
+    /// step of [`located_step`](crate::integrate::located_step) does; the whole start state and
+    /// forcing are kept (as in [`SETTLE`] mode), and a piecewise lane is marked for the located
+    /// step (`redo`) when a coordinate with a switching law ends in another region or its rate
+    /// changed sign (a possible graze): a superset of the steps on which `located_step` locates
+    /// a crossing, so the re-taken ones give its bits and the others are its trial. A marked
+    /// lane also counts as an event in [`MAXIMA`] and is flagged in [`SETTLE`] mode, so that
+    /// the exact checks run on its located state.
     #[inline(always)]
-    fn advance<const MODE: u8>(&mut self, h: f64, bounds: [f64; 2]) -> bool {
+    fn advance<const MODE: u8, const PW: bool>(&mut self, h: f64, bounds: [f64; 2]) -> bool {
         let half_h = 0.5 * h;
         let sixth = h / 6.0;
         let mut event = false;
+        // With switching, first (in loops of their own, which vectorise) the start state and
+        // forcing kept, and every lane's pieces (p, q) of ξ and θ at the start.
+        let mut pieces = [[0.0; N]; 4];
+        if PW {
+            for j in 0..N {
+                for i in 0..DIM {
+                    self.start[i][j] = self.x[i][j];
+                }
+                self.start_lag[0][j] = self.lag[0][j];
+                self.start_lag[1][j] = self.lag[1][j];
+            }
+            for j in 0..N {
+                let [p0, q0] = self.piece(j, 0, self.x[idx::XI][j]);
+                let [p1, q1] = self.piece(j, 1, self.x[idx::THETA][j]);
+                pieces[0][j] = p0;
+                pieces[1][j] = q0;
+                pieces[2][j] = p1;
+                pieces[3][j] = q1;
+            }
+        }
         for j in 0..N {
             let (l0, l1) = (self.lag[0][j], self.lag[1][j]);
             let (h0, h1) = (self.half[0][j], self.half[1][j]);
@@ -431,13 +575,26 @@ impl<const N: usize> Lanes<N> {
             let (s_start, s_mid, s_end) = (l0 + l1, m0 + m1, e0 + e1);
             let x: State = core::array::from_fn(|i| self.x[i][j]);
 
-            let k1 = self.rhs(j, &x, a0 * s_start, a1 * s_start);
-            let t: State = core::array::from_fn(|i| x[i] + half_h * k1[i]);
-            let k2 = self.rhs(j, &t, a0 * s_mid, a1 * s_mid);
-            let t: State = core::array::from_fn(|i| x[i] + half_h * k2[i]);
-            let k3 = self.rhs(j, &t, a0 * s_mid, a1 * s_mid);
-            let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
-            let k4 = self.rhs(j, &t, a0 * s_end, a1 * s_end);
+            let (k1, k2, k3, k4);
+            if PW {
+                let pw = self.pw[j] != 0.0;
+                let pq = [[pieces[0][j], pieces[1][j]], [pieces[2][j], pieces[3][j]]];
+                k1 = self.rhs_pw(j, &x, a0 * s_start, a1 * s_start, pq, pw);
+                let t: State = core::array::from_fn(|i| x[i] + half_h * k1[i]);
+                k2 = self.rhs_pw(j, &t, a0 * s_mid, a1 * s_mid, pq, pw);
+                let t: State = core::array::from_fn(|i| x[i] + half_h * k2[i]);
+                k3 = self.rhs_pw(j, &t, a0 * s_mid, a1 * s_mid, pq, pw);
+                let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
+                k4 = self.rhs_pw(j, &t, a0 * s_end, a1 * s_end, pq, pw);
+            } else {
+                k1 = self.rhs(j, &x, a0 * s_start, a1 * s_start);
+                let t: State = core::array::from_fn(|i| x[i] + half_h * k1[i]);
+                k2 = self.rhs(j, &t, a0 * s_mid, a1 * s_mid);
+                let t: State = core::array::from_fn(|i| x[i] + half_h * k2[i]);
+                k3 = self.rhs(j, &t, a0 * s_mid, a1 * s_mid);
+                let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
+                k4 = self.rhs(j, &t, a0 * s_end, a1 * s_end);
+            }
             let out: State = core::array::from_fn(|i| x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
             for i in 0..DIM {
                 self.x[i][j] = out[i];
@@ -471,6 +628,31 @@ impl<const N: usize> Lanes<N> {
                     | cross(x[idx::THETA_RATE], out[idx::THETA_RATE]);
                 self.flags[j] = if flag { 1.0 } else { 0.0 };
                 event |= flag;
+            }
+        }
+        if PW {
+            // The lanes to re-take, as `integrate::first_switch` decides there is nothing to
+            // locate: the end in the start region and a rate that kept its sign (a NaN counts
+            // as a change). A smooth law's surfaces are ±∞: its coordinate never changes
+            // region, and its rate is not looked at.
+            let mut any = false;
+            for j in 0..N {
+                let moved = |d: usize, c: usize| {
+                    let (s0, s1) = (self.surf[d][0][j], self.surf[d][1][j]);
+                    let (a, b) = (self.start[c][j], self.x[c][j]);
+                    let switching = s0 > f64::NEG_INFINITY;
+                    let rates = self.start[c + 1][j] * self.x[c + 1][j];
+                    ((a < s0) != (b < s0)) | ((a > s1) != (b > s1)) | (switching & ((rates < 0.0) | rates.is_nan()))
+                };
+                let redo = (self.pw[j] != 0.0) & (moved(0, idx::XI) | moved(1, idx::THETA));
+                self.redo[j] = if redo { 1.0 } else { 0.0 };
+                if MODE == SETTLE && redo {
+                    self.flags[j] = 1.0;
+                }
+                any |= redo;
+            }
+            if MODE != PLAIN {
+                event |= any;
             }
         }
         event
