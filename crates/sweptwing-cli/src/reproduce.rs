@@ -926,7 +926,9 @@ fn atlas_section(out: &mut Out, g: &Grids, at60: &SymmetryAt60) -> Result<(), Cl
 fn freeplay_section(out: &mut Out, g: &Grids) -> Result<(), CliError> {
     let case = Case::lee_1997_freeplay();
     let n = g.freeplay_points;
-    let ratios: Vec<f64> = (0..n).map(|i| 0.2 + 0.8 * i as f64 / (n - 1) as f64).collect();
+    // Up to 0.99 U_L: at U_L itself the outer linear system is neutral and the amplitude grows
+    // without bound.
+    let ratios: Vec<f64> = (0..n).map(|i| 0.2 + 0.79 * i as f64 / (n - 1) as f64).collect();
     let request = ops::BifurcationRequest {
         speed_ratios: ratios,
         direction: ops::Direction::FromRest,
@@ -937,36 +939,44 @@ fn freeplay_section(out: &mut Out, g: &Grids) -> Result<(), CliError> {
     let t = record.table();
     out.table("freeplay_bifurcation.csv", &t, Format::Csv)?;
     // One series per kind, so that period-1, period-k, quasi-periodic and chaotic motion and
-    // rest read apart.
-    let mut by_kind: Vec<(&'static str, Vec<f64>, Vec<f64>)> = Vec::new();
-    for p in &record.points {
-        let kind = p.kind.as_str();
-        let k = match by_kind.iter().position(|(name, ..)| *name == kind) {
-            Some(k) => k,
-            None => {
-                by_kind.push((kind, Vec::new(), Vec::new()));
-                by_kind.len() - 1
+    // rest read apart; once over the whole range and once below 0.72 U_L, where the orbits with
+    // several maxima and the chaos lie within a degree (the amplitude near U_L hides them).
+    let series_upto = |top: f64| -> Vec<Series> {
+        let mut by_kind: Vec<(&'static str, Vec<f64>, Vec<f64>)> = Vec::new();
+        for p in record.points.iter().filter(|p| p.speed_ratio <= top) {
+            let kind = p.kind.as_str();
+            let k = match by_kind.iter().position(|(name, ..)| *name == kind) {
+                Some(k) => k,
+                None => {
+                    by_kind.push((kind, Vec::new(), Vec::new()));
+                    by_kind.len() - 1
+                }
+            };
+            for a in &p.alpha_deg {
+                by_kind[k].1.push(p.speed_ratio);
+                by_kind[k].2.push(*a);
             }
-        };
-        for a in &p.alpha_deg {
-            by_kind[k].1.push(p.speed_ratio);
-            by_kind[k].2.push(*a);
         }
-    }
-    let series = by_kind
-        .into_iter()
-        .enumerate()
-        .map(|(i, (kind, x, y))| Series { label: kind.to_string(), x, y, style: Style::Points, colour: i })
-        .collect();
-    let fig = Figure {
-        title: "Bifurcation diagram, lee-1997 with ±0.25° pitch freeplay".into(),
-        x_label: "U/U_L".into(),
-        y_label: "θ at its maxima (deg)".into(),
-        series,
-        markers: Vec::new(),
+        by_kind
+            .into_iter()
+            .enumerate()
+            .map(|(i, (kind, x, y))| Series { label: kind.to_string(), x, y, style: Style::Points, colour: i })
+            .collect()
     };
-    let p = out.dir.join("freeplay_bifurcation.svg");
-    out.figure("freeplay_bifurcation.svg", scatter_plot(&fig, &p))?;
+    for (name, top, title) in [
+        ("freeplay_bifurcation.svg", f64::INFINITY, "Bifurcation diagram, lee-1997 with ±0.25° pitch freeplay"),
+        ("freeplay_bifurcation_low.svg", 0.72, "The same below 0.72 U_L: period-k orbits and chaos"),
+    ] {
+        let fig = Figure {
+            title: title.into(),
+            x_label: "U/U_L".into(),
+            y_label: "θ at its maxima (deg)".into(),
+            series: series_upto(top),
+            markers: Vec::new(),
+        };
+        let p = out.dir.join(name);
+        out.figure(name, scatter_plot(&fig, &p))?;
+    }
     // What the diagram shows, in numbers.
     let lowest = record.points.iter().find(|p| p.kind == LcoKind::Lco).map(|p| p.speed_ratio);
     out.find(
@@ -982,6 +992,16 @@ fn freeplay_section(out: &mut Out, g: &Grids) -> Result<(), CliError> {
         "below about 0.7 U_L".into(),
         if lo.is_finite() { format!("U/U_L {lo:.3} to {hi:.3}") } else { "none".into() },
         if lo.is_finite() && lo < 0.7 { "matches" } else { "differs" },
+    );
+    let chaotic: Vec<f64> = record.points.iter().filter(|p| p.kind == LcoKind::Chaotic).map(|p| p.speed_ratio).collect();
+    out.find(
+        "chaotic motion (largest Lyapunov exponent > 0)",
+        "chaos in parts of the range below flutter (Price, Alighanbari & Lee 1995)".into(),
+        match (chaotic.first(), chaotic.last()) {
+            (Some(a), Some(b)) => format!("{} speeds between U/U_L {a:.3} and {b:.3}", chaotic.len()),
+            _ => "none".into(),
+        },
+        if chaotic.is_empty() { "differs" } else { "matches" },
     );
     Ok(())
 }
@@ -1021,7 +1041,7 @@ fn report(out: &mut Out, case: &Case, quick: bool, seconds: f64) -> Result<(), C
         md,
         "The `lee-1997` section with a linear outer spring and ±0.25° of pitch freeplay (`lee-1997-freeplay`), \
          each speed from α(0) = 1° with the switching points located in every RK4 step \
-         (`freeplay_bifurcation.csv`, `freeplay_bifurcation.svg`):\n"
+         (`freeplay_bifurcation.csv`, `freeplay_bifurcation.svg`, `freeplay_bifurcation_low.svg`):\n"
     );
     findings(&mut md, Section::Freeplay);
     let _ = writeln!(md, "\n## Table 2\n");

@@ -456,13 +456,31 @@ pub(crate) fn work_at_speeds(
     (work, None)
 }
 
+/// An aperiodic motion with measured cycles classified by its largest Lyapunov exponent from
+/// its final state (chaotic, quasi-periodic or still aperiodic), as `ops::lco` does
+/// ([`crate::lco::classify_by_exponent`]).
+fn classify_aperiodic(model: &crate::model::Model, l: &mut crate::lco::Lco, options: &BifurcationOptions) -> Result<(), Error> {
+    if crate::lco::needs_exponent(l) {
+        let o = crate::lyapunov::LyapunovOptions {
+            dt: options.lco.dt,
+            transient: crate::lyapunov::DEFAULT_TRANSIENT,
+            duration: crate::lyapunov::DEFAULT_DURATION,
+        };
+        let lambda = crate::lyapunov::model_exponent(model, &l.state, &o)?;
+        crate::lco::classify_by_exponent(l, lambda);
+    }
+    Ok(())
+}
+
 /// A bifurcation diagram: the Poincaré points (pitch maxima) after transients at each speed
 /// ratio (paper Fig. 5a). `Up`/`Down` continue each run from the previous one's final state
 /// (hysteresis shows as different points up and down); `FromRest` runs every speed from the
 /// case's initial condition on lockstep lanes ([`crate::settle::settle`], lanes refilled from
 /// the queue of speeds, one lockstep run per thread), each point bit for bit [`poincare_at`]'s,
 /// and returns them in input order whatever the thread count; an error is the first failing
-/// speed's. `stop` (e.g. set by Ctrl-C) ends the sweep early with the points done so far;
+/// speed's. An aperiodic point with measured cycles is classified by its largest Lyapunov
+/// exponent (chaotic, quasi-periodic or aperiodic). `stop` (e.g. set by Ctrl-C) ends the sweep
+/// early with the points done so far;
 /// `progress` is called once per finished speed.
 pub fn bifurcation(
     case: &Case,
@@ -488,7 +506,8 @@ pub fn bifurcation(
     }
     let point = |r: f64, x0: &crate::model::State, forced: bool, dir: Direction| -> Result<_, Error> {
         let model = sys.at_speed(r * fl.speed)?;
-        let (l, alpha_deg) = poincare_at(&model, x0, forced, options, control)?;
+        let (mut l, alpha_deg) = poincare_at(&model, x0, forced, options, control)?;
+        classify_aperiodic(&model, &mut l, options)?;
         control.tick();
         Ok((
             BifurcationPoint {
@@ -530,10 +549,14 @@ pub fn bifurcation(
         Direction::FromRest => {
             // Every speed on lockstep lanes: the points of `poincare_at`, bit for bit.
             let (work, unbuilt) = work_at_speeds(&sys, speed_ratios.iter().map(|r| r * fl.speed), &x_rest);
-            let done = settle_all(&work, &options.lco, Some(options.collect_tau), control)?;
+            let mut done = settle_all(&work, &options.lco, Some(options.collect_tau), control)?;
             if let Some(e) = unbuilt {
                 return Err(e);
             }
+            // Aperiodic motion told apart by its exponent, in parallel as the runs were.
+            done.par_iter_mut()
+                .zip(work.par_iter())
+                .try_for_each(|(d, w)| d.as_mut().map_or(Ok(()), |(l, _)| classify_aperiodic(&w.model, l, options)))?;
             Ok(speed_ratios
                 .iter()
                 .zip(done)
