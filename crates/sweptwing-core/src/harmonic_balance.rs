@@ -27,6 +27,15 @@
 //! 4M samples none of them aliases onto a retained harmonic ≤ M, so the AFT coefficients equal
 //! the exact convolution. AFT costs O(N M) per residual against O(M²)–O(M³) for writing out the
 //! triple convolution, is simpler to differentiate, and extends to other nonlinearities unchanged.
+//! A quintic law (γ₅ x⁵) reaches 5M, and takes N = 6M + 4 samples.
+//!
+//! # Piecewise-linear laws
+//! Sampled, a kinked e(x(φ)) would converge only as 1/N². Instead the period is split at the
+//! phases where the series crosses the switching surfaces ([`crossings`]); on each piece
+//! e = p_r + q_r x is affine and its Fourier integrals are closed-form, so N_k is exact at any H,
+//! and so is its Jacobian (1/π) Σ_r q_r ∫_r basis·basis: the pieces' moving ends contribute
+//! nothing because e is continuous there. No allocation: the crossings live in a fixed array of
+//! [`MAX_CROSSINGS`].
 
 use crate::error::Error;
 use crate::math::{abs, brent, cos, sin, sqrt};
@@ -442,15 +451,24 @@ pub fn jacobian(model: &Model, layout: &Layout, u: &[f64], jac: &mut [[f64; MAX_
             }
         }
     }
-    // Cubic part by AFT: ∂N_k/∂(a_j, b_j) = (2/N) Σ_n 3 g x_n² (cos, sin)(kφ_n) (cos, sin)(jφ_n).
+    // Piecewise laws: exactly, piece by piece.
+    for (dof, law) in model.laws().iter().enumerate() {
+        if let Some(p) = law.piecewise() {
+            let mut unused = Fourier::default();
+            piecewise_coefficients(p, excess_gain(model, dof), layout.order(), &f, dof, &mut unused, Some((layout, jac)));
+        }
+    }
+    // Cubic part by AFT: ∂N_k/∂(a_j, b_j) = (2/N) Σ_n 3 g x_n² (cos, sin)(kφ_n) (cos, sin)(jφ_n)
+    // (and 5 g₅ x_n⁴ for a quintic).
     let gains = cubic_gains(model);
-    let ns = layout.samples();
+    let quintic = quintic_gains(model);
+    let ns = aft_samples(model, layout);
     let m = layout.order();
     let mut cs = [0.0; MAX_ORDER + 1];
     let mut sn = [0.0; MAX_ORDER + 1];
     for dof in 0..2 {
-        let g = gains[dof];
-        if g == 0.0 {
+        let (g, g5) = (gains[dof], quintic[dof]);
+        if g == 0.0 && g5 == 0.0 {
             continue;
         }
         for s in 0..ns {
@@ -460,7 +478,10 @@ pub fn jacobian(model: &Model, layout: &Layout, u: &[f64], jac: &mut [[f64; MAX_
             for k in 1..=m {
                 x += f.cos[dof][k] * cs[k] + f.sin[dof][k] * sn[k];
             }
-            let dn = 3.0 * g * x * x / ns as f64;
+            let mut dn = 3.0 * g * x * x / ns as f64;
+            if g5 != 0.0 {
+                dn += 5.0 * g5 * x * x * x * x / ns as f64;
+            }
             for i in 0..layout.terms() {
                 let k = layout.harmonic(i);
                 let wk = if k == 0 { 1.0 } else { 2.0 };
@@ -506,29 +527,39 @@ fn trig_table(p: f64, m: usize, c: &mut [f64], s: &mut [f64]) {
     }
 }
 
-/// Fourier coefficients of the cubic terms [A11 γ_ξ ξ³, B11 γ_α θ³] by AFT.
+/// Fourier coefficients of the restoring excess [A11 e_ξ(ξ), B11 e_α(θ)]: the cubic and
+/// quintic terms by AFT, the piecewise laws exactly piece by piece ([`piecewise_coefficients`]).
 fn nonlinear_coefficients(model: &Model, layout: &Layout, f: &Fourier) -> Fourier {
     let gains = cubic_gains(model);
-    let ns = layout.samples();
-    let m = layout.order();
+    let quintic = quintic_gains(model);
     let mut out = Fourier::default();
-    let mut cs = [0.0; MAX_ORDER + 1];
-    let mut sn = [0.0; MAX_ORDER + 1];
-    if gains == [0.0, 0.0] {
+    for (dof, law) in model.laws().iter().enumerate() {
+        if let Some(p) = law.piecewise() {
+            piecewise_coefficients(p, excess_gain(model, dof), layout.order(), f, dof, &mut out, None);
+        }
+    }
+    if gains == [0.0, 0.0] && quintic == [0.0, 0.0] {
         return out;
     }
+    let ns = aft_samples(model, layout);
+    let m = layout.order();
+    let mut cs = [0.0; MAX_ORDER + 1];
+    let mut sn = [0.0; MAX_ORDER + 1];
     for s in 0..ns {
         let p = 2.0 * PI * s as f64 / ns as f64;
         trig_table(p, m, &mut cs, &mut sn);
         for dof in 0..2 {
-            if gains[dof] == 0.0 {
+            if gains[dof] == 0.0 && quintic[dof] == 0.0 {
                 continue;
             }
             let mut x = f.cos[dof][0];
             for k in 1..=m {
                 x += f.cos[dof][k] * cs[k] + f.sin[dof][k] * sn[k];
             }
-            let v = gains[dof] * x * x * x / ns as f64;
+            let mut v = gains[dof] * x * x * x / ns as f64;
+            if quintic[dof] != 0.0 {
+                v += quintic[dof] * x * x * x * x * x / ns as f64;
+            }
             out.cos[dof][0] += v;
             for k in 1..=m {
                 out.cos[dof][k] += 2.0 * v * cs[k];
@@ -537,6 +568,181 @@ fn nonlinear_coefficients(model: &Model, layout: &Layout, f: &Fourier) -> Fourie
         }
     }
     out
+}
+
+/// AFT samples of the smooth laws: [`Layout::samples`] (4M + 4, exact for the cube), or 6M + 4
+/// when a law is quintic (x⁵ of a series up to M reaches 5M, which must not alias onto ≤ M).
+fn aft_samples(model: &Model, layout: &Layout) -> usize {
+    if quintic_gains(model) == [0.0, 0.0] { layout.samples() } else { 6 * layout.order() + 4 }
+}
+
+/// Gains of the quintic terms in the equations: A11 γ₅ (plunge) and B11 γ₅ (pitch), zero for
+/// the other laws.
+fn quintic_gains(model: &Model) -> [f64; 2] {
+    let gain = [model.coefficients.a[10], model.coefficients.b[10]];
+    let laws = model.laws();
+    core::array::from_fn(|d| match laws[d] {
+        crate::restoring::Law::Polynomial { gamma5, .. } => gain[d] * gamma5,
+        _ => 0.0,
+    })
+}
+
+/// A11 (plunge) or B11 (pitch): the factor of the restoring force in its equation.
+fn excess_gain(model: &Model, dof: usize) -> f64 {
+    if dof == PLUNGE { model.coefficients.a[10] } else { model.coefficients.b[10] }
+}
+
+/// Most crossings of the switching surfaces per period and degree of freedom: a series up to
+/// harmonic M crosses a level at most 2M times, and a piecewise law has two levels.
+pub const MAX_CROSSINGS: usize = 4 * MAX_ORDER;
+
+/// Samples per period of the highest harmonic with which [`crossings`] brackets the phases
+/// where a series crosses a level: between neighbours it then crosses at most once, except
+/// where it grazes the level (two crossings within one sample spacing, whose piece is too short
+/// to matter: its contribution is of the order of its length cubed).
+pub const CROSSING_SAMPLES_PER_PERIOD: usize = 32;
+
+/// Phase tolerance (radians) of a crossing located by [`crossings`].
+pub const CROSSING_PHASE_TOL: f64 = 1e-15;
+
+/// The phases φ ∈ [0, 2π) where the series of `dof` crosses any of `levels`, ascending, written
+/// to `out`; returns how many (at most [`MAX_CROSSINGS`]). Bracketed on
+/// [`CROSSING_SAMPLES_PER_PERIOD`] samples per period of the highest harmonic and refined by
+/// Brent's method.
+pub fn crossings(f: &Fourier, dof: usize, order: usize, levels: &[f64], out: &mut [f64; MAX_CROSSINGS]) -> usize {
+    let n = CROSSING_SAMPLES_PER_PERIOD * (order.max(1) + 1);
+    let h = 2.0 * PI / n as f64;
+    let mut count = 0;
+    let mut prev = f.value(dof, 0.0, order);
+    for i in 1..=n {
+        let (a, b) = ((i - 1) as f64 * h, if i == n { 2.0 * PI } else { i as f64 * h });
+        let now = if i == n { f.value(dof, 0.0, order) } else { f.value(dof, b, order) };
+        for &s in levels {
+            let (ga, gb) = (prev - s, now - s);
+            if (ga < 0.0) != (gb < 0.0) && count < MAX_CROSSINGS {
+                let g = |p: f64| Ok::<_, ()>(f.value(dof, p, order) - s);
+                let root = match brent(g, a, b, ga, gb, CROSSING_PHASE_TOL, EXTENT_MAX_ITERATIONS) {
+                    Ok(Some(r)) => r,
+                    _ => 0.5 * (a + b),
+                };
+                out[count] = if root >= 2.0 * PI { 0.0 } else { root };
+                count += 1;
+            }
+        }
+        prev = now;
+    }
+    out[..count].sort_unstable_by(f64::total_cmp);
+    count
+}
+
+/// The Fourier coefficients of A11 e(ξ) or B11 e(θ) (`gain`) for a piecewise law, exactly: the
+/// period splits at the phases where the series crosses the switching surfaces ([`crossings`]),
+/// e = p_r + q_r x is affine on each piece, and the integrals of 1, cos jφ cos kφ, sin jφ cos kφ,
+/// … over each piece are closed-form. (Sampling instead, the AFT error of a kinked function
+/// falls only as 1/N²: 10⁻⁴ of the describing function needs thousands of samples, where this
+/// is exact at any H.) Adds to `out`; with `jac` = (layout, matrix), adds instead the
+/// derivatives ∂N/∂u = (1/π) Σ_r q_r ∫_r (basis × basis) — exact, because e is continuous, so
+/// the moving ends of the pieces contribute nothing (Leibniz: e⁺ − e⁻ = 0 there).
+fn piecewise_coefficients(
+    law: &crate::restoring::Piecewise,
+    gain: f64,
+    m: usize,
+    f: &Fourier,
+    dof: usize,
+    out: &mut Fourier,
+    jac: Option<(&Layout, &mut [[f64; MAX_UNKNOWNS]; MAX_UNKNOWNS])>,
+) {
+    let mut cut = [0.0; MAX_CROSSINGS];
+    let n = crossings(f, dof, m, &law.surfaces(), &mut cut);
+    let mut jac = jac;
+    // The pieces: [cut_i, cut_{i+1}], the last one wrapping round to cut_0 + 2π; no crossing:
+    // the whole period in one region.
+    let pieces = n.max(1);
+    for i in 0..pieces {
+        let (a, b) = if n == 0 {
+            (0.0, 2.0 * PI)
+        } else if i + 1 < n {
+            (cut[i], cut[i + 1])
+        } else {
+            (cut[n - 1], cut[0] + 2.0 * PI)
+        };
+        if b <= a {
+            continue;
+        }
+        let region = law.region(f.value(dof, 0.5 * (a + b), m));
+        let (p, q) = law.affine(region);
+        let (p, q) = (gain * p, gain * q);
+        // C(l) = ∫ cos lφ, S(l) = ∫ sin lφ over [a, b], l = 0..=2m.
+        let mut c = [0.0; 2 * MAX_ORDER + 1];
+        let mut s = [0.0; 2 * MAX_ORDER + 1];
+        let (mut ca, mut sa) = ([0.0; 2 * MAX_ORDER + 1], [0.0; 2 * MAX_ORDER + 1]);
+        let (mut cb, mut sb) = ([0.0; 2 * MAX_ORDER + 1], [0.0; 2 * MAX_ORDER + 1]);
+        trig_table(a, 2 * m, &mut ca, &mut sa);
+        trig_table(b, 2 * m, &mut cb, &mut sb);
+        c[0] = b - a;
+        for l in 1..=2 * m {
+            c[l] = (sb[l] - sa[l]) / l as f64;
+            s[l] = (ca[l] - cb[l]) / l as f64;
+        }
+        // ∫ cos j cos k, ∫ sin j cos k, ∫ cos j sin k, ∫ sin j sin k.
+        let diff = |j: usize, k: usize| if j >= k { (j - k, 1.0) } else { (k - j, -1.0) };
+        let cc = |j: usize, k: usize| 0.5 * (c[diff(j, k).0] + c[j + k]);
+        let sc = |j: usize, k: usize| {
+            let (d, sign) = diff(j, k);
+            0.5 * (s[j + k] + sign * s[d])
+        };
+        let ss = |j: usize, k: usize| 0.5 * (c[diff(j, k).0] - c[j + k]);
+        match jac.as_mut() {
+            None => {
+                for k in 0..=m {
+                    let wk = if k == 0 { 0.5 / PI } else { 1.0 / PI };
+                    let mut xc = f.cos[dof][0] * c[k];
+                    let mut xs = f.cos[dof][0] * s[k];
+                    for j in 1..=m {
+                        let (aj, bj) = (f.cos[dof][j], f.sin[dof][j]);
+                        if aj == 0.0 && bj == 0.0 {
+                            continue;
+                        }
+                        xc += aj * cc(j, k) + bj * sc(j, k);
+                        xs += aj * sc(k, j) + bj * ss(j, k);
+                    }
+                    out.cos[dof][k] += wk * (p * c[k] + q * xc);
+                    if k > 0 {
+                        out.sin[dof][k] += wk * (p * s[k] + q * xs);
+                    }
+                }
+            }
+            Some((layout, jm)) => {
+                if q == 0.0 {
+                    continue;
+                }
+                let ws = layout.omega_slot();
+                for ii in 0..layout.terms() {
+                    let k = layout.harmonic(ii);
+                    let wk = q * if k == 0 { 0.5 / PI } else { 1.0 / PI };
+                    let (rc, rs) = (layout.slot(dof, k, false), layout.slot(dof, k, true));
+                    for jj in 0..layout.terms() {
+                        let j = layout.harmonic(jj);
+                        let ca = layout.slot(dof, j, false);
+                        jm[rc][ca] += wk * cc(j, k);
+                        if k > 0 {
+                            jm[rs][ca] += wk * sc(k, j);
+                        }
+                        if j > 0 {
+                            let cb = layout.slot(dof, j, true);
+                            if cb == ws {
+                                continue;
+                            }
+                            jm[rc][cb] += wk * sc(j, k);
+                            if k > 0 {
+                                jm[rs][cb] += wk * ss(j, k);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
 }
 
 /// The unknowns of a solution.
@@ -862,6 +1068,91 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// The analytic Jacobian of the piecewise balance (the sampled slope q_r on each piece)
+    /// against central differences, at a motion that crosses both surfaces of a freeplay gap
+    /// and a bilinear plunge law, with all harmonics and with the odd ones; and a quintic law.
+    #[test]
+    fn piecewise_and_quintic_jacobians_match_finite_differences() {
+        use crate::case::{SpringKind, SpringLaw};
+        let mut fp = Case::lee_1997_freeplay();
+        fp.springs.plunge = SpringLaw {
+            kind: SpringKind::Piecewise,
+            gap_start: -0.02,
+            gap_width: 0.05,
+            inner_ratio: 0.3,
+            preload: 0.01,
+            ..SpringLaw::default()
+        };
+        let mut quintic = Case::lee_1997();
+        quintic.springs.pitch = SpringLaw { kind: SpringKind::Polynomial, gamma5: -300.0, ..SpringLaw::default() };
+        for case in [fp, quintic] {
+            let model = Aeroelastic::new(&case).unwrap().at_speed(3.0).unwrap();
+            for set in [HarmonicSet::Odd, HarmonicSet::All] {
+                let layout = Layout::new(set, 5).unwrap();
+                let n = layout.unknowns();
+                let mut u = [0.0; MAX_UNKNOWNS];
+                for (i, v) in u.iter_mut().enumerate().take(n) {
+                    *v = 0.004 * libm::sin(1.0 + 1.7 * i as f64) / (1.0 + i as f64 / 4.0);
+                }
+                u[layout.slot(PITCH, 1, false)] = 0.02;
+                u[layout.slot(PLUNGE, 1, false)] = 0.06;
+                u[layout.omega_slot()] = 0.2;
+                let mut jac = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
+                jacobian(&model, &layout, &u[..n], &mut jac);
+                for c in 0..n {
+                    let h = 1e-7;
+                    let (mut up, mut um) = (u, u);
+                    up[c] += h;
+                    um[c] -= h;
+                    let (mut rp, mut rm) = ([0.0; MAX_UNKNOWNS], [0.0; MAX_UNKNOWNS]);
+                    residual(&model, &layout, &up[..n], &mut rp[..n]);
+                    residual(&model, &layout, &um[..n], &mut rm[..n]);
+                    for r in 0..n {
+                        let fd = (rp[r] - rm[r]) / (2.0 * h);
+                        assert!(
+                            (fd - jac[r][c]).abs() < 1e-6 * (1.0 + fd.abs()),
+                            "{set:?} J[{r}][{c}] = {} vs {fd}",
+                            jac[r][c]
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// The piecewise coefficients are the exact integrals: a fine AFT of e(θ(φ)) converges to
+    /// them as 1/N² (the kinks), and with 2¹⁶ samples agrees to 1e-8 of the largest.
+    #[test]
+    fn piecewise_coefficients_are_the_limit_of_fine_sampling() {
+        let case = Case::lee_1997_freeplay();
+        let model = Aeroelastic::new(&case).unwrap().at_speed(3.0).unwrap();
+        let layout = Layout::new(HarmonicSet::All, 7).unwrap();
+        let mut f = Fourier::default();
+        f.cos[PITCH][0] = 0.001;
+        f.cos[PITCH][1] = 0.012;
+        f.sin[PITCH][2] = 0.003;
+        f.cos[PITCH][3] = -0.002;
+        let exact = nonlinear_coefficients(&model, &layout, &f);
+        let law = model.laws()[PITCH];
+        let g = model.coefficients.b[10];
+        let ns = 1 << 16;
+        let mut sampled = Fourier::default();
+        for s in 0..ns {
+            let p = 2.0 * PI * s as f64 / ns as f64;
+            let v = g * law.excess(f.value(PITCH, p, 7)) / ns as f64;
+            sampled.cos[PITCH][0] += v;
+            for k in 1..=7 {
+                sampled.cos[PITCH][k] += 2.0 * v * cos(k as f64 * p);
+                sampled.sin[PITCH][k] += 2.0 * v * sin(k as f64 * p);
+            }
+        }
+        let size = exact.cos[PITCH].iter().chain(&exact.sin[PITCH]).fold(0.0f64, |m, v| m.max(v.abs()));
+        for k in 0..=7 {
+            assert!((exact.cos[PITCH][k] - sampled.cos[PITCH][k]).abs() < 1e-8 * size, "cos {k}");
+            assert!((exact.sin[PITCH][k] - sampled.sin[PITCH][k]).abs() < 1e-8 * size, "sin {k}");
         }
     }
 
