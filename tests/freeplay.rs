@@ -187,3 +187,213 @@ fn balance_amplitude_scales_with_the_gap() {
     assert!(rel(ratio, 10.0) < 1e-6, "{ratio}");
     assert!(rel(amplitudes[0].1, amplitudes[1].1) < 1e-9);
 }
+
+/// One RK4 step of length `h` in the smooth extension of the field of `regions`.
+fn rk4_in(model: &Model, x: &[f64; 8], h: f64, regions: [u8; 2]) -> [f64; 8] {
+    let f = |y: &[f64; 8]| model.rhs_in(y, [0.0; 2], regions);
+    let add = |y: &[f64; 8], k: &[f64; 8], s: f64| -> [f64; 8] { core::array::from_fn(|i| y[i] + s * k[i]) };
+    let k1 = f(x);
+    let k2 = f(&add(x, &k1, 0.5 * h));
+    let k3 = f(&add(x, &k2, 0.5 * h));
+    let k4 = f(&add(x, &k3, h));
+    core::array::from_fn(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
+}
+
+/// The unforced flow over `t_end` by RK4 with steps of at most `h` that locates the switches:
+/// a step that ends in other regions is shortened, by bisection on its length, to end at the
+/// crossing, where the regions switch (the test's own event location, independent of the
+/// library's integrators). Returns the end state; `record` receives every node (τ, X) and the
+/// switching times.
+fn located_flow_recorded(
+    model: &Model,
+    x0: &[f64; 8],
+    t_end: f64,
+    h: f64,
+    mut record: Option<(&mut Vec<(f64, [f64; 8])>, &mut Vec<f64>)>,
+) -> [f64; 8] {
+    let (mut x, mut t) = (*x0, 0.0);
+    let mut reg = model.regions(&x);
+    if let Some((nodes, _)) = record.as_mut() {
+        nodes.push((t, x));
+    }
+    while t < t_end {
+        let dt = h.min(t_end - t);
+        let y = rk4_in(model, &x, dt, reg);
+        if model.regions(&y) == reg {
+            (x, t) = (y, t + dt);
+            if let Some((nodes, _)) = record.as_mut() {
+                nodes.push((t, x));
+            }
+            continue;
+        }
+        let (mut lo, mut hi) = (0.0, dt);
+        for _ in 0..64 {
+            let mid = 0.5 * (lo + hi);
+            if model.regions(&rk4_in(model, &x, mid, reg)) == reg {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        x = rk4_in(model, &x, hi, reg);
+        t += hi;
+        reg = model.regions(&x);
+        if let Some((nodes, events)) = record.as_mut() {
+            nodes.push((t, x));
+            events.push(t);
+        }
+    }
+    x
+}
+
+fn located_flow(model: &Model, x0: &[f64; 8], t_end: f64, h: f64) -> [f64; 8] {
+    located_flow_recorded(model, x0, t_end, h, None)
+}
+
+/// A time-domain periodic orbit as the monodromy integration sees it: its nodes, interpolated
+/// by cubic Hermite on (ξ, ξ′) and (θ, θ′) (no node interval straddles a switch), and its
+/// located switching times.
+struct TableOrbit {
+    nodes: Vec<(f64, [f64; 8])>,
+    events: Vec<f64>,
+    period: f64,
+}
+
+impl sweptwing_core::floquet::Orbit for TableOrbit {
+    fn period(&self) -> f64 {
+        self.period
+    }
+    fn state(&self, tau: f64) -> [f64; 8] {
+        let i = self.nodes.partition_point(|n| n.0 <= tau).clamp(1, self.nodes.len() - 1);
+        let ((t0, x0), (t1, x1)) = (self.nodes[i - 1], self.nodes[i]);
+        let h = t1 - t0;
+        let s = if h > 0.0 { (tau - t0) / h } else { 0.0 };
+        let mut x = [0.0; 8];
+        for (p, v) in [(0, 1), (2, 3)] {
+            x[p] = sweptwing_core::integrate::hermite(x0[p], x1[p], x0[v], x1[v], h, s);
+        }
+        x
+    }
+    fn switches(&self, out: &mut [f64; sweptwing_core::floquet::MAX_SWITCHES]) -> usize {
+        let n = self.events.len().min(out.len());
+        out[..n].copy_from_slice(&self.events[..n]);
+        n
+    }
+}
+
+/// The periodic orbit of the located flow through (near) `x0` with period near `period`, by
+/// Newton shooting (θ′(0) held), and its monodromy matrix by central differences of the flow
+/// over one period.
+fn shooting_monodromy(model: &Model, x0: &[f64; 8], period: f64, h: f64) -> ([f64; 8], f64, nalgebra::SMatrix<f64, 8, 8>) {
+    use nalgebra::{SMatrix, SVector};
+    let (mut x0, mut period) = (*x0, period);
+    let fd = |x0: &[f64; 8], period: f64| {
+        let mut phi = SMatrix::<f64, 8, 8>::zeros();
+        for c in 0..8 {
+            let eps = 1e-6 * (1.0 + x0[c].abs());
+            let (mut xp, mut xm) = (*x0, *x0);
+            xp[c] += eps;
+            xm[c] -= eps;
+            let (fp, fm) = (located_flow(model, &xp, period, h), located_flow(model, &xm, period, h));
+            for r in 0..8 {
+                phi[(r, c)] = (fp[r] - fm[r]) / (2.0 * eps);
+            }
+        }
+        phi
+    };
+    for _ in 0..4 {
+        let end = located_flow(model, &x0, period, h);
+        let phi = fd(&x0, period);
+        let f_end = model.rhs(&end, [0.0; 2]);
+        // Unknowns: x0 except θ′ (the phase condition), and the period.
+        let mut a = SMatrix::<f64, 8, 8>::zeros();
+        let mut b = SVector::<f64, 8>::zeros();
+        for r in 0..8 {
+            for (col, c) in [0, 1, 2, 4, 5, 6, 7].into_iter().enumerate() {
+                a[(r, col)] = phi[(r, c)] - if r == c { 1.0 } else { 0.0 };
+            }
+            a[(r, 7)] = f_end[r];
+            b[r] = x0[r] - end[r];
+        }
+        let step = a.lu().solve(&b).unwrap();
+        for (col, c) in [0, 1, 2, 4, 5, 6, 7].into_iter().enumerate() {
+            x0[c] += step[col];
+        }
+        period += step[7];
+        if step.amax() < 1e-13 {
+            break;
+        }
+    }
+    (x0, period, fd(&x0, period))
+}
+
+/// Matches two sets of multipliers nearest first; the largest distance.
+fn multiplier_distance(a: &[num_complex::Complex64; 8], b: &[num_complex::Complex64; 8], show: bool) -> f64 {
+    let mut worst: f64 = 0.0;
+    let mut used = [false; 8];
+    for m in a {
+        let (j, d) = b
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| !used[*j])
+            .map(|(j, f)| (j, (f - m).norm()))
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+            .unwrap();
+        used[j] = true;
+        if show {
+            println!("  μ = {:+.9} {:+.9}i   FD μ = {:+.9} {:+.9}i   |Δ| = {d:.1e}", m.re, m.im, b[j].re, b[j].im);
+        }
+        worst = worst.max(d);
+    }
+    worst
+}
+
+/// Issue 12: the monodromy matrix integrated piece by piece between the switching times, each
+/// piece with its region's tangent (saltation = identity, see `floquet::monodromy`), against
+/// the finite-difference monodromy matrix of a time integration that locates the switches, on
+/// the freeplay LCO at 0.8 U_L found by shooting. Along the time-domain orbit itself they agree
+/// to 1e-5 with the trivial multiplier at 1; along the balanced orbit the difference is the
+/// balance's truncation (the excess e(θ(φ)) is kinked, its series decays as 1/k², the orbit's
+/// as 1/k⁴), and falls with H.
+#[test]
+fn monodromy_across_the_switches_matches_finite_differences() {
+    use sweptwing_core::floquet::{Orbit, monodromy_exponents, multipliers};
+    let case = Case::lee_1997_freeplay();
+    let (model, l) = rk4_lco(&case, 0.8);
+    let sol25 = hb_from(&model, &l, HarmonicSet::Odd, 25);
+    let mut cuts = [0.0; sweptwing_core::floquet::MAX_SWITCHES];
+    let n = sol25.switches_in(&model, &mut cuts);
+    println!("HB switching times over T = {:.6}: {:?}", sol25.period(), &cuts[..n]);
+    assert_eq!(n, 4, "a freeplay LCO enters and leaves the gap at both edges");
+    let h = sol25.period() / 4000.0;
+    let (x0, period, phi) = shooting_monodromy(&model, &sol25.state_at(&model, 0.0), sol25.period(), h);
+    let fd = multipliers(&phi).unwrap();
+    println!("period: HB {:.10}, shooting {period:.10}", sol25.period());
+
+    // The library's monodromy along the located time-domain orbit.
+    let (mut nodes, mut events) = (Vec::new(), Vec::new());
+    located_flow_recorded(&model, &x0, period, h / 4.0, Some((&mut nodes, &mut events)));
+    let table = TableOrbit { nodes, events, period };
+    println!("time-domain switching times: {:?}", table.events);
+    let td = monodromy_exponents(&model, &table).unwrap();
+    let worst = multiplier_distance(&td.multipliers, &fd, true);
+    let trivial = fd.iter().map(|m| (m - 1.0).norm()).fold(f64::INFINITY, f64::min);
+    println!(
+        "along the time-domain orbit: largest |Δμ| {worst:.1e}; |μ_trivial − 1|: FD {trivial:.1e}, monodromy {:.1e}",
+        td.trivial_error
+    );
+    assert!(worst < 1e-5, "{worst}");
+    assert!(trivial < 1e-5 && td.trivial_error < 1e-5);
+
+    // Along the balanced orbits.
+    let mut errors = Vec::new();
+    for hh in [9, 15, 25] {
+        let sol = hb_from(&model, &l, HarmonicSet::Odd, hh);
+        let m = monodromy_exponents(&model, &sol).unwrap();
+        let d = multiplier_distance(&m.multipliers, &fd, false);
+        println!("along the H = {hh} balance: largest |Δμ| {d:.1e}, |μ_trivial − 1| {:.1e}", m.trivial_error);
+        errors.push(d);
+    }
+    assert!(errors.windows(2).all(|w| w[1] < w[0]), "{errors:?}");
+    assert!(errors[2] < 2e-3, "{errors:?}");
+}

@@ -17,8 +17,22 @@
 //!
 //! A Jacobian that jumps on a switching surface (freeplay, bilinear springs: the restoring force
 //! is continuous, its slope is not) needs no saltation matrix, since F itself is continuous,
-//! but RK4 keeps its order only if no step straddles the jump: an [`Orbit`] lists the phases
-//! where its Jacobian switches ([`Orbit::switches`]) and the integration splits the period there.
+//! but the integration keeps its order only if no step straddles the jump: an [`Orbit`] lists
+//! the times where its Jacobian switches ([`Orbit::switches_in`]; a harmonic-balance orbit finds
+//! them where its series ξ(φ) or θ(φ) crosses a surface, bracketed and refined by Brent's method,
+//! [`crate::harmonic_balance::crossings`]) and the integration splits the period there, each
+//! piece with the tangent of its own region (the region at the piece's middle) at every stage.
+//!
+//! # Why the saltation matrix is the identity
+//! Where the orbit crosses a switching surface h(x) = x_d − s = 0 (normal n = ∇h = e_d) at
+//! time t_s, a perturbation is mapped across by the saltation matrix
+//! S = I + (f⁺ − f⁻) nᵀ / (nᵀ f⁻), with f^∓ the vector fields on either side at the crossing
+//! point (Aizerman & Gantmakher 1958; Leine & Nijmeijer 2004). The two fields differ only in
+//! the restoring force of that degree of freedom, f⁺ − f⁻ = M⁻¹ (0, …, e⁺(s) − e⁻(s), …), and
+//! e⁺(s) = e⁻(s) because G is continuous at the surface (p_r + q_r s agree on both sides,
+//! [`crate::restoring`]). So f⁺ = f⁻ and S = I (provided nᵀ f⁻ = ẋ_d ≠ 0, a transversal
+//! crossing; a grazing orbit is the limit of the branch). The monodromy matrix is the plain
+//! product of the pieces' fundamental matrices.
 
 use super::Error;
 use crate::model::{LinearMatrix, Model, State};
@@ -55,11 +69,19 @@ pub trait Orbit {
         let _ = out;
         0
     }
+
+    /// [`Orbit::switches`] for the switching surfaces of `model`'s piecewise springs. The
+    /// default: [`Orbit::switches`], which knows no model.
+    fn switches_in(&self, model: &Model, out: &mut [f64; MAX_SWITCHES]) -> usize {
+        let _ = model;
+        self.switches(out)
+    }
 }
 
-/// Most switching times per period an [`Orbit`] can list (a freeplay gap crossed in and out at
-/// both of its edges gives four).
-pub const MAX_SWITCHES: usize = 16;
+/// Most switching times per period an [`Orbit`] can list: a freeplay gap crossed in and out at
+/// both of its edges gives four; a series up to harmonic H crosses each of a degree of
+/// freedom's two surfaces at most 2H times, for both degrees of freedom.
+pub const MAX_SWITCHES: usize = 2 * crate::harmonic_balance::MAX_CROSSINGS;
 
 /// Steps after which the rotated phase point of a Fourier orbit is computed afresh.
 const REANCHOR_STEPS: usize = 64;
@@ -123,7 +145,8 @@ pub fn monodromy_with<const S: usize>(
         return Err(Error::InvalidArgument { name: "period", value: period, allowed: "must be > 0 with steps > 0" });
     }
     let mut cuts = [0.0; MAX_SWITCHES];
-    let n = orbit.switches(&mut cuts).min(MAX_SWITCHES);
+    let n = orbit.switches_in(model, &mut cuts).min(MAX_SWITCHES);
+    let piecewise = model.is_piecewise();
     // Φ by rows: row r holds component r of the eight columns (perturbations), so that every
     // operation of the step acts on eight numbers at once.
     // The steps run on the batch kernels' SIMD path (`crate::simd`): the eight columns are
@@ -149,7 +172,16 @@ pub fn monodromy_with<const S: usize>(
                 let turn = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
                 let (step_turn, node_turn) = (circle(h), tableau.c.map(|c| circle(c * h)));
                 let mut at = circle(start);
-                let eval = |t: f64, point: (f64, f64)| model.spring_tangent(&orbit.state_on_circle(t, point));
+                // A piecewise spring's tangent is the one of the piece's region throughout it,
+                // also at its ends, which lie on a switching surface.
+                let regions = piecewise.then(|| model.regions(&orbit.state(0.5 * (start + end))));
+                let eval = |t: f64, point: (f64, f64)| {
+                    let x = orbit.state_on_circle(t, point);
+                    match regions {
+                        Some(r) => model.spring_tangent_in(&x, r),
+                        None => model.spring_tangent(&x),
+                    }
+                };
                 // The tangent at the step's start is the previous step's at its end (node c = 1),
                 // and repeated nodes are evaluated once.
                 let mut at_start = eval(start, at);
@@ -453,6 +485,26 @@ impl Orbit for crate::harmonic_balance::HarmonicBalance {
 
     fn phase_rate(&self) -> Option<f64> {
         Some(self.omega)
+    }
+
+    /// Where the series ξ(φ) or θ(φ) crosses a switching surface of `model`, τ = φ/ω.
+    fn switches_in(&self, model: &Model, out: &mut [f64; MAX_SWITCHES]) -> usize {
+        use crate::harmonic_balance::{MAX_CROSSINGS, crossings};
+        let mut n = 0;
+        for dof in 0..2 {
+            if let Some(s) = model.surfaces(dof) {
+                let mut phases = [0.0; MAX_CROSSINGS];
+                let k = crossings(&self.fourier, dof, self.layout.order(), &s, &mut phases);
+                for p in &phases[..k] {
+                    if n < MAX_SWITCHES {
+                        out[n] = p / self.omega;
+                        n += 1;
+                    }
+                }
+            }
+        }
+        out[..n].sort_unstable_by(f64::total_cmp);
+        n
     }
 
     /// ξ and θ from their series, with cos kφ, sin kφ by the angle-addition recurrence from
