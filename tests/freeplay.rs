@@ -397,3 +397,85 @@ fn monodromy_across_the_switches_matches_finite_differences() {
     assert!(errors.windows(2).all(|w| w[1] < w[0]), "{errors:?}");
     assert!(errors[2] < 2e-3, "{errors:?}");
 }
+
+/// Issue 12: the freeplay branch continued from 0.85 U_L down in speed. It has no Hopf start;
+/// it passes a fold and ends where its amplitude shrinks onto the gap's edge (grazing,
+/// A → δ/2), which is the flutter point of the linear system inside the gap (β_α = 0: the
+/// describing function is 0 at A = δ/2). Its stability agrees with small-step RK4 started on
+/// the balanced orbit: on three stable points RK4 stays on it (amplitude within 1e-3), on an
+/// unstable one it leaves.
+#[test]
+fn freeplay_branch_from_a_speed_down_to_grazing() {
+    use sweptwing_core::continuation::{BranchEnd, BranchOptions, Label, branch};
+    let case = Case::lee_1997_freeplay();
+    let o = BranchOptions { harmonics: 15, set: HarmonicSet::Odd, from: Some(0.85), to: 0.02, ..BranchOptions::default() };
+    let b = branch(&case, &o).unwrap();
+    let last = b.points.last().unwrap();
+    let folds: Vec<f64> = b.points.iter().filter(|p| p.label == Some(Label::Fold)).map(|p| p.speed_ratio).collect();
+    let labels: Vec<_> = b.points.iter().filter_map(|p| p.label.map(|l| (l.as_str(), p.label_at.unwrap()))).collect();
+    println!(
+        "{} points; end {:?} at U/U_L = {:.7}, A = {:.7}° (δ/2 = 0.25°); labels {labels:?}",
+        b.points.len(),
+        b.end,
+        last.speed_ratio,
+        last.amplitude_deg
+    );
+    assert_eq!(b.end, BranchEnd::Grazing);
+    assert!(rel(last.amplitude_deg, 0.25) < 1e-4, "{}", last.amplitude_deg);
+    assert!(!folds.is_empty(), "no fold");
+
+    // The grazing point is the flutter point of the linear system in the gap.
+    let mut inner = Case::lee_1997();
+    inner.springs.gamma_alpha = 0.0;
+    let outer = flutter_of(&Aeroelastic::new(&inner).unwrap(), &FlutterOptions::default()).unwrap();
+    // β_α = 0 itself is outside the case's range: Richardson-extrapolated (to second order)
+    // from 0.001, 0.002 and 0.004.
+    let mut at = |beta: f64| {
+        inner.springs.beta_alpha = beta;
+        let f = flutter_of(&Aeroelastic::new(&inner).unwrap(), &FlutterOptions::default()).unwrap();
+        (f.speed / outer.speed, f.frequency_ratio)
+    };
+    let (f1, f2, f4) = (at(1e-3), at(2e-3), at(4e-3));
+    let richardson = |a: f64, b: f64, c: f64| (4.0 * (2.0 * a - b) - (2.0 * b - c)) / 3.0;
+    let gap = (richardson(f1.0, f2.0, f4.0), richardson(f1.1, f2.1, f4.1));
+    println!(
+        "inner linear system (β_α → 0): U_F/U_L = {:.7}, ω/ω_α = {:.7}; branch's grazing: {:.7}, {:.7}",
+        gap.0, gap.1, last.speed_ratio, last.frequency_ratio
+    );
+    assert!(rel(last.speed_ratio, gap.0) < 1e-4);
+    assert!(rel(last.frequency_ratio, gap.1) < 1e-4);
+
+    // Stability against the time domain: RK4 started on the balanced orbit.
+    let sys = Aeroelastic::new(&case).unwrap();
+    let td = |p: &sweptwing_core::continuation::BranchPoint| {
+        let sol = p.solution.as_ref().unwrap();
+        let model = sys.at_speed_normal(sol.speed_normal).unwrap();
+        let o = LcoOptions { dt: SMALL_DT, tau_max: 20_000.0, ..LcoOptions::default() };
+        measure(&model, &sol.state_at(&model, 0.0), false, &o).unwrap()
+    };
+    let nearest = |r: f64| {
+        b.points.iter().filter(|p| p.label.is_none()).min_by(|x, y| (x.speed_ratio - r).abs().total_cmp(&(y.speed_ratio - r).abs())).unwrap()
+    };
+    for r in [0.75, 0.8, 0.85] {
+        let p = nearest(r);
+        assert_eq!(p.stable, Some(true), "at {}", p.speed_ratio);
+        let l = td(p);
+        let d = rel(l.amplitude_deg, p.amplitude_deg);
+        println!(
+            "stable at {:.4}: branch A = {:.7}°, RK4 {:?} A = {:.7}° (Δ {d:.1e}), ω/ω_α {:.7} vs {:.7}",
+            p.speed_ratio,
+            p.amplitude_deg,
+            l.kind,
+            l.amplitude_deg,
+            p.frequency_ratio,
+            l.frequency_ratio.unwrap_or(f64::NAN)
+        );
+        assert!(l.kind == LcoKind::Lco && l.period_k == 1 && d < 1e-3, "{l:?}");
+    }
+    let p = nearest(0.5);
+    assert_eq!(p.stable, Some(false));
+    let l = td(p);
+    let d = rel(l.amplitude_deg, p.amplitude_deg);
+    println!("unstable at {:.4}: branch A = {:.7}°, RK4 {:?} k = {} A = {:.7}° (Δ {d:.1e})", p.speed_ratio, p.amplitude_deg, l.kind, l.period_k, l.amplitude_deg);
+    assert!(l.kind != LcoKind::Lco || l.period_k != 1 || d > 1e-2, "RK4 stayed on the unstable orbit: {l:?}");
+}

@@ -402,11 +402,13 @@ pub fn branch(
     harmonics: &HarmonicArgs,
     out: &OutArgs,
     to: f64,
+    from: Option<f64>,
     stability: bool,
 ) -> Result<(), CliError> {
     let dest = Destination::new(out.output.as_deref())?;
     let case = case_of(args, sweep.sweep_deg)?;
-    let request = ops::BranchRequest { to, harmonics: harmonics_of(harmonics), stability, floquet: harmonics.floquet };
+    let request =
+        ops::BranchRequest { to, from, harmonics: harmonics_of(harmonics), stability, floquet: harmonics.floquet };
     let r = controlled(None, |c| ops::branch(&case, &request, c))?;
     present(&r, out, &dest)
 }

@@ -194,9 +194,14 @@ enum Command {
         harmonics: HarmonicArgs,
         #[command(flatten)]
         out: OutArgs,
-        /// Continue up to this speed ratio U/U_L.
+        /// Continue up to this speed ratio U/U_L (with --from: towards it, above or below).
         #[arg(long, default_value_t = 3.0, value_name = "R")]
         to: f64,
+        /// Start from the limit cycle at this speed ratio U/U_L instead of the flutter (Hopf)
+        /// point, e.g. `--from 0.85 --to 0.3` down a freeplay branch (piecewise springs have no
+        /// Hopf start).
+        #[arg(long, value_name = "R")]
+        from: Option<f64>,
         /// Skip the Floquet stability of each point (faster).
         #[arg(long)]
         no_stability: bool,
@@ -480,8 +485,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
             commands::lco(&case, &sweep, &speed, &out, commands::LcoArgs { dt, tau_end, max_steps, lyapunov })
         }
         Command::Hb { case, sweep, speed, harmonics, out } => commands::hb(&case, &sweep, &speed, &harmonics, &out),
-        Command::Branch { case, sweep, harmonics, out, to, no_stability } => {
-            commands::branch(&case, &sweep, &harmonics, &out, to, !no_stability)
+        Command::Branch { case, sweep, harmonics, out, to, from, no_stability } => {
+            commands::branch(&case, &sweep, &harmonics, &out, to, from, !no_stability)
         }
         Command::Bifurcation { case, sweep, out, from, to, points, direction, tau_end, batched } => {
             let direction = match direction {

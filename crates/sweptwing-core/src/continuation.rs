@@ -97,6 +97,10 @@ pub struct BranchOptions {
     pub stability: bool,
     /// How the stability is computed.
     pub floquet: Method,
+    /// Start from a limit cycle at this speed ratio instead of the Hopf point, and continue
+    /// towards `to` (above or below it): for piecewise-linear springs, whose LCOs have no
+    /// small-amplitude Hopf onset ([`branch_with`]).
+    pub from: Option<f64>,
 }
 
 impl Default for BranchOptions {
@@ -112,6 +116,7 @@ impl Default for BranchOptions {
             max_points: 2000,
             stability: true,
             floquet: Method::Monodromy,
+            from: None,
         }
     }
 }
@@ -172,6 +177,13 @@ pub enum BranchEnd {
     StepTooSmall,
     /// Point limit.
     MaxPoints,
+    /// The orbit stopped crossing a switching surface of a piecewise spring it crossed at the
+    /// start: its amplitude shrank onto the edge of the gap (grazing, A → δ/2 for a centred
+    /// freeplay). Below, the motion stays on one linear piece, where no isolated LCO exists.
+    Grazing,
+    /// The pitch amplitude grew past 2π rad ([`crate::integrate::THETA_BOUND`]): for freeplay,
+    /// the branch approaching the outer linear flutter speed, where it is unbounded.
+    Unbounded,
 }
 
 /// The continuation state: a validated system, its flutter point and the harmonic layout.
@@ -400,7 +412,23 @@ pub fn branch(case: &Case, options: &BranchOptions) -> Result<Branch, Error> {
 /// Checks the settings of a branch: every loop of the continuation is bounded by them
 /// (`max_points` points, each after at most log₂(`max_step`/`min_step`) halvings).
 fn check_branch_options(o: &BranchOptions) -> Result<(), Error> {
-    check_to(o.to)?;
+    match o.from {
+        None => check_to(o.to)?,
+        Some(from) => {
+            for (name, v) in [("from", from), ("to", o.to)] {
+                if !(v.is_finite() && v > 0.0 && v <= MAX_SPEED_RATIO) {
+                    return Err(Error::InvalidArgument {
+                        name,
+                        value: v,
+                        allowed: "must be a speed ratio > 0 and <= 100 (a branch started with from)",
+                    });
+                }
+            }
+            if o.to == from {
+                return Err(Error::InvalidArgument { name: "to", value: o.to, allowed: "must differ from from" });
+            }
+        }
+    }
     let positive = |name: &'static str, v: f64| {
         if v.is_finite() && v > 0.0 {
             Ok(())
@@ -458,7 +486,16 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
     let o = options;
     check_branch_options(o)?;
     let layout = Layout::new(o.set, o.harmonics)?;
-    if case.springs.gamma_alpha == 0.0 && case.springs.gamma_xi == 0.0 {
+    if let Some(from) = o.from {
+        return branch_from(&sys, o, layout, from, control);
+    }
+    if !case.springs.smooth() {
+        return Err(Error::NonSmooth {
+            what: "a branch from the Hopf point",
+            instead: "a freeplay LCO has no small-amplitude onset: start the branch from a speed (from, --from)",
+        });
+    }
+    if case.springs.laws().iter().all(|l| l.is_linear()) {
         return Err(Error::NoHopf {
             what: "the springs are linear (gamma_alpha = gamma_xi = 0): at the flutter speed the amplitude is \
                    unbounded and no limit cycle exists; give a cubic stiffness",
@@ -550,8 +587,44 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
     }
     let s = norm2(&t, n + 1);
     t.iter_mut().take(n + 1).for_each(|v| *v /= s);
-    let mut t = c.tangent(&z1, &t)?;
-    let mut z = z1;
+    let t = c.tangent(&z1, &t)?;
+    let end = follow(&c, o, control, &mut points, z1, t, &make_point, &|z: &Vector| {
+        if z[n] >= o.to {
+            Some(BranchEnd::Reached)
+        } else if z[n] < TURNED_BACK_RATIO {
+            Some(BranchEnd::TurnedBack)
+        } else {
+            None
+        }
+    }, None)?;
+    if o.stability {
+        label_stability(&sys, &mut points, o.floquet, control)?;
+    }
+    Ok(Branch { flutter: fl, criticality, hopf_coefficient, points, end })
+}
+
+/// Bisections of the arclength locating where a branch meets a boundary it ends at (the
+/// grazing of a gap's edge): 2⁻⁴⁰ of the step.
+pub const BOUNDARY_BISECTIONS: usize = 40;
+
+/// Pseudo-arclength continuation from z (unit tangent t) until `stop` names an end, or the
+/// branch passes the boundary `past` (located, [`BranchEnd::Grazing`]), the
+/// step falls below its minimum or the point limit is reached; folds on the way are located
+/// and labelled. Appends the points.
+#[allow(clippy::too_many_arguments)]
+fn follow(
+    c: &Continuer<'_>,
+    o: &BranchOptions,
+    control: &Control<'_>,
+    points: &mut Vec<BranchPoint>,
+    mut z: Vector,
+    mut t: Vector,
+    make_point: &dyn Fn(&Vector, Option<Label>) -> Result<BranchPoint, Error>,
+    stop: &dyn Fn(&Vector) -> Option<BranchEnd>,
+    past: Option<&dyn Fn(&Vector) -> bool>,
+) -> Result<BranchEnd, Error> {
+    let n = c.n;
+    let layout = c.layout;
     let mut ds = o.step;
     let end = loop {
         if control.stopped() {
@@ -583,8 +656,34 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
                 }
             }
             Ok((it, tn)) => {
+                // A boundary the branch ends at (grazing): located by bisection on the
+                // arclength, its last point inside kept.
+                if let Some(past) = past {
+                    if past(&zn) {
+                        let (mut lo, mut hi, mut last) = (0.0, ds, z);
+                        for _ in 0..BOUNDARY_BISECTIONS {
+                            let mid = 0.5 * (lo + hi);
+                            let mut zm = z;
+                            for i in 0..=n {
+                                zm[i] += mid * t[i];
+                            }
+                            let value = dot(&t, &zm, n + 1);
+                            match c.correct(&mut zm, &t, value) {
+                                Ok(_) if !past(&zm) => {
+                                    lo = mid;
+                                    last = zm;
+                                }
+                                _ => hi = mid,
+                            }
+                        }
+                        if lo > 0.0 {
+                            points.push(make_point(&last, None)?);
+                        }
+                        break BranchEnd::Grazing;
+                    }
+                }
                 if t[n] * tn[n] < 0.0 {
-                    let zf = locate_fold(&c, &z, &t, ds)?;
+                    let zf = locate_fold(c, &z, &t, ds)?;
                     points.push(make_point(&zf, Some(Label::Fold))?);
                 }
                 points.push(make_point(&zn, None)?);
@@ -597,19 +696,99 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
                 } else {
                     ds
                 };
-                if z[n] >= o.to {
-                    break BranchEnd::Reached;
-                }
-                if z[n] < TURNED_BACK_RATIO {
-                    break BranchEnd::TurnedBack;
+                if let Some(end) = stop(&z) {
+                    break end;
                 }
             }
         }
     };
-    if o.stability {
-        label_stability(&sys, &mut points, o.floquet, control)?;
+    Ok(end)
+}
+
+/// How many times the orbit of `sol` crosses the switching surfaces of `model`'s piecewise
+/// springs per period.
+fn switch_count(model: &crate::model::Model, sol: &HarmonicBalance) -> usize {
+    let mut out = [0.0; crate::floquet::MAX_SWITCHES];
+    crate::floquet::Orbit::switches_in(sol, model, &mut out)
+}
+
+/// A branch started from the limit cycle at U/U_L = `from` (a harmonic balance seeded from
+/// the motion a time-domain run from the case's initial condition settles into, or from the
+/// linear flutter mode) and continued towards `options.to`, through folds, until it reaches
+/// `to`, grazes a switching surface ([`BranchEnd::Grazing`]) or grows unbounded
+/// ([`BranchEnd::Unbounded`]). The start for piecewise-linear springs, whose LCOs exist below
+/// the outer linear flutter speed U_L and have no small-amplitude Hopf onset: the branch's
+/// `criticality` is then [`Criticality::Subcritical`] (LCOs below U_L) and its
+/// `hopf_coefficient` NaN. Smooth springs may start here too.
+fn branch_from(
+    sys: &Aeroelastic,
+    o: &BranchOptions,
+    layout: Layout,
+    from: f64,
+    control: &Control<'_>,
+) -> Result<Branch, Error> {
+    let fl = flutter_of(sys, &FlutterOptions::default())?;
+    if fl.kind == FlutterKind::Stable {
+        return Err(Error::NoFlutter { up_to: fl.speed });
     }
-    Ok(Branch { flutter: fl, criticality, hopf_coefficient, points, end })
+    let n = layout.unknowns();
+    let c = Continuer { sys, layout, un_l: fl.speed_normal, n };
+    let first = crate::harmonic_balance::solve_at(
+        sys,
+        from * fl.speed,
+        layout,
+        Some(&fl),
+        &crate::harmonic_balance::HbOptions::default(),
+    )?;
+    let mut z0 = [0.0; MAX_UNKNOWNS];
+    pack(&layout, &first.fourier, first.omega, &mut z0[..n]);
+    z0[n] = from;
+    let start_switches = switch_count(&c.model(from)?, &first);
+    let make_point = |z: &Vector, label: Option<Label>| -> Result<BranchPoint, Error> {
+        let sol = c.solution(z)?;
+        let ext = sol.extent();
+        Ok(BranchPoint {
+            speed_ratio: z[n],
+            speed: z[n] * fl.speed,
+            amplitude_deg: ext.amplitude.to_degrees(),
+            mean_deg: ext.mean.to_degrees(),
+            plunge_amplitude: ext.plunge_amplitude,
+            frequency_ratio: sol.frequency_ratio(),
+            stable: None,
+            leading_exponent: None,
+            label,
+            label_at: label.map(|_| z[n]),
+            truncation: sol.truncation(),
+            solution: Some(sol),
+        })
+    };
+    let mut points = vec![make_point(&z0, None)?];
+    let down = o.to < from;
+    let mut toward = [0.0; MAX_UNKNOWNS];
+    toward[n] = if down { -1.0 } else { 1.0 };
+    let t0 = c.tangent(&z0, &toward)?;
+    let stop = |z: &Vector| -> Option<BranchEnd> {
+        if (down && z[n] <= o.to) || (!down && z[n] >= o.to) {
+            return Some(BranchEnd::Reached);
+        }
+        let sol = c.solution(z).ok()?;
+        if sol.extent().amplitude > crate::integrate::THETA_BOUND {
+            return Some(BranchEnd::Unbounded);
+        }
+        None
+    };
+    // Past the grazing point: the orbit crosses fewer switching surfaces than at the start.
+    let grazed = |z: &Vector| -> bool {
+        match (c.solution(z), c.model(z[n])) {
+            (Ok(sol), Ok(model)) => start_switches > 0 && switch_count(&model, &sol) < start_switches,
+            _ => false,
+        }
+    };
+    let end = follow(&c, o, control, &mut points, z0, t0, &make_point, &stop, Some(&grazed))?;
+    if o.stability {
+        label_stability(sys, &mut points, o.floquet, control)?;
+    }
+    Ok(Branch { flutter: fl, criticality: Criticality::Subcritical, hopf_coefficient: f64::NAN, points, end })
 }
 
 /// Floquet exponents of every point (in parallel: each point is independent), then labels

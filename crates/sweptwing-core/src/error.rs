@@ -129,6 +129,17 @@ pub enum Error {
         /// How to raise the cap or shrink the request.
         how: &'static str,
     },
+    /// A method that needs smooth springs was asked of piecewise-linear ones (freeplay,
+    /// bilinear, preload), whose restoring force has no derivatives at the switching surfaces:
+    /// the Hopf point's normal form (first Lyapunov coefficient), a branch from the Hopf point,
+    /// Hill's method.
+    #[error("{what}: not defined for piecewise-linear (non-smooth) springs; {instead}")]
+    NonSmooth {
+        /// What was asked.
+        what: &'static str,
+        /// What to do instead.
+        instead: &'static str,
+    },
     /// The computation was interrupted (Ctrl-C, `KeyboardInterrupt`) before it had a result.
     #[error("interrupted")]
     Interrupted,
@@ -147,6 +158,7 @@ impl Error {
                 | Error::StepUnstable { .. }
                 | Error::StepTooSmall { .. }
                 | Error::Cap { .. }
+                | Error::NonSmooth { .. }
         )
     }
 }

@@ -397,6 +397,7 @@ fn branch(
     let c = case_arg(case, sweep_deg, lift_slope)?;
     let request = ops::BranchRequest {
         to,
+        from: None,
         harmonics: ops::Harmonics { harmonics, all: all_harmonics },
         stability,
         floquet: floquet.unwrap_or_default(),

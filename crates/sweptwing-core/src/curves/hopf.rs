@@ -96,7 +96,14 @@ fn bilinear_c(model: &Model, a: &CVector, b: &CVector) -> CVector {
 
 /// The first Lyapunov coefficient l₁ of `model`'s equilibrium x = 0 at its Hopf frequency ω
 /// (per τ), q normalised to θ = 1 (module docs).
+/// Piecewise-linear springs have no normal form: [`Error::NonSmooth`].
 pub fn lyapunov(model: &Model, omega: f64) -> Result<f64, Error> {
+    if model.is_piecewise() {
+        return Err(Error::NonSmooth {
+            what: "the first Lyapunov coefficient",
+            instead: "a freeplay LCO has no small-amplitude Hopf onset: use the describing function or hb/branch --from",
+        });
+    }
     let failed = || Error::NoConvergence {
         what: "first Lyapunov coefficient (singular system)",
         iterations: 1,

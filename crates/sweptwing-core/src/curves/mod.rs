@@ -736,6 +736,12 @@ pub fn curves(
     control: &Control<'_>,
 ) -> Result<Curves, Error> {
     check_options(options)?;
+    if !case.springs.smooth() {
+        return Err(Error::NonSmooth {
+            what: "bifurcation curves (the Hopf curve and its Lyapunov coefficient, branches seeded at the Hopf point)",
+            instead: "continue a freeplay branch with branch --from",
+        });
+    }
     let mut skipped = Vec::new();
     let ss = crate::ops::linspace(0.0, 1.0, options.seeds);
     // The speed scale: the flutter speed at the first seed that has one.

@@ -2,7 +2,8 @@
 //!
 //! The periodic part p of a perturbation y = e^(στ) p(τ) is expanded in a real Fourier basis up
 //! to harmonic N (cos kφ, sin kφ, φ = ωτ), which turns y′ = A y into σ P = (G − Ω) P, with G the
-//! Galerkin matrix of A(τ) (the linear J plus the cubic springs' 3γx(τ)² terms) and Ω the
+//! Galerkin matrix of A(τ) (the linear J plus the cubic springs' 3γx(τ)² terms, and 5γ₅x(τ)⁴
+//! of quintic ones; piecewise springs are refused) and Ω the
 //! derivative operator (cos kφ)′ = −kω sin kφ. Each exponent appears with copies σ + imω; the
 //! physical ones are the eight of smallest |Im σ| ("imaginary-part sorting").
 
@@ -20,14 +21,31 @@ pub const DEFAULT_HILL_HARMONICS: usize = 8;
 
 /// The eight physical Floquet exponents (per unit τ) of a harmonic-balance orbit by Hill's
 /// method with perturbation harmonics 0..=`harmonics`, sorted by real part, largest first.
+///
+/// For piecewise-linear springs the tangent is an indicator function of the switching phases,
+/// whose Galerkin matrix converges slowly; Hill's method refuses them ([`Error::NonSmooth`]):
+/// the monodromy matrix, integrated piece by piece between the switches, is the method there.
 pub fn hill_exponents(model: &Model, sol: &HarmonicBalance, harmonics: usize) -> Result<[Complex64; 8], Error> {
+    if model.is_piecewise() {
+        return Err(Error::NonSmooth {
+            what: "Hill's method",
+            instead: "use the monodromy matrix (--floquet monodromy, the default)",
+        });
+    }
     let nh = harmonics.max(1);
     let nb = 2 * nh + 1;
     let n = 8 * nb;
     let w = sol.omega;
     let m = sol.layout.order();
-    // Samples enough to integrate basis × x² × basis exactly: degree ≤ 2·nh + 2m.
-    let ns = 2 * (2 * nh + 2 * m) + 4;
+    // Quintic terms c⁽⁵⁾ x⁵ of polynomial laws: tangent 5 c⁽⁵⁾ x⁴.
+    let map = model.excess_map();
+    let g5: [f64; 2] = core::array::from_fn(|d| match model.laws()[d] {
+        crate::restoring::Law::Polynomial { gamma5, .. } => gamma5,
+        _ => 0.0,
+    });
+    let quintic = g5 != [0.0, 0.0];
+    // Samples enough to integrate basis × x² × basis exactly: degree ≤ 2·nh + 2m (x⁴: + 4m).
+    let ns = if quintic { 2 * (2 * nh + 4 * m) + 4 } else { 2 * (2 * nh + 2 * m) + 4 };
     let c = model.cubic();
     let j = model.linear_matrix();
     // basis(b, φ): b = 0 → 1, b = 2k−1 → cos kφ, b = 2k → sin kφ.
@@ -43,6 +61,7 @@ pub fn hill_exponents(model: &Model, sol: &HarmonicBalance, harmonics: usize) ->
     // Galerkin integrals of ξ² and θ² between basis functions.
     let mut gx = vec![0.0; nb * nb];
     let mut gt = vec![0.0; nb * nb];
+    let (mut gx4, mut gt4) = (vec![0.0; nb * nb], vec![0.0; nb * nb]);
     let mut bv = vec![0.0; nb];
     for s in 0..ns {
         let p = 2.0 * PI * s as f64 / ns as f64;
@@ -56,6 +75,10 @@ pub fn hill_exponents(model: &Model, sol: &HarmonicBalance, harmonics: usize) ->
                 let v = bv[r] * bv[q] / (ns as f64 * norm(r));
                 gx[r * nb + q] += v * xi * xi;
                 gt[r * nb + q] += v * th * th;
+                if quintic {
+                    gx4[r * nb + q] += v * xi * xi * xi * xi;
+                    gt4[r * nb + q] += v * th * th * th * th;
+                }
             }
         }
     }
@@ -80,6 +103,10 @@ pub fn hill_exponents(model: &Model, sol: &HarmonicBalance, harmonics: usize) ->
             for (row, acc) in [(idx::XI_RATE, 0), (idx::THETA_RATE, 1)] {
                 h[(at(b, row), at(q, idx::XI))] += 3.0 * c[acc][0] * vx;
                 h[(at(b, row), at(q, idx::THETA))] += 3.0 * c[acc][1] * vt;
+                if quintic {
+                    h[(at(b, row), at(q, idx::XI))] += 5.0 * map[acc][0] * g5[0] * gx4[b * nb + q];
+                    h[(at(b, row), at(q, idx::THETA))] += 5.0 * map[acc][1] * g5[1] * gt4[b * nb + q];
+                }
             }
         }
     }

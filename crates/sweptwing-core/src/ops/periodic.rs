@@ -153,11 +153,14 @@ pub fn hb(case: &Case, request: &HbRequest, _control: &Control<'_>) -> Result<Hb
     })
 }
 
-/// The LCO branch from the flutter point by continuation.
+/// The LCO branch from the flutter point (or from a given speed) by continuation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BranchRequest {
-    /// Continue up to this speed ratio U/U_L.
+    /// Continue up to this speed ratio U/U_L (with `from`: towards it, above or below).
     pub to: f64,
+    /// Start from the limit cycle at this speed ratio instead of the Hopf point (needed for
+    /// piecewise-linear springs: freeplay LCOs have no Hopf onset).
+    pub from: Option<f64>,
     /// The harmonics.
     pub harmonics: Harmonics,
     /// Compute the Floquet stability of every point.
@@ -170,6 +173,7 @@ impl Default for BranchRequest {
     fn default() -> Self {
         Self {
             to: BranchOptions::default().to,
+            from: None,
             harmonics: Harmonics::default(),
             stability: true,
             floquet: Method::default(),
@@ -180,7 +184,7 @@ impl Default for BranchRequest {
 impl BranchRequest {
     fn options(&self) -> Result<BranchOptions, Error> {
         let layout = self.harmonics.layout()?;
-        if !(self.to.is_finite() && self.to > 1.0) {
+        if self.from.is_none() && !(self.to.is_finite() && self.to > 1.0) {
             return Err(Error::InvalidArgument { name: "to", value: self.to, allowed: "must be a speed ratio > 1" });
         }
         Ok(BranchOptions {
@@ -189,6 +193,7 @@ impl BranchRequest {
             to: self.to,
             stability: self.stability,
             floquet: self.floquet,
+            from: self.from,
             ..BranchOptions::default()
         })
     }
@@ -201,6 +206,8 @@ pub fn branch_end_name(end: BranchEnd) -> &'static str {
         BranchEnd::TurnedBack => "turned-back",
         BranchEnd::StepTooSmall => "step-too-small",
         BranchEnd::MaxPoints => "max-points",
+        BranchEnd::Grazing => "grazing",
+        BranchEnd::Unbounded => "unbounded",
     }
 }
 
@@ -210,6 +217,8 @@ fn branch_end_sentence(end: BranchEnd) -> &'static str {
         BranchEnd::TurnedBack => "stopped: the branch turned back below flutter",
         BranchEnd::StepTooSmall => "stopped: the step fell below its minimum",
         BranchEnd::MaxPoints => "stopped at the point limit",
+        BranchEnd::Grazing => "stopped: the orbit grazes the edge of the gap (below, it no longer leaves one linear piece)",
+        BranchEnd::Unbounded => "stopped: the amplitude grew past 2 pi rad (the outer linear flutter speed)",
     }
 }
 
@@ -268,6 +277,19 @@ impl Record for BranchRecord {
     }
     fn notes(&self) -> Vec<String> {
         let b = &self.branch;
+        if b.hopf_coefficient.is_nan() {
+            let (first, last) = (b.points.first(), b.points.last());
+            return vec![format!(
+                "branch started at U/U_L = {} (outer linear flutter U*_L = {}); continuation {} at U/U_L = {}, \
+                 amplitude {} deg; {} fold(s)",
+                first.map_or(f64::NAN, |p| p.speed_ratio),
+                Shown(b.flutter.speed),
+                branch_end_sentence(b.end),
+                last.map_or(f64::NAN, |p| p.speed_ratio),
+                last.map_or(f64::NAN, |p| p.amplitude_deg),
+                b.points.iter().filter(|p| p.label == Some(Label::Fold)).count()
+            )];
+        }
         vec![format!(
             "{} onset at U*_L = {} (hopf coefficient {:.4}); continuation {}",
             b.criticality.as_str(),
@@ -373,7 +395,13 @@ impl Record for JumpsRecord {
 /// Jump speeds and bistable ranges from the branch and from time-domain sweeps up and down.
 pub fn jumps(case: &Case, request: &JumpsRequest, control: &Control<'_>) -> Result<JumpsRecord, Error> {
     let branch =
-        BranchRequest { to: request.to, harmonics: request.harmonics, stability: true, floquet: request.floquet }
+        BranchRequest {
+            to: request.to,
+            from: None,
+            harmonics: request.harmonics,
+            stability: true,
+            floquet: request.floquet,
+        }
             .options()?;
     let options = JumpOptions { branch, step: request.step, ..JumpOptions::default() };
     Ok(JumpsRecord { jumps: crate::continuation::jumps_with(case, &options, control)?, to: request.to })
