@@ -7,11 +7,11 @@
 
 use sweptwing_core::Case;
 use sweptwing_core::flutter::{FlutterOptions, Speed, flutter_of};
+use sweptwing_core::harmonic_balance::PLUNGE;
 use sweptwing_core::harmonic_balance::{
     HarmonicBalance, HarmonicSet, HbOptions, Layout, PITCH, guess_from_mode, guess_from_state, solve,
 };
 use sweptwing_core::lco::{Lco, LcoKind, LcoOptions, measure};
-use sweptwing_core::harmonic_balance::PLUNGE;
 use sweptwing_core::model::{Aeroelastic, Model};
 
 /// The speed ratio and frequency ratio of the first-harmonic (describing-function) freeplay LCO
@@ -284,7 +284,12 @@ impl sweptwing_core::floquet::Orbit for TableOrbit {
 /// The periodic orbit of the located flow through (near) `x0` with period near `period`, by
 /// Newton shooting (θ′(0) held), and its monodromy matrix by central differences of the flow
 /// over one period.
-fn shooting_monodromy(model: &Model, x0: &[f64; 8], period: f64, h: f64) -> ([f64; 8], f64, nalgebra::SMatrix<f64, 8, 8>) {
+fn shooting_monodromy(
+    model: &Model,
+    x0: &[f64; 8],
+    period: f64,
+    h: f64,
+) -> ([f64; 8], f64, nalgebra::SMatrix<f64, 8, 8>) {
     use nalgebra::{SMatrix, SVector};
     let (mut x0, mut period) = (*x0, period);
     let fd = |x0: &[f64; 8], period: f64| {
@@ -408,7 +413,8 @@ fn monodromy_across_the_switches_matches_finite_differences() {
 fn freeplay_branch_from_a_speed_down_to_grazing() {
     use sweptwing_core::continuation::{BranchEnd, BranchOptions, Label, branch};
     let case = Case::lee_1997_freeplay();
-    let o = BranchOptions { harmonics: 15, set: HarmonicSet::Odd, from: Some(0.85), to: 0.02, ..BranchOptions::default() };
+    let o =
+        BranchOptions { harmonics: 15, set: HarmonicSet::Odd, from: Some(0.85), to: 0.02, ..BranchOptions::default() };
     let b = branch(&case, &o).unwrap();
     let last = b.points.last().unwrap();
     let folds: Vec<f64> = b.points.iter().filter(|p| p.label == Some(Label::Fold)).map(|p| p.speed_ratio).collect();
@@ -454,7 +460,11 @@ fn freeplay_branch_from_a_speed_down_to_grazing() {
         measure(&model, &sol.state_at(&model, 0.0), false, &o).unwrap()
     };
     let nearest = |r: f64| {
-        b.points.iter().filter(|p| p.label.is_none()).min_by(|x, y| (x.speed_ratio - r).abs().total_cmp(&(y.speed_ratio - r).abs())).unwrap()
+        b.points
+            .iter()
+            .filter(|p| p.label.is_none())
+            .min_by(|x, y| (x.speed_ratio - r).abs().total_cmp(&(y.speed_ratio - r).abs()))
+            .unwrap()
     };
     for r in [0.75, 0.8, 0.85] {
         let p = nearest(r);
@@ -476,6 +486,75 @@ fn freeplay_branch_from_a_speed_down_to_grazing() {
     assert_eq!(p.stable, Some(false));
     let l = td(p);
     let d = rel(l.amplitude_deg, p.amplitude_deg);
-    println!("unstable at {:.4}: branch A = {:.7}°, RK4 {:?} k = {} A = {:.7}° (Δ {d:.1e})", p.speed_ratio, p.amplitude_deg, l.kind, l.period_k, l.amplitude_deg);
+    println!(
+        "unstable at {:.4}: branch A = {:.7}°, RK4 {:?} k = {} A = {:.7}° (Δ {d:.1e})",
+        p.speed_ratio, p.amplitude_deg, l.kind, l.period_k, l.amplitude_deg
+    );
     assert!(l.kind != LcoKind::Lco || l.period_k != 1 || d > 1e-2, "RK4 stayed on the unstable orbit: {l:?}");
+}
+
+/// Issue 12: what needs smooth springs refuses piecewise ones with a typed error rather than
+/// wrong numbers: the branch from the Hopf point, Hill's method, the first Lyapunov
+/// coefficient and the bifurcation curves (through the ops layer, as the front ends call them).
+#[test]
+fn smooth_only_methods_refuse_piecewise_springs() {
+    use sweptwing_core::Error;
+    use sweptwing_core::continuation::{BranchOptions, branch};
+    use sweptwing_core::floquet::hill_exponents;
+    use sweptwing_core::ops::{self, Control, CurvesRequest};
+    let case = Case::lee_1997_freeplay();
+    let non_smooth = |r: Result<(), Error>, what: &str| match r {
+        Err(e @ Error::NonSmooth { .. }) => {
+            assert!(e.is_input());
+            println!("{what}: {e}");
+        }
+        other => panic!("{what}: {other:?}"),
+    };
+    non_smooth(branch(&case, &BranchOptions::default()).map(|_| ()), "branch from the Hopf point");
+    let (model, l) = rk4_lco(&case, 0.8);
+    let sol = hb_from(&model, &l, HarmonicSet::Odd, 9);
+    non_smooth(hill_exponents(&model, &sol, 13).map(|_| ()), "Hill");
+    non_smooth(sweptwing_core::curves::hopf::lyapunov(&model, sol.omega).map(|_| ()), "Lyapunov coefficient");
+    let request = CurvesRequest { param: ("wing.sweep_deg".into(), 0.0, 10.0), options: Default::default() };
+    non_smooth(ops::curves(&case, &request, &Control::NONE).map(|_| ()), "curves");
+    let hb = ops::HbRequest {
+        speed: ops::Speed::Ratio(0.8),
+        floquet: sweptwing_core::floquet::Method::Hill,
+        ..ops::HbRequest::default()
+    };
+    non_smooth(ops::hb(&case, &hb, &Control::NONE).map(|_| ()), "hb --floquet hill");
+    // The monodromy matrix is the default and works.
+    let ok =
+        ops::hb(&case, &ops::HbRequest { speed: ops::Speed::Ratio(0.8), ..ops::HbRequest::default() }, &Control::NONE)
+            .unwrap();
+    assert!(ok.stable);
+}
+
+/// The quintic law in the balance and in Hill's method: lee-1997 with γ₅ = 300 added to the
+/// cubic pitch spring at 1.5 U_L, HB (H = 15) against RK4 at its default step (a smooth law),
+/// and Hill's exponents against the monodromy matrix.
+#[test]
+fn quintic_law_balance_and_hill_match_rk4_and_monodromy() {
+    use sweptwing_core::case::{SpringKind, SpringLaw};
+    use sweptwing_core::floquet::{hill_exponents, leading_real_part, monodromy_exponents};
+    let mut case = Case::lee_1997();
+    case.springs.pitch = SpringLaw { kind: SpringKind::Polynomial, gamma5: 300.0, ..SpringLaw::default() };
+    let model = model_at(&case, 1.5);
+    let x0 = sweptwing_core::integrate::initial_state(&case);
+    let l = measure(&model, &x0, true, &LcoOptions::default()).unwrap();
+    assert!(l.kind == LcoKind::Lco && l.period_k == 1, "{l:?}");
+    let sol = hb_from(&model, &l, HarmonicSet::Odd, 15);
+    let (da, dw) = (
+        rel(sol.extent().amplitude.to_degrees(), l.amplitude_deg),
+        rel(sol.frequency_ratio(), l.frequency_ratio.unwrap()),
+    );
+    let hill = leading_real_part(&hill_exponents(&model, &sol, 19).unwrap());
+    let mono = leading_real_part(&monodromy_exponents(&model, &sol).unwrap().exponents);
+    println!(
+        "quintic: RK4 A = {:.7}°, HB A = {:.7}° (Δ {da:.1e}, Δω {dw:.1e}); leading exponent Hill {hill:.9}, monodromy {mono:.9}",
+        l.amplitude_deg,
+        sol.extent().amplitude.to_degrees()
+    );
+    assert!(da < 1e-6 && dw < 1e-6);
+    assert!((hill - mono).abs() < 1e-6);
 }

@@ -588,15 +588,25 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
     let s = norm2(&t, n + 1);
     t.iter_mut().take(n + 1).for_each(|v| *v /= s);
     let t = c.tangent(&z1, &t)?;
-    let end = follow(&c, o, control, &mut points, z1, t, &make_point, &|z: &Vector| {
-        if z[n] >= o.to {
-            Some(BranchEnd::Reached)
-        } else if z[n] < TURNED_BACK_RATIO {
-            Some(BranchEnd::TurnedBack)
-        } else {
-            None
-        }
-    }, None)?;
+    let end = follow(
+        &c,
+        o,
+        control,
+        &mut points,
+        z1,
+        t,
+        &make_point,
+        &|z: &Vector| {
+            if z[n] >= o.to {
+                Some(BranchEnd::Reached)
+            } else if z[n] < TURNED_BACK_RATIO {
+                Some(BranchEnd::TurnedBack)
+            } else {
+                None
+            }
+        },
+        None,
+    )?;
     if o.stability {
         label_stability(&sys, &mut points, o.floquet, control)?;
     }

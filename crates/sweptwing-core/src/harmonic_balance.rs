@@ -455,7 +455,15 @@ pub fn jacobian(model: &Model, layout: &Layout, u: &[f64], jac: &mut [[f64; MAX_
     for (dof, law) in model.laws().iter().enumerate() {
         if let Some(p) = law.piecewise() {
             let mut unused = Fourier::default();
-            piecewise_coefficients(p, excess_gain(model, dof), layout.order(), &f, dof, &mut unused, Some((layout, jac)));
+            piecewise_coefficients(
+                p,
+                excess_gain(model, dof),
+                layout.order(),
+                &f,
+                dof,
+                &mut unused,
+                Some((layout, jac)),
+            );
         }
     }
     // Cubic part by AFT: ∂N_k/∂(a_j, b_j) = (2/N) Σ_n 3 g x_n² (cos, sin)(kφ_n) (cos, sin)(jφ_n)

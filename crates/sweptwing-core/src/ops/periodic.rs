@@ -217,7 +217,9 @@ fn branch_end_sentence(end: BranchEnd) -> &'static str {
         BranchEnd::TurnedBack => "stopped: the branch turned back below flutter",
         BranchEnd::StepTooSmall => "stopped: the step fell below its minimum",
         BranchEnd::MaxPoints => "stopped at the point limit",
-        BranchEnd::Grazing => "stopped: the orbit grazes the edge of the gap (below, it no longer leaves one linear piece)",
+        BranchEnd::Grazing => {
+            "stopped: the orbit grazes the edge of the gap (below, it no longer leaves one linear piece)"
+        }
         BranchEnd::Unbounded => "stopped: the amplitude grew past 2 pi rad (the outer linear flutter speed)",
     }
 }
@@ -394,15 +396,14 @@ impl Record for JumpsRecord {
 
 /// Jump speeds and bistable ranges from the branch and from time-domain sweeps up and down.
 pub fn jumps(case: &Case, request: &JumpsRequest, control: &Control<'_>) -> Result<JumpsRecord, Error> {
-    let branch =
-        BranchRequest {
-            to: request.to,
-            from: None,
-            harmonics: request.harmonics,
-            stability: true,
-            floquet: request.floquet,
-        }
-            .options()?;
+    let branch = BranchRequest {
+        to: request.to,
+        from: None,
+        harmonics: request.harmonics,
+        stability: true,
+        floquet: request.floquet,
+    }
+    .options()?;
     let options = JumpOptions { branch, step: request.step, ..JumpOptions::default() };
     Ok(JumpsRecord { jumps: crate::continuation::jumps_with(case, &options, control)?, to: request.to })
 }
