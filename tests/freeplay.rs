@@ -199,6 +199,9 @@ fn rk4_in(model: &Model, x: &[f64; 8], h: f64, regions: [u8; 2]) -> [f64; 8] {
     core::array::from_fn(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]))
 }
 
+/// The nodes (τ, X) of a time integration.
+type Nodes = Vec<(f64, [f64; 8])>;
+
 /// The unforced flow over `t_end` by RK4 with steps of at most `h` that locates the switches:
 /// a step that ends in other regions is shortened, by bisection on its length, to end at the
 /// crossing, where the regions switch (the test's own event location, independent of the
@@ -209,7 +212,7 @@ fn located_flow_recorded(
     x0: &[f64; 8],
     t_end: f64,
     h: f64,
-    mut record: Option<(&mut Vec<(f64, [f64; 8])>, &mut Vec<f64>)>,
+    mut record: Option<(&mut Nodes, &mut Vec<f64>)>,
 ) -> [f64; 8] {
     let (mut x, mut t) = (*x0, 0.0);
     let mut reg = model.regions(&x);
@@ -254,7 +257,7 @@ fn located_flow(model: &Model, x0: &[f64; 8], t_end: f64, h: f64) -> [f64; 8] {
 /// by cubic Hermite on (ξ, ξ′) and (θ, θ′) (no node interval straddles a switch), and its
 /// located switching times.
 struct TableOrbit {
-    nodes: Vec<(f64, [f64; 8])>,
+    nodes: Nodes,
     events: Vec<f64>,
     period: f64,
 }

@@ -617,6 +617,9 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
 /// grazing of a gap's edge): 2⁻⁴⁰ of the step.
 pub const BOUNDARY_BISECTIONS: usize = 40;
 
+/// Builds a branch point from the unknowns and a label.
+type MakePoint<'a> = dyn Fn(&Vector, Option<Label>) -> Result<BranchPoint, Error> + 'a;
+
 /// Pseudo-arclength continuation from z (unit tangent t) until `stop` names an end, or the
 /// branch passes the boundary `past` (located, [`BranchEnd::Grazing`]), the
 /// step falls below its minimum or the point limit is reached; folds on the way are located
@@ -629,7 +632,7 @@ fn follow(
     points: &mut Vec<BranchPoint>,
     mut z: Vector,
     mut t: Vector,
-    make_point: &dyn Fn(&Vector, Option<Label>) -> Result<BranchPoint, Error>,
+    make_point: &MakePoint<'_>,
     stop: &dyn Fn(&Vector) -> Option<BranchEnd>,
     past: Option<&dyn Fn(&Vector) -> bool>,
 ) -> Result<BranchEnd, Error> {
@@ -668,29 +671,29 @@ fn follow(
             Ok((it, tn)) => {
                 // A boundary the branch ends at (grazing): located by bisection on the
                 // arclength, its last point inside kept.
-                if let Some(past) = past {
-                    if past(&zn) {
-                        let (mut lo, mut hi, mut last) = (0.0, ds, z);
-                        for _ in 0..BOUNDARY_BISECTIONS {
-                            let mid = 0.5 * (lo + hi);
-                            let mut zm = z;
-                            for i in 0..=n {
-                                zm[i] += mid * t[i];
-                            }
-                            let value = dot(&t, &zm, n + 1);
-                            match c.correct(&mut zm, &t, value) {
-                                Ok(_) if !past(&zm) => {
-                                    lo = mid;
-                                    last = zm;
-                                }
-                                _ => hi = mid,
-                            }
+                if let Some(past) = past
+                    && past(&zn)
+                {
+                    let (mut lo, mut hi, mut last) = (0.0, ds, z);
+                    for _ in 0..BOUNDARY_BISECTIONS {
+                        let mid = 0.5 * (lo + hi);
+                        let mut zm = z;
+                        for i in 0..=n {
+                            zm[i] += mid * t[i];
                         }
-                        if lo > 0.0 {
-                            points.push(make_point(&last, None)?);
+                        let value = dot(&t, &zm, n + 1);
+                        match c.correct(&mut zm, &t, value) {
+                            Ok(_) if !past(&zm) => {
+                                lo = mid;
+                                last = zm;
+                            }
+                            _ => hi = mid,
                         }
-                        break BranchEnd::Grazing;
                     }
+                    if lo > 0.0 {
+                        points.push(make_point(&last, None)?);
+                    }
+                    break BranchEnd::Grazing;
                 }
                 if t[n] * tn[n] < 0.0 {
                     let zf = locate_fold(c, &z, &t, ds)?;
