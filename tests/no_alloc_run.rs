@@ -1,7 +1,8 @@
 //! The time-domain engine and the flutter solve do not touch the heap: a counting global
 //! allocator sees zero allocations during a 200 000-step run with Poincaré sections, a whole
 //! LCO measurement, eleven measurements in lockstep (with lane refills and the collection
-//! runs of a bifurcation diagram) and a flutter solve.
+//! runs of a bifurcation diagram), a flutter solve, and a freeplay harmonic balance with its
+//! monodromy matrix.
 //!
 //! This binary holds one test on purpose. The allocator counts only on a thread that has
 //! switched counting on, so the test harness's own threads (its reporting, its timers) cannot
@@ -13,6 +14,7 @@ use std::hint::black_box;
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use sweptwing_core::flutter::{self, Speed};
+use sweptwing_core::harmonic_balance as hb;
 use sweptwing_core::integrate::{self, Crossing, PoincareSection, Rk4, RunOptions, Sink, StopReason};
 use sweptwing_core::lco::{self, LcoKind, LcoOptions};
 use sweptwing_core::model::Aeroelastic;
@@ -102,7 +104,7 @@ const STEPS: u64 = 200_000;
 #[test]
 fn time_domain_run_lco_and_flutter_do_not_allocate() {
     let case = Case::lee_1997();
-    let (count, (outcome, tally, lco, fl, settled)) = allocations_during(|| {
+    let (count, (outcome, tally, lco, fl, settled, _, _)) = allocations_during(|| {
         let sys = Aeroelastic::new(&case).unwrap();
         let (u, _) = Speed::Ratio(1.5).resolve(&sys).unwrap();
         let model = sys.at_speed(u).unwrap();
@@ -140,7 +142,21 @@ fn time_domain_run_lco_and_flutter_do_not_allocate() {
             |k, r| settled[k] = Some(r.unwrap().kind),
         );
         assert!(maxima > 50, "{maxima} maxima collected");
-        black_box((outcome, tally, lco, fl, settled))
+
+        // A freeplay harmonic balance (its pieces between the switching phases) and the
+        // monodromy matrix split at the switches.
+        let fp = Case::lee_1997_freeplay();
+        let fsys = Aeroelastic::new(&fp).unwrap();
+        let (fu, _) = Speed::Ratio(0.8).resolve(&fsys).unwrap();
+        let fmodel = fsys.at_speed(fu).unwrap();
+        let run = lco::measure(&fmodel, &integrate::initial_state(&fp), true, &LcoOptions::default()).unwrap();
+        let layout = hb::Layout::new(hb::HarmonicSet::Odd, 15).unwrap();
+        let w = run.frequency_ratio.unwrap() / fmodel.speed_normal();
+        let guess = hb::guess_from_state(&fmodel, layout, &run.state, w).unwrap();
+        let sol = hb::solve(&fmodel, &guess, &hb::HbOptions::default()).unwrap();
+        let mono = sweptwing_core::floquet::monodromy_exponents(&fmodel, &sol).unwrap();
+        assert!(sol.truncation() < 1e-3 && mono.growth < 1.0, "{sol:?}");
+        black_box((outcome, tally, lco, fl, settled, sol, mono))
     });
 
     // The work was really done...
