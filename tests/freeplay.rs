@@ -462,38 +462,48 @@ fn freeplay_branch_from_a_speed_down_to_grazing() {
         let o = LcoOptions { dt: SMALL_DT, tau_max: 20_000.0, ..LcoOptions::default() };
         measure(&model, &sol.state_at(&model, 0.0), false, &o).unwrap()
     };
-    let nearest = |r: f64| {
-        b.points
-            .iter()
+    let nearest = |pts: &[sweptwing_core::continuation::BranchPoint], r: f64| {
+        pts.iter()
             .filter(|p| p.label.is_none())
             .min_by(|x, y| (x.speed_ratio - r).abs().total_cmp(&(y.speed_ratio - r).abs()))
             .unwrap()
+            .clone()
     };
-    for r in [0.75, 0.8, 0.85] {
-        let p = nearest(r);
-        assert_eq!(p.stable, Some(true), "at {}", p.speed_ratio);
+    // Before the fold: the upper stable stretch (0.75-0.85), the unstable one (0.5), the lower
+    // stable window (0.17); after the fold, on the way up to the grazing point (0.15).
+    let fold_at = b.points.iter().position(|p| p.label == Some(Label::Fold)).unwrap();
+    let (before, after) = b.points.split_at(fold_at + 1);
+    let checks = [
+        (nearest(before, 0.85), true),
+        (nearest(before, 0.8), true),
+        (nearest(before, 0.75), true),
+        (nearest(before, 0.17), true),
+        (nearest(before, 0.5), false),
+        (nearest(after, 0.15), false),
+    ];
+    for (p, stable) in &checks {
+        assert_eq!(p.stable, Some(*stable), "at {}", p.speed_ratio);
         let l = td(p);
         let d = rel(l.amplitude_deg, p.amplitude_deg);
         println!(
-            "stable at {:.4}: branch A = {:.7}°, RK4 {:?} A = {:.7}° (Δ {d:.1e}), ω/ω_α {:.7} vs {:.7}",
+            "{} at {:.4}: branch A = {:.7}°, ω/ω_α {:.7}; RK4 from the orbit: {:?} period {} A = {:.7}° mean {:.2e}° \
+             ω/ω_α {:.7} (ΔA {d:.1e})",
+            if *stable { "stable  " } else { "unstable" },
             p.speed_ratio,
             p.amplitude_deg,
-            l.kind,
-            l.amplitude_deg,
             p.frequency_ratio,
+            l.kind,
+            l.period_k,
+            l.amplitude_deg,
+            l.mean_deg,
             l.frequency_ratio.unwrap_or(f64::NAN)
         );
-        assert!(l.kind == LcoKind::Lco && l.period_k == 1 && d < 1e-3, "{l:?}");
+        if *stable {
+            assert!(l.kind == LcoKind::Lco && l.period_k == 1 && d < 1e-3, "{l:?}");
+        } else {
+            assert!(l.kind != LcoKind::Lco || l.period_k != 1 || d > 1e-2, "RK4 stayed on the unstable orbit: {l:?}");
+        }
     }
-    let p = nearest(0.5);
-    assert_eq!(p.stable, Some(false));
-    let l = td(p);
-    let d = rel(l.amplitude_deg, p.amplitude_deg);
-    println!(
-        "unstable at {:.4}: branch A = {:.7}°, RK4 {:?} k = {} A = {:.7}° (Δ {d:.1e})",
-        p.speed_ratio, p.amplitude_deg, l.kind, l.period_k, l.amplitude_deg
-    );
-    assert!(l.kind != LcoKind::Lco || l.period_k != 1 || d > 1e-2, "RK4 stayed on the unstable orbit: {l:?}");
 }
 
 /// Issue 12: what needs smooth springs refuses piecewise ones with a typed error rather than
