@@ -626,6 +626,8 @@ fn command() -> S<Cmd> {
             sweep_deg(),
             harmonics(0.8),
             opt(0.97, "--to", mix(&["1.3", "1.2", "1.5"], HOSTILE_RATIO)),
+            // Now and then from a given speed (the start for freeplay; smooth springs too).
+            opt(0.1, "--from", mix(&["1.2", "1.4"], HOSTILE_RATIO)),
             // Half the time without stability. With it, by the monodromy matrix (a few tenths
             // of a millisecond an orbit, so even a 2000-point branch ends in time); Hill's
             // method (seconds for such a branch) only in the unit tests.
@@ -1103,7 +1105,7 @@ fn expected_format(run: &Run, args: &[String]) -> Fmt {
 fn row_bound(run: &Run, args: &[String]) -> f64 {
     let f = |flag, default| num_arg(args, flag, default);
     match run.cmd {
-        "cases" => 2.0,
+        "cases" => sweptwing_core::case::PRESETS.len() as f64,
         "flutter" | "lco" | "hb" => 1.0,
         "flutter-sweep" if has(args, "--table2") => 4.0,
         "flutter-sweep" => {

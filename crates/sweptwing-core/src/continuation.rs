@@ -181,6 +181,9 @@ pub enum BranchEnd {
     /// start: its amplitude shrank onto the edge of the gap (grazing, A → δ/2 for a centred
     /// freeplay). Below, the motion stays on one linear piece, where no isolated LCO exists.
     Grazing,
+    /// The amplitude shrank to zero: a branch of smooth springs started from a speed reached
+    /// its Hopf point.
+    Equilibrium,
     /// The pitch amplitude grew past 2π rad ([`crate::integrate::THETA_BOUND`]): for freeplay,
     /// the branch approaching the outer linear flutter speed, where it is unbounded.
     Unbounded,
@@ -697,9 +700,23 @@ fn follow(
                 }
                 if t[n] * tn[n] < 0.0 {
                     let zf = locate_fold(c, &z, &t, ds)?;
+                    // A branch from a speed also ends at a located turning point that is an
+                    // end (the Hopf point, where the amplitude passes zero and the speed turns).
+                    if past.is_some()
+                        && let Some(end) = stop(&zf)
+                    {
+                        if end != BranchEnd::Equilibrium {
+                            points.push(make_point(&zf, None)?);
+                        }
+                        break end;
+                    }
                     points.push(make_point(&zf, Some(Label::Fold))?);
                 }
-                points.push(make_point(&zn, None)?);
+                // The equilibrium a branch from a speed may shrink onto is no point of it.
+                let end = stop(&zn);
+                if end != Some(BranchEnd::Equilibrium) {
+                    points.push(make_point(&zn, None)?);
+                }
                 z = zn;
                 t = tn;
                 ds = if it <= FAST_CORRECTOR_ITERATIONS {
@@ -709,7 +726,7 @@ fn follow(
                 } else {
                     ds
                 };
-                if let Some(end) = stop(&z) {
+                if let Some(end) = end {
                     break end;
                 }
             }
@@ -757,6 +774,10 @@ fn branch_from(
     pack(&layout, &first.fourier, first.omega, &mut z0[..n]);
     z0[n] = from;
     let start_switches = switch_count(&c.model(from)?, &first);
+    let start_size = {
+        let e = first.extent();
+        e.amplitude.max(e.plunge_amplitude)
+    };
     let make_point = |z: &Vector, label: Option<Label>| -> Result<BranchPoint, Error> {
         let sol = c.solution(z)?;
         let ext = sol.extent();
@@ -785,8 +806,12 @@ fn branch_from(
             return Some(BranchEnd::Reached);
         }
         let sol = c.solution(z).ok()?;
-        if sol.extent().amplitude > crate::integrate::THETA_BOUND {
+        let size = sol.extent();
+        if size.amplitude > crate::integrate::THETA_BOUND {
             return Some(BranchEnd::Unbounded);
+        }
+        if size.amplitude.max(size.plunge_amplitude) < crate::harmonic_balance::EQUILIBRIUM_FRACTION * start_size {
+            return Some(BranchEnd::Equilibrium);
         }
         None
     };

@@ -208,6 +208,7 @@ pub fn branch_end_name(end: BranchEnd) -> &'static str {
         BranchEnd::MaxPoints => "max-points",
         BranchEnd::Grazing => "grazing",
         BranchEnd::Unbounded => "unbounded",
+        BranchEnd::Equilibrium => "equilibrium",
     }
 }
 
@@ -221,6 +222,7 @@ fn branch_end_sentence(end: BranchEnd) -> &'static str {
             "stopped: the orbit grazes the edge of the gap (below, it no longer leaves one linear piece)"
         }
         BranchEnd::Unbounded => "stopped: the amplitude grew past 2 pi rad (the outer linear flutter speed)",
+        BranchEnd::Equilibrium => "stopped: the amplitude shrank to zero (the Hopf point)",
     }
 }
 
