@@ -236,6 +236,22 @@ fn branch_writes_csv_by_extension_and_labels_the_branch_point() {
     assert_eq!(rows.iter().filter(|r| r.contains(",branch-point,")).count(), 1, "{csv}");
 }
 
+/// `branch --from`: the freeplay branch (no Hopf start) from 0.85 U_L down through its fold to
+/// the grazing of the gap's edge, which the note names; without `--from` a typed refusal.
+#[test]
+fn branch_from_a_speed_follows_the_freeplay_branch_to_grazing() {
+    let args = ["branch", "--case", "lee-1997-freeplay", "--from", "0.85", "--to", "0.02", "--harmonics", "15"];
+    let o = sweptwing(&[&args[..], &["--format", "csv"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = stdout(&o);
+    assert!(csv.lines().next().unwrap().starts_with("speed_ratio,"));
+    assert_eq!(csv.lines().filter(|r| r.contains(",fold,")).count(), 1, "{csv}");
+    let table = stdout(&sweptwing(&args));
+    assert!(table.contains("grazes the edge of the gap"), "{table}");
+    assert_bad_input(&["branch", "--case", "lee-1997-freeplay"], "piecewise-linear");
+    assert_bad_input(&["branch", "--case", "lee-1997-freeplay", "--from", "nan"], "from");
+}
+
 #[test]
 fn jumps_lists_events() {
     let o = sweptwing(&[
