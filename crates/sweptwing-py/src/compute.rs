@@ -381,7 +381,7 @@ pub(crate) fn hb_orbit<'py>(
 /// bifurcation labels (``sweptwing branch``). Releases the GIL.
 #[pyfunction]
 #[pyo3(signature = (case, to = 3.0, harmonics = 9, all_harmonics = false, *, stability = true,
-                    sweep_deg = None, lift_slope = None, floquet = None))]
+                    sweep_deg = None, lift_slope = None, floquet = None, from_ = None))]
 #[allow(clippy::too_many_arguments)]
 fn branch(
     py: Python<'_>,
@@ -393,11 +393,12 @@ fn branch(
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = arg::floquet)] floquet: Option<Method>,
+    #[pyo3(from_py_with = arg::from_)] from_: Option<f64>,
 ) -> PyResult<Branch> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
     let request = ops::BranchRequest {
         to,
-        from: None,
+        from: from_,
         harmonics: ops::Harmonics { harmonics, all: all_harmonics },
         stability,
         floquet: floquet.unwrap_or_default(),

@@ -299,6 +299,8 @@ pub mod arg {
         step -> f64 = real();
         /// U/U_L, or None.
         speed_ratio -> Option<f64> = opt_real();
+        /// The start of a branch from a speed, U/U_L, or None (from the Hopf point).
+        from_ -> Option<f64> = opt_real();
         /// U*, or None.
         speed -> Option<f64> = opt_real();
         /// The sweep-angle override, degrees, or None.

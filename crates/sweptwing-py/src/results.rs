@@ -500,8 +500,9 @@ result_class! {
         criticality: String,
         /// ρ − 1 ≈ c (a₁^θ)² near the Hopf point: its sign gives the criticality.
         hopf_coefficient: f64,
-        /// Why the continuation stopped: ``"reached"``, ``"turned-back"``, ``"step-too-small"`` or
-        /// ``"max-points"``.
+        /// Why the continuation stopped: ``"reached"``, ``"turned-back"``, ``"step-too-small"``,
+        /// ``"max-points"``, or for a branch started with ``from_``: ``"grazing"`` (the orbit
+        /// shrank onto a gap's edge), ``"unbounded"`` or ``"equilibrium"`` (the Hopf point).
         end: String,
     }
     methods {

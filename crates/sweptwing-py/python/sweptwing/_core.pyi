@@ -690,6 +690,7 @@ def branch(
     sweep_deg: Optional[float] = None,
     lift_slope: Optional[_LiftSlopeLike] = None,
     floquet: Optional[Literal["monodromy", "hill"]] = None,
+    from_: Optional[float] = None,
 ) -> Branch: ...
 def jumps(
     case: _CaseLike,
