@@ -146,7 +146,9 @@ pub fn monodromy_with<const S: usize>(
     }
     let mut cuts = [0.0; MAX_SWITCHES];
     let n = orbit.switches_in(model, &mut cuts).min(MAX_SWITCHES);
-    let piecewise = model.is_piecewise();
+    // Each piece on its region's tangent only where the orbit lists its switches: an orbit of
+    // a piecewise model that lists none is evaluated node by node in the regions it is in.
+    let piecewise = model.is_piecewise() && n > 0;
     // Φ by rows: row r holds component r of the eight columns (perturbations), so that every
     // operation of the step acts on eight numbers at once.
     // The steps run on the batch kernels' SIMD path (`crate::simd`): the eight columns are
