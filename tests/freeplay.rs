@@ -571,3 +571,39 @@ fn quintic_law_balance_and_hill_match_rk4_and_monodromy() {
     assert!(da < 1e-6 && dw < 1e-6);
     assert!((hill - mono).abs() < 1e-6);
 }
+
+/// The describing-function start of a branch from a speed: at 0.5719562 U_L its amplitude is
+/// A/(δ/2) = 2.033091 (issue 12's value); a branch from 0.5, where RK4 from α(0) = 1° settles
+/// on no period-1 LCO (the symmetric orbit is unstable there), starts from it and ends at the
+/// same grazing point as the branch from 0.85.
+#[test]
+fn describing_function_start_reaches_the_same_branch() {
+    use sweptwing_core::continuation::{BranchEnd, BranchOptions, branch};
+    use sweptwing_core::harmonic_balance::guess_from_describing_function;
+    let case = Case::lee_1997_freeplay();
+    let sys = Aeroelastic::new(&case).unwrap();
+    let (u, _) = Speed::Ratio(DF_SPEED_RATIO).resolve(&sys).unwrap();
+    let layout = Layout::new(HarmonicSet::Odd, 1).unwrap();
+    let g = guess_from_describing_function(&sys, u, layout).unwrap().unwrap();
+    let model = sys.at_speed(u).unwrap();
+    let a = g.fourier.cos[PITCH][1] / half_gap();
+    println!(
+        "describing-function start at {DF_SPEED_RATIO}: A/(δ/2) = {a:.7}, ω/ω_α = {:.7}",
+        g.omega * model.speed_normal()
+    );
+    assert!(rel(a, DF_AMPLITUDE_OVER_HALF_GAP) < 1e-6);
+    assert!(rel(g.omega * model.speed_normal(), DF_FREQUENCY_RATIO) < 1e-6);
+
+    let o = BranchOptions { harmonics: 15, stability: false, to: 0.02, ..BranchOptions::default() };
+    let ends: Vec<(BranchEnd, f64, f64)> = [0.85, 0.5]
+        .iter()
+        .map(|&from| {
+            let b = branch(&case, &BranchOptions { from: Some(from), ..o }).unwrap();
+            let last = b.points.last().unwrap();
+            println!("from {from}: {:?} at {:.9}, A = {:.9}°", b.end, last.speed_ratio, last.amplitude_deg);
+            (b.end, last.speed_ratio, last.amplitude_deg)
+        })
+        .collect();
+    assert!(ends.iter().all(|e| e.0 == BranchEnd::Grazing));
+    assert!(rel(ends[0].1, ends[1].1) < 1e-8 && rel(ends[0].2, ends[1].2) < 1e-6, "{ends:?}");
+}

@@ -19,8 +19,8 @@ use crate::error::Error;
 use crate::floquet::{Method, STABILITY_TOL, hill_exponents, is_stable, leading_real_part, phase_mode};
 use crate::flutter::{Flutter, FlutterKind, FlutterOptions, flutter_of};
 use crate::harmonic_balance::{
-    HarmonicBalance, HarmonicSet, Layout, MAX_UNKNOWNS, PITCH, guess_from_mode, jacobian, lu_solve, pack, residual,
-    unpack,
+    EQUILIBRIUM_FRACTION, HarmonicBalance, HarmonicSet, Layout, MAX_UNKNOWNS, PITCH, guess_from_mode, jacobian,
+    lu_solve, pack, residual, unpack,
 };
 use crate::math::brent;
 use crate::model::Aeroelastic;
@@ -178,7 +178,7 @@ pub enum BranchEnd {
     /// Point limit.
     MaxPoints,
     /// The orbit stopped crossing a switching surface of a piecewise spring it crossed at the
-    /// start: its amplitude shrank onto the edge of the gap (grazing, A → δ/2 for a centred
+    /// start (located): its amplitude shrank onto the edge of the gap (grazing, A → δ/2 for a centred
     /// freeplay). Below, the motion stays on one linear piece, where no isolated LCO exists.
     Grazing,
     /// The amplitude shrank to zero: a branch of smooth springs started from a speed reached
@@ -620,6 +620,20 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
 /// grazing of a gap's edge): 2⁻⁴⁰ of the step.
 pub const BOUNDARY_BISECTIONS: usize = 40;
 
+/// A boundary a branch from a speed ends at: `past` says a point lies beyond it, `on` that a
+/// point lies on it (within [`GRAZING_TOL`]).
+struct Boundary<'a> {
+    past: &'a dyn Fn(&Vector) -> bool,
+    on: &'a dyn Fn(&Vector) -> bool,
+}
+
+/// A located grazing point lies on the gap's edge when the orbit overshoots the surface by
+/// less than this fraction of the gap's width (the crossings are bracketed on
+/// [`crate::harmonic_balance::CROSSING_SAMPLES_PER_PERIOD`] samples per period of the top
+/// harmonic, so an orbit overshooting by less than ~1e-5 of its amplitude already counts as
+/// not crossing).
+pub const GRAZING_TOL: f64 = 1e-3;
+
 /// Builds a branch point from the unknowns and a label.
 type MakePoint<'a> = dyn Fn(&Vector, Option<Label>) -> Result<BranchPoint, Error> + 'a;
 
@@ -637,10 +651,14 @@ fn follow(
     mut t: Vector,
     make_point: &MakePoint<'_>,
     stop: &dyn Fn(&Vector) -> Option<BranchEnd>,
-    past: Option<&dyn Fn(&Vector) -> bool>,
+    boundary: Option<&Boundary<'_>>,
 ) -> Result<BranchEnd, Error> {
     let n = c.n;
     let layout = c.layout;
+    let motion = |z: &Vector| {
+        let w = layout.omega_slot();
+        z[..n].iter().enumerate().filter(|(i, _)| *i != w).fold(0.0f64, |m, (_, v)| m.max(v.abs()))
+    };
     let mut ds = o.step;
     let end = loop {
         if control.stopped() {
@@ -655,7 +673,44 @@ fn follow(
         }
         let value = dot(&t, &zp, n + 1);
         let mut zn = zp;
-        let ok = c.correct(&mut zn, &t, value).and_then(|it| {
+        let corrected = c.correct(&mut zn, &t, value);
+        // The boundary a branch from a speed ends at (grazing), passed by this step when the
+        // corrected point is past it or collapsed onto the equilibrium (which for freeplay
+        // solves the balance everywhere: no motion inside the gap): located by bisection on the
+        // arclength, and the end if the last point inside lies on it; otherwise the step is
+        // too long (it jumped onto the equilibrium) and is halved.
+        if let (Ok(_), Some(b)) = (&corrected, boundary) {
+            let size = motion(&z);
+            let beyond = |zm: &Vector| motion(zm) < EQUILIBRIUM_FRACTION * size || (b.past)(zm);
+            if beyond(&zn) {
+                let (mut lo, mut hi, mut last) = (0.0, ds, z);
+                for _ in 0..BOUNDARY_BISECTIONS {
+                    let mid = 0.5 * (lo + hi);
+                    let mut zm = z;
+                    for i in 0..=n {
+                        zm[i] += mid * t[i];
+                    }
+                    let value = dot(&t, &zm, n + 1);
+                    match c.correct(&mut zm, &t, value) {
+                        Ok(_) if !beyond(&zm) => {
+                            lo = mid;
+                            last = zm;
+                        }
+                        _ => hi = mid,
+                    }
+                }
+                if lo > 0.0 && (b.on)(&last) {
+                    points.push(make_point(&last, None)?);
+                    break BranchEnd::Grazing;
+                }
+                ds *= 0.5;
+                if ds < o.min_step {
+                    break BranchEnd::StepTooSmall;
+                }
+                continue;
+            }
+        }
+        let ok = corrected.and_then(|it| {
             let sol_ok = zn[layout.omega_slot()] > 0.0;
             let tn = c.tangent(&zn, &t)?;
             // Reject steps that turn the tangent by more than ~35°: the predictor jumped.
@@ -672,37 +727,11 @@ fn follow(
                 }
             }
             Ok((it, tn)) => {
-                // A boundary the branch ends at (grazing): located by bisection on the
-                // arclength, its last point inside kept.
-                if let Some(past) = past
-                    && past(&zn)
-                {
-                    let (mut lo, mut hi, mut last) = (0.0, ds, z);
-                    for _ in 0..BOUNDARY_BISECTIONS {
-                        let mid = 0.5 * (lo + hi);
-                        let mut zm = z;
-                        for i in 0..=n {
-                            zm[i] += mid * t[i];
-                        }
-                        let value = dot(&t, &zm, n + 1);
-                        match c.correct(&mut zm, &t, value) {
-                            Ok(_) if !past(&zm) => {
-                                lo = mid;
-                                last = zm;
-                            }
-                            _ => hi = mid,
-                        }
-                    }
-                    if lo > 0.0 {
-                        points.push(make_point(&last, None)?);
-                    }
-                    break BranchEnd::Grazing;
-                }
                 if t[n] * tn[n] < 0.0 {
                     let zf = locate_fold(c, &z, &t, ds)?;
                     // A branch from a speed also ends at a located turning point that is an
                     // end (the Hopf point, where the amplitude passes zero and the speed turns).
-                    if past.is_some()
+                    if boundary.is_some()
                         && let Some(end) = stop(&zf)
                     {
                         if end != BranchEnd::Equilibrium {
@@ -735,16 +764,65 @@ fn follow(
     Ok(end)
 }
 
-/// How many times the orbit of `sol` crosses the switching surfaces of `model`'s piecewise
-/// springs per period.
-fn switch_count(model: &crate::model::Model, sol: &HarmonicBalance) -> usize {
-    let mut out = [0.0; crate::floquet::MAX_SWITCHES];
-    crate::floquet::Orbit::switches_in(sol, model, &mut out)
+/// The least and greatest value of the series of degree of freedom `dof` over a period, on
+/// [`crate::harmonic_balance::EXTENT_SAMPLES_PER_PERIOD`] samples per period of the top
+/// harmonic (for the grazing test: its error, the square of the spacing, is far below it).
+fn series_range(sol: &HarmonicBalance, dof: usize) -> (f64, f64) {
+    let m = sol.layout.order();
+    let ns = 4 * crate::harmonic_balance::EXTENT_SAMPLES_PER_PERIOD * (m + 1);
+    (0..ns).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), i| {
+        let v = sol.fourier.value(dof, core::f64::consts::TAU * i as f64 / ns as f64, m);
+        (lo.min(v), hi.max(v))
+    })
 }
 
-/// A branch started from the limit cycle at U/U_L = `from` (a harmonic balance seeded from
-/// the motion a time-domain run from the case's initial condition settles into, or from the
-/// linear flutter mode) and continued towards `options.to`, through folds, until it reaches
+/// Which switching surfaces of `model`'s piecewise springs the orbit of `sol` crosses:
+/// `[dof][surface]`.
+fn surfaces_crossed(model: &crate::model::Model, sol: &HarmonicBalance) -> [[bool; 2]; 2] {
+    let mut out = [[false; 2]; 2];
+    let mut buf = [0.0; crate::harmonic_balance::MAX_CROSSINGS];
+    for (dof, row) in out.iter_mut().enumerate() {
+        if let Some(levels) = model.surfaces(dof) {
+            for (slot, level) in row.iter_mut().zip(levels) {
+                *slot =
+                    crate::harmonic_balance::crossings(&sol.fourier, dof, sol.layout.order(), &[level], &mut buf) > 0;
+            }
+        }
+    }
+    out
+}
+
+/// The limit cycle a branch from U/U_L = `from` starts on: the harmonic balance seeded, in this
+/// order until one converges, from the period-1 LCO a time-domain run from the case's initial
+/// condition settles into, from the describing function (a centred piecewise law:
+/// [`crate::harmonic_balance::guess_from_describing_function`]), and from the linear flutter
+/// mode with [`crate::harmonic_balance::MODE_START_AMPLITUDE`] of pitch.
+fn start_at(sys: &Aeroelastic, fl: &Flutter, from: f64, layout: Layout) -> Result<HarmonicBalance, Error> {
+    use crate::harmonic_balance::{
+        HbOptions, MODE_START_AMPLITUDE, guess_from_describing_function, guess_from_state, solve,
+    };
+    let speed = from * fl.speed;
+    let model = sys.at_speed(speed)?;
+    let options = HbOptions::default();
+    let run = crate::lco::measure(&model, &crate::integrate::initial_state(sys.case()), true, &Default::default())?;
+    let mut last = None;
+    if let (crate::lco::LcoKind::Lco, 1, Some(w)) = (run.kind, run.period_k, run.frequency_ratio) {
+        match solve(&model, &guess_from_state(&model, layout, &run.state, w / model.speed_normal())?, &options) {
+            Ok(s) => return Ok(s),
+            Err(e) => last = Some(e),
+        }
+    }
+    if let Some(g) = guess_from_describing_function(sys, speed, layout)? {
+        match solve(&model, &g, &options) {
+            Ok(s) => return Ok(s),
+            Err(e) => last = Some(e),
+        }
+    }
+    let g = guess_from_mode(layout, model.speed_normal(), fl.eigenvalue.im, fl.eigenvector[0], MODE_START_AMPLITUDE);
+    solve(&model, &g, &options).map_err(|e| last.unwrap_or(e))
+}
+
+/// A branch started from the limit cycle at U/U_L = `from` ([`start_at`]) and continued towards `options.to`, through folds, until it reaches
 /// `to`, grazes a switching surface ([`BranchEnd::Grazing`]) or grows unbounded
 /// ([`BranchEnd::Unbounded`]). The start for piecewise-linear springs, whose LCOs exist below
 /// the outer linear flutter speed U_L and have no small-amplitude Hopf onset: the branch's
@@ -763,17 +841,11 @@ fn branch_from(
     }
     let n = layout.unknowns();
     let c = Continuer { sys, layout, un_l: fl.speed_normal, n };
-    let first = crate::harmonic_balance::solve_at(
-        sys,
-        from * fl.speed,
-        layout,
-        Some(&fl),
-        &crate::harmonic_balance::HbOptions::default(),
-    )?;
+    let first = start_at(sys, &fl, from, layout)?;
     let mut z0 = [0.0; MAX_UNKNOWNS];
     pack(&layout, &first.fourier, first.omega, &mut z0[..n]);
     z0[n] = from;
-    let start_switches = switch_count(&c.model(from)?, &first);
+    let start_crossed = surfaces_crossed(&c.model(from)?, &first);
     let start_size = {
         let e = first.extent();
         e.amplitude.max(e.plunge_amplitude)
@@ -815,14 +887,30 @@ fn branch_from(
         }
         None
     };
-    // Past the grazing point: the orbit crosses fewer switching surfaces than at the start.
+    // Past the grazing point: the orbit no longer crosses a switching surface it crossed at
+    // the start.
     let grazed = |z: &Vector| -> bool {
         match (c.solution(z), c.model(z[n])) {
-            (Ok(sol), Ok(model)) => start_switches > 0 && switch_count(&model, &sol) < start_switches,
+            (Ok(sol), Ok(model)) => {
+                let now = surfaces_crossed(&model, &sol);
+                (0..2).any(|d| (0..2).any(|k| start_crossed[d][k] && !now[d][k]))
+            }
             _ => false,
         }
     };
-    let end = follow(&c, o, control, &mut points, z0, t0, &make_point, &stop, Some(&grazed))?;
+    // On the gap's edge: the orbit overshoots every surface it crossed at the start by less
+    // than GRAZING_TOL of the gap, or no longer reaches one.
+    let on_edge = |z: &Vector| -> bool {
+        let (Ok(sol), Ok(model)) = (c.solution(z), c.model(z[n])) else { return false };
+        (0..2).any(|d| {
+            let Some([s1, s2]) = model.surfaces(d) else { return false };
+            let (lo, hi) = series_range(&sol, d);
+            let tol = GRAZING_TOL * (s2 - s1).max(f64::MIN_POSITIVE);
+            (start_crossed[d][0] && lo - s1 > -tol) || (start_crossed[d][1] && hi - s2 < tol)
+        })
+    };
+    let boundary = Boundary { past: &grazed, on: &on_edge };
+    let end = follow(&c, o, control, &mut points, z0, t0, &make_point, &stop, Some(&boundary))?;
     if o.stability {
         label_stability(sys, &mut points, o.floquet, control)?;
     }

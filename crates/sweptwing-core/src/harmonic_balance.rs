@@ -1000,6 +1000,71 @@ pub fn guess_from_state(model: &Model, layout: Layout, x: &State, omega_guess: f
     })
 }
 
+/// Grid of equivalent stiffness ratios k (from 1 down) on which
+/// [`guess_from_describing_function`] brackets the speed equation U_F(k β) = U*: the flutter
+/// speed of the equivalent linear system need not be monotone in k (a freeplay branch folds),
+/// and the largest-k root, the largest amplitude, is taken.
+pub const DESCRIBING_GRID: usize = 40;
+
+/// A first-harmonic start from the describing function, for a case whose only nonlinear
+/// spring is a centred piecewise law without preload ([`crate::restoring::Law::describing_stiffness`]):
+/// the equivalent stiffness ratio k whose linear system (β → k β) flutters at free-stream
+/// speed `speed`, the amplitude A where the describing function is k, and that flutter mode
+/// with amplitude A in the piecewise degree of freedom. `None` when the case has no such law or
+/// no k in (0, 1] puts the flutter speed at `speed`.
+pub fn guess_from_describing_function(
+    sys: &crate::model::Aeroelastic,
+    speed: f64,
+    layout: Layout,
+) -> Result<Option<HarmonicBalance>, Error> {
+    use crate::flutter::{FlutterKind, FlutterOptions, flutter_of};
+    let case = *sys.case();
+    let laws = case.springs.laws();
+    let Some(dof) = (0..2).find(|&d| laws[d].describing_stiffness(1.0).is_some()) else { return Ok(None) };
+    if !laws[1 - dof].is_linear() {
+        return Ok(None);
+    }
+    let beta = if dof == PITCH { case.springs.beta_alpha } else { case.springs.beta_xi };
+    let linear = |k: f64| -> Result<Option<crate::flutter::Flutter>, Error> {
+        let mut c = case;
+        if dof == PITCH {
+            c.springs.pitch = crate::case::SpringLaw::default();
+            c.springs.beta_alpha = k * beta;
+        } else {
+            c.springs.plunge = crate::case::SpringLaw::default();
+            c.springs.beta_xi = k * beta;
+        }
+        let f = flutter_of(&crate::model::Aeroelastic::new(&c)?, &FlutterOptions::default())?;
+        Ok((f.kind == FlutterKind::Flutter).then_some(f))
+    };
+    let gap = |k: f64| -> Result<f64, Error> { Ok(linear(k)?.map_or(f64::NAN, |f| f.speed - speed)) };
+    let k_min = crate::case::MIN_LINEAR_STIFFNESS / beta;
+    let mut hi = (1.0, gap(1.0)?);
+    let mut root = None;
+    for i in 1..=DESCRIBING_GRID {
+        let k = 1.0 - (1.0 - k_min) * i as f64 / DESCRIBING_GRID as f64;
+        let lo = (k, gap(k)?);
+        if lo.1.is_finite() && hi.1.is_finite() && (lo.1 < 0.0) != (hi.1 < 0.0) {
+            root = brent(gap, lo.0, hi.0, lo.1, hi.1, 1e-13, EXTENT_MAX_ITERATIONS)?;
+            break;
+        }
+        hi = lo;
+    }
+    let Some(k) = root else { return Ok(None) };
+    let Some(f) = linear(k)? else { return Ok(None) };
+    let law = laws[dof];
+    let width = law.piecewise().map_or(0.0, |p| p.width);
+    let df = |a: f64| Ok::<_, Error>(law.describing_stiffness(a).unwrap_or(f64::NAN) - k);
+    let (a0, a1) = (0.5 * width * (1.0 + 1e-12), 0.5 * width * 1e6);
+    let Some(amplitude) = brent(df, a0, a1, df(a0)?, df(a1)?, 1e-15 * width, EXTENT_MAX_ITERATIONS)? else {
+        return Ok(None);
+    };
+    let model = sys.at_speed(speed)?;
+    let ratio = f.eigenvector[0];
+    let theta = if dof == PITCH { amplitude } else { amplitude / ratio.norm() };
+    Ok(Some(guess_from_mode(layout, model.speed_normal(), f.eigenvalue.im, ratio, theta)))
+}
+
 /// The limit cycle of a case at free-stream speed U* by harmonic balance, started from the
 /// motion a time-domain run from the case's initial condition settles into; where it settles on
 /// no limit cycle (below flutter, or divergent), from the linear flutter mode with
