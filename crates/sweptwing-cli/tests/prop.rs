@@ -657,6 +657,8 @@ fn command() -> S<Cmd> {
             sweep_deg(),
             harmonics(0.8),
             opt(0.97, "--to", mix(&["1.3", "1.2", "1.5"], HOSTILE_RATIO)),
+            // Now and then from a given speed (the start for freeplay; smooth springs too).
+            opt(0.1, "--from", mix(&["1.2", "1.4"], HOSTILE_RATIO)),
             // Half the time without stability. With it, by the monodromy matrix (a few tenths
             // of a millisecond an orbit, so even a 2000-point branch ends in time); Hill's
             // method (seconds for such a branch) only in the unit tests.

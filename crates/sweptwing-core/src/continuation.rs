@@ -19,8 +19,8 @@ use crate::error::Error;
 use crate::floquet::{Method, STABILITY_TOL, hill_exponents, is_stable, leading_real_part, phase_mode};
 use crate::flutter::{Flutter, FlutterKind, FlutterOptions, flutter_of};
 use crate::harmonic_balance::{
-    HarmonicBalance, HarmonicSet, Layout, MAX_UNKNOWNS, PITCH, guess_from_mode, jacobian, lu_solve, pack, residual,
-    unpack,
+    EQUILIBRIUM_FRACTION, HarmonicBalance, HarmonicSet, Layout, MAX_UNKNOWNS, PITCH, guess_from_mode, jacobian,
+    lu_solve, pack, residual, unpack,
 };
 use crate::math::brent;
 use crate::model::Aeroelastic;
@@ -97,6 +97,10 @@ pub struct BranchOptions {
     pub stability: bool,
     /// How the stability is computed.
     pub floquet: Method,
+    /// Start from a limit cycle at this speed ratio instead of the Hopf point, and continue
+    /// towards `to` (above or below it): for piecewise-linear springs, whose LCOs have no
+    /// small-amplitude Hopf onset ([`branch_with`]).
+    pub from: Option<f64>,
 }
 
 impl Default for BranchOptions {
@@ -112,6 +116,7 @@ impl Default for BranchOptions {
             max_points: 2000,
             stability: true,
             floquet: Method::Monodromy,
+            from: None,
         }
     }
 }
@@ -172,6 +177,16 @@ pub enum BranchEnd {
     StepTooSmall,
     /// Point limit.
     MaxPoints,
+    /// The orbit stopped crossing a switching surface of a piecewise spring it crossed at the
+    /// start (located): its amplitude shrank onto the edge of the gap (grazing, A → δ/2 for a centred
+    /// freeplay). Below, the motion stays on one linear piece, where no isolated LCO exists.
+    Grazing,
+    /// The amplitude shrank to zero: a branch of smooth springs started from a speed reached
+    /// its Hopf point.
+    Equilibrium,
+    /// The pitch amplitude grew past 2π rad ([`crate::integrate::THETA_BOUND`]): for freeplay,
+    /// the branch approaching the outer linear flutter speed, where it is unbounded.
+    Unbounded,
 }
 
 /// The continuation state: a validated system, its flutter point and the harmonic layout.
@@ -400,7 +415,23 @@ pub fn branch(case: &Case, options: &BranchOptions) -> Result<Branch, Error> {
 /// Checks the settings of a branch: every loop of the continuation is bounded by them
 /// (`max_points` points, each after at most log₂(`max_step`/`min_step`) halvings).
 fn check_branch_options(o: &BranchOptions) -> Result<(), Error> {
-    check_to(o.to)?;
+    match o.from {
+        None => check_to(o.to)?,
+        Some(from) => {
+            for (name, v) in [("from", from), ("to", o.to)] {
+                if !(v.is_finite() && v > 0.0 && v <= MAX_SPEED_RATIO) {
+                    return Err(Error::InvalidArgument {
+                        name,
+                        value: v,
+                        allowed: "must be a speed ratio > 0 and <= 100 (a branch started with from)",
+                    });
+                }
+            }
+            if o.to == from {
+                return Err(Error::InvalidArgument { name: "to", value: o.to, allowed: "must differ from from" });
+            }
+        }
+    }
     let positive = |name: &'static str, v: f64| {
         if v.is_finite() && v > 0.0 {
             Ok(())
@@ -458,7 +489,16 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
     let o = options;
     check_branch_options(o)?;
     let layout = Layout::new(o.set, o.harmonics)?;
-    if case.springs.gamma_alpha == 0.0 && case.springs.gamma_xi == 0.0 {
+    if let Some(from) = o.from {
+        return branch_from(&sys, o, layout, from, control);
+    }
+    if !case.springs.smooth() {
+        return Err(Error::NonSmooth {
+            what: "a branch from the Hopf point",
+            instead: "a freeplay LCO has no small-amplitude onset: start the branch from a speed (from, --from)",
+        });
+    }
+    if case.springs.laws().iter().all(|l| l.is_linear()) {
         return Err(Error::NoHopf {
             what: "the springs are linear (gamma_alpha = gamma_xi = 0): at the flutter speed the amplitude is \
                    unbounded and no limit cycle exists; give a cubic stiffness",
@@ -550,8 +590,75 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
     }
     let s = norm2(&t, n + 1);
     t.iter_mut().take(n + 1).for_each(|v| *v /= s);
-    let mut t = c.tangent(&z1, &t)?;
-    let mut z = z1;
+    let t = c.tangent(&z1, &t)?;
+    let end = follow(
+        &c,
+        o,
+        control,
+        &mut points,
+        z1,
+        t,
+        &make_point,
+        &|z: &Vector| {
+            if z[n] >= o.to {
+                Some(BranchEnd::Reached)
+            } else if z[n] < TURNED_BACK_RATIO {
+                Some(BranchEnd::TurnedBack)
+            } else {
+                None
+            }
+        },
+        None,
+    )?;
+    if o.stability {
+        label_stability(&sys, &mut points, o.floquet, control)?;
+    }
+    Ok(Branch { flutter: fl, criticality, hopf_coefficient, points, end })
+}
+
+/// Bisections of the arclength locating where a branch meets a boundary it ends at (the
+/// grazing of a gap's edge): 2⁻⁴⁰ of the step.
+pub const BOUNDARY_BISECTIONS: usize = 40;
+
+/// A boundary a branch from a speed ends at: `past` says a point lies beyond it, `on` that a
+/// point lies on it (within [`GRAZING_TOL`]).
+struct Boundary<'a> {
+    past: &'a dyn Fn(&Vector) -> bool,
+    on: &'a dyn Fn(&Vector) -> bool,
+}
+
+/// A located grazing point lies on the gap's edge when the orbit overshoots the surface by
+/// less than this fraction of the gap's width (the crossings are bracketed on
+/// [`crate::harmonic_balance::CROSSING_SAMPLES_PER_PERIOD`] samples per period of the top
+/// harmonic, so an orbit overshooting by less than ~1e-5 of its amplitude already counts as
+/// not crossing).
+pub const GRAZING_TOL: f64 = 1e-3;
+
+/// Builds a branch point from the unknowns and a label.
+type MakePoint<'a> = dyn Fn(&Vector, Option<Label>) -> Result<BranchPoint, Error> + 'a;
+
+/// Pseudo-arclength continuation from z (unit tangent t) until `stop` names an end, or the
+/// branch passes the boundary `past` (located, [`BranchEnd::Grazing`]), the
+/// step falls below its minimum or the point limit is reached; folds on the way are located
+/// and labelled. Appends the points.
+#[allow(clippy::too_many_arguments)]
+fn follow(
+    c: &Continuer<'_>,
+    o: &BranchOptions,
+    control: &Control<'_>,
+    points: &mut Vec<BranchPoint>,
+    mut z: Vector,
+    mut t: Vector,
+    make_point: &MakePoint<'_>,
+    stop: &dyn Fn(&Vector) -> Option<BranchEnd>,
+    boundary: Option<&Boundary<'_>>,
+) -> Result<BranchEnd, Error> {
+    let n = c.n;
+    let layout = c.layout;
+    let motion = |z: &Vector| {
+        let w = layout.omega_slot();
+        z[..n].iter().enumerate().filter(|(i, _)| *i != w).fold(0.0f64, |m, (_, v)| m.max(v.abs()))
+    };
     let mut ds = o.step;
     let end = loop {
         if control.stopped() {
@@ -566,7 +673,44 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
         }
         let value = dot(&t, &zp, n + 1);
         let mut zn = zp;
-        let ok = c.correct(&mut zn, &t, value).and_then(|it| {
+        let corrected = c.correct(&mut zn, &t, value);
+        // The boundary a branch from a speed ends at (grazing), passed by this step when the
+        // corrected point is past it or collapsed onto the equilibrium (which for freeplay
+        // solves the balance everywhere: no motion inside the gap): located by bisection on the
+        // arclength, and the end if the last point inside lies on it; otherwise the step is
+        // too long (it jumped onto the equilibrium) and is halved.
+        if let (Ok(_), Some(b)) = (&corrected, boundary) {
+            let size = motion(&z);
+            let beyond = |zm: &Vector| motion(zm) < EQUILIBRIUM_FRACTION * size || (b.past)(zm);
+            if beyond(&zn) {
+                let (mut lo, mut hi, mut last) = (0.0, ds, z);
+                for _ in 0..BOUNDARY_BISECTIONS {
+                    let mid = 0.5 * (lo + hi);
+                    let mut zm = z;
+                    for i in 0..=n {
+                        zm[i] += mid * t[i];
+                    }
+                    let value = dot(&t, &zm, n + 1);
+                    match c.correct(&mut zm, &t, value) {
+                        Ok(_) if !beyond(&zm) => {
+                            lo = mid;
+                            last = zm;
+                        }
+                        _ => hi = mid,
+                    }
+                }
+                if lo > 0.0 && (b.on)(&last) {
+                    points.push(make_point(&last, None)?);
+                    break BranchEnd::Grazing;
+                }
+                ds *= 0.5;
+                if ds < o.min_step {
+                    break BranchEnd::StepTooSmall;
+                }
+                continue;
+            }
+        }
+        let ok = corrected.and_then(|it| {
             let sol_ok = zn[layout.omega_slot()] > 0.0;
             let tn = c.tangent(&zn, &t)?;
             // Reject steps that turn the tangent by more than ~35°: the predictor jumped.
@@ -584,10 +728,24 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
             }
             Ok((it, tn)) => {
                 if t[n] * tn[n] < 0.0 {
-                    let zf = locate_fold(&c, &z, &t, ds)?;
+                    let zf = locate_fold(c, &z, &t, ds)?;
+                    // A branch from a speed also ends at a located turning point that is an
+                    // end (the Hopf point, where the amplitude passes zero and the speed turns).
+                    if boundary.is_some()
+                        && let Some(end) = stop(&zf)
+                    {
+                        if end != BranchEnd::Equilibrium {
+                            points.push(make_point(&zf, None)?);
+                        }
+                        break end;
+                    }
                     points.push(make_point(&zf, Some(Label::Fold))?);
                 }
-                points.push(make_point(&zn, None)?);
+                // The equilibrium a branch from a speed may shrink onto is no point of it.
+                let end = stop(&zn);
+                if end != Some(BranchEnd::Equilibrium) {
+                    points.push(make_point(&zn, None)?);
+                }
                 z = zn;
                 t = tn;
                 ds = if it <= FAST_CORRECTOR_ITERATIONS {
@@ -597,19 +755,166 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
                 } else {
                     ds
                 };
-                if z[n] >= o.to {
-                    break BranchEnd::Reached;
-                }
-                if z[n] < TURNED_BACK_RATIO {
-                    break BranchEnd::TurnedBack;
+                if let Some(end) = end {
+                    break end;
                 }
             }
         }
     };
-    if o.stability {
-        label_stability(&sys, &mut points, o.floquet, control)?;
+    Ok(end)
+}
+
+/// The least and greatest value of the series of degree of freedom `dof` over a period, on
+/// [`crate::harmonic_balance::EXTENT_SAMPLES_PER_PERIOD`] samples per period of the top
+/// harmonic (for the grazing test: its error, the square of the spacing, is far below it).
+fn series_range(sol: &HarmonicBalance, dof: usize) -> (f64, f64) {
+    let m = sol.layout.order();
+    let ns = 4 * crate::harmonic_balance::EXTENT_SAMPLES_PER_PERIOD * (m + 1);
+    (0..ns).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), i| {
+        let v = sol.fourier.value(dof, core::f64::consts::TAU * i as f64 / ns as f64, m);
+        (lo.min(v), hi.max(v))
+    })
+}
+
+/// Which switching surfaces of `model`'s piecewise springs the orbit of `sol` crosses:
+/// `[dof][surface]`.
+fn surfaces_crossed(model: &crate::model::Model, sol: &HarmonicBalance) -> [[bool; 2]; 2] {
+    let mut out = [[false; 2]; 2];
+    let mut buf = [0.0; crate::harmonic_balance::MAX_CROSSINGS];
+    for (dof, row) in out.iter_mut().enumerate() {
+        if let Some(levels) = model.surfaces(dof) {
+            for (slot, level) in row.iter_mut().zip(levels) {
+                *slot =
+                    crate::harmonic_balance::crossings(&sol.fourier, dof, sol.layout.order(), &[level], &mut buf) > 0;
+            }
+        }
     }
-    Ok(Branch { flutter: fl, criticality, hopf_coefficient, points, end })
+    out
+}
+
+/// The limit cycle a branch from U/U_L = `from` starts on: the harmonic balance seeded, in this
+/// order until one converges, from the period-1 LCO a time-domain run from the case's initial
+/// condition settles into, from the describing function (a centred piecewise law:
+/// [`crate::harmonic_balance::guess_from_describing_function`]), and from the linear flutter
+/// mode with [`crate::harmonic_balance::MODE_START_AMPLITUDE`] of pitch.
+fn start_at(sys: &Aeroelastic, fl: &Flutter, from: f64, layout: Layout) -> Result<HarmonicBalance, Error> {
+    use crate::harmonic_balance::{
+        HbOptions, MODE_START_AMPLITUDE, guess_from_describing_function, guess_from_state, solve,
+    };
+    let speed = from * fl.speed;
+    let model = sys.at_speed(speed)?;
+    let options = HbOptions::default();
+    let run = crate::lco::measure(&model, &crate::integrate::initial_state(sys.case()), true, &Default::default())?;
+    let mut last = None;
+    if let (crate::lco::LcoKind::Lco, 1, Some(w)) = (run.kind, run.period_k, run.frequency_ratio) {
+        match solve(&model, &guess_from_state(&model, layout, &run.state, w / model.speed_normal())?, &options) {
+            Ok(s) => return Ok(s),
+            Err(e) => last = Some(e),
+        }
+    }
+    if let Some(g) = guess_from_describing_function(sys, speed, layout)? {
+        match solve(&model, &g, &options) {
+            Ok(s) => return Ok(s),
+            Err(e) => last = Some(e),
+        }
+    }
+    let g = guess_from_mode(layout, model.speed_normal(), fl.eigenvalue.im, fl.eigenvector[0], MODE_START_AMPLITUDE);
+    solve(&model, &g, &options).map_err(|e| last.unwrap_or(e))
+}
+
+/// A branch started from the limit cycle at U/U_L = `from` ([`start_at`]) and continued towards `options.to`, through folds, until it reaches
+/// `to`, grazes a switching surface ([`BranchEnd::Grazing`]) or grows unbounded
+/// ([`BranchEnd::Unbounded`]). The start for piecewise-linear springs, whose LCOs exist below
+/// the outer linear flutter speed U_L and have no small-amplitude Hopf onset: the branch's
+/// `criticality` is then [`Criticality::Subcritical`] (LCOs below U_L) and its
+/// `hopf_coefficient` NaN. Smooth springs may start here too.
+fn branch_from(
+    sys: &Aeroelastic,
+    o: &BranchOptions,
+    layout: Layout,
+    from: f64,
+    control: &Control<'_>,
+) -> Result<Branch, Error> {
+    let fl = flutter_of(sys, &FlutterOptions::default())?;
+    if fl.kind == FlutterKind::Stable {
+        return Err(Error::NoFlutter { up_to: fl.speed });
+    }
+    let n = layout.unknowns();
+    let c = Continuer { sys, layout, un_l: fl.speed_normal, n };
+    let first = start_at(sys, &fl, from, layout)?;
+    let mut z0 = [0.0; MAX_UNKNOWNS];
+    pack(&layout, &first.fourier, first.omega, &mut z0[..n]);
+    z0[n] = from;
+    let start_crossed = surfaces_crossed(&c.model(from)?, &first);
+    let start_size = {
+        let e = first.extent();
+        e.amplitude.max(e.plunge_amplitude)
+    };
+    let make_point = |z: &Vector, label: Option<Label>| -> Result<BranchPoint, Error> {
+        let sol = c.solution(z)?;
+        let ext = sol.extent();
+        Ok(BranchPoint {
+            speed_ratio: z[n],
+            speed: z[n] * fl.speed,
+            amplitude_deg: ext.amplitude.to_degrees(),
+            mean_deg: ext.mean.to_degrees(),
+            plunge_amplitude: ext.plunge_amplitude,
+            frequency_ratio: sol.frequency_ratio(),
+            stable: None,
+            leading_exponent: None,
+            label,
+            label_at: label.map(|_| z[n]),
+            truncation: sol.truncation(),
+            solution: Some(sol),
+        })
+    };
+    let mut points = vec![make_point(&z0, None)?];
+    let down = o.to < from;
+    let mut toward = [0.0; MAX_UNKNOWNS];
+    toward[n] = if down { -1.0 } else { 1.0 };
+    let t0 = c.tangent(&z0, &toward)?;
+    let stop = |z: &Vector| -> Option<BranchEnd> {
+        if (down && z[n] <= o.to) || (!down && z[n] >= o.to) {
+            return Some(BranchEnd::Reached);
+        }
+        let sol = c.solution(z).ok()?;
+        let size = sol.extent();
+        if size.amplitude > crate::integrate::THETA_BOUND {
+            return Some(BranchEnd::Unbounded);
+        }
+        if size.amplitude.max(size.plunge_amplitude) < crate::harmonic_balance::EQUILIBRIUM_FRACTION * start_size {
+            return Some(BranchEnd::Equilibrium);
+        }
+        None
+    };
+    // Past the grazing point: the orbit no longer crosses a switching surface it crossed at
+    // the start.
+    let grazed = |z: &Vector| -> bool {
+        match (c.solution(z), c.model(z[n])) {
+            (Ok(sol), Ok(model)) => {
+                let now = surfaces_crossed(&model, &sol);
+                (0..2).any(|d| (0..2).any(|k| start_crossed[d][k] && !now[d][k]))
+            }
+            _ => false,
+        }
+    };
+    // On the gap's edge: the orbit overshoots every surface it crossed at the start by less
+    // than GRAZING_TOL of the gap, or no longer reaches one.
+    let on_edge = |z: &Vector| -> bool {
+        let (Ok(sol), Ok(model)) = (c.solution(z), c.model(z[n])) else { return false };
+        (0..2).any(|d| {
+            let Some([s1, s2]) = model.surfaces(d) else { return false };
+            let (lo, hi) = series_range(&sol, d);
+            let tol = GRAZING_TOL * (s2 - s1).max(f64::MIN_POSITIVE);
+            (start_crossed[d][0] && lo - s1 > -tol) || (start_crossed[d][1] && hi - s2 < tol)
+        })
+    };
+    let boundary = Boundary { past: &grazed, on: &on_edge };
+    let end = follow(&c, o, control, &mut points, z0, t0, &make_point, &stop, Some(&boundary))?;
+    if o.stability {
+        label_stability(sys, &mut points, o.floquet, control)?;
+    }
+    Ok(Branch { flutter: fl, criticality: Criticality::Subcritical, hopf_coefficient: f64::NAN, points, end })
 }
 
 /// Floquet exponents of every point (in parallel: each point is independent), then labels
