@@ -285,15 +285,15 @@ pub fn equilibria(model: &Model) -> Result<Equilibria, Error> {
 
             if smooth_nonlinear {
                 for s in &seed[..n_seeds] {
-                    if let Some(q) = newton(model, *s, regions) {
-                        if within(model, q, regions) {
-                            let e = Equilibrium {
-                                shape: Shape::Point(static_state(model, q[0], q[1])),
-                                regions,
-                                linear: at(q)?,
-                            };
-                            push(e, &mut out);
-                        }
+                    if let Some(q) = newton(model, *s, regions)
+                        && within(model, q, regions)
+                    {
+                        let e = Equilibrium {
+                            shape: Shape::Point(static_state(model, q[0], q[1])),
+                            regions,
+                            linear: at(q)?,
+                        };
+                        push(e, &mut out);
                     }
                 }
                 continue;
