@@ -242,13 +242,22 @@ fn exponent_thresholds() {
     assert_eq!(LcoKind::QuasiPeriodic.as_str(), "quasi-periodic");
 }
 
+/// lee-1997 with a quintic pitch term γ₅θ⁵ beside the cubic.
+fn quintic_case() -> Case {
+    let mut c = Case::lee_1997();
+    c.springs.pitch.kind = sweptwing_core::case::SpringKind::Polynomial;
+    c.springs.pitch.gamma5 = 400.0;
+    c
+}
+
 /// Lanes of lee-1997-freeplay at 0.55, 0.75 and 0.85 U_L (LCOs), 0.3 (chaotic) and 1.1, with
-/// lee-1997 (cubic) and freeplay in plunge (eken-kaya-2015) mixed in.
+/// lee-1997 (cubic), freeplay in plunge (eken-kaya-2015) and a quintic law mixed in.
 fn mixed_models() -> Vec<Model> {
     let fp = Case::lee_1997_freeplay();
     let mut plunge = Case::eken_kaya_2015();
     plunge.springs.plunge = SpringLaw::freeplay(0.004);
     vec![
+        model_at_ratio(&quintic_case(), 1.5),
         model_at_ratio(&fp, 0.55),
         model_at_ratio(&fp, 0.75),
         model_at_ratio(&Case::lee_1997(), 1.5),
@@ -261,6 +270,38 @@ fn mixed_models() -> Vec<Model> {
 
 fn bits(x: &State) -> [u64; 8] {
     x.map(f64::to_bits)
+}
+
+/// A batch whose only nonlinearity beyond the cubic is a quintic term runs the extended kernel
+/// too: each lane is the `Rk4` run bit for bit (a kernel without the quintic term would drift
+/// off it within a few steps).
+#[test]
+fn batch_lanes_with_quintic_terms_are_the_rk4_bit_for_bit() {
+    let q = quintic_case();
+    let models: Vec<Model> = [1.2, 1.5, 2.0]
+        .iter()
+        .map(|&r| model_at_ratio(&q, r))
+        .chain([model_at_ratio(&Case::lee_1997(), 1.5)])
+        .collect();
+    let x0 = initial_state(&q);
+    let mut batch = Batch::<4>::new(&models, DEFAULT_DT, &[x0], &[true]).unwrap();
+    let mut single: Vec<(Rk4, State)> =
+        models.iter().map(|m| (Rk4::new(*m, DEFAULT_DT, &x0, true).unwrap(), x0)).collect();
+    for n in 1..=20_000u64 {
+        batch.step();
+        for (k, (rk, x)) in single.iter_mut().enumerate() {
+            *x = rk.step(x);
+            assert_eq!(bits(x), bits(&batch.state(k)), "lane {k}, step {n}");
+        }
+    }
+    // The quintic term matters at these amplitudes: the lanes differ from the cubic law's run.
+    let cubic = model_at_ratio(&Case::lee_1997(), 1.5);
+    let mut rk = Rk4::new(cubic, DEFAULT_DT, &x0, true).unwrap();
+    let mut x = x0;
+    for _ in 0..20_000 {
+        x = rk.step(&x);
+    }
+    assert!((x[2] - batch.state(1)[2]).abs() > 1e-3, "{} {}", x[2], batch.state(1)[2]);
 }
 
 #[test]

@@ -993,7 +993,8 @@ fn freeplay_section(out: &mut Out, g: &Grids) -> Result<(), CliError> {
         if lo.is_finite() { format!("U/U_L {lo:.3} to {hi:.3}") } else { "none".into() },
         if lo.is_finite() && lo < 0.7 { "matches" } else { "differs" },
     );
-    let chaotic: Vec<f64> = record.points.iter().filter(|p| p.kind == LcoKind::Chaotic).map(|p| p.speed_ratio).collect();
+    let chaotic: Vec<f64> =
+        record.points.iter().filter(|p| p.kind == LcoKind::Chaotic).map(|p| p.speed_ratio).collect();
     out.find(
         "chaotic motion (largest Lyapunov exponent > 0)",
         "chaos in parts of the range below flutter (Price, Alighanbari & Lee 1995)".into(),

@@ -31,8 +31,10 @@
 //!   graze) are flagged, and their step is re-taken by the scalar located step from the start
 //!   state and forcing kept for it. Every lane is thus the located
 //!   [`Rk4`](crate::integrate::Rk4) run bit for bit; smooth lanes in such a batch keep their
-//!   bits (the excess is added on piecewise lanes only). A batch of smooth lanes runs the
-//!   kernel without switching, unchanged.
+//!   bits (the excess is added on piecewise lanes only). The same kernel adds the quintic terms
+//!   of polynomial laws ([`Model::rhs`] order, on those lanes only), so a batch with a piecewise
+//!   or a quintic lane runs it; a batch of cubic lanes runs the kernel without either,
+//!   unchanged.
 //!
 //! Lane count: the default [`LANES`] = 8. On the SSE2 path 4, 8 and 16 lanes cost the same per
 //! trajectory to within 3 %: the kernel is bound by its ~317 floating-point operations per
@@ -81,7 +83,8 @@ pub struct Batch<const N: usize = LANES> {
     steps: u64,
     /// The vector instructions the kernels run with.
     simd: Path,
-    /// Whether some lane's model is piecewise (the kernel with switching, module docs).
+    /// Whether some lane's model is piecewise or has quintic terms (the kernel with switching
+    /// and quintic terms, module docs).
     piecewise: bool,
     l: Lanes<N>,
 }
@@ -127,6 +130,10 @@ struct Lanes<const N: usize> {
     surf: [[[f64; N]; 2]; 2],
     /// 1 where the lane's model is piecewise, else 0.
     pw: [f64; N],
+    /// Quintic terms, `quintic[row][ξ⁵ or θ⁵][lane]` ([`Model::quintic`]).
+    quintic: [[[f64; N]; 2]; 2],
+    /// 1 where the lane's model has quintic terms, else 0.
+    qn: [f64; N],
     /// 1 where the last step of a piecewise lane has to be re-taken by the located step (its
     /// end regions differ from its start ones, or a switched coordinate's rate changed sign).
     redo: [f64; N],
@@ -219,6 +226,8 @@ impl<const N: usize> Batch<N> {
                 map: [[[0.0; N]; 2]; 2],
                 surf: [[[0.0; N]; 2]; 2],
                 pw: [0.0; N],
+                quintic: [[[0.0; N]; 2]; 2],
+                qn: [0.0; N],
                 redo: [0.0; N],
             },
         };
@@ -282,8 +291,15 @@ impl<const N: usize> Batch<N> {
             }
         }
         self.l.pw[j] = if m.is_piecewise() { 1.0 } else { 0.0 };
+        let quintic = m.quintic();
+        for r in 0..2 {
+            for c in 0..2 {
+                self.l.quintic[r][c][j] = quintic[r][c];
+            }
+        }
+        self.l.qn[j] = if m.has_quintic() { 1.0 } else { 0.0 };
         self.l.redo[j] = 0.0;
-        self.piecewise = self.l.pw.iter().any(|&p| p != 0.0);
+        self.piecewise = self.l.pw.iter().chain(&self.l.qn).any(|&p| p != 0.0);
     }
 
     /// A batch of one case at several free-stream speeds U* (1 ≤ `speeds.len()` ≤ N), all from
@@ -497,6 +513,15 @@ impl<const N: usize> Lanes<N> {
     #[inline(always)]
     fn rhs_pw(&self, j: usize, x: &State, d0: f64, d1: f64, pq: [[f64; 2]; 2], pw: bool) -> State {
         let mut f = self.rhs(j, x, d0, d1);
+        // The quintic terms as `Model::rhs` adds them, after the forcing (on quintic lanes).
+        let (xi, th) = (x[idx::XI], x[idx::THETA]);
+        let (xi5, th5) = (xi * xi * xi * xi * xi, th * th * th * th * th);
+        let q = &self.quintic;
+        let b0 = f[idx::XI_RATE] + (q[0][0][j] * xi5 + q[0][1][j] * th5);
+        let b1 = f[idx::THETA_RATE] + (q[1][0][j] * xi5 + q[1][1][j] * th5);
+        let qn = self.qn[j] != 0.0;
+        f[idx::XI_RATE] = if qn { b0 } else { f[idx::XI_RATE] };
+        f[idx::THETA_RATE] = if qn { b1 } else { f[idx::THETA_RATE] };
         let e = [pq[0][0] + pq[0][1] * x[idx::XI], pq[1][0] + pq[1][1] * x[idx::THETA]];
         let m = &self.map;
         let a0 = f[idx::XI_RATE] + (m[0][0][j] * e[0] + m[0][1][j] * e[1]);

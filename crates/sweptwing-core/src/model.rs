@@ -382,6 +382,17 @@ impl Model {
         &self.laws
     }
 
+    /// Coefficients of the quintic terms of polynomial laws, like [`Model::cubic`]:
+    /// `[[ξ⁵ in ξ″, θ⁵ in ξ″], [ξ⁵ in θ″, θ⁵ in θ″]]` (zero without them).
+    pub fn quintic(&self) -> [[f64; 2]; 2] {
+        self.quintic
+    }
+
+    /// Whether a quintic coefficient is non-zero.
+    pub fn has_quintic(&self) -> bool {
+        self.has_quintic
+    }
+
     /// M⁻¹ diag(−A11, −B11): the accelerations `[ξ″, θ″][a]` per unit restoring excess of
     /// degree of freedom `d`.
     pub fn excess_map(&self) -> [[f64; 2]; 2] {

@@ -459,7 +459,11 @@ pub(crate) fn work_at_speeds(
 /// An aperiodic motion with measured cycles classified by its largest Lyapunov exponent from
 /// its final state (chaotic, quasi-periodic or still aperiodic), as `ops::lco` does
 /// ([`crate::lco::classify_by_exponent`]).
-fn classify_aperiodic(model: &crate::model::Model, l: &mut crate::lco::Lco, options: &BifurcationOptions) -> Result<(), Error> {
+fn classify_aperiodic(
+    model: &crate::model::Model,
+    l: &mut crate::lco::Lco,
+    options: &BifurcationOptions,
+) -> Result<(), Error> {
     if crate::lco::needs_exponent(l) {
         let o = crate::lyapunov::LyapunovOptions {
             dt: options.lco.dt,
