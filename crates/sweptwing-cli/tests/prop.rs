@@ -1174,8 +1174,14 @@ fn row_bound(run: &Run, args: &[String]) -> f64 {
         "bifurcation" => {
             let points = last_value(args, &["--points"]).and_then(|s| s.parse::<u64>().ok()).unwrap_or(100) as f64;
             let dirs = if last_value(args, &["--direction"]) == Some("both") { 2.0 } else { 1.0 };
+            // The points of a speed are the pitch maxima of the collection run after the
+            // measurement (DEFAULT_COLLECT_TAU, whatever --tau-end is; batched: the second half
+            // of --tau-end): at most one per two steps of dτ = DEFAULT_DT (a maximum needs a
+            // rise and a fall), and one point at rest.
             let tau = f("--tau-end", 10_000.0);
-            if tau.is_finite() { points * dirs * (tau.max(0.0) + 64.0) } else { f64::INFINITY }
+            let collect = sweptwing_core::sweep::DEFAULT_COLLECT_TAU.max(tau.max(0.0));
+            let per_speed = collect / sweptwing_core::integrate::DEFAULT_DT / 2.0 + 1.0;
+            if tau.is_finite() { points * dirs * per_speed } else { f64::INFINITY }
         }
         _ => f64::INFINITY,
     }
