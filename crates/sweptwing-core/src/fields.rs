@@ -48,7 +48,8 @@ pub enum Kind {
 pub struct Field {
     /// TOML key, `table.key`.
     pub key: &'static str,
-    /// Python keyword (the key's last part; unambiguous).
+    /// Python keyword: the key's last part, prefixed by the degree of freedom in a spring law's
+    /// table (`springs.pitch.kind` is `pitch_kind`); unambiguous.
     pub keyword: &'static str,
     /// Unit (`""` for pure numbers).
     pub unit: &'static str,

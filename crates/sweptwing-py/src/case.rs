@@ -474,9 +474,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_field_has_an_unambiguous_keyword_that_ends_its_key() {
+    fn every_field_has_an_unambiguous_keyword_from_its_key() {
         for f in &FIELDS {
-            assert_eq!(Some(f.keyword), f.key.rsplit('.').next(), "{}", f.key);
+            // The key's last part; in a spring law's table, prefixed by the degree of freedom
+            // (`springs.pitch.kind` is `pitch_kind`), since both tables have the same keys.
+            let parts: Vec<&str> = f.key.split('.').collect();
+            let expected = match parts[..] {
+                ["springs", dof @ ("pitch" | "plunge"), key] => format!("{dof}_{key}"),
+                _ => parts[parts.len() - 1].to_string(),
+            };
+            assert_eq!(f.keyword, expected, "{}", f.key);
             assert_eq!(field_keyword(f.keyword), Some(f.keyword));
             assert_eq!(field_keyword(f.key), Some(f.keyword));
         }
