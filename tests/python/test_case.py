@@ -13,6 +13,9 @@ import sweptwing as sw
 KEYWORDS = [
     "mu", "a", "x_alpha", "r_alpha", "omega_ratio", "zeta_xi", "zeta_alpha",
     "beta_xi", "gamma_xi", "beta_alpha", "gamma_alpha",
+    "pitch_kind", "pitch_gamma5", "pitch_gap_start_deg", "pitch_gap_width_deg", "pitch_inner_ratio",
+    "pitch_preload_deg",
+    "plunge_kind", "plunge_gamma5", "plunge_gap_start", "plunge_gap_width", "plunge_inner_ratio", "plunge_preload",
     "modes", "sweep_deg", "span_ratio", "bending_root",
     "lift_slope", "section_lift_slope", "aspect_ratio", "psi1", "psi2", "eps1", "eps2",
     "b_omega_alpha", "alpha_deg",
@@ -45,7 +48,7 @@ def test_keywords_and_toml_keys():
 
 
 def test_to_dict_round_trips(eken, lee):
-    for c in (eken, lee, sw.Case(sweep_deg=30, lift_slope=6.0, zeta_alpha=0.01)):
+    for c in (eken, lee, sw.Case.preset("lee-1997-freeplay"), sw.Case(sweep_deg=30, lift_slope=6.0, zeta_alpha=0.01)):
         d = c.to_dict()
         assert list(d) == KEYWORDS
         assert sw.Case(**d) == c

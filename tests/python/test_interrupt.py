@@ -49,7 +49,9 @@ CALLS = {
     "branch": "sw.branch('lee-1997', to=3.0, harmonics=9, floquet='hill')",
     "jumps": "sw.jumps('lee-1997', to=3.0, step=0.001)",
     "flutter_sweep": "sw.flutter_sweep('eken-kaya-2015', np.linspace(0.0, 60.0, 400000))",
-    "bifurcation": "sw.bifurcation('lee-1997', [0.9999], tau_end=1e7)",
+    # A chaotic motion never settles, so the measurement runs to its τ limit (at 0.9999 U_L of
+    # lee-1997 the motion comes to rest within a second, too soon for the timer).
+    "bifurcation": "sw.bifurcation('lee-1997-freeplay', [0.28], tau_end=1e7)",
     "bifurcation_batched": "sw.bifurcation('lee-1997', [1.2, 1.3], 'from-rest', tau_end=1e7, batched=True)",
     # Lockstep lanes (the settling integrator) across the param values.
     "atlas": "sw.atlas('lee-1997', ('sweep_deg', [0.0, 10.0]), speed_ratio=[1.0001], dt=0.01, tau_end=1e7)",
