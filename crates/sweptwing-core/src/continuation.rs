@@ -346,6 +346,27 @@ impl Continuer<'_> {
         Ok(t)
     }
 
+    /// The branch point at z (stability not yet computed), with U* = z_ρ × `flutter_speed`.
+    fn point(&self, z: &Vector, flutter_speed: f64, label: Option<Label>) -> Result<BranchPoint, Error> {
+        let n = self.n;
+        let sol = self.solution(z)?;
+        let ext = sol.extent();
+        Ok(BranchPoint {
+            speed_ratio: z[n],
+            speed: z[n] * flutter_speed,
+            amplitude_deg: ext.amplitude.to_degrees(),
+            mean_deg: ext.mean.to_degrees(),
+            plunge_amplitude: ext.plunge_amplitude,
+            frequency_ratio: sol.frequency_ratio(),
+            stable: None,
+            leading_exponent: None,
+            label,
+            label_at: label.map(|_| z[n]),
+            truncation: sol.truncation(),
+            solution: Some(sol),
+        })
+    }
+
     fn solution(&self, z: &Vector) -> Result<HarmonicBalance, Error> {
         let (fourier, omega) = unpack(&self.layout, &z[..self.n]);
         Ok(HarmonicBalance {
@@ -563,24 +584,7 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
         truncation: 0.0,
         solution: None,
     }];
-    let make_point = |z: &Vector, label: Option<Label>| -> Result<BranchPoint, Error> {
-        let sol = c.solution(z)?;
-        let ext = sol.extent();
-        Ok(BranchPoint {
-            speed_ratio: z[n],
-            speed: z[n] * fl.speed,
-            amplitude_deg: ext.amplitude.to_degrees(),
-            mean_deg: ext.mean.to_degrees(),
-            plunge_amplitude: ext.plunge_amplitude,
-            frequency_ratio: sol.frequency_ratio(),
-            stable: None,
-            leading_exponent: None,
-            label,
-            label_at: label.map(|_| z[n]),
-            truncation: sol.truncation(),
-            solution: Some(sol),
-        })
-    };
+    let make_point = |z: &Vector, label: Option<Label>| c.point(z, fl.speed, label);
     points.push(make_point(&z0, None)?);
     points.push(make_point(&z1, None)?);
 
@@ -850,24 +854,7 @@ fn branch_from(
         let e = first.extent();
         e.amplitude.max(e.plunge_amplitude)
     };
-    let make_point = |z: &Vector, label: Option<Label>| -> Result<BranchPoint, Error> {
-        let sol = c.solution(z)?;
-        let ext = sol.extent();
-        Ok(BranchPoint {
-            speed_ratio: z[n],
-            speed: z[n] * fl.speed,
-            amplitude_deg: ext.amplitude.to_degrees(),
-            mean_deg: ext.mean.to_degrees(),
-            plunge_amplitude: ext.plunge_amplitude,
-            frequency_ratio: sol.frequency_ratio(),
-            stable: None,
-            leading_exponent: None,
-            label,
-            label_at: label.map(|_| z[n]),
-            truncation: sol.truncation(),
-            solution: Some(sol),
-        })
-    };
+    let make_point = |z: &Vector, label: Option<Label>| c.point(z, fl.speed, label);
     let mut points = vec![make_point(&z0, None)?];
     let down = o.to < from;
     let mut toward = [0.0; MAX_UNKNOWNS];

@@ -1122,24 +1122,37 @@ mod tests {
                 *v = 0.1 * libm::sin(1.0 + 1.7 * i as f64);
             }
             u[layout.omega_slot()] = 0.2;
-            let mut jac = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
-            jacobian(&model, &layout, &u[..n], &mut jac);
-            for c in 0..n {
-                let h = 1e-6;
-                let (mut up, mut um) = (u, u);
-                up[c] += h;
-                um[c] -= h;
-                let (mut rp, mut rm) = ([0.0; MAX_UNKNOWNS], [0.0; MAX_UNKNOWNS]);
-                residual(&model, &layout, &up[..n], &mut rp[..n]);
-                residual(&model, &layout, &um[..n], &mut rm[..n]);
-                for r in 0..n {
-                    let fd = (rp[r] - rm[r]) / (2.0 * h);
-                    assert!(
-                        (fd - jac[r][c]).abs() < 1e-7 * (1.0 + fd.abs()),
-                        "{set:?} J[{r}][{c}] = {} vs {fd}",
-                        jac[r][c]
-                    );
-                }
+            assert_jacobian_is_central_differences(&model, &layout, &u, 1e-6, 1e-7);
+        }
+    }
+
+    /// The analytic Jacobian at `u` against central differences of the residual with step `h`,
+    /// entry by entry within `tol` (relative, absolute below 1).
+    fn assert_jacobian_is_central_differences(
+        model: &Model,
+        layout: &Layout,
+        u: &[f64; MAX_UNKNOWNS],
+        h: f64,
+        tol: f64,
+    ) {
+        let n = layout.unknowns();
+        let mut jac = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
+        jacobian(model, layout, &u[..n], &mut jac);
+        for c in 0..n {
+            let (mut up, mut um) = (*u, *u);
+            up[c] += h;
+            um[c] -= h;
+            let (mut rp, mut rm) = ([0.0; MAX_UNKNOWNS], [0.0; MAX_UNKNOWNS]);
+            residual(model, layout, &up[..n], &mut rp[..n]);
+            residual(model, layout, &um[..n], &mut rm[..n]);
+            for r in 0..n {
+                let fd = (rp[r] - rm[r]) / (2.0 * h);
+                assert!(
+                    (fd - jac[r][c]).abs() < tol * (1.0 + fd.abs()),
+                    "{:?} J[{r}][{c}] = {} vs {fd}",
+                    layout.set(),
+                    jac[r][c]
+                );
             }
         }
     }
@@ -1173,25 +1186,7 @@ mod tests {
                 u[layout.slot(PITCH, 1, false)] = 0.02;
                 u[layout.slot(PLUNGE, 1, false)] = 0.06;
                 u[layout.omega_slot()] = 0.2;
-                let mut jac = [[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS];
-                jacobian(&model, &layout, &u[..n], &mut jac);
-                for c in 0..n {
-                    let h = 1e-7;
-                    let (mut up, mut um) = (u, u);
-                    up[c] += h;
-                    um[c] -= h;
-                    let (mut rp, mut rm) = ([0.0; MAX_UNKNOWNS], [0.0; MAX_UNKNOWNS]);
-                    residual(&model, &layout, &up[..n], &mut rp[..n]);
-                    residual(&model, &layout, &um[..n], &mut rm[..n]);
-                    for r in 0..n {
-                        let fd = (rp[r] - rm[r]) / (2.0 * h);
-                        assert!(
-                            (fd - jac[r][c]).abs() < 1e-6 * (1.0 + fd.abs()),
-                            "{set:?} J[{r}][{c}] = {} vs {fd}",
-                            jac[r][c]
-                        );
-                    }
-                }
+                assert_jacobian_is_central_differences(&model, &layout, &u, 1e-7, 1e-6);
             }
         }
     }

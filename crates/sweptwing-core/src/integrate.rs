@@ -59,7 +59,7 @@
 use crate::error::Error;
 use crate::math::{abs, brent, exp};
 use crate::model::{Model, State, idx};
-use crate::restoring::{ABOVE, BELOW, INSIDE, Region};
+use crate::restoring::{Region, region_of};
 use core::ops::ControlFlow;
 
 /// Below this the forcing's exponentials are flushed to zero: far under the rounding of any
@@ -425,18 +425,6 @@ pub(crate) fn next_switch(
         }
     }
     best
-}
-
-/// The region of `v` relative to the surfaces `s` ([`crate::restoring::Piecewise::region`]).
-#[inline(always)]
-fn region_of(v: f64, s: [f64; 2]) -> Region {
-    if v < s[0] {
-        BELOW
-    } else if v > s[1] {
-        ABOVE
-    } else {
-        INSIDE
-    }
 }
 
 /// Where the cubic Hermite interpolant y(t) of one coordinate over a step of length `h`
@@ -1005,6 +993,7 @@ fn locate(step: &StepEnds<'_>, s: &PoincareSection, section: usize, rising: bool
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::restoring::{ABOVE, INSIDE};
 
     /// A graze: y = t − t² on one step rises from inside the gap to 0.25 and falls back, so
     /// both ends are inside; the pass above the surface at 0.2 is found before the extremum, at

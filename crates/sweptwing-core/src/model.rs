@@ -17,7 +17,7 @@
 use crate::case::Case;
 use crate::error::Error;
 use crate::modes::ModalConstants;
-use crate::restoring::{ABOVE, BELOW, INSIDE, Law, Region};
+use crate::restoring::{ABOVE, BELOW, INSIDE, Law, Region, region_of};
 use core::f64::consts::PI;
 use nalgebra::SMatrix;
 use num_complex::Complex64;
@@ -339,16 +339,7 @@ impl Model {
     /// ([`crate::restoring::INSIDE`] for a smooth law).
     #[inline(always)]
     pub fn regions(&self, x: &State) -> [Region; 2] {
-        let region = |v: f64, s: [f64; 2]| {
-            if v < s[0] {
-                BELOW
-            } else if v > s[1] {
-                ABOVE
-            } else {
-                INSIDE
-            }
-        };
-        [region(x[idx::XI], self.surfaces[0]), region(x[idx::THETA], self.surfaces[1])]
+        [region_of(x[idx::XI], self.surfaces[0]), region_of(x[idx::THETA], self.surfaces[1])]
     }
 
     /// Per degree of freedom, its switching surfaces, ±∞ for a smooth law (whose coordinate is

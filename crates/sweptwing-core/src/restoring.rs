@@ -31,6 +31,19 @@ pub const INSIDE: Region = 1;
 /// Above the gap, x > α_f + δ.
 pub const ABOVE: Region = 2;
 
+/// The region of `x` relative to the switching surfaces `s` = [α_f, α_f + δ] (a surface belongs
+/// to the gap): the one rule every solver uses.
+#[inline(always)]
+pub fn region_of(x: f64, s: [f64; 2]) -> Region {
+    if x < s[0] {
+        BELOW
+    } else if x > s[1] {
+        ABOVE
+    } else {
+        INSIDE
+    }
+}
+
 /// A piecewise-linear restoring law in the coordinate's own units (radians in pitch,
 /// semichords in plunge), with the outer stiffness β.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -57,13 +70,7 @@ impl Piecewise {
     /// The region of `x` (a surface belongs to the gap).
     #[inline(always)]
     pub fn region(&self, x: f64) -> Region {
-        if x < self.start {
-            BELOW
-        } else if x > self.start + self.width {
-            ABOVE
-        } else {
-            INSIDE
-        }
+        region_of(x, self.surfaces())
     }
 
     /// (p_r, q_r) of region `r`: e(x) = p_r + q_r x there (module docs).
