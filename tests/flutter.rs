@@ -265,3 +265,22 @@ fn vg_on_clear_grids_agrees_with_a_finer_grid() {
         }
     }
 }
+
+/// Theodorsen's exact function against Jones's approximation on the lee-1997 section: the
+/// flutter points of independent strip-theory computations, U* = 6.25662 and ω/ω_α = 0.52326
+/// with Theodorsen, 6.28509 and 0.52823 with Jones, within 1e-4 (relative); the CLI's
+/// `flutter --aero theodorsen` goes through the same operation.
+#[test]
+fn lee_1997_flutter_with_theodorsen_and_with_jones() {
+    use sweptwing_core::ops::{AeroMethod, FlutterRequest, flutter};
+    let case = sweptwing_core::Case::lee_1997();
+    let at = |aero| {
+        flutter(&case, &FlutterRequest { aero, ..Default::default() }, &sweptwing_core::Control::NONE).unwrap().flutter
+    };
+    let rel = |a: f64, b: f64| (a - b).abs() / b;
+    let (t, j) = (at(AeroMethod::Theodorsen), at(AeroMethod::Jones));
+    assert!(rel(t.speed, 6.25662) < 1e-4 && rel(t.frequency_ratio, 0.52326) < 1e-4, "{t:?}");
+    assert!(rel(j.speed, 6.28509) < 1e-4 && rel(j.frequency_ratio, 0.52823) < 1e-4, "{j:?}");
+    // With Theodorsen's function the flutter speed is 0.45 % lower.
+    assert!(t.speed < j.speed);
+}

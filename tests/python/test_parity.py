@@ -89,6 +89,11 @@ def assert_parity(json_value, py_dict: dict, what: str) -> None:
 def test_flutter(swept):
     for case in ["lee-1997", swept]:
         assert_parity(cli("flutter", "--case", case), sw.flutter(case).to_dict(), f"flutter {case}")
+        assert_parity(
+            cli("flutter", "--case", case, "--aero", "theodorsen"),
+            sw.flutter(case, aero="theodorsen").to_dict(),
+            f"flutter --aero theodorsen {case}",
+        )
     # A case that is stable up to the search limit.
     assert_parity(
         cli("flutter", "--case", "lee-1997", "--max-speed", "2"),

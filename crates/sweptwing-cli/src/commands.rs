@@ -181,10 +181,16 @@ pub fn case_show(name: &str, output: Option<&str>) -> Result<(), CliError> {
     dest.write(&case.to_toml())
 }
 
-pub fn flutter(args: &CaseArgs, sweep: &SweepArg, out: &OutArgs, max_speed: f64) -> Result<(), CliError> {
+pub fn flutter(
+    args: &CaseArgs,
+    sweep: &SweepArg,
+    out: &OutArgs,
+    max_speed: f64,
+    aero: ops::AeroMethod,
+) -> Result<(), CliError> {
     let dest = Destination::new(out.output.as_deref())?;
     let case = case_of(args, sweep.sweep_deg)?;
-    let r = controlled(None, |c| ops::flutter(&case, &ops::FlutterRequest { max_speed }, c))?;
+    let r = controlled(None, |c| ops::flutter(&case, &ops::FlutterRequest { max_speed, aero }, c))?;
     present(&r, out, &dest)
 }
 

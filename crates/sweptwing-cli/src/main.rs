@@ -82,6 +82,11 @@ enum Command {
         /// Search limit in free-stream speed U* = U/(b ω_α).
         #[arg(long, default_value_t = 100.0)]
         max_speed: f64,
+        /// Unsteady aerodynamics: `jones` (R. T. Jones's approximation of Wagner's function,
+        /// the state-space eigenvalues) or `theodorsen` (Theodorsen's exact C(k), solved in the
+        /// frequency domain; linear flutter only).
+        #[arg(long, value_enum, default_value_t = AeroArg::Jones)]
+        aero: AeroArg,
     },
     /// Flutter speed against sweep angle for both lift slopes (paper Fig. 2).
     #[command(allow_negative_numbers = true)]
@@ -355,6 +360,24 @@ pub struct SpeedArgs {
     pub speed: Option<f64>,
 }
 
+/// The unsteady aerodynamics of `flutter --aero`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AeroArg {
+    /// R. T. Jones's approximation of Wagner's function.
+    Jones,
+    /// Theodorsen's exact function.
+    Theodorsen,
+}
+
+impl From<AeroArg> for sweptwing_core::ops::AeroMethod {
+    fn from(a: AeroArg) -> Self {
+        match a {
+            AeroArg::Jones => Self::Jones,
+            AeroArg::Theodorsen => Self::Theodorsen,
+        }
+    }
+}
+
 /// Directions of a bifurcation sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum DirectionArg {
@@ -473,7 +496,9 @@ fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Cases(out) => commands::cases(&out),
         Command::Case(CaseCommand::Show { name, output }) => commands::case_show(&name, output.as_deref()),
-        Command::Flutter { case, sweep, out, max_speed } => commands::flutter(&case, &sweep, &out, max_speed),
+        Command::Flutter { case, sweep, out, max_speed, aero } => {
+            commands::flutter(&case, &sweep, &out, max_speed, aero.into())
+        }
         Command::FlutterSweep { case, out, sweep_deg, table2 } => {
             commands::flutter_sweep(&case, &out, &sweep_deg, table2)
         }

@@ -31,6 +31,8 @@
 //! - [`equilibria`]: static equilibria (isolated or a continuum in a gap) and the linear
 //!   stability of each region's system;
 //! - [`flutter`]: linear flutter and divergence, root tracking for V-g data;
+//! - [`theodorsen`]: linear flutter with Theodorsen's exact function (a second method beside the
+//!   eigenvalues with Jones's approximation);
 //! - [`harmonic_balance`]: periodic orbits by Newton harmonic balance;
 //! - [`floquet`]: their stability (Hill's method, monodromy matrix);
 //! - [`continuation`] (std): LCO branches through folds, bifurcation labels, jumps;
@@ -80,6 +82,7 @@ pub mod simd;
 pub mod stability_region;
 #[cfg(feature = "std")]
 pub mod sweep;
+pub mod theodorsen;
 
 pub use case::{Aero, Case, Initial, LiftSlope, ModeShapes, Reference, Section, Springs, Wagner, Wing};
 pub use control::Control;

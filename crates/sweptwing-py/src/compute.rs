@@ -92,18 +92,24 @@ fn flutter_of(py: Python<'_>, r: &ops::FlutterRecord) -> PyResult<Flutter> {
 /// ``case`` is a ``Case``, a preset name or a TOML file; ``sweep_deg`` (Λ, degrees) and
 /// ``lift_slope`` (``"2pi"``, ``"3d"`` or C_Lα per radian) override the case's. The search
 /// scans up to ``max_speed`` (U*); with no crossing below it the result's kind is ``"stable"``.
+/// ``aero`` is ``"jones"`` (R. T. Jones's approximation of Wagner's function, the state-space
+/// eigenvalues) or ``"theodorsen"`` (Theodorsen's exact C(k), in the frequency domain).
 /// Releases the GIL.
 #[pyfunction]
-#[pyo3(signature = (case, *, sweep_deg = None, lift_slope = None, max_speed = 100.0))]
+#[pyo3(signature = (case, *, sweep_deg = None, lift_slope = None, max_speed = 100.0, aero = "jones"))]
 fn flutter(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = arg::max_speed)] max_speed: f64,
+    aero: &str,
 ) -> PyResult<Flutter> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let r = py.detach(|| ops::flutter(&c, &ops::FlutterRequest { max_speed }, &Control::NONE)).map_err(core_err)?;
+    let aero: ops::AeroMethod =
+        aero.parse().map_err(|_| PyValueError::new_err(format!("aero = {aero:?}: must be 'jones' or 'theodorsen'")))?;
+    let r =
+        py.detach(|| ops::flutter(&c, &ops::FlutterRequest { max_speed, aero }, &Control::NONE)).map_err(core_err)?;
     flutter_of(py, &r)
 }
 
@@ -118,7 +124,7 @@ fn _flutter_timed(
     #[pyo3(from_py_with = arg::max_speed)] max_speed: f64,
 ) -> PyResult<f64> {
     let c = case_arg(case, None, None)?;
-    let request = ops::FlutterRequest { max_speed };
+    let request = ops::FlutterRequest { max_speed, ..Default::default() };
     py.detach(|| {
         let mut best = f64::INFINITY;
         for _ in 0..repeat.max(1) {
@@ -164,7 +170,7 @@ fn flutter_sweep(
     let request = ops::FlutterSweepRequest {
         sweep_deg: float_array("sweep_deg", sweep_deg)?,
         lift_slopes: slopes_of(lift_slope)?,
-        flutter: ops::FlutterRequest { max_speed },
+        flutter: ops::FlutterRequest { max_speed, ..Default::default() },
     };
     let r = run_op(py, threads, move |control| ops::flutter_sweep(&c, &request, control))?;
     result(py, &r, &[], FlutterSweep::from_dict)

@@ -13,16 +13,50 @@ use std::string::String;
 use std::vec;
 use std::vec::Vec;
 
+/// The unsteady aerodynamics of a linear flutter solve (`--aero`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AeroMethod {
+    /// R. T. Jones's approximation of Wagner's function: the state-space eigenvalues (the
+    /// paper's, and the model every other operation uses).
+    #[default]
+    Jones,
+    /// Theodorsen's exact function, in the frequency domain ([`crate::theodorsen`]).
+    Theodorsen,
+}
+
+impl AeroMethod {
+    /// The name users see.
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::Jones => "jones",
+            Self::Theodorsen => "theodorsen",
+        }
+    }
+}
+
+impl core::str::FromStr for AeroMethod {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self, Error> {
+        match s {
+            "jones" => Ok(Self::Jones),
+            "theodorsen" => Ok(Self::Theodorsen),
+            _ => Err(Error::InvalidArgument { name: "aero", value: f64::NAN, allowed: "must be jones or theodorsen" }),
+        }
+    }
+}
+
 /// Settings of [`flutter`] (and of each point of [`flutter_sweep`] and [`table2`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlutterRequest {
     /// Search limit in free-stream U* = U/(b ω_α) (`--max-speed`).
     pub max_speed: f64,
+    /// The unsteady aerodynamics (`--aero`; [`flutter`] only).
+    pub aero: AeroMethod,
 }
 
 impl Default for FlutterRequest {
     fn default() -> Self {
-        Self { max_speed: FlutterOptions::default().max_speed }
+        Self { max_speed: FlutterOptions::default().max_speed, aero: AeroMethod::Jones }
     }
 }
 
@@ -89,7 +123,10 @@ impl Record for FlutterRecord {
 /// The linear flutter (or divergence) speed and frequency of `case`.
 pub fn flutter(case: &Case, request: &FlutterRequest, _control: &Control<'_>) -> Result<FlutterRecord, Error> {
     let options = request.options()?;
-    let f = crate::flutter::flutter(case, &options)?;
+    let f = match request.aero {
+        AeroMethod::Jones => crate::flutter::flutter(case, &options)?,
+        AeroMethod::Theodorsen => crate::theodorsen::flutter_theodorsen(case, &options)?,
+    };
     Ok(FlutterRecord { flutter: f, sweep_deg: case.wing.sweep_deg, lift_slope: case.lift_slope_value() })
 }
 

@@ -686,6 +686,7 @@ def flutter(
     sweep_deg: Optional[float] = None,
     lift_slope: Optional[_LiftSlopeLike] = None,
     max_speed: float = 100.0,
+    aero: Literal["jones", "theodorsen"] = "jones",
 ) -> Flutter: ...
 def _flutter_timed(case: _CaseLike, repeat: int = 1, *, max_speed: float = 100.0) -> float: ...
 def flutter_sweep(
