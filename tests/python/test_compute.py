@@ -13,7 +13,7 @@ import sweptwing as sw
 CLI_KEYS = {
     "flutter": ["kind", "speed", "speed_normal", "frequency_ratio", "velocity_m_s", "sweep_deg", "lift_slope"],
     "flutter-sweep": ["sweep_deg", "lift_slope", "lift_slope_value", "kind", "speed", "speed_normal",
-                      "frequency_ratio", "velocity_m_s"],
+                      "frequency_ratio", "velocity_m_s", "speed_theodorsen"],
     "vg": ["speed", "root", "real", "imag", "growth_rate", "damping_ratio", "frequency_ratio"],
     "simulate": ["tau", "xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4"],
     "lco": ["kind", "amplitude_deg", "mean_deg", "plunge_amplitude", "frequency_ratio", "period_k", "tau_end",
@@ -92,6 +92,7 @@ def test_flutter_sweep_rows_in_order(eken):
         one = sw.flutter(eken, sweep_deg=float(s), lift_slope=l)
         assert r.speed[i] == one.speed and r.velocity_m_s[i] == one.velocity_m_s
         assert r.lift_slope_value[i] == one.lift_slope
+        assert r.speed_theodorsen[i] == sw.flutter(eken, sweep_deg=float(s), lift_slope=l, aero="theodorsen").speed
     roundtrip(r)
 
 

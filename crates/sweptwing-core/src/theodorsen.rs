@@ -133,10 +133,25 @@ pub fn flutter_theodorsen(case: &Case, options: &FlutterOptions) -> Result<Flutt
 pub fn flutter_with(case: &Case, options: &FlutterOptions, c: &impl Fn(f64) -> Complex64) -> Result<Flutter, Error> {
     let ts = TheodorsenSystem::new(case)?;
     let fj = flutter_of(ts.jones(), options)?;
+    from_jones_with(case, &ts, &fj, c)
+}
+
+/// [`flutter_theodorsen`] from the case's Jones result `jones` (of [`flutter_of`]), when it is
+/// at hand (a flutter sweep computes both).
+pub fn flutter_theodorsen_from(case: &Case, jones: &Flutter) -> Result<Flutter, Error> {
+    from_jones_with(case, &TheodorsenSystem::new(case)?, jones, &theodorsen)
+}
+
+fn from_jones_with(
+    case: &Case,
+    ts: &TheodorsenSystem,
+    fj: &Flutter,
+    c: &impl Fn(f64) -> Complex64,
+) -> Result<Flutter, Error> {
     if fj.kind != FlutterKind::Flutter {
-        return Ok(fj);
+        return Ok(*fj);
     }
-    solve_from(case, &ts, c, [fj.eigenvalue.im, fj.speed_normal])
+    solve_from(case, ts, c, [fj.eigenvalue.im, fj.speed_normal])
 }
 
 /// Newton on det D(ik; U_n*) = 0 from z = (k, U_n*).

@@ -209,6 +209,8 @@ result_class! {
         frequency_ratio: Py<PyAny>,
         /// Flutter speed in m/s (NaN when the case has no reference).
         velocity_m_s: Py<PyAny>,
+        /// The flutter (or divergence) speed U* with Theodorsen's exact C(k).
+        speed_theodorsen: Py<PyAny>,
     }
     methods {
         /// One array per column.

@@ -154,6 +154,8 @@ pub struct FlutterSweepRow {
     pub lift_slope_value: f64,
     /// The boundary, when found.
     pub flutter: Option<Flutter>,
+    /// The same boundary with Theodorsen's exact function ([`crate::theodorsen`]), when found.
+    pub theodorsen: Option<Flutter>,
 }
 
 /// A flutter sweep, ordered by sweep angle, then by lift-slope model.
@@ -175,12 +177,14 @@ impl Record for FlutterSweepRecord {
         col("speed_normal", "U*", OptFloat, "U* cos Λ"),
         col("frequency_ratio", "", OptFloat, "ω/ω_α at flutter"),
         col("velocity_m_s", "m/s", OptFloat, "flutter speed in m/s (null without a reference)"),
+        col("speed_theodorsen", "U*", OptFloat, "the flutter (or divergence) speed U* with Theodorsen's exact C(k)"),
     ];
     fn rows(&self) -> Vec<Vec<Value>> {
         self.rows
             .iter()
             .map(|r| {
                 let f = r.flutter.as_ref();
+                let t = r.theodorsen.as_ref().filter(|t| t.kind != crate::flutter::FlutterKind::Stable);
                 vec![
                     Value::float(r.sweep_deg),
                     Value::string(r.lift_slope.to_string()),
@@ -190,6 +194,7 @@ impl Record for FlutterSweepRecord {
                     Value::opt(f.map(|f| f.speed_normal)),
                     Value::opt(f.map(|f| f.frequency_ratio)),
                     Value::opt(f.and_then(|f| f.velocity_m_s)),
+                    Value::opt(t.map(|t| t.speed)),
                 ]
             })
             .collect()
@@ -250,8 +255,15 @@ pub fn flutter_sweep(
                 Err(e) if unstable_from_start(&e) => None,
                 Err(e) => return Err(e),
             };
+            let theodorsen = flutter.map(|f| crate::theodorsen::flutter_theodorsen_from(&c, &f)).transpose()?;
             control.tick();
-            Ok(Some(FlutterSweepRow { sweep_deg, lift_slope, lift_slope_value: c.lift_slope_value(), flutter }))
+            Ok(Some(FlutterSweepRow {
+                sweep_deg,
+                lift_slope,
+                lift_slope_value: c.lift_slope_value(),
+                flutter,
+                theodorsen,
+            }))
         })
         .filter_map(Result::transpose)
         .collect::<Result<_, Error>>()?;
