@@ -45,11 +45,6 @@ pub(crate) fn abs(x: f64) -> f64 {
 pub(crate) fn deg2rad(deg: f64) -> f64 {
     deg * (core::f64::consts::PI / 180.0)
 }
-/// Radians to degrees.
-#[inline]
-pub(crate) fn rad2deg(rad: f64) -> f64 {
-    rad.to_degrees()
-}
 
 /// Brent's method for a root of `f` in `[a, b]` with `f(a)`, `f(b)` of opposite signs
 /// (Brent 1973, *Algorithms for Minimization without Derivatives*, ch. 4).

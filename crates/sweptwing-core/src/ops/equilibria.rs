@@ -7,7 +7,6 @@ use crate::case::Case;
 use crate::control::Control;
 use crate::equilibria::{Equilibria, Linear, Shape};
 use crate::error::Error;
-use crate::math::rad2deg;
 use crate::model::{Aeroelastic, idx};
 use crate::restoring::{ABOVE, BELOW, Region};
 use std::format;
@@ -89,7 +88,7 @@ impl EquilibriaRecord {
     fn row(&self, what: &'static str, regions: [Region; 2], ends: [Option<(f64, f64)>; 2], l: &Linear) -> Vec<Value> {
         let un = self.speed_normal;
         let pair = |e: Option<(f64, f64)>| match e {
-            Some((xi, th)) => [Value::float(xi), Value::float(rad2deg(th))],
+            Some((xi, th)) => [Value::float(xi), Value::float(th.to_degrees())],
             None => [Value::Null, Value::Null],
         };
         let [p0, a0] = pair(ends[0]);
