@@ -187,7 +187,8 @@ fn ctrl_c_stops_a_flutter_sweep_and_keeps_the_rows_done() {
     let (o, secs) = interrupt(spawn(&args), Duration::from_millis(800));
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     assert!(secs < PROMPT, "{secs} s from SIGINT to exit");
-    let rows = assert_whole_csv(&file, 8);
+    use sweptwing_core::ops::Record;
+    let rows = assert_whole_csv(&file, sweptwing_core::ops::FlutterSweepRecord::COLUMNS.len());
     assert!(rows > 0 && rows < 2 * 120_001, "{rows} rows");
 }
 
