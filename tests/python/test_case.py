@@ -16,7 +16,7 @@ KEYWORDS = [
     "pitch_kind", "pitch_gamma5", "pitch_gap_start_deg", "pitch_gap_width_deg", "pitch_inner_ratio",
     "pitch_preload_deg",
     "plunge_kind", "plunge_gamma5", "plunge_gap_start", "plunge_gap_width", "plunge_inner_ratio", "plunge_preload",
-    "modes", "sweep_deg", "span_ratio", "bending_root",
+    "modes", "sweep_deg", "span_ratio", "bending_root", "bending_modes", "torsion_modes",
     "lift_slope", "section_lift_slope", "aspect_ratio", "psi1", "psi2", "eps1", "eps2",
     "b_omega_alpha", "alpha_deg",
 ]  # fmt: skip

@@ -16,13 +16,23 @@ const MAX_POINTS: usize = ops::limits::MAX_SWEEP_POINTS;
 /// The case with the command-line overrides applied and validated.
 pub fn case_of(args: &CaseArgs, sweep: Option<f64>) -> Result<Case, CliError> {
     let case = load_case(&args.case)?;
-    let overrides =
-        ops::Overrides { sweep_deg: sweep, lift_slope: args.lift_slope.as_deref().map(lift_slope).transpose()? };
+    let overrides = ops::Overrides {
+        sweep_deg: sweep,
+        lift_slope: args.lift_slope.as_deref().map(lift_slope).transpose()?,
+        modes: args.modes.as_deref().map(modes).transpose()?,
+    };
     ops::prepare(case, &overrides).map_err(|e| CliError::from(e).context(&shorten(&args.case)))
 }
 
 fn lift_slope(s: &str) -> Result<LiftSlope, CliError> {
     s.parse().map_err(|_| CliError::input(format!("--lift-slope {}: must be 2pi, 3d or a number > 0", shorten(s))))
+}
+
+/// `N+M` with whole N and M (their range is the case's check).
+fn modes(s: &str) -> Result<(u8, u8), CliError> {
+    let bad = || CliError::input(format!("--modes {}: must be N+M with N and M from 1 to 4, e.g. 2+2", shorten(s)));
+    let (n, m) = s.split_once('+').ok_or_else(bad)?;
+    Ok((n.trim().parse().map_err(|_| bad())?, m.trim().parse().map_err(|_| bad())?))
 }
 
 fn parse_number(option: &str, text: &str, s: &str) -> Result<f64, CliError> {
@@ -208,6 +218,14 @@ pub fn flutter_sweep(args: &CaseArgs, out: &OutArgs, sweeps: &str, with_table2: 
     };
     let n = request.sweep_deg.len() * request.lift_slopes.len().max(2);
     let r = controlled(Some((n, "flutter-sweep")), |c| ops::flutter_sweep(&case, &request, c))?;
+    present(&r, out, &dest)
+}
+
+pub fn flutter_modes(args: &CaseArgs, sweep: &SweepArg, out: &OutArgs, max_modes: u8) -> Result<(), CliError> {
+    let dest = Destination::new(out.output.as_deref())?;
+    let case = case_of(args, sweep.sweep_deg)?;
+    let request = ops::FlutterModesRequest { max_modes, flutter: ops::FlutterRequest::default() };
+    let r = controlled(Some((usize::from(max_modes), "flutter-modes")), |c| ops::flutter_modes(&case, &request, c))?;
     present(&r, out, &dest)
 }
 

@@ -35,6 +35,10 @@ pub struct CaseArgs {
     /// Lift slope: `2pi`, `3d` or a number per radian (overrides the case).
     #[arg(long, value_name = "2pi|3d|NUM")]
     pub lift_slope: Option<String>,
+    /// Bending and torsion modes N+M, each 1 to 4 (overrides the case's `wing.bending_modes`
+    /// and `wing.torsion_modes`; 1+1 is the paper's single mode).
+    #[arg(long, value_name = "N+M")]
+    pub modes: Option<String>,
 }
 
 /// The sweep-angle override of single-sweep commands.
@@ -101,6 +105,20 @@ enum Command {
         /// Print the paper's Table 2 beside ours, with the differences in percent.
         #[arg(long)]
         table2: bool,
+    },
+    /// Flutter with 1+1, 2+2, ... modes: the convergence of the boundary in the number of
+    /// bending and torsion modes, with R. T. Jones's lags and with Theodorsen's function.
+    #[command(allow_negative_numbers = true)]
+    FlutterModes {
+        #[command(flatten)]
+        case: CaseArgs,
+        #[command(flatten)]
+        sweep: SweepArg,
+        #[command(flatten)]
+        out: OutArgs,
+        /// The most modes of each family, 1 to 4: rows 1+1 up to N+N.
+        #[arg(long, default_value_t = 4, value_name = "N")]
+        max_modes: u8,
     },
     /// Damping and frequency of every root against speed (V-g / V-f data).
     #[command(allow_negative_numbers = true)]
@@ -501,6 +519,9 @@ fn run(cli: Cli) -> Result<(), CliError> {
         }
         Command::FlutterSweep { case, out, sweep_deg, table2 } => {
             commands::flutter_sweep(&case, &out, &sweep_deg, table2)
+        }
+        Command::FlutterModes { case, sweep, out, max_modes } => {
+            commands::flutter_modes(&case, &sweep, &out, max_modes)
         }
         Command::Vg { case, sweep, out, speeds } => commands::vg(&case, &sweep, &out, &speeds),
         Command::Simulate {

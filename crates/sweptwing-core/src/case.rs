@@ -258,6 +258,18 @@ pub struct Wing {
     pub span_ratio: f64,
     /// Root β₁ of the bending mode (0.5969π in the paper, 1.8751040687 exact).
     pub bending_root: f64,
+    /// Cantilever bending modes N (1..=4; 1 is the paper's single mode). Modes 2.. use the
+    /// exact roots ([`crate::modes::cantilever_root`]).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_one"))]
+    pub bending_modes: u8,
+    /// Torsion modes M (1..=4): sin((2j − 1)πη/2).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "is_one"))]
+    pub torsion_modes: u8,
+}
+
+#[cfg(feature = "serde")]
+fn is_one(n: &u8) -> bool {
+    *n == 1
 }
 
 /// Lift-curve slope C_Lα used in the loads (MODEL.md §3).
@@ -362,7 +374,14 @@ impl Default for Springs {
 impl Default for Wing {
     /// Cantilever modes with the paper's β₁; l/b = 5.6 reproduces Table 2's swept rows.
     fn default() -> Self {
-        Self { modes: ModeShapes::Cantilever, sweep_deg: 0.0, span_ratio: 5.6, bending_root: BENDING_ROOT_PAPER }
+        Self {
+            modes: ModeShapes::Cantilever,
+            sweep_deg: 0.0,
+            span_ratio: 5.6,
+            bending_root: BENDING_ROOT_PAPER,
+            bending_modes: 1,
+            torsion_modes: 1,
+        }
     }
 }
 impl Default for Wagner {
@@ -496,7 +515,20 @@ impl Case {
                     }
                 }
                 Kind::Choice { .. } => {}
+                Kind::Count { get, .. } => f.check(f64::from(get(self)))?,
             }
+        }
+        if self.wing.modes == ModeShapes::Section && (self.wing.bending_modes > 1 || self.wing.torsion_modes > 1) {
+            let (key, n) = if self.wing.bending_modes > 1 {
+                ("wing.bending_modes", self.wing.bending_modes)
+            } else {
+                ("wing.torsion_modes", self.wing.torsion_modes)
+            };
+            return Err(invalid(
+                key,
+                f64::from(n),
+                "must be 1 with modes = \"section\" (a typical section has one mode of each)",
+            ));
         }
         // Rules between fields.
         self.check_spring_laws()?;
@@ -584,6 +616,13 @@ impl Case {
         match crate::fields::field(field).map(|f| f.kind) {
             Some(Kind::Number { set, .. }) => set(self, value),
             Some(Kind::LiftSlope) => self.aero.lift_slope = LiftSlope::Value(value),
+            Some(Kind::Count { set, .. }) => {
+                if !(value.fract() == 0.0 && (0.0..=f64::from(u8::MAX)).contains(&value)) {
+                    let f = crate::fields::field(field).expect("the field was found");
+                    return Err(Error::InvalidField { field: f.key, value, allowed: "must be a whole number" });
+                }
+                set(self, value as u8)
+            }
             _ => return Err(Error::UnknownField { field: "case" }),
         }
         Ok(())
@@ -595,6 +634,7 @@ impl Case {
         match crate::fields::field(field).map(|f| f.kind) {
             Some(Kind::Number { get, .. }) => Ok(get(self)),
             Some(Kind::LiftSlope) => Ok(self.lift_slope_value()),
+            Some(Kind::Count { get, .. }) => Ok(f64::from(get(self))),
             _ => Err(Error::UnknownField { field: "case" }),
         }
     }

@@ -140,6 +140,17 @@ pub enum Error {
         /// What to do instead.
         instead: &'static str,
     },
+    /// A computation that takes one bending and one torsion mode so far was asked of a case with
+    /// more (`wing.bending_modes`, `wing.torsion_modes`).
+    #[error(
+        "wing.bending_modes = {bending}, wing.torsion_modes = {torsion}: this computation takes one mode of each so far; flutter, flutter-sweep and table2 take up to 4 of each"
+    )]
+    SeveralModes {
+        /// N.
+        bending: u8,
+        /// M.
+        torsion: u8,
+    },
     /// The computation was interrupted (Ctrl-C, `KeyboardInterrupt`) before it had a result.
     #[error("interrupted")]
     Interrupted,
@@ -159,6 +170,7 @@ impl Error {
                 | Error::StepTooSmall { .. }
                 | Error::Cap { .. }
                 | Error::NonSmooth { .. }
+                | Error::SeveralModes { .. }
         )
     }
 }

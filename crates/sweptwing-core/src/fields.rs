@@ -41,6 +41,19 @@ pub enum Kind {
     },
     /// b ω_α in m/s, or none.
     Reference,
+    /// A whole number within `min..=max` (the mode counts).
+    Count {
+        /// Reads the field.
+        get: fn(&Case) -> u8,
+        /// Writes the field.
+        set: fn(&mut Case, u8),
+        /// Lowest allowed value.
+        min: u8,
+        /// Highest allowed value.
+        max: u8,
+        /// The range in words.
+        allowed: &'static str,
+    },
 }
 
 /// One field of a case.
@@ -87,6 +100,13 @@ impl Field {
                 }
             }
             Kind::Choice { .. } => Ok(()),
+            Kind::Count { min, max, allowed, .. } => {
+                if v.is_finite() && v.fract() == 0.0 && v >= f64::from(min) && v <= f64::from(max) {
+                    Ok(())
+                } else {
+                    Err(Error::InvalidField { field: self.key, value: v, allowed })
+                }
+            }
         }
     }
 
@@ -101,6 +121,8 @@ const SPRING_KINDS: &str = "must be 'cubic', 'polynomial' or 'piecewise'";
 
 /// The range of a lift slope given as a number.
 pub const LIFT_SLOPE_RANGE: &str = "must be within 0 < lift_slope <= 4 pi per rad";
+/// The mode counts' range in words (the bound is [`crate::modes::MAX_MODES`]).
+const MODE_COUNT_RANGE: &str = "must be a whole number from 1 to 4";
 const REFERENCE_RANGE: &str = "must be within 0 < b_omega_alpha <= 1e4 m/s";
 
 macro_rules! number {
@@ -124,7 +146,7 @@ macro_rules! number {
 }
 
 /// Every field of a case, in the order of the TOML tables.
-pub const FIELDS: [Field; 36] = [
+pub const FIELDS: [Field; 38] = [
     number!(
         "section.mu",
         "mu",
@@ -432,6 +454,32 @@ pub const FIELDS: [Field; 36] = [
         false,
         "must be within 1 <= bending_root <= 20 (the first root is 1.8751)"
     ),
+    Field {
+        key: "wing.bending_modes",
+        keyword: "bending_modes",
+        unit: "",
+        doc: "cantilever bending modes N (1 is the paper's single mode)",
+        kind: Kind::Count {
+            get: |c| c.wing.bending_modes,
+            set: |c, n| c.wing.bending_modes = n,
+            min: 1,
+            max: crate::modes::MAX_MODES as u8,
+            allowed: MODE_COUNT_RANGE,
+        },
+    },
+    Field {
+        key: "wing.torsion_modes",
+        keyword: "torsion_modes",
+        unit: "",
+        doc: "torsion modes M (1 is the paper's single mode)",
+        kind: Kind::Count {
+            get: |c| c.wing.torsion_modes,
+            set: |c, n| c.wing.torsion_modes = n,
+            min: 1,
+            max: crate::modes::MAX_MODES as u8,
+            allowed: MODE_COUNT_RANGE,
+        },
+    },
     Field {
         key: "aero.lift_slope",
         keyword: "lift_slope",

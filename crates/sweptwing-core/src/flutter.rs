@@ -201,6 +201,39 @@ pub fn flutter(case: &Case, options: &FlutterOptions) -> Result<Flutter, Error> 
 
 /// [`flutter`] on an already validated system.
 pub fn flutter_of(sys: &Aeroelastic, options: &FlutterOptions) -> Result<Flutter, Error> {
+    let growth = |un: f64| -> Result<f64, Error> { Ok(least_stable(&eigenvalues(&sys.at_speed_normal(un)?)?).re) };
+    let Some(root) = crossing(options, sys.case().cos_sweep(), growth)? else {
+        let model = sys.at_speed_normal(options.max_speed * sys.case().cos_sweep())?;
+        let lam = least_stable(&eigenvalues(&model)?);
+        return Ok(result(sys, &model, FlutterKind::Stable, lam));
+    };
+    let model = sys.at_speed_normal(root)?;
+    let ev = eigenvalues(&model)?;
+    let lam = polish_eigenvalue(&model, least_stable(&ev));
+    let (kind, lam) = kind_of(lam);
+    Ok(result(sys, &model, kind, lam))
+}
+
+/// Flutter or divergence by the critical root's frequency ([`DIVERGENCE_IMAG_TOL`]); a
+/// divergence root is made real.
+pub(crate) fn kind_of(lam: Complex64) -> (FlutterKind, Complex64) {
+    if abs(lam.im) > DIVERGENCE_IMAG_TOL * (1.0 + lam.norm()) {
+        (FlutterKind::Flutter, lam)
+    } else {
+        (FlutterKind::Divergence, Complex64::new(lam.re, 0.0))
+    }
+}
+
+/// The lowest normal speed U_n* at which `growth` (the largest real part of the eigenvalues
+/// at U_n*) reaches zero, scanning U* from `min_speed` to `max_speed` (U_n* = U* · `cos`)
+/// geometrically with a golden-section look at every local maximum, then Brent's method to
+/// `rel_tol`; `None` when the system is stable up to `max_speed`. The options are checked
+/// here.
+pub(crate) fn crossing(
+    options: &FlutterOptions,
+    cos: f64,
+    growth: impl Fn(f64) -> Result<f64, Error>,
+) -> Result<Option<f64>, Error> {
     let o = options;
     if !(o.min_speed.is_finite() && o.min_speed > 0.0) {
         return Err(Error::InvalidArgument { name: "min_speed", value: o.min_speed, allowed: "must be > 0" });
@@ -214,9 +247,6 @@ pub fn flutter_of(sys: &Aeroelastic, options: &FlutterOptions) -> Result<Flutter
     if !(o.rel_tol.is_finite() && o.rel_tol > 0.0) {
         return Err(Error::InvalidArgument { name: "rel_tol", value: o.rel_tol, allowed: "must be > 0" });
     }
-    let cos = sys.case().cos_sweep();
-    let growth = |un: f64| -> Result<f64, Error> { Ok(least_stable(&eigenvalues(&sys.at_speed_normal(un)?)?).re) };
-
     let un_max = o.max_speed * cos;
     let mut u0 = o.min_speed * cos;
     let mut g0 = growth(u0)?;
@@ -252,23 +282,10 @@ pub fn flutter_of(sys: &Aeroelastic, options: &FlutterOptions) -> Result<Flutter
         u0 = u1;
         g0 = g1;
     }
-
     let Some((a, ga, b, gb)) = bracket else {
-        let model = sys.at_speed_normal(un_max)?;
-        let lam = least_stable(&eigenvalues(&model)?);
-        return Ok(result(sys, &model, FlutterKind::Stable, lam));
+        return Ok(None);
     };
-    let root = brent(growth, a, b, ga, gb, o.rel_tol * b, CROSSING_MAX_ITERATIONS)?.unwrap_or(b);
-    let model = sys.at_speed_normal(root)?;
-    let ev = eigenvalues(&model)?;
-    let lam = polish_eigenvalue(&model, least_stable(&ev));
-    let kind = if abs(lam.im) > DIVERGENCE_IMAG_TOL * (1.0 + lam.norm()) {
-        FlutterKind::Flutter
-    } else {
-        FlutterKind::Divergence
-    };
-    let lam = if kind == FlutterKind::Divergence { Complex64::new(lam.re, 0.0) } else { lam };
-    Ok(result(sys, &model, kind, lam))
+    Ok(Some(brent(growth, a, b, ga, gb, o.rel_tol * b, CROSSING_MAX_ITERATIONS)?.unwrap_or(b)))
 }
 
 fn result(sys: &Aeroelastic, model: &Model, kind: FlutterKind, lam: Complex64) -> Flutter {

@@ -17,6 +17,8 @@
 //! - [`aero`]: the Wagner function and the 3-D lift slope (§3);
 //! - [`restoring`]: the springs' restoring laws: cubic, polynomial, piecewise-linear (freeplay,
 //!   bilinear, preload);
+//! - [`galerkin`]: several bending and torsion modes: the mode-pair integrals and the projected
+//!   matrices (§4b);
 //! - [`model`]: the coefficients A1..A12, B1..B12, the 8-state right-hand side and the
 //!   linear matrix J(U_n*) (§4);
 //! - [`integrate`]: fixed-step RK4 on the 8-state system, stop conditions, Poincaré sections,
@@ -64,6 +66,7 @@ mod error;
 pub mod fields;
 pub mod floquet;
 pub mod flutter;
+pub mod galerkin;
 pub mod harmonic_balance;
 pub mod integrate;
 #[cfg(feature = "std")]
@@ -73,6 +76,8 @@ pub mod lyapunov;
 mod math;
 pub mod model;
 pub mod modes;
+#[cfg(feature = "std")]
+pub mod multimode;
 #[cfg(feature = "std")]
 pub mod ops;
 pub mod paper;

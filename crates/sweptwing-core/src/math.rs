@@ -21,6 +21,10 @@ pub(crate) fn cosh(x: f64) -> f64 {
     libm::cosh(x)
 }
 #[inline]
+pub(crate) fn tanh(x: f64) -> f64 {
+    libm::tanh(x)
+}
+#[inline]
 pub(crate) fn sqrt(x: f64) -> f64 {
     libm::sqrt(x)
 }

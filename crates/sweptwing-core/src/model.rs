@@ -124,9 +124,13 @@ pub struct Aeroelastic {
 }
 
 impl Aeroelastic {
-    /// Validates the case and computes its modal constants and lift slope.
+    /// Validates the case and computes its modal constants and lift slope. The single-mode model: a case with several modes is refused
+    /// ([`Error::SeveralModes`]; [`crate::multimode`] takes it).
     pub fn new(case: &Case) -> Result<Self, Error> {
         case.validate()?;
+        if case.wing.bending_modes != 1 || case.wing.torsion_modes != 1 {
+            return Err(Error::SeveralModes { bending: case.wing.bending_modes, torsion: case.wing.torsion_modes });
+        }
         Ok(Self { case: *case, modal: ModalConstants::new(case), lift_slope: case.lift_slope_value() })
     }
 

@@ -53,6 +53,75 @@ pub fn torsion(eta: f64) -> ModeValue {
     ModeValue { value: s, slope: FRAC_PI_2 * c, curvature: -FRAC_PI_2 * FRAC_PI_2 * s }
 }
 
+/// Most cantilever modes per family (bending and torsion) a case may use: four of each is
+/// where the strip model's other approximations dominate the truncation (MODEL.md §4b).
+pub const MAX_MODES: usize = 4;
+
+/// Root βₙ of the n-th (1-based) clamped-free bending mode, the n-th positive root of
+/// 1 + cos β cosh β = 0 (Bishop & Johnson 1960), by Newton's method from (2n − 1)π/2, near
+/// which it lies for n ≥ 2 to 1e-3. No table: the roots are computed.
+pub fn cantilever_root(n: usize) -> f64 {
+    let guess = if n <= 1 { crate::case::BENDING_ROOT_EXACT } else { (2 * n - 1) as f64 * FRAC_PI_2 };
+    let mut b = guess;
+    for _ in 0..50 {
+        // f = 1 + cos β cosh β, f′ = cos β sinh β − sin β cosh β; divided by cosh β for scale.
+        let (c, sn, t) = (cos(b), sin(b), crate::math::tanh(b));
+        let f = 1.0 / cosh(b) + c;
+        let df = c * t - sn - t / cosh(b);
+        let step = f / df;
+        b -= step;
+        if crate::math::abs(step) < 1e-15 * b {
+            break;
+        }
+    }
+    b
+}
+
+/// The roots of a case's bending modes 1..=n: mode 1 with the case's `beta1` (the paper's
+/// 0.5969π, or exact), the others exact ([`cantilever_root`]).
+pub fn bending_roots(beta1: f64, n: usize) -> [f64; MAX_MODES] {
+    let mut r = [0.0; MAX_MODES];
+    for (k, root) in r.iter_mut().enumerate().take(n.min(MAX_MODES)) {
+        *root = if k == 0 { beta1 } else { cantilever_root(k + 1) };
+    }
+    r
+}
+
+/// A bending mode of root `beta` written without the cancellation of s cosh βη − sinh βη at
+/// large βη: sinh x − s cosh x = ((1 − s)eˣ − (1 + s)e⁻ˣ)/2 with
+/// 1 − s = (e^(−β) + cos β − sin β)/(cosh β + cos β). The same function as [`bending`], to
+/// rounding; used for the higher modes (β up to 11, where the direct form loses five digits).
+pub fn bending_stable(beta: f64, eta: f64) -> ModeValue {
+    let (cb, sb) = (cos(beta), sin(beta));
+    let den = cosh(beta) + cb;
+    let one_minus_s = (crate::math::exp(-beta) + cb - sb) / den;
+    let s = 1.0 - one_minus_s;
+    let x = beta * eta;
+    let (sx, cx) = (sin(x), cos(x));
+    let (ep, em) = (crate::math::exp(x), crate::math::exp(-x));
+    // g = sinh x − s cosh x and its derivatives in x: g′ = cosh x − s sinh x, g″ = g.
+    let g = 0.5 * (one_minus_s * ep - (1.0 + s) * em);
+    let dg = 0.5 * (one_minus_s * ep + (1.0 + s) * em);
+    ModeValue { value: s * cx - sx + g, slope: beta * (-s * sx - cx + dg), curvature: beta * beta * (-s * cx + sx + g) }
+}
+
+/// Torsion mode j (1-based) of a clamped-free shaft, sin((2j − 1)πη/2), and its derivatives;
+/// j = 1 is [`torsion`].
+pub fn torsion_mode(j: usize, eta: f64) -> ModeValue {
+    if j <= 1 {
+        return torsion(eta);
+    }
+    let k = (2 * j - 1) as f64 * FRAC_PI_2;
+    let (s, c) = (sin(k * eta), cos(k * eta));
+    ModeValue { value: s, slope: k * c, curvature: -k * k * s }
+}
+
+/// Bending mode n (1-based) with the roots of [`bending_roots`]: mode 1 is [`bending`] itself
+/// (so that one mode is the paper's model bit for bit), the others [`bending_stable`].
+pub fn bending_mode(n: usize, root: f64, eta: f64) -> ModeValue {
+    if n <= 1 { bending(root, eta) } else { bending_stable(root, eta) }
+}
+
 /// The modal constants c1..c13.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[allow(missing_docs)]

@@ -3,7 +3,8 @@
 
 use crate::case::{Case, LiftSlope};
 use crate::error::Error;
-use crate::flutter::{Flutter, FlutterOptions, flutter};
+use crate::flutter::{Flutter, FlutterOptions};
+use crate::multimode::boundary as flutter;
 use crate::paper::{TABLE2, Table2Row};
 use rayon::prelude::*;
 use std::vec::Vec;

@@ -44,7 +44,7 @@ pub const NEWTON_ITERATIONS: usize = 50;
 
 /// Below this reduced frequency, (1 − C)/(1 − C_J) is evaluated at it instead: both vanish at
 /// k = 0 (their ratio tends to infinity only logarithmically, and D_qs − D_J vanishes as k).
-const SMALLEST_K: f64 = 1e-9;
+pub(crate) const SMALLEST_K: f64 = 1e-9;
 
 /// Theodorsen's function C(k) for k ≥ 0 (C(0) = 1).
 pub fn theodorsen(k: f64) -> Complex64 {
@@ -162,40 +162,8 @@ fn solve_from(
     start: [f64; 2],
 ) -> Result<Flutter, Error> {
     let cos = case.cos_sweep();
-    let mut z = start;
-    let f = |z: [f64; 2]| -> Result<Complex64, Error> { Ok(det(&ts.dynamic_matrix(z[0], z[1], c)?)) };
-    let mut converged = false;
-    let mut last = f64::INFINITY;
-    for _ in 0..NEWTON_ITERATIONS {
-        let r = f(z)?;
-        let h = [1e-7 * z[0].max(1e-3), 1e-7 * z[1]];
-        let dk = (f([z[0] + h[0], z[1]])? - f([z[0] - h[0], z[1]])?) / (2.0 * h[0]);
-        let du = (f([z[0], z[1] + h[1]])? - f([z[0], z[1] - h[1]])?) / (2.0 * h[1]);
-        // [Re dk, Re du; Im dk, Im du] · step = −[Re r, Im r].
-        let a = [[dk.re, du.re], [dk.im, du.im]];
-        let dt = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-        if dt == 0.0 || !dt.is_finite() {
-            break;
-        }
-        let s = [(-r.re * a[1][1] + r.im * a[0][1]) / dt, (-r.im * a[0][0] + r.re * a[1][0]) / dt];
-        z = [z[0] + s[0], z[1] + s[1]];
-        last = abs(s[0]) / z[0].max(1e-300) + abs(s[1]) / z[1];
-        if !(z[0].is_finite() && z[1].is_finite() && z[1] > 0.0) {
-            break;
-        }
-        if last <= NEWTON_TOL {
-            converged = true;
-            break;
-        }
-    }
-    if !converged {
-        return Err(Error::NoConvergence {
-            what: "the Theodorsen flutter point (Newton from the Jones flutter point)",
-            iterations: NEWTON_ITERATIONS,
-            residual: last,
-        });
-    }
-    let [k, un] = z;
+    let f = |k: f64, un: f64| -> Result<Complex64, Error> { Ok(det(&ts.dynamic_matrix(k, un, c)?)) };
+    let [k, un] = newton_on(&f, start)?;
     let d = ts.dynamic_matrix(k, un, c)?;
     // (ξ, θ) with θ = 1 from the first row: D11 ξ + D12 = 0.
     let xi = -d[0][1] / d[0][0];
@@ -211,6 +179,45 @@ fn solve_from(
         eigenvalue: Complex64::new(0.0, k),
         eigenvector,
         velocity_m_s: case.velocity_m_s(speed),
+    })
+}
+
+/// Newton's method on a determinant det(k, U_n*) = 0 (complex, so two real equations in the
+/// two unknowns) from `start` = (k, U_n*), with central-difference derivatives, to
+/// [`NEWTON_TOL`] in relative step ([`Error::NoConvergence`] if not within
+/// [`NEWTON_ITERATIONS`]).
+pub(crate) fn newton_on_determinant(det: &impl Fn(f64, f64) -> Complex64, start: [f64; 2]) -> Result<[f64; 2], Error> {
+    newton_on(&|k, un| Ok::<_, Error>(det(k, un)), start)
+}
+
+fn newton_on(f: &impl Fn(f64, f64) -> Result<Complex64, Error>, start: [f64; 2]) -> Result<[f64; 2], Error> {
+    let mut z = start;
+    let mut last = f64::INFINITY;
+    for _ in 0..NEWTON_ITERATIONS {
+        let r = f(z[0], z[1])?;
+        let h = [1e-7 * z[0].max(1e-3), 1e-7 * z[1]];
+        let dk = (f(z[0] + h[0], z[1])? - f(z[0] - h[0], z[1])?) / (2.0 * h[0]);
+        let du = (f(z[0], z[1] + h[1])? - f(z[0], z[1] - h[1])?) / (2.0 * h[1]);
+        // [Re dk, Re du; Im dk, Im du] · step = −[Re r, Im r].
+        let a = [[dk.re, du.re], [dk.im, du.im]];
+        let dt = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+        if dt == 0.0 || !dt.is_finite() {
+            break;
+        }
+        let s = [(-r.re * a[1][1] + r.im * a[0][1]) / dt, (-r.im * a[0][0] + r.re * a[1][0]) / dt];
+        z = [z[0] + s[0], z[1] + s[1]];
+        last = abs(s[0]) / z[0].max(1e-300) + abs(s[1]) / z[1];
+        if !(z[0].is_finite() && z[1].is_finite() && z[1] > 0.0) {
+            break;
+        }
+        if last <= NEWTON_TOL {
+            return Ok(z);
+        }
+    }
+    Err(Error::NoConvergence {
+        what: "the Theodorsen flutter point (Newton from the Jones flutter point)",
+        iterations: NEWTON_ITERATIONS,
+        residual: last,
     })
 }
 

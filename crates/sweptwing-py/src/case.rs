@@ -24,6 +24,7 @@ pub fn keyword_list() -> String {
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Value {
     Num(f64),
+    Int(u8),
     Str(&'static str),
     None,
 }
@@ -41,6 +42,7 @@ fn value_of(case: &Case, keyword: &str) -> Value {
             LiftSlope::Value(v) => Value::Num(v),
         },
         Kind::Reference => case.reference.b_omega_alpha.map_or(Value::None, Value::Num),
+        Kind::Count { get, .. } => Value::Int(get(case)),
     }
 }
 
@@ -48,6 +50,7 @@ fn value_py<'py>(py: Python<'py>, v: Value) -> PyResult<Bound<'py, PyAny>> {
     use pyo3::IntoPyObjectExt;
     match v {
         Value::Num(x) => x.into_bound_py_any(py),
+        Value::Int(n) => n.into_bound_py_any(py),
         Value::Str(s) => s.into_bound_py_any(py),
         Value::None => Ok(py.None().into_bound(py)),
     }
@@ -68,6 +71,13 @@ pub fn set_field(case: &mut Case, key: &str, v: &Bound<'_, PyAny>) -> PyResult<(
             }
         }
         (_, Some(Kind::LiftSlope)) => case.aero.lift_slope = lift_slope_of(v)?,
+        (_, Some(Kind::Count { set, allowed, .. })) => {
+            let n: Option<i64> = if v.is_instance_of::<pyo3::types::PyBool>() { None } else { v.extract().ok() };
+            match n.and_then(|n| u8::try_from(n).ok()) {
+                Some(n) => set(case, n),
+                None => return Err(PyValueError::new_err(format!("{keyword} = {}: {allowed}", v.repr()?))),
+            }
+        }
         (_, Some(Kind::Reference)) => {
             let none = v.is_none() || v.cast::<PyString>().is_ok_and(|s| s.to_cow().is_ok_and(|c| c == "none"));
             case.reference.b_omega_alpha = if none { None } else { Some(real("b_omega_alpha", v)?) };
@@ -95,6 +105,7 @@ fn apply(mut case: Case, fields: Option<&Bound<'_, PyDict>>) -> PyResult<Case> {
 fn fmt_value(v: Value) -> String {
     match v {
         Value::Num(x) => format!("{x:?}"),
+        Value::Int(n) => format!("{n}"),
         Value::Str(s) => format!("'{s}'"),
         Value::None => "None".into(),
     }
@@ -203,6 +214,7 @@ impl PyCase {
         for f in &FIELDS {
             match value_of(&self.inner, f.keyword) {
                 Value::Num(x) => (if x == 0.0 { 0.0f64 } else { x }).to_bits().hash(&mut h),
+                Value::Int(n) => n.hash(&mut h),
                 Value::Str(s) => s.hash(&mut h),
                 Value::None => 0u8.hash(&mut h),
             }
@@ -359,6 +371,16 @@ impl PyCase {
     fn bending_root(&self) -> f64 {
         self.inner.wing.bending_root
     }
+    /// Cantilever bending modes N (1 to 4; 1 is the paper's single mode).
+    #[getter]
+    fn bending_modes(&self) -> u8 {
+        self.inner.wing.bending_modes
+    }
+    /// Torsion modes M (1 to 4).
+    #[getter]
+    fn torsion_modes(&self) -> u8 {
+        self.inner.wing.torsion_modes
+    }
     /// Lift-curve slope model: ``"2pi"``, ``"3d"`` (swept Helmbold correction) or C_Lα per radian.
     #[getter]
     fn lift_slope<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
@@ -462,8 +484,11 @@ pub fn case_arg(
             type_name(obj)
         )));
     };
-    let overrides =
-        sweptwing_core::ops::Overrides { sweep_deg, lift_slope: lift_slope.map(lift_slope_of).transpose()? };
+    let overrides = sweptwing_core::ops::Overrides {
+        sweep_deg,
+        lift_slope: lift_slope.map(lift_slope_of).transpose()?,
+        modes: None,
+    };
     sweptwing_core::ops::prepare(case, &overrides).map_err(core_err)
 }
 

@@ -13,6 +13,8 @@ pub struct Overrides {
     pub sweep_deg: Option<f64>,
     /// Lift-slope model.
     pub lift_slope: Option<LiftSlope>,
+    /// Bending and torsion modes (N, M).
+    pub modes: Option<(u8, u8)>,
 }
 
 /// `case` with `overrides` applied, validated.
@@ -22,6 +24,10 @@ pub fn prepare(mut case: Case, overrides: &Overrides) -> crate::Result<Case> {
     }
     if let Some(l) = overrides.lift_slope {
         case.aero.lift_slope = l;
+    }
+    if let Some((n, m)) = overrides.modes {
+        case.wing.bending_modes = n;
+        case.wing.torsion_modes = m;
     }
     case.validate()?;
     Ok(case)

@@ -124,8 +124,8 @@ impl Record for FlutterRecord {
 pub fn flutter(case: &Case, request: &FlutterRequest, _control: &Control<'_>) -> Result<FlutterRecord, Error> {
     let options = request.options()?;
     let f = match request.aero {
-        AeroMethod::Jones => crate::flutter::flutter(case, &options)?,
-        AeroMethod::Theodorsen => crate::theodorsen::flutter_theodorsen(case, &options)?,
+        AeroMethod::Jones => crate::multimode::boundary(case, &options)?,
+        AeroMethod::Theodorsen => crate::multimode::boundary_theodorsen(case, &options)?,
     };
     Ok(FlutterRecord { flutter: f, sweep_deg: case.wing.sweep_deg, lift_slope: case.lift_slope_value() })
 }
@@ -250,12 +250,12 @@ pub fn flutter_sweep(
             let mut c = *case;
             c.wing.sweep_deg = sweep_deg;
             c.aero.lift_slope = lift_slope;
-            let flutter = match crate::flutter::flutter(&c, &options) {
+            let flutter = match crate::multimode::boundary(&c, &options) {
                 Ok(f) => Some(f),
                 Err(e) if unstable_from_start(&e) => None,
                 Err(e) => return Err(e),
             };
-            let theodorsen = flutter.map(|f| crate::theodorsen::flutter_theodorsen_from(&c, &f)).transpose()?;
+            let theodorsen = flutter.map(|f| crate::multimode::boundary_theodorsen_from(&c, &f)).transpose()?;
             control.tick();
             Ok(Some(FlutterSweepRow {
                 sweep_deg,
@@ -268,6 +268,120 @@ pub fn flutter_sweep(
         .filter_map(Result::transpose)
         .collect::<Result<_, Error>>()?;
     Ok(FlutterSweepRecord { rows, requested: total })
+}
+
+/// Flutter with 1+1, 2+2, ... modes (the convergence of the boundary in the modes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlutterModesRequest {
+    /// The most modes of each family: rows N+N for N = 1..=`max_modes` (1 to
+    /// [`crate::modes::MAX_MODES`]).
+    pub max_modes: u8,
+    /// The search at each row (its `aero` is not used: every row has both).
+    pub flutter: FlutterRequest,
+}
+
+impl Default for FlutterModesRequest {
+    fn default() -> Self {
+        Self { max_modes: crate::modes::MAX_MODES as u8, flutter: FlutterRequest::default() }
+    }
+}
+
+/// One row of [`flutter_modes`]: N bending and N torsion modes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlutterModesRow {
+    /// N = M.
+    pub modes: u8,
+    /// The boundary with R. T. Jones's lags (the eigenvalues).
+    pub jones: Flutter,
+    /// The boundary with Theodorsen's function.
+    pub theodorsen: Flutter,
+}
+
+/// The flutter boundary against the number of modes.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct FlutterModesRecord {
+    /// Rows 1+1, 2+2, ... (all asked for unless interrupted).
+    pub rows: Vec<FlutterModesRow>,
+    /// Rows asked for.
+    pub requested: usize,
+}
+
+/// Relative change in percent from the previous row (none for the first).
+fn change_pct(rows: &[FlutterModesRow], i: usize, get: impl Fn(&FlutterModesRow) -> f64) -> Option<f64> {
+    (i > 0).then(|| 100.0 * (get(&rows[i]) - get(&rows[i - 1])) / get(&rows[i - 1]))
+}
+
+impl Record for FlutterModesRecord {
+    const COLUMNS: &'static [Column] = &[
+        col("modes", "", Text, "bending + torsion modes, N+M"),
+        col("kind", "", Text, "flutter, divergence or stable (R. T. Jones's lags)"),
+        col("speed", "U*", Float, "flutter speed U/(b ω_α), Jones"),
+        col("frequency_ratio", "", Float, "ω/ω_α at flutter, Jones"),
+        col("velocity_m_s", "m/s", OptFloat, "flutter speed in m/s, Jones (null without a reference)"),
+        col("speed_change_pct", "%", OptFloat, "Jones speed against the row before"),
+        col("speed_theodorsen", "U*", Float, "flutter speed with Theodorsen's function"),
+        col("frequency_ratio_theodorsen", "", Float, "ω/ω_α at flutter, Theodorsen"),
+        col("velocity_m_s_theodorsen", "m/s", OptFloat, "flutter speed in m/s, Theodorsen"),
+        col("speed_theodorsen_change_pct", "%", OptFloat, "Theodorsen speed against the row before"),
+    ];
+    fn rows(&self) -> Vec<Vec<Value>> {
+        (0..self.rows.len())
+            .map(|i| {
+                let r = &self.rows[i];
+                vec![
+                    Value::string(format!("{}+{}", r.modes, r.modes)),
+                    Value::text(r.jones.kind.as_str()),
+                    Value::float(r.jones.speed),
+                    Value::float(r.jones.frequency_ratio),
+                    Value::opt(r.jones.velocity_m_s),
+                    Value::opt(change_pct(&self.rows, i, |r| r.jones.speed)),
+                    Value::float(r.theodorsen.speed),
+                    Value::float(r.theodorsen.frequency_ratio),
+                    Value::opt(r.theodorsen.velocity_m_s),
+                    Value::opt(change_pct(&self.rows, i, |r| r.theodorsen.speed)),
+                ]
+            })
+            .collect()
+    }
+    fn warnings(&self) -> Vec<String> {
+        super::schema::interrupted(self.rows.len(), self.requested, "rows").into_iter().collect()
+    }
+}
+
+/// The flutter boundary of `case` with 1+1 up to N+N modes, each with Jones's lags and with
+/// Theodorsen's function; rows in parallel.
+pub fn flutter_modes(
+    case: &Case,
+    request: &FlutterModesRequest,
+    control: &Control<'_>,
+) -> Result<FlutterModesRecord, Error> {
+    use rayon::prelude::*;
+    let max = request.max_modes;
+    if !(1..=crate::modes::MAX_MODES as u8).contains(&max) {
+        return Err(Error::InvalidArgument {
+            name: "max_modes",
+            value: f64::from(max),
+            allowed: "must be a whole number from 1 to 4",
+        });
+    }
+    let options = request.flutter.options()?;
+    let rows = (1..=max)
+        .into_par_iter()
+        .map(|n| {
+            if control.stopped() {
+                return Ok(None);
+            }
+            let mut c = *case;
+            c.wing.bending_modes = n;
+            c.wing.torsion_modes = n;
+            let jones = crate::multimode::boundary(&c, &options)?;
+            let theodorsen = crate::multimode::boundary_theodorsen_from(&c, &jones)?;
+            control.tick();
+            Ok(Some(FlutterModesRow { modes: n, jones, theodorsen }))
+        })
+        .filter_map(Result::transpose)
+        .collect::<Result<Vec<_>, Error>>()?;
+    Ok(FlutterModesRecord { rows, requested: usize::from(max) })
 }
 
 /// The paper's Table 2 beside ours.

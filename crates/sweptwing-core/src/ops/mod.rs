@@ -54,8 +54,9 @@ pub use diagram::{BifurcationRecord, BifurcationRequest, Direction, bifurcation}
 pub use equilibria::{EquilibriaRecord, EquilibriaRequest, equilibria};
 pub use grid::{GridRecord, GridRequest, grid};
 pub use linear::{
-    AeroMethod, FlutterRecord, FlutterRequest, FlutterSweepRecord, FlutterSweepRequest, FlutterSweepRow, Table2Record,
-    VgRecord, VgRequest, flutter, flutter_sweep, percent, table2, vg,
+    AeroMethod, FlutterModesRecord, FlutterModesRequest, FlutterModesRow, FlutterRecord, FlutterRequest,
+    FlutterSweepRecord, FlutterSweepRequest, FlutterSweepRow, Table2Record, VgRecord, VgRequest, flutter,
+    flutter_modes, flutter_sweep, percent, table2, vg,
 };
 pub use periodic::{
     BranchRecord, BranchRequest, Harmonics, HbRecord, HbRequest, JumpEvent, JumpsRecord, JumpsRequest, OrbitRequest,

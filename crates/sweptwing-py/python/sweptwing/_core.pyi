@@ -150,6 +150,12 @@ class Case:
     def bending_root(self) -> float:
         """Bending-mode root β₁."""
     @property
+    def bending_modes(self) -> int:
+        """Cantilever bending modes N (1 to 4)."""
+    @property
+    def torsion_modes(self) -> int:
+        """Torsion modes M (1 to 4)."""
+    @property
     def lift_slope(self) -> Union[str, float]:
         """``"2pi"``, ``"3d"`` or C_Lα per radian."""
     @property
