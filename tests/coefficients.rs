@@ -23,6 +23,31 @@ struct Fixture {
     generator: String,
     cases: Vec<Entry>,
     piecewise: Vec<PiecewiseEntry>,
+    multimode: Vec<MultimodeEntry>,
+}
+
+/// Several modes: the mode-pair integrals and the projected matrices of the multi-mode
+/// derivation (step 7), rows [plunge₁..plunge_N, pitch₁..pitch_M], columns q = [ξ₁..ξ_N, θ₁..θ_M].
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MultimodeEntry {
+    inputs: MultimodeInputs,
+    bending_roots: Vec<f64>,
+    mass: Vec<Vec<f64>>,
+    damping: Vec<Vec<f64>>,
+    stiffness: Vec<Vec<f64>>,
+    structural: Vec<Vec<f64>>,
+    lag: Vec<Vec<f64>>,
+    forcing: Vec<Vec<f64>>,
+    integrals: std::collections::BTreeMap<String, Vec<Vec<f64>>>,
+}
+
+#[derive(Deserialize)]
+struct MultimodeInputs {
+    #[serde(flatten)]
+    single: Inputs,
+    bending_modes: u8,
+    torsion_modes: u8,
 }
 
 /// A piecewise-linear restoring law with the affine pieces (p_r, q_r) of its excess
@@ -59,7 +84,6 @@ struct Entry {
 }
 
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 struct Inputs {
     mu: f64,
     a: f64,
@@ -183,5 +207,91 @@ fn piecewise_laws_match_the_derivation() {
         let centred = Law::Piecewise(Piecewise { start: -0.5 * l.width, preload: 0.0, ..p });
         let got = centred.describing_stiffness(e.amplitude).unwrap();
         assert_close(n, |_| "describing function".into(), &[got], &[e.describing]);
+    }
+}
+
+/// The several-mode matrices, which the core builds by linearity from the single-mode
+/// coefficient function, against the multi-mode derivation (its own projection of the loads).
+#[test]
+fn several_mode_matrices_match_the_derivation() {
+    use sweptwing_core::galerkin::{ModePairIntegrals, Projected};
+    let f = fixture();
+    assert!(f.multimode.len() >= 4);
+    assert!(f.multimode.iter().any(|e| e.inputs.bending_modes == 4 && e.inputs.torsion_modes == 4));
+    for (n, e) in f.multimode.iter().enumerate() {
+        let mut case = e.inputs.single.case();
+        case.wing.bending_modes = e.inputs.bending_modes;
+        case.wing.torsion_modes = e.inputs.torsion_modes;
+        case.validate().unwrap();
+        let (nb, nt) = (usize::from(e.inputs.bending_modes), usize::from(e.inputs.torsion_modes));
+        let roots = sweptwing_core::modes::bending_roots(case.wing.bending_root, nb);
+        assert_close(n, |i| format!("bending root {}", i + 1), &roots[..nb], &e.bending_roots);
+        let g = ModePairIntegrals::of(&case);
+        let pairs: [(&str, usize, usize, Entry2); 14] = [
+            ("hh0", nb, nb, Box::new(|i, k| g.hh[0][i][k])),
+            ("hh1", nb, nb, Box::new(|i, k| g.hh[1][i][k])),
+            ("hh2", nb, nb, Box::new(|i, k| g.hh[2][i][k])),
+            ("ha0", nb, nt, Box::new(|i, k| g.ha[0][i][k])),
+            ("ha1", nb, nt, Box::new(|i, k| g.ha[1][i][k])),
+            ("ha2", nb, nt, Box::new(|i, k| g.ha[2][i][k])),
+            ("ah0", nt, nb, Box::new(|i, k| g.ah[0][i][k])),
+            ("ah1", nt, nb, Box::new(|i, k| g.ah[1][i][k])),
+            ("ah2", nt, nb, Box::new(|i, k| g.ah[2][i][k])),
+            ("aa0", nt, nt, Box::new(|i, k| g.aa[0][i][k])),
+            ("aa1", nt, nt, Box::new(|i, k| g.aa[1][i][k])),
+            ("aa2", nt, nt, Box::new(|i, k| g.aa[2][i][k])),
+            ("khh", nb, nb, Box::new(|i, k| g.khh[i][k])),
+            ("kaa", nt, nt, Box::new(|i, k| g.kaa[i][k])),
+        ];
+        for (name, rows, cols, get) in &pairs {
+            let want = &e.integrals[*name];
+            assert_eq!((want.len(), want[0].len()), (*rows, *cols), "case {n}: {name}");
+            for i in 0..*rows {
+                let got: Vec<f64> = (0..*cols).map(|k| get(i, k)).collect();
+                assert_close_scaled(n, |k| format!("{name}[{i}][{k}]"), &got, &want[i], scale(want));
+            }
+        }
+        let p = Projected::new(&case, &g, e.inputs.single.lift_slope, e.inputs.single.speed_normal);
+        let d = nb + nt;
+        let matrices: [(&str, &Vec<Vec<f64>>, Entry2); 5] = [
+            ("mass", &e.mass, Box::new(|r, c| p.mass[r][c])),
+            ("damping", &e.damping, Box::new(|r, c| p.damping[r][c])),
+            ("stiffness", &e.stiffness, Box::new(|r, c| p.stiffness[r][c])),
+            ("structural", &e.structural, Box::new(|r, c| p.structural[r][c])),
+            ("forcing", &e.forcing, Box::new(|r, c| p.forcing[r][c])),
+        ];
+        for (name, want, get) in &matrices {
+            assert_eq!(want.len(), d, "case {n}: {name}");
+            for r in 0..d {
+                let got: Vec<f64> = (0..d).map(|c| get(r, c)).collect();
+                assert_close_scaled(n, |c| format!("{name}[{r}][{c}]"), &got, &want[r], scale(want));
+            }
+        }
+        for r in 0..d {
+            let got: Vec<f64> = (0..2 * d).map(|c| p.lag[c % 2][r][c / 2]).collect();
+            assert_close_scaled(n, |c| format!("lag[{r}][{c}]"), &got, &e.lag[r], scale(&e.lag));
+        }
+    }
+}
+
+/// Reads entry [i][k] of a matrix of the core.
+type Entry2<'a> = Box<dyn Fn(usize, usize) -> f64 + 'a>;
+
+/// The largest magnitude in a matrix: entries that cancel to near zero (the orthogonality of
+/// the exact higher modes) are compared against it.
+fn scale(m: &[Vec<f64>]) -> f64 {
+    m.iter().flatten().fold(1.0f64, |a, &v| a.max(v.abs()))
+}
+
+fn assert_close_scaled(case: usize, label: impl Fn(usize) -> String, got: &[f64], want: &[f64], scale: f64) {
+    assert_eq!(got.len(), want.len());
+    for (i, (&g, &w)) in got.iter().zip(want).enumerate() {
+        let allowed = TOLERANCE * scale;
+        assert!(
+            (g - w).abs() <= allowed,
+            "case {case}: {}: Rust {g:e}, derivation {w:e} (difference {:e}, allowed {allowed:e})",
+            label(i),
+            g - w
+        );
     }
 }

@@ -415,3 +415,24 @@ def test_grid_sweep_core(eken):
         sw._core.grid_sweep(eken, {"mu": [30.0]}, "lco")
     with pytest.raises(ValueError, match="what = 'vg'"):
         sw._core.grid_sweep(eken, {"mu": [30.0]}, "vg")  # type: ignore[arg-type]
+
+
+def test_flutter_modes_converges_and_its_first_row_is_the_single_mode_boundary(eken):
+    r = sw.flutter_modes(eken, max_modes=3)
+    assert isinstance(r, sw.FlutterModes) and len(r) == 3 and r.modes == ["1+1", "2+2", "3+3"]
+    single = sw.flutter(eken)
+    assert r.speed[0] == single.speed and r.frequency_ratio[0] == single.frequency_ratio
+    assert math.isnan(r.speed_change_pct[0]) and abs(r.speed_change_pct[2]) < abs(r.speed_change_pct[1])
+    several = sw.flutter(eken.replace(bending_modes=2, torsion_modes=2))
+    assert several.speed == r.speed[1]
+    theodorsen = sw.flutter(eken.replace(bending_modes=2, torsion_modes=2), aero="theodorsen")
+    assert theodorsen.speed == r.speed_theodorsen[1]
+
+
+def test_several_modes_are_refused_where_not_yet_supported(eken):
+    with pytest.raises(ValueError, match="bending_modes = 2"):
+        sw.lco(eken.replace(bending_modes=2), speed_ratio=1.2)
+    with pytest.raises(ValueError, match="bending_modes"):
+        eken.replace(bending_modes=5)
+    with pytest.raises(ValueError, match="bending_modes"):
+        eken.replace(bending_modes=1.5)

@@ -5,8 +5,8 @@
 use crate::case::case_arg;
 use crate::convert::{self, arg, float_array, lift_slope_of, py_shape};
 use crate::results::{
-    Atlas, Bifurcation, Branch, Curves, Equilibria, Flutter, FlutterSweep, HarmonicBalance, Jumps, Lco, Simulation, Vg,
-    schema_of, table_dict,
+    Atlas, Bifurcation, Branch, Curves, Equilibria, Flutter, FlutterModes, FlutterSweep, HarmonicBalance, Jumps, Lco,
+    Simulation, Vg, schema_of, table_dict,
 };
 use crate::{PyCase, core_err, interruptible};
 use num_complex::Complex64;
@@ -174,6 +174,24 @@ fn flutter_sweep(
     };
     let r = run_op(py, threads, move |control| ops::flutter_sweep(&c, &request, control))?;
     result(py, &r, &[], FlutterSweep::from_dict)
+}
+
+/// The flutter boundary with 1+1 up to N+N bending and torsion modes (``sweptwing
+/// flutter-modes``), with R. T. Jones's lags and with Theodorsen's function: how far the
+/// paper's single mode is from convergence. ``max_modes`` is N, 1 to 4. Releases the GIL.
+#[pyfunction]
+#[pyo3(signature = (case, max_modes = 4, *, sweep_deg = None, lift_slope = None))]
+fn flutter_modes(
+    py: Python<'_>,
+    case: &Bound<'_, PyAny>,
+    max_modes: u8,
+    #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
+    lift_slope: Option<&Bound<'_, PyAny>>,
+) -> PyResult<FlutterModes> {
+    let c = case_arg(case, sweep_deg, lift_slope)?;
+    let request = ops::FlutterModesRequest { max_modes, ..Default::default() };
+    let r = run_op(py, None, move |control| ops::flutter_modes(&c, &request, control))?;
+    result(py, &r, &[], FlutterModes::from_dict)
 }
 
 /// Damping and frequency of every root of J against free-stream speed (``sweptwing vg``; V-g
@@ -767,6 +785,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(flutter, m)?)?;
     m.add_function(wrap_pyfunction!(_flutter_timed, m)?)?;
     m.add_function(wrap_pyfunction!(flutter_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(flutter_modes, m)?)?;
     m.add_function(wrap_pyfunction!(vg, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(lco, m)?)?;

@@ -224,6 +224,43 @@ result_class! {
 }
 
 result_class! {
+    /// The flutter boundary with 1+1, 2+2, ... bending and torsion modes
+    /// (``sweptwing flutter-modes``): the convergence of the boundary in the modes, with
+    /// R. T. Jones's lags and with Theodorsen's function, one row per mode count.
+    FlutterModes <ops::FlutterModesRecord> {
+        /// ``"N+M"`` of each row.
+        modes: Vec<String>,
+        /// ``"flutter"``, ``"divergence"`` or ``"stable"`` (Jones).
+        kind: Vec<String>,
+        /// Flutter speed U* = U/(b ω_α), Jones.
+        speed: Py<PyAny>,
+        /// ω/ω_α at flutter, Jones.
+        frequency_ratio: Py<PyAny>,
+        /// Flutter speed in m/s, Jones (NaN without a reference).
+        velocity_m_s: Py<PyAny>,
+        /// The Jones speed against the row before, percent (NaN for the first row).
+        speed_change_pct: Py<PyAny>,
+        /// Flutter speed U* with Theodorsen's function.
+        speed_theodorsen: Py<PyAny>,
+        /// ω/ω_α at flutter with Theodorsen's function.
+        frequency_ratio_theodorsen: Py<PyAny>,
+        /// Flutter speed in m/s with Theodorsen's function.
+        velocity_m_s_theodorsen: Py<PyAny>,
+        /// The Theodorsen speed against the row before, percent.
+        speed_theodorsen_change_pct: Py<PyAny>,
+    }
+    methods {
+        /// One array per column.
+        fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+            schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
+        }
+        fn __len__(&self) -> usize {
+            self.kind.len()
+        }
+    }
+}
+
+result_class! {
     /// Damping and frequency of every root against speed (``sweptwing vg``), the roots tracked by
     /// continuity: arrays of shape (n, 8), one column per root, so that
     /// ``plt.plot(r.speed, r.damping_ratio)`` draws the V-g diagram.
@@ -775,6 +812,7 @@ fn _schema(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     };
     d.set_item("Flutter", cols(Flutter::SCHEMA))?;
     d.set_item("FlutterSweep", cols(FlutterSweep::SCHEMA))?;
+    d.set_item("FlutterModes", cols(FlutterModes::SCHEMA))?;
     d.set_item("Vg", cols(Vg::SCHEMA))?;
     d.set_item("Simulation", cols(ops::STATE_COLUMNS))?;
     d.set_item("Lco", cols(Lco::SCHEMA))?;
@@ -797,6 +835,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_fields, m)?)?;
     m.add_class::<Flutter>()?;
     m.add_class::<FlutterSweep>()?;
+    m.add_class::<FlutterModes>()?;
     m.add_class::<Vg>()?;
     m.add_class::<Simulation>()?;
     m.add_class::<Lco>()?;

@@ -14,6 +14,7 @@ __all__ = [
     "Curves",
     "Equilibria",
     "Flutter",
+    "FlutterModes",
     "FlutterSweep",
     "HarmonicBalance",
     "Jumps",
@@ -32,6 +33,7 @@ __all__ = [
     "curves",
     "equilibria",
     "flutter",
+    "flutter_modes",
     "flutter_sweep",
     "grid_sweep",
     "harmonic_balance",
@@ -222,6 +224,47 @@ class Flutter:
     def eigenvalue(self) -> complex: ...
     @property
     def eigenvector(self) -> _ComplexArray: ...
+
+@final
+class FlutterModes:
+    """The flutter boundary against the number of modes: one row per N+N."""
+
+    def __new__(
+        cls,
+        modes: List[str],
+        kind: List[str],
+        speed: Any,
+        frequency_ratio: Any,
+        velocity_m_s: Any,
+        speed_change_pct: Any,
+        speed_theodorsen: Any,
+        frequency_ratio_theodorsen: Any,
+        velocity_m_s_theodorsen: Any,
+        speed_theodorsen_change_pct: Any,
+    ) -> FlutterModes: ...
+    def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
+    def __len__(self) -> int: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @property
+    def modes(self) -> List[str]: ...
+    @property
+    def kind(self) -> List[str]: ...
+    @property
+    def speed(self) -> _FloatArray: ...
+    @property
+    def frequency_ratio(self) -> _FloatArray: ...
+    @property
+    def velocity_m_s(self) -> _FloatArray: ...
+    @property
+    def speed_change_pct(self) -> _FloatArray: ...
+    @property
+    def speed_theodorsen(self) -> _FloatArray: ...
+    @property
+    def frequency_ratio_theodorsen(self) -> _FloatArray: ...
+    @property
+    def velocity_m_s_theodorsen(self) -> _FloatArray: ...
+    @property
+    def speed_theodorsen_change_pct(self) -> _FloatArray: ...
 
 @final
 class FlutterSweep:
@@ -706,6 +749,13 @@ def flutter_sweep(
     max_speed: float = 100.0,
     threads: Optional[int] = None,
 ) -> FlutterSweep: ...
+def flutter_modes(
+    case: _CaseLike,
+    max_modes: int = 4,
+    *,
+    sweep_deg: Optional[float] = None,
+    lift_slope: Optional[_LiftSlopeLike] = None,
+) -> FlutterModes: ...
 def vg(
     case: _CaseLike,
     speeds: _ArrayLike,
