@@ -94,6 +94,8 @@ enum Section {
     Atlas,
     /// Pitch freeplay on the `lee-1997` section.
     Freeplay,
+    /// Several bending and torsion modes: the paper's single mode quantified, real wings.
+    Modes,
 }
 
 struct Out {
@@ -147,6 +149,8 @@ pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
     atlas_section(&mut out, g, &at60)?;
     out.section = Section::Freeplay;
     freeplay_section(&mut out, g)?;
+    out.section = Section::Modes;
+    modes_section(&mut out, &case)?;
     report(&mut out, &case, quick, started.elapsed().as_secs_f64())?;
     eprintln!("wrote {} files to {} in {:.1} s", out.files.len(), dir.display(), started.elapsed().as_secs_f64());
     Ok(())
@@ -1007,6 +1011,83 @@ fn freeplay_section(out: &mut Out, g: &Grids) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The mode counts of the several-mode Table 2: N bending and N torsion modes.
+const TABLE2_MODES: [u8; 3] = [1, 2, 3];
+
+const TABLE2_MODES_COLUMNS: &[Column] = &[
+    col("sweep_deg", "deg", Kind::Float, "sweep angle Λ"),
+    col("lift_slope", "", Kind::Text, "lift-slope model"),
+    col("paper_m_s", "m/s", Kind::Float, "the paper's flutter speed (single mode)"),
+    col("modes_1_1_m_s", "m/s", Kind::OptFloat, "ours with one bending and one torsion mode"),
+    col("modes_2_2_m_s", "m/s", Kind::OptFloat, "ours with two of each"),
+    col("modes_3_3_m_s", "m/s", Kind::OptFloat, "ours with three of each"),
+    col("change_2_2_pct", "%", Kind::OptFloat, "2+2 against 1+1"),
+    col("change_3_3_pct", "%", Kind::OptFloat, "3+3 against 1+1"),
+];
+
+/// Table 2 with 1+1, 2+2 and 3+3 modes (`table2_modes.csv`): how far the paper's single-mode
+/// Galerkin is from convergence.
+fn modes_section(out: &mut Out, case: &Case) -> Result<(), CliError> {
+    let mut records = Vec::new();
+    for n in TABLE2_MODES {
+        let mut c = *case;
+        c.wing.bending_modes = n;
+        c.wing.torsion_modes = n;
+        records.push(op(|control| ops::table2(&c, &ops::FlutterRequest::default(), control))?);
+    }
+    let pct = ops::percent;
+    let mut rows = Vec::new();
+    let mut worst = (0.0f64, 0.0, "");
+    for (i, (paper, ..)) in records[0].rows.iter().enumerate() {
+        for (slope, paper_m_s) in [("2pi", paper.two_pi_m_s), ("3d", paper.three_d_m_s)] {
+            let v: Vec<Option<f64>> = records
+                .iter()
+                .map(|r| {
+                    let (_, two_pi, three_d) = &r.rows[i];
+                    if slope == "2pi" { two_pi.velocity_m_s } else { three_d.velocity_m_s }
+                })
+                .collect();
+            let base = v[0].unwrap_or(f64::NAN);
+            let change = |k: usize| pct(v[k], base);
+            if let Some(c) = change(2).filter(|c| c.abs() > worst.0.abs()) {
+                worst = (c, paper.sweep_deg, slope);
+            }
+            rows.push(vec![
+                Value::float(paper.sweep_deg),
+                Value::text(slope),
+                Value::float(paper_m_s),
+                Value::opt(v[0]),
+                Value::opt(v[1]),
+                Value::opt(v[2]),
+                Value::opt(change(1)),
+                Value::opt(change(2)),
+            ]);
+        }
+    }
+    // The converged model against the experiment, beside the single mode's agreement.
+    let against_barmby = |r: &ops::Table2Record| {
+        r.rows.iter().fold(0.0f64, |m, (p, _, three_d)| {
+            let d = pct(three_d.velocity_m_s, p.barmby_m_s).unwrap_or(f64::NAN);
+            if d.abs() > m.abs() { d } else { m }
+        })
+    };
+    let (single, converged) = (against_barmby(&records[0]), against_barmby(&records[2]));
+    out.table("table2_modes.csv", &figure_table(TABLE2_MODES_COLUMNS, rows), Format::Csv)?;
+    out.find(
+        "Table 2 with 1+1, 2+2 and 3+3 modes (`table2_modes.csv`)",
+        "one bending and one torsion mode".into(),
+        format!("3+3 moves the flutter speed by up to {:+.1} % ({}°, {})", worst.0, worst.1, worst.2),
+        if worst.0.abs() < 1.0 { "the single mode is converged to 1 %" } else { "the single mode is not converged" },
+    );
+    out.find(
+        "3-D slope against the experiment (Barmby et al. 1950), 1+1 and 3+3 modes",
+        "close agreement (the paper's single mode)".into(),
+        format!("largest difference {single:+.1} % with 1+1, {converged:+.1} % with 3+3"),
+        if converged.abs() < 3.0 { "matches (within 3 %)" } else { "the agreement rests on the single mode" },
+    );
+    Ok(())
+}
+
 fn report(out: &mut Out, case: &Case, quick: bool, seconds: f64) -> Result<(), CliError> {
     let mut md = String::new();
     let _ = writeln!(md, "# Eken & Kaya (2015) reproduced by sweptwing {}\n", env!("CARGO_PKG_VERSION"));
@@ -1045,6 +1126,13 @@ fn report(out: &mut Out, case: &Case, quick: bool, seconds: f64) -> Result<(), C
          (`freeplay_bifurcation.csv`, `freeplay_bifurcation.svg`, `freeplay_bifurcation_low.svg`):\n"
     );
     findings(&mut md, Section::Freeplay);
+    let _ = writeln!(md, "\n## Beyond the paper: several bending and torsion modes\n");
+    let _ = writeln!(
+        md,
+        "The same wing with N cantilever bending and N torsion modes (MODEL.md §4b; the higher bending modes \
+         with the exact roots, the spring laws on the first of each):\n"
+    );
+    findings(&mut md, Section::Modes);
     let _ = writeln!(md, "\n## Table 2\n");
     md.push_str(&std::fs::read_to_string(out.dir.join("table2.md")).unwrap_or_default());
     let _ = writeln!(md, "\n## Figures\n");

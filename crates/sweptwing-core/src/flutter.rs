@@ -366,19 +366,29 @@ impl Root {
 /// the ambiguity of the match: the largest ratio, over the assignments, of the chosen distance
 /// to the next-best free candidate (near 0: clear; near 1: ambiguous, take a smaller step).
 pub fn match_roots(predicted: &[Complex64; 8], new: &[Complex64; 8]) -> ([Complex64; 8], f64) {
-    let mut used_p = [false; 8];
-    let mut used_n = [false; 8];
     let mut out = [Complex64::new(0.0, 0.0); 8];
+    let ambiguity = match_roots_into(predicted, new, &mut out);
+    (out, ambiguity)
+}
+
+/// [`match_roots`] for spectra of any size up to [`crate::galerkin::MAX_STATE`] (several
+/// modes): `new` permuted into `out` in the predicted order; returns the ambiguity. The three
+/// slices have one length.
+pub fn match_roots_into(predicted: &[Complex64], new: &[Complex64], out: &mut [Complex64]) -> f64 {
+    const CAP: usize = crate::galerkin::MAX_STATE;
+    let n = predicted.len().min(new.len()).min(out.len()).min(CAP);
+    let mut used_p = [false; CAP];
+    let mut used_n = [false; CAP];
     let mut ambiguity: f64 = 0.0;
-    for _ in 0..8 {
+    for _ in 0..n {
         let mut best = (f64::INFINITY, 0, 0);
-        for (i, p) in predicted.iter().enumerate() {
+        for (i, p) in predicted[..n].iter().enumerate() {
             if used_p[i] {
                 continue;
             }
-            for (k, n) in new.iter().enumerate() {
+            for (k, c) in new[..n].iter().enumerate() {
                 if !used_n[k] {
-                    let d = (p - n).norm();
+                    let d = (p - c).norm();
                     if d < best.0 {
                         best = (d, i, k);
                     }
@@ -388,9 +398,9 @@ pub fn match_roots(predicted: &[Complex64; 8], new: &[Complex64; 8]) -> ([Comple
         let (d, i, k) = best;
         // Next-best free candidate for predicted root i.
         let mut second = f64::INFINITY;
-        for (kk, n) in new.iter().enumerate() {
+        for (kk, c) in new[..n].iter().enumerate() {
             if !used_n[kk] && kk != k {
-                second = second.min((predicted[i] - n).norm());
+                second = second.min((predicted[i] - c).norm());
             }
         }
         if second.is_finite() && second > 0.0 {
@@ -400,7 +410,7 @@ pub fn match_roots(predicted: &[Complex64; 8], new: &[Complex64; 8]) -> ([Comple
         used_n[k] = true;
         out[i] = new[k];
     }
-    (out, ambiguity)
+    ambiguity
 }
 
 /// Ambiguity of a root match (see [`match_roots`]) above which a V-g step is retried at half
@@ -440,8 +450,9 @@ mod vg_table {
     pub struct VgPoint {
         /// Free-stream speed U*.
         pub speed: f64,
-        /// The eight roots, in a fixed order along the speed range.
-        pub roots: [Root; 8],
+        /// Every root (eight for one mode of each, 4(N + M) for several), in a fixed order along
+        /// the speed range.
+        pub roots: Vec<Root>,
     }
 
     /// A V-g analysis with the work it took.
@@ -469,8 +480,15 @@ mod vg_table {
 
     /// [`vg`] with its work counted, under a [`Control`] (polled at every eigen-solve; a stop
     /// returns [`Error::Interrupted`]).
+    /// With several modes ([`crate::galerkin`]) the spectrum is that of
+    /// [`crate::multimode::ModalSystem`].
     pub fn vg_tracked(case: &Case, speeds: &[f64], control: &Control<'_>) -> Result<VgTable, Error> {
-        let sys = Aeroelastic::new(case)?;
+        let several = !crate::galerkin::ModeCounts::of(case).single();
+        let (single, modal) = if several {
+            (None, Some(crate::multimode::ModalSystem::new(case)?))
+        } else {
+            (Some(Aeroelastic::new(case)?), None)
+        };
         crate::sweep::check_points(speeds.len() as f64, "give fewer speeds")?;
         for &s in speeds {
             if !(s.is_finite() && s > 0.0) {
@@ -478,28 +496,35 @@ mod vg_table {
             }
         }
         let cos = case.cos_sweep();
-        let at = |u: f64| -> Result<[Complex64; 8], Error> {
+        let at = |u: f64| -> Result<Vec<Complex64>, Error> {
             if control.stopped() {
                 return Err(Error::Interrupted);
             }
-            eigenvalues(&sys.at_speed(u)?)
+            match (&single, &modal) {
+                (Some(sys), _) => Ok(eigenvalues(&sys.at_speed(u)?)?.to_vec()),
+                (_, Some(m)) => m.eigenvalues(Speed::free_speed(u)? * cos),
+                _ => unreachable!("one of the two systems is built"),
+            }
         };
         let (tracked, eigen_solves, unresolved) = track(speeds, at)?;
         let points = tracked
             .into_iter()
-            .map(|(speed, roots)| VgPoint { speed, roots: roots.map(|l| Root::new(l, speed * cos)) })
+            .map(|(speed, roots)| VgPoint {
+                speed,
+                roots: roots.into_iter().map(|l| Root::new(l, speed * cos)).collect(),
+            })
             .collect();
         Ok(VgTable { points, eigen_solves, unresolved })
     }
 
     /// The roots at every requested speed, the eigen-solves spent and the steps left unresolved.
-    pub(super) type Tracked = (Vec<(f64, [Complex64; 8])>, usize, usize);
+    pub(super) type Tracked = (Vec<(f64, Vec<Complex64>)>, usize, usize);
 
-    /// The tracking of [`vg`] on any spectrum `at(u)`: the roots at every requested speed, the
-    /// eigen-solves spent and the steps taken unresolved.
+    /// The tracking of [`vg`] on any spectrum `at(u)` (of one size at every speed): the roots at
+    /// every requested speed, the eigen-solves spent and the steps taken unresolved.
     pub(super) fn track(
         speeds: &[f64],
-        mut at: impl FnMut(f64) -> Result<[Complex64; 8], Error>,
+        mut at: impl FnMut(f64) -> Result<Vec<Complex64>, Error>,
     ) -> Result<Tracked, Error> {
         let mut out = Vec::with_capacity(speeds.len());
         let Some(&first) = speeds.first() else { return Ok((out, 0, 0)) };
@@ -507,9 +532,9 @@ mod vg_table {
         let mut solves = 1;
         let mut unresolved = 0;
         let budget = speeds.len().saturating_add(VG_MAX_SOLVES);
-        let mut history: Option<(f64, [Complex64; 8])> = None;
+        let mut history: Option<(f64, Vec<Complex64>)> = None;
         let mut u_cur = first;
-        out.push((first, cur));
+        out.push((first, cur.clone()));
         for &target in &speeds[1..] {
             let span = target - u_cur;
             // The smallest step: 2^-30 of the interval, and never below rounding of the speed.
@@ -525,14 +550,16 @@ mod vg_table {
                     let h = libm::copysign(limit, span);
                     (h, u_cur + h)
                 };
-                let predicted = match history {
-                    Some((u_prev, prev)) if u_prev != u_cur => {
+                let predicted: Vec<Complex64> = match &history {
+                    Some((u_prev, prev)) if *u_prev != u_cur => {
                         let t = (u_next - u_cur) / (u_cur - u_prev);
-                        core::array::from_fn(|i| cur[i] + (cur[i] - prev[i]) * t)
+                        cur.iter().zip(prev).map(|(c, p)| c + (c - p) * t).collect()
                     }
-                    _ => cur,
+                    _ => cur.clone(),
                 };
-                let (matched, amb) = match_roots(&predicted, &at(u_next)?);
+                let new = at(u_next)?;
+                let mut matched = vec![Complex64::new(0.0, 0.0); new.len()];
+                let amb = match_roots_into(&predicted, &new, &mut matched);
                 solves += 1;
                 here += 1;
                 if amb > VG_AMBIGUITY {
@@ -543,18 +570,17 @@ mod vg_table {
                     }
                     unresolved += 1;
                 }
-                history = Some((u_cur, cur));
-                cur = matched;
+                history = Some((u_cur, core::mem::replace(&mut cur, matched)));
                 u_cur = u_next;
                 step = 2.0 * h;
             }
-            out.push((target, cur));
+            out.push((target, cur.clone()));
         }
         Ok((out, solves, unresolved))
     }
 
     /// A stable starting order: by frequency, then real part.
-    fn sort_for_start(mut ev: [Complex64; 8]) -> [Complex64; 8] {
+    fn sort_for_start(mut ev: Vec<Complex64>) -> Vec<Complex64> {
         ev.sort_by(|a, b| b.im.total_cmp(&a.im).then(b.re.total_cmp(&a.re)));
         ev
     }
@@ -588,18 +614,20 @@ mod tests {
     /// A spectrum with no continuity at all: eight pseudo-random roots per speed, so that every
     /// match is ambiguous at every step size.
     #[cfg(feature = "std")]
-    fn scrambled(u: f64) -> Result<[Complex64; 8], Error> {
+    fn scrambled(u: f64) -> Result<std::vec::Vec<Complex64>, Error> {
         let mut z = u.to_bits();
-        Ok(core::array::from_fn(|_| {
-            let mut next = || {
-                z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
-                let mut x = z;
-                x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-                x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-                (x ^ (x >> 31)) as f64 / u64::MAX as f64
-            };
-            Complex64::new(next(), next())
-        }))
+        Ok((0..8)
+            .map(|_| {
+                let mut next = || {
+                    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+                    let mut x = z;
+                    x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+                    x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+                    (x ^ (x >> 31)) as f64 / u64::MAX as f64
+                };
+                Complex64::new(next(), next())
+            })
+            .collect())
     }
 
     #[cfg(feature = "std")]

@@ -215,15 +215,20 @@ fn vg(
         t.column(name).map(|c| c.map(|v| v.as_f64().unwrap_or(f64::NAN)).collect()).unwrap_or_default()
     };
     let eig: Vec<Complex64> = r.points.iter().flat_map(|p| p.roots.iter().map(|x| x.eigenvalue)).collect();
+    // Eight roots for one mode of each, 4(N + M) for several.
+    let n = r
+        .points
+        .first()
+        .map_or_else(|| 4 * usize::from(c.wing.bending_modes + c.wing.torsion_modes), |p| p.roots.len());
     Ok(Vg {
         speed: arr1(py, r.points.iter().map(|p| p.speed).collect()),
-        root: PyArray1::from_vec(py, (0..8i64).collect()).into_any().unbind(),
-        real: arr2(py, column("real"), 8)?,
-        imag: arr2(py, column("imag"), 8)?,
-        growth_rate: arr2(py, column("growth_rate"), 8)?,
-        damping_ratio: arr2(py, column("damping_ratio"), 8)?,
-        frequency_ratio: arr2(py, column("frequency_ratio"), 8)?,
-        eigenvalue: arr2(py, eig, 8)?,
+        root: PyArray1::from_vec(py, (0..n as i64).collect()).into_any().unbind(),
+        real: arr2(py, column("real"), n)?,
+        imag: arr2(py, column("imag"), n)?,
+        growth_rate: arr2(py, column("growth_rate"), n)?,
+        damping_ratio: arr2(py, column("damping_ratio"), n)?,
+        frequency_ratio: arr2(py, column("frequency_ratio"), n)?,
+        eigenvalue: arr2(py, eig, n)?,
     })
 }
 

@@ -464,7 +464,12 @@ pub struct VgRecord {
 impl Record for VgRecord {
     const COLUMNS: &'static [Column] = &[
         SPEED,
-        col("root", "", Int, "root number 0..7, followed by continuity"),
+        col(
+            "root",
+            "",
+            Int,
+            "root number (0..7 for one mode of each, 0..4(N+M)-1 for several), followed by continuity",
+        ),
         col("real", "1/τ", Float, "Re λ per unit τ"),
         col("imag", "1/τ", Float, "Im λ per unit τ"),
         col("growth_rate", "", Float, "σ/ω_α = Re λ · U_n* (positive is unstable)"),
@@ -472,7 +477,7 @@ impl Record for VgRecord {
         col("frequency_ratio", "", Float, "ω/ω_α = Im λ · U_n*"),
     ];
     fn rows(&self) -> Vec<Vec<Value>> {
-        let mut out = Vec::with_capacity(8 * self.points.len());
+        let mut out = Vec::with_capacity(self.points.first().map_or(0, |p| p.roots.len()) * self.points.len());
         for p in &self.points {
             for (i, r) in p.roots.iter().enumerate() {
                 out.push(vec![
