@@ -101,3 +101,23 @@ fn the_eigenvalues_agree_with_time_marching() {
         }
     }
 }
+
+/// V-g with 2 + 2 modes: sixteen roots tracked, and the one that crosses into the right half
+/// plane does so between the speeds that bracket the eigenvalue flutter speed.
+#[test]
+fn vg_with_several_modes_crosses_at_the_flutter_speed() {
+    let case = eken(30.0, 2, 2);
+    let f = multimode::flutter(&case, &FlutterOptions::default()).unwrap();
+    let speeds: Vec<f64> = (0..=40).map(|i| f.speed * (0.8 + 0.01 * i as f64)).collect();
+    let pts = sweptwing_core::flutter::vg(&case, &speeds).unwrap();
+    assert!(pts.iter().all(|p| p.roots.len() == 16));
+    let crossing: Vec<usize> = (0..16)
+        .filter(|&r| pts[0].roots[r].growth_rate < 0.0 && pts.last().unwrap().roots[r].growth_rate > 0.0)
+        .collect();
+    assert!(!crossing.is_empty());
+    let r = crossing[0];
+    let w = pts.windows(2).find(|w| w[0].roots[r].growth_rate < 0.0 && w[1].roots[r].growth_rate >= 0.0).unwrap();
+    assert!(w[0].speed <= f.speed && f.speed <= w[1].speed, "{} .. {} vs {}", w[0].speed, w[1].speed, f.speed);
+    let freq = w[0].roots[r].frequency_ratio.abs();
+    assert!((freq - f.frequency_ratio).abs() < 0.02 * f.frequency_ratio, "{freq} vs {}", f.frequency_ratio);
+}
