@@ -7,7 +7,7 @@
 
 use crate::aero;
 use crate::error::Error;
-use crate::math::{cos, deg2rad, tan};
+use crate::math::{cos, deg2rad, sqrt, tan};
 use crate::modes::ModalConstants;
 use core::f64::consts::PI;
 
@@ -97,6 +97,43 @@ pub const MAX_REFERENCE_SPEED: f64 = 1e4;
 /// The initial pitch |θ(0)| must stay below this, degrees: a quarter turn puts the wing
 /// edge-on to the flow.
 pub const MAX_INITIAL_PITCH_DEG: f64 = 90.0;
+
+// Caps of the dimensional inputs (`[wing.dimensional]`, SI units). Each is far beyond any wing
+// yet keeps the conversion's products (m l⁴, c2 GJ/(c4 I l²), ...) finite in f64; the derived
+// nondimensional values must then also pass the section ranges above.
+
+/// Largest semi-span or chord, m: ten kilometres is no wing (the largest spans are ~100 m).
+pub const MAX_LENGTH_M: f64 = 1e4;
+/// Largest mass per length, kg/m: a solid steel section 10 m × 10 m is 8·10⁵ kg/m.
+pub const MAX_MASS_PER_LENGTH_KG_M: f64 = 1e6;
+/// Largest pitch inertia per length about the elastic axis, kg·m: the largest mass per length
+/// with a radius of gyration of a kilometre; r_α ≤ 5 semichords refuses most of it anyway.
+pub const MAX_INERTIA_PER_LENGTH_KG_M: f64 = 1e12;
+/// Largest bending or torsional stiffness EI, GJ, N·m²: a transport wing root is ~10¹⁰ N·m²; a
+/// hundred thousand times that is a bridge girder, not a wing.
+pub const MAX_STIFFNESS_N_M2: f64 = 1e15;
+/// Largest air density, kg/m³: water (hydrofoils) is 10³; a gas denser than that is no air.
+pub const MAX_AIR_DENSITY_KG_M3: f64 = 1e3;
+
+/// The TOML keys a `[wing.dimensional]` table determines: they cannot be given beside it.
+pub const DETERMINED_BY_DIMENSIONAL: [&str; 7] = [
+    "section.mu",
+    "section.a",
+    "section.x_alpha",
+    "section.r_alpha",
+    "section.omega_ratio",
+    "wing.span_ratio",
+    "reference.b_omega_alpha",
+];
+
+/// Why a determined key cannot be given.
+pub const DETERMINED_RULE: &str =
+    "determined by [wing.dimensional]; give the dimensional inputs (or drop the table) instead";
+/// Why a dimensional key cannot be read or set on a case without the table.
+pub const NEEDS_DIMENSIONAL_RULE: &str = "needs [wing.dimensional] (this case is nondimensional)";
+/// Why section modes cannot go with a dimensional table.
+pub const DIMENSIONAL_MODES_RULE: &str =
+    "must be 'cantilever' with [wing.dimensional]: its frequencies are the cantilever modes' Rayleigh quotients";
 
 /// Section properties, normal to the elastic axis (MODEL.md §1).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -258,6 +295,144 @@ pub struct Wing {
     pub span_ratio: f64,
     /// Root β₁ of the bending mode (0.5969π in the paper, 1.8751040687 exact).
     pub bending_root: f64,
+    /// The wing in SI units (`[wing.dimensional]`), which then determines the section's μ, a,
+    /// x_α, r_α, ω̄, the span ratio and the reference b ω_α ([`Case::rederive`]).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub dimensional: Option<Dimensional>,
+}
+
+/// A wing in SI units (TOML `[wing.dimensional]`, MODEL.md §1): uniform along the elastic
+/// axis, sections normal to it. It determines the nondimensional section and reference
+/// ([`Dimensional::derive`]), with b = c/2 and the case's cantilever modes (bending root β₁,
+/// modal constants c1..c4 of [`ModalConstants::cantilever`]):
+///
+/// - a = 2 x_ea − 1, x_α = 2 (x_cg − x_ea) (chord fractions to semichords about mid-chord),
+/// - μ = m/(π ρ b²), r_α² = I_α/(m b²), l/b,
+/// - ω_α² = c2 GJ / (c4 I_α l²), ω_h² = c1 EI / (c3 m l⁴) (Rayleigh quotients of the modes),
+/// - ω̄ = ω_h/ω_α and the reference speed b ω_α.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "serde_impls::DimensionalToml"))]
+pub struct Dimensional {
+    /// Semi-span l along the elastic axis, m.
+    pub semi_span_m: f64,
+    /// Chord c = 2b normal to the elastic axis, m.
+    pub chord_m: f64,
+    /// Elastic axis x_ea, fraction of the chord from the leading edge.
+    pub elastic_axis: f64,
+    /// Centre of gravity x_cg, fraction of the chord from the leading edge.
+    pub centre_of_gravity: f64,
+    /// Mass per length m, kg/m.
+    pub mass_per_length_kg_m: f64,
+    /// Pitch inertia per length about the elastic axis I_α, kg·m.
+    pub inertia_per_length_kg_m: f64,
+    /// Bending stiffness EI, N·m².
+    pub ei_n_m2: f64,
+    /// Torsional stiffness GJ, N·m².
+    pub gj_n_m2: f64,
+    /// Air density ρ, kg/m³.
+    pub air_density_kg_m3: f64,
+}
+
+/// What a [`Dimensional`] wing determines, and the frequencies on the way.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Derived {
+    /// Semichord b = c/2, m.
+    pub semichord_m: f64,
+    /// μ = m/(π ρ b²).
+    pub mu: f64,
+    /// a = 2 x_ea − 1.
+    pub a: f64,
+    /// x_α = 2 (x_cg − x_ea).
+    pub x_alpha: f64,
+    /// r_α = √(I_α/(m b²)).
+    pub r_alpha: f64,
+    /// ω̄ = ω_h/ω_α.
+    pub omega_ratio: f64,
+    /// l/b.
+    pub span_ratio: f64,
+    /// ω_h = √(c1 EI/(c3 m l⁴)), rad/s.
+    pub omega_h_rad_s: f64,
+    /// ω_α = √(c2 GJ/(c4 I_α l²)), rad/s.
+    pub omega_alpha_rad_s: f64,
+    /// b ω_α, m/s.
+    pub b_omega_alpha: f64,
+}
+
+impl Dimensional {
+    /// The nondimensional values this wing determines with cantilever modes of root
+    /// `bending_root` (see the type's formulas).
+    pub fn derive(&self, bending_root: f64) -> Derived {
+        let c = ModalConstants::cantilever(bending_root);
+        let b = 0.5 * self.chord_m;
+        let (m, i, l) = (self.mass_per_length_kg_m, self.inertia_per_length_kg_m, self.semi_span_m);
+        let omega_alpha = sqrt(c.c2 * self.gj_n_m2 / (c.c4 * i * l * l));
+        let omega_h = sqrt(c.c1 * self.ei_n_m2 / (c.c3 * m * (l * l) * (l * l)));
+        Derived {
+            semichord_m: b,
+            mu: m / (PI * self.air_density_kg_m3 * b * b),
+            a: 2.0 * self.elastic_axis - 1.0,
+            x_alpha: 2.0 * (self.centre_of_gravity - self.elastic_axis),
+            r_alpha: sqrt(i / (m * b * b)),
+            omega_ratio: omega_h / omega_alpha,
+            span_ratio: l / b,
+            omega_h_rad_s: omega_h,
+            omega_alpha_rad_s: omega_alpha,
+            b_omega_alpha: b * omega_alpha,
+        }
+    }
+
+    /// The inverse of [`Dimensional::derive`]: a nondimensional cantilever case expressed in SI
+    /// units, given its chord, the air density and ω_α (rad/s; `None` takes b ω_α from the
+    /// case's reference). The springs, damping, `[aero]`, sweep and bending root are not part
+    /// of the table (they stay in the case).
+    pub fn from_case(
+        case: &Case,
+        chord_m: f64,
+        air_density_kg_m3: f64,
+        omega_alpha_rad_s: Option<f64>,
+    ) -> Result<Self, Error> {
+        if case.wing.modes != ModeShapes::Cantilever {
+            return Err(Error::CaseRule { field: "wing.modes", rule: DIMENSIONAL_MODES_RULE });
+        }
+        let b = 0.5 * chord_m;
+        let omega_alpha = match (omega_alpha_rad_s, case.reference.b_omega_alpha) {
+            (Some(w), _) => w,
+            (None, Some(r)) => r / b,
+            (None, None) => {
+                return Err(Error::InvalidArgument {
+                    name: "omega_alpha_rad_s",
+                    value: f64::NAN,
+                    allowed: "is needed: the case has no reference b ω_α to take it from",
+                });
+            }
+        };
+        if !(omega_alpha.is_finite() && omega_alpha > 0.0) {
+            return Err(Error::InvalidArgument {
+                name: "omega_alpha_rad_s",
+                value: omega_alpha,
+                allowed: "must be finite and > 0",
+            });
+        }
+        let s = &case.section;
+        let c = ModalConstants::cantilever(case.wing.bending_root);
+        let m = s.mu * PI * air_density_kg_m3 * b * b;
+        let i = s.r_alpha * s.r_alpha * m * b * b;
+        let l = case.wing.span_ratio * b;
+        let omega_h = s.omega_ratio * omega_alpha;
+        let elastic_axis = 0.5 * (s.a + 1.0);
+        Ok(Self {
+            semi_span_m: l,
+            chord_m,
+            elastic_axis,
+            centre_of_gravity: elastic_axis + 0.5 * s.x_alpha,
+            mass_per_length_kg_m: m,
+            inertia_per_length_kg_m: i,
+            ei_n_m2: omega_h * omega_h * c.c3 * m * (l * l) * (l * l) / c.c1,
+            gj_n_m2: omega_alpha * omega_alpha * c.c4 * i * l * l / c.c2,
+            air_density_kg_m3,
+        })
+    }
 }
 
 /// Lift-curve slope C_Lα used in the loads (MODEL.md §3).
@@ -338,7 +513,7 @@ pub struct Case {
 }
 
 /// Names of the built-in cases.
-pub const PRESETS: [&str; 3] = ["eken-kaya-2015", "lee-1997", "lee-1997-freeplay"];
+pub const PRESETS: [&str; 5] = ["eken-kaya-2015", "lee-1997", "lee-1997-freeplay", "goland", "hale-patil-2001"];
 
 impl Default for Section {
     /// Paper Table 1.
@@ -362,7 +537,13 @@ impl Default for Springs {
 impl Default for Wing {
     /// Cantilever modes with the paper's β₁; l/b = 5.6 reproduces Table 2's swept rows.
     fn default() -> Self {
-        Self { modes: ModeShapes::Cantilever, sweep_deg: 0.0, span_ratio: 5.6, bending_root: BENDING_ROOT_PAPER }
+        Self {
+            modes: ModeShapes::Cantilever,
+            sweep_deg: 0.0,
+            span_ratio: 5.6,
+            bending_root: BENDING_ROOT_PAPER,
+            dimensional: None,
+        }
     }
 }
 impl Default for Wagner {
@@ -436,14 +617,119 @@ impl Case {
         case
     }
 
+    /// A linear cantilever of given SI properties: 2π strip theory, exact bending root, linear
+    /// springs (β = 1, γ = 0), no damping, unswept; the 3-D correction's AR₀ is set to l/b.
+    fn dimensional_linear(d: Dimensional) -> Self {
+        let mut case = Self {
+            section: Section { zeta_xi: 0.0, zeta_alpha: 0.0, ..Section::default() },
+            springs: Springs { gamma_alpha: 0.0, gamma_xi: 0.0, ..Springs::default() },
+            wing: Wing { bending_root: BENDING_ROOT_EXACT, dimensional: Some(d), ..Wing::default() },
+            aero: Aero { lift_slope: LiftSlope::TwoPi, ..Aero::default() },
+            reference: Reference::default(),
+            initial: Initial::default(),
+        };
+        case.rederive();
+        case.aero.aspect_ratio = case.wing.span_ratio;
+        case
+    }
+
+    /// `goland`: the Goland wing (Goland 1945), semi-span 6.096 m, chord 1.8288 m, elastic axis
+    /// at 33 % and centre of gravity at 43 % of the chord, 35.71 kg/m, 8.64 kg·m about the
+    /// elastic axis, EI 9.77·10⁶ N·m², GJ 0.99·10⁶ N·m², sea-level air; linear, 2π strip theory.
+    pub fn goland() -> Self {
+        Self::dimensional_linear(Dimensional {
+            semi_span_m: 6.096,
+            chord_m: 1.8288,
+            elastic_axis: 0.33,
+            centre_of_gravity: 0.43,
+            mass_per_length_kg_m: 35.71,
+            inertia_per_length_kg_m: 8.64,
+            ei_n_m2: 9.77e6,
+            gj_n_m2: 0.99e6,
+            air_density_kg_m3: 1.225,
+        })
+    }
+
+    /// `hale-patil-2001`: the HALE wing of Patil, Hodges & Cesnik (2001), semi-span 16 m, chord
+    /// 1 m, elastic axis and centre of gravity at mid-chord, 0.75 kg/m, 0.1 kg·m, EI 2·10⁴ N·m²,
+    /// GJ 10⁴ N·m², air at 20 km (0.0889 kg/m³); linear, 2π strip theory.
+    pub fn hale_patil_2001() -> Self {
+        Self::dimensional_linear(Dimensional {
+            semi_span_m: 16.0,
+            chord_m: 1.0,
+            elastic_axis: 0.5,
+            centre_of_gravity: 0.5,
+            mass_per_length_kg_m: 0.75,
+            inertia_per_length_kg_m: 0.1,
+            ei_n_m2: 2e4,
+            gj_n_m2: 1e4,
+            air_density_kg_m3: 0.0889,
+        })
+    }
+
     /// A built-in case by name (see [`PRESETS`]).
     pub fn preset(name: &str) -> Option<Self> {
         match name {
             "eken-kaya-2015" => Some(Self::eken_kaya_2015()),
             "lee-1997" => Some(Self::lee_1997()),
             "lee-1997-freeplay" => Some(Self::lee_1997_freeplay()),
+            "goland" => Some(Self::goland()),
+            "hale-patil-2001" => Some(Self::hale_patil_2001()),
             _ => None,
         }
+    }
+
+    /// The case expressed dimensionally ([`Dimensional::from_case`]): the same case with a
+    /// `[wing.dimensional]` table that determines its section, span ratio and reference.
+    pub fn to_dimensional(
+        &self,
+        chord_m: f64,
+        air_density_kg_m3: f64,
+        omega_alpha_rad_s: Option<f64>,
+    ) -> Result<Self, Error> {
+        let mut case = *self;
+        case.wing.dimensional = Some(Dimensional::from_case(self, chord_m, air_density_kg_m3, omega_alpha_rad_s)?);
+        case.rederive();
+        case.validate()?;
+        Ok(case)
+    }
+
+    /// What the dimensional table determines (`None` without one).
+    pub fn derived(&self) -> Option<Derived> {
+        self.wing.dimensional.map(|d| d.derive(self.wing.bending_root))
+    }
+
+    /// Writes what `[wing.dimensional]` determines into the section, span ratio and reference,
+    /// so that every computation reading them sees the dimensional wing. Without the table, or
+    /// with section modes (refused by [`Case::validate`]), nothing changes.
+    pub fn rederive(&mut self) {
+        if self.wing.modes != ModeShapes::Cantilever {
+            return;
+        }
+        if let Some(d) = self.derived() {
+            self.section.mu = d.mu;
+            self.section.a = d.a;
+            self.section.x_alpha = d.x_alpha;
+            self.section.r_alpha = d.r_alpha;
+            self.section.omega_ratio = d.omega_ratio;
+            self.wing.span_ratio = d.span_ratio;
+            self.reference.b_omega_alpha = Some(d.b_omega_alpha);
+        }
+    }
+
+    /// ω_α in rad/s, when the case is dimensional.
+    pub fn omega_alpha_rad_s(&self) -> Option<f64> {
+        self.derived().map(|d| d.omega_alpha_rad_s)
+    }
+
+    /// The angular frequency ω in rad/s of a frequency ratio ω/ω_α, when the case is dimensional.
+    pub fn frequency_rad_s(&self, ratio: f64) -> Option<f64> {
+        self.omega_alpha_rad_s().map(|w| ratio * w)
+    }
+
+    /// The frequency f = ω/(2π) in Hz of a frequency ratio ω/ω_α, when the case is dimensional.
+    pub fn frequency_hz(&self, ratio: f64) -> Option<f64> {
+        self.frequency_rad_s(ratio).map(|w| w / (2.0 * PI))
     }
 
     /// Sweep angle Λ in radians.
@@ -482,7 +768,8 @@ impl Case {
     /// finite.
     pub fn validate(&self) -> Result<(), Error> {
         use crate::fields::{FIELDS, Kind};
-        for f in &FIELDS {
+        self.check_dimensional()?;
+        for f in FIELDS.iter().filter(|f| !f.is_dimensional()) {
             match f.kind {
                 Kind::Number { get, .. } => f.check(get(self))?,
                 Kind::LiftSlope => {
@@ -508,6 +795,64 @@ impl Case {
             return Err(invalid("aero.wagner.eps2", wg.eps2, "must differ from eps1"));
         }
         self.check_mass_matrix(&ModalConstants::new(self))
+    }
+
+    /// The dimensional table: each input within its range, a positive pitch inertia about the
+    /// centre of gravity, every derived value within its section range (naming the input most
+    /// directly responsible), and the stored section, span ratio and reference equal to the
+    /// derived ones.
+    fn check_dimensional(&self) -> Result<(), Error> {
+        use crate::fields::{FIELDS, field};
+        let Some(dim) = self.wing.dimensional else { return Ok(()) };
+        if self.wing.modes != ModeShapes::Cantilever {
+            return Err(Error::CaseRule { field: "wing.modes", rule: DIMENSIONAL_MODES_RULE });
+        }
+        for f in FIELDS.iter().filter(|f| f.is_dimensional()) {
+            if let crate::fields::Kind::Number { get, .. } = f.kind {
+                f.check(get(self))?;
+            }
+        }
+        let offset = (dim.centre_of_gravity - dim.elastic_axis) * dim.chord_m;
+        let about_cg = dim.mass_per_length_kg_m * offset * offset;
+        if dim.inertia_per_length_kg_m <= about_cg {
+            return Err(invalid(
+                "wing.dimensional.inertia_per_length_kg_m",
+                dim.inertia_per_length_kg_m,
+                "must exceed m (x_cg - x_ea)^2 c^2 (a positive pitch inertia about the centre of gravity)",
+            ));
+        }
+        let d = dim.derive(self.wing.bending_root);
+        let derived = [
+            ("section.mu", "wing.dimensional.mass_per_length_kg_m", d.mu, self.section.mu),
+            ("section.a", "wing.dimensional.elastic_axis", d.a, self.section.a),
+            ("section.x_alpha", "wing.dimensional.centre_of_gravity", d.x_alpha, self.section.x_alpha),
+            ("section.r_alpha", "wing.dimensional.inertia_per_length_kg_m", d.r_alpha, self.section.r_alpha),
+            ("section.omega_ratio", "wing.dimensional.ei_n_m2", d.omega_ratio, self.section.omega_ratio),
+            ("wing.span_ratio", "wing.dimensional.semi_span_m", d.span_ratio, self.wing.span_ratio),
+        ];
+        for (key, from, value, _) in derived {
+            let f = field(key).expect("the determined keys are fields");
+            if let Err(Error::InvalidField { field, value, allowed }) = f.check(value) {
+                return Err(Error::DerivedField { from, field, value, allowed });
+            }
+        }
+        if !(d.b_omega_alpha.is_finite() && d.b_omega_alpha > 0.0 && d.b_omega_alpha <= MAX_REFERENCE_SPEED) {
+            return Err(Error::DerivedField {
+                from: "wing.dimensional.gj_n_m2",
+                field: "reference.b_omega_alpha",
+                value: d.b_omega_alpha,
+                allowed: "must be within 0 < b_omega_alpha <= 1e4 m/s",
+            });
+        }
+        for (key, _, value, stored) in derived {
+            if value != stored {
+                return Err(Error::CaseRule { field: key, rule: DETERMINED_RULE });
+            }
+        }
+        if self.reference.b_omega_alpha != Some(d.b_omega_alpha) {
+            return Err(Error::CaseRule { field: "reference.b_omega_alpha", rule: DETERMINED_RULE });
+        }
+        Ok(())
     }
 
     /// A law's parameters belong to its kind, and a piecewise law replaces the cubic term of its
@@ -581,20 +926,40 @@ impl Case {
     /// [`Case::validate`] does that.
     pub fn set(&mut self, field: &str, value: f64) -> Result<(), Error> {
         use crate::fields::Kind;
-        match crate::fields::field(field).map(|f| f.kind) {
-            Some(Kind::Number { set, .. }) => set(self, value),
-            Some(Kind::LiftSlope) => self.aero.lift_slope = LiftSlope::Value(value),
+        let f = crate::fields::field(field).ok_or(Error::UnknownField { field: "case" })?;
+        self.check_access(f)?;
+        match f.kind {
+            Kind::Number { set, .. } => set(self, value),
+            Kind::LiftSlope => self.aero.lift_slope = LiftSlope::Value(value),
             _ => return Err(Error::UnknownField { field: "case" }),
+        }
+        self.rederive();
+        Ok(())
+    }
+
+    /// Whether a field can be set on this case: a dimensional field needs the table, and a
+    /// field the table determines cannot be set beside it.
+    pub fn check_access(&self, f: &crate::fields::Field) -> Result<(), Error> {
+        if f.is_dimensional() && self.wing.dimensional.is_none() {
+            return Err(Error::CaseRule { field: f.key, rule: NEEDS_DIMENSIONAL_RULE });
+        }
+        if self.wing.dimensional.is_some() && DETERMINED_BY_DIMENSIONAL.contains(&f.key) {
+            return Err(Error::CaseRule { field: f.key, rule: DETERMINED_RULE });
         }
         Ok(())
     }
 
-    /// A numeric field's value by TOML key or keyword (`aero.lift_slope`: the slope in use).
+    /// A numeric field's value by TOML key or keyword (`aero.lift_slope`: the slope in use); a
+    /// dimensional field needs the table.
     pub fn get(&self, field: &str) -> Result<f64, Error> {
         use crate::fields::Kind;
-        match crate::fields::field(field).map(|f| f.kind) {
-            Some(Kind::Number { get, .. }) => Ok(get(self)),
-            Some(Kind::LiftSlope) => Ok(self.lift_slope_value()),
+        let f = crate::fields::field(field).ok_or(Error::UnknownField { field: "case" })?;
+        if f.is_dimensional() && self.wing.dimensional.is_none() {
+            return Err(Error::CaseRule { field: f.key, rule: NEEDS_DIMENSIONAL_RULE });
+        }
+        match f.kind {
+            Kind::Number { get, .. } => Ok(get(self)),
+            Kind::LiftSlope => Ok(self.lift_slope_value()),
             _ => Err(Error::UnknownField { field: "case" }),
         }
     }
@@ -891,6 +1256,47 @@ mod serde_impls {
         }
     }
 
+    /// `[wing.dimensional]` as read: every key is required, and a missing one is named.
+    #[derive(Deserialize)]
+    #[serde(deny_unknown_fields)]
+    pub(super) struct DimensionalToml {
+        semi_span_m: Option<f64>,
+        chord_m: Option<f64>,
+        elastic_axis: Option<f64>,
+        centre_of_gravity: Option<f64>,
+        mass_per_length_kg_m: Option<f64>,
+        inertia_per_length_kg_m: Option<f64>,
+        ei_n_m2: Option<f64>,
+        gj_n_m2: Option<f64>,
+        air_density_kg_m3: Option<f64>,
+    }
+
+    /// A missing key of `[wing.dimensional]`.
+    pub(super) struct Missing(&'static str);
+    impl fmt::Display for Missing {
+        fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            write!(f, "wing.dimensional.{}: missing (all nine keys of [wing.dimensional] are required)", self.0)
+        }
+    }
+
+    impl TryFrom<DimensionalToml> for super::Dimensional {
+        type Error = Missing;
+        fn try_from(t: DimensionalToml) -> Result<Self, Missing> {
+            let need = |v: Option<f64>, name: &'static str| v.ok_or(Missing(name));
+            Ok(Self {
+                semi_span_m: need(t.semi_span_m, "semi_span_m")?,
+                chord_m: need(t.chord_m, "chord_m")?,
+                elastic_axis: need(t.elastic_axis, "elastic_axis")?,
+                centre_of_gravity: need(t.centre_of_gravity, "centre_of_gravity")?,
+                mass_per_length_kg_m: need(t.mass_per_length_kg_m, "mass_per_length_kg_m")?,
+                inertia_per_length_kg_m: need(t.inertia_per_length_kg_m, "inertia_per_length_kg_m")?,
+                ei_n_m2: need(t.ei_n_m2, "ei_n_m2")?,
+                gj_n_m2: need(t.gj_n_m2, "gj_n_m2")?,
+                air_density_kg_m3: need(t.air_density_kg_m3, "air_density_kg_m3")?,
+            })
+        }
+    }
+
     impl Reference {
         /// The `eken-kaya-2015` reference, which omitted keys take.
         fn default_for_files() -> Self {
@@ -912,10 +1318,20 @@ mod tests {
         let extremes = [1e308, -1e308, 1e-308, -1e-308, 0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
         let mut swept = Case::eken_kaya_2015();
         swept.wing.sweep_deg = 45.0;
-        for base in [Case::eken_kaya_2015(), swept, Case::lee_1997()] {
+        for base in [Case::eken_kaya_2015(), swept, Case::lee_1997(), Case::goland(), Case::hale_patil_2001()] {
             for field in crate::fields::numeric_keys() {
+                let f = crate::fields::field(field).unwrap();
+                let dimensional = base.wing.dimensional.is_some();
                 for v in extremes {
                     let mut c = base;
+                    // A dimensional key needs the table; a key the table determines is not set.
+                    let refused =
+                        if dimensional { DETERMINED_BY_DIMENSIONAL.contains(&field) } else { f.is_dimensional() };
+                    if refused {
+                        let e = c.set(field, v).unwrap_err();
+                        assert!(matches!(e, Error::CaseRule { field: k, .. } if k == field), "{field}: {e}");
+                        continue;
+                    }
                     c.set(field, v).unwrap();
                     match Aeroelastic::new(&c) {
                         Ok(sys) => {
@@ -928,7 +1344,14 @@ mod tests {
                                 assert!(m.linear_matrix().iter().all(|x| x.is_finite()), "{field} = {v}, U* = {u}");
                             }
                         }
+                        // Another input's inertia bound (a c.g. moved aft of a tight inertia).
+                        Err(Error::InvalidField { field: "wing.dimensional.inertia_per_length_kg_m", .. })
+                            if dimensional => {}
                         Err(Error::InvalidField { field: f, .. }) => assert_eq!(f, field, "{field} = {v}"),
+                        // A dimensional input whose derived value leaves its range names itself.
+                        Err(Error::DerivedField { from, .. }) if dimensional => {
+                            assert!(from.starts_with("wing.dimensional."), "{field} = {v}: {from}")
+                        }
                         Err(e) => panic!("{field} = {v}: {e}"),
                     }
                 }

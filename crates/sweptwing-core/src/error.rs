@@ -34,6 +34,28 @@ pub enum Error {
         /// The allowed range, in words.
         allowed: &'static str,
     },
+    /// A rule between a case's tables: a field that needs `[wing.dimensional]`, one that the
+    /// dimensional table determines and so cannot be given or set, or modes it cannot use.
+    #[error("{field}: {rule}")]
+    CaseRule {
+        /// TOML key of the field.
+        field: &'static str,
+        /// The rule, in words.
+        rule: &'static str,
+    },
+    /// A nondimensional value derived from `[wing.dimensional]` is outside its range; `from` is
+    /// the dimensional input most directly responsible.
+    #[error("{from}: gives {field} = {} (derived from [wing.dimensional]), which {allowed}", Shown(*.value))]
+    DerivedField {
+        /// The dimensional input (`wing.dimensional.<name>`).
+        from: &'static str,
+        /// TOML key of the derived field.
+        field: &'static str,
+        /// The derived value.
+        value: f64,
+        /// Its allowed range, in words.
+        allowed: &'static str,
+    },
     /// A field name that is not a numeric case field (see `fields::FIELDS`).
     #[error("unknown {field} field: give a numeric TOML key such as section.mu or wing.sweep_deg")]
     UnknownField {
@@ -152,6 +174,8 @@ impl Error {
         matches!(
             self,
             Error::InvalidField { .. }
+                | Error::CaseRule { .. }
+                | Error::DerivedField { .. }
                 | Error::InvalidArgument { .. }
                 | Error::UnknownField { .. }
                 | Error::MassMatrixNotPositiveDefinite { .. }

@@ -90,6 +90,11 @@ impl Field {
         }
     }
 
+    /// Whether the field is an input of `[wing.dimensional]` (it needs the table).
+    pub fn is_dimensional(&self) -> bool {
+        self.key.starts_with("wing.dimensional.")
+    }
+
     /// Whether the field is a plain number ([`Case::set`] and sweeps take it).
     pub fn is_number(&self) -> bool {
         matches!(self.kind, Kind::Number { .. } | Kind::LiftSlope)
@@ -123,8 +128,34 @@ macro_rules! number {
     };
 }
 
+/// A `[wing.dimensional]` input, open at 0 (every one is positive): NaN without the table, whose
+/// absence [`Case::get`] and [`Case::set`] report.
+macro_rules! dimensional {
+    ($name:ident, $unit:literal, $doc:literal, $min:expr, $max:expr, $hi:literal, $allowed:literal) => {
+        Field {
+            key: concat!("wing.dimensional.", stringify!($name)),
+            keyword: stringify!($name),
+            unit: $unit,
+            doc: $doc,
+            kind: Kind::Number {
+                get: |c| c.wing.dimensional.map_or(f64::NAN, |d| d.$name),
+                set: |c, v| {
+                    if let Some(d) = c.wing.dimensional.as_mut() {
+                        d.$name = v;
+                    }
+                },
+                min: $min,
+                max: $max,
+                low_open: true,
+                high_open: $hi,
+                allowed: $allowed,
+            },
+        }
+    };
+}
+
 /// Every field of a case, in the order of the TOML tables.
-pub const FIELDS: [Field; 36] = [
+pub const FIELDS: [Field; 45] = [
     number!(
         "section.mu",
         "mu",
@@ -431,6 +462,87 @@ pub const FIELDS: [Field; 36] = [
         false,
         false,
         "must be within 1 <= bending_root <= 20 (the first root is 1.8751)"
+    ),
+    dimensional!(
+        semi_span_m,
+        "m",
+        "semi-span l along the elastic axis",
+        0.0,
+        MAX_LENGTH_M,
+        false,
+        "must be within 0 < semi_span_m <= 1e4 m"
+    ),
+    dimensional!(
+        chord_m,
+        "m",
+        "chord c = 2b normal to the elastic axis",
+        0.0,
+        MAX_LENGTH_M,
+        false,
+        "must be within 0 < chord_m <= 1e4 m"
+    ),
+    dimensional!(
+        elastic_axis,
+        "",
+        "elastic axis, fraction of the chord from the leading edge",
+        0.0,
+        1.0,
+        true,
+        "outside the chord: must be within 0 < elastic_axis < 1 (a fraction of the chord from the leading edge)"
+    ),
+    dimensional!(
+        centre_of_gravity,
+        "",
+        "centre of gravity, fraction of the chord from the leading edge",
+        0.0,
+        1.0,
+        true,
+        "outside the chord: must be within 0 < centre_of_gravity < 1 (a fraction of the chord from the leading edge)"
+    ),
+    dimensional!(
+        mass_per_length_kg_m,
+        "kg/m",
+        "mass per length m",
+        0.0,
+        MAX_MASS_PER_LENGTH_KG_M,
+        false,
+        "must be within 0 < mass_per_length_kg_m <= 1e6 kg/m"
+    ),
+    dimensional!(
+        inertia_per_length_kg_m,
+        "kg·m",
+        "pitch inertia per length I_α about the elastic axis",
+        0.0,
+        MAX_INERTIA_PER_LENGTH_KG_M,
+        false,
+        "must be within 0 < inertia_per_length_kg_m <= 1e12 kg·m"
+    ),
+    dimensional!(
+        ei_n_m2,
+        "N·m²",
+        "bending stiffness EI",
+        0.0,
+        MAX_STIFFNESS_N_M2,
+        false,
+        "must be within 0 < ei_n_m2 <= 1e15 N·m²"
+    ),
+    dimensional!(
+        gj_n_m2,
+        "N·m²",
+        "torsional stiffness GJ",
+        0.0,
+        MAX_STIFFNESS_N_M2,
+        false,
+        "must be within 0 < gj_n_m2 <= 1e15 N·m²"
+    ),
+    dimensional!(
+        air_density_kg_m3,
+        "kg/m³",
+        "air density ρ",
+        0.0,
+        MAX_AIR_DENSITY_KG_M3,
+        false,
+        "must be within 0 < air_density_kg_m3 <= 1e3 kg/m³"
     ),
     Field {
         key: "aero.lift_slope",

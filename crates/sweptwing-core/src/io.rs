@@ -1,6 +1,6 @@
 //! Case files: TOML in and out, with errors that name the file, line and key.
 
-use crate::case::{Case, PRESETS};
+use crate::case::{Case, DETERMINED_BY_DIMENSIONAL, DETERMINED_RULE, PRESETS};
 use crate::error::Error;
 use std::io::Read;
 use std::path::Path;
@@ -60,14 +60,59 @@ impl Case {
         parse(text, "<string>")
     }
 
-    /// The case as complete TOML (every key).
+    /// The case as complete TOML (every key; with `[wing.dimensional]`, every key but those it
+    /// determines).
     pub fn to_toml(&self) -> String {
-        toml::to_string(self).expect("a case always serialises to TOML")
+        let text = toml::to_string(self).expect("a case always serialises to TOML");
+        if self.wing.dimensional.is_none() {
+            return text;
+        }
+        let mut out = String::with_capacity(text.len());
+        let mut offset = 0;
+        for line in text.split_inclusive('\n') {
+            let determined = key_at(&text, offset).is_some_and(|k| DETERMINED_BY_DIMENSIONAL.contains(&k.as_str()));
+            offset += line.len();
+            if !determined {
+                out.push_str(line);
+            }
+        }
+        // A table left with no keys (`[reference]`) is dropped with the blank line before it.
+        out.replace("\n\n[reference]\n", "\n").trim_end().to_string() + "\n"
     }
 }
 
+/// A key that `[wing.dimensional]` determines, given beside it: the error at its line.
+fn determined_key_given(text: &str, path: &str) -> Result<(), CaseError> {
+    let Ok(table) = text.parse::<toml::Table>() else { return Ok(()) };
+    let has = |t: &str, k: &str| table.get(t).and_then(|v| v.as_table()).is_some_and(|t| t.contains_key(k));
+    if !table.get("wing").and_then(|w| w.as_table()).is_some_and(|w| w.contains_key("dimensional")) {
+        return Ok(());
+    }
+    for key in DETERMINED_BY_DIMENSIONAL {
+        let (t, k) = key.split_once('.').expect("table.key");
+        if has(t, k) {
+            let mut offset = 0;
+            let mut at = (1, 1);
+            for line in text.split_inclusive('\n') {
+                if key_at(text, offset).as_deref() == Some(key) {
+                    at = line_column(text, offset);
+                    break;
+                }
+                offset += line.len();
+            }
+            return Err(CaseError::Parse {
+                path: path.into(),
+                line: at.0,
+                column: at.1,
+                message: std::format!("{key}: {DETERMINED_RULE}"),
+            });
+        }
+    }
+    Ok(())
+}
+
 fn parse(text: &str, path: &str) -> Result<Case, CaseError> {
-    let case: Case = toml::from_str(text).map_err(|e| {
+    let mut case: Case = toml::from_str(text).map_err(|e| {
         let (line, column) = match e.span() {
             Some(span) => line_column(text, span.start),
             None => (1, 1),
@@ -79,6 +124,8 @@ fn parse(text: &str, path: &str) -> Result<Case, CaseError> {
         };
         CaseError::Parse { path: path.into(), line, column, message }
     })?;
+    determined_key_given(text, path)?;
+    case.rederive();
     case.validate().map_err(|source| CaseError::Invalid { path: path.into(), source })?;
     Ok(case)
 }
