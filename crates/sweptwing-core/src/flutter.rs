@@ -125,6 +125,10 @@ pub struct Flutter {
     pub eigenvector: [Complex64; 8],
     /// The speed in m/s when the case has a reference b ω_α.
     pub velocity_m_s: Option<f64>,
+    /// The frequency ω in rad/s when the case is dimensional (it knows ω_α).
+    pub frequency_rad_s: Option<f64>,
+    /// The frequency ω/(2π) in Hz when the case is dimensional.
+    pub frequency_hz: Option<f64>,
 }
 
 /// The eight eigenvalues of J at a model's speed, per unit τ.
@@ -274,14 +278,17 @@ pub fn flutter_of(sys: &Aeroelastic, options: &FlutterOptions) -> Result<Flutter
 fn result(sys: &Aeroelastic, model: &Model, kind: FlutterKind, lam: Complex64) -> Flutter {
     let un = model.speed_normal();
     let speed = un / sys.case().cos_sweep();
+    let frequency_ratio = abs(lam.im) * un;
     Flutter {
         kind,
         speed,
         speed_normal: un,
-        frequency_ratio: abs(lam.im) * un,
+        frequency_ratio,
         eigenvalue: if lam.im < 0.0 { lam.conj() } else { lam },
         eigenvector: eigenvector(model, if lam.im < 0.0 { lam.conj() } else { lam }),
         velocity_m_s: sys.case().velocity_m_s(speed),
+        frequency_rad_s: sys.case().frequency_rad_s(frequency_ratio),
+        frequency_hz: sys.case().frequency_hz(frequency_ratio),
     }
 }
 

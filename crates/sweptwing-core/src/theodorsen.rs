@@ -211,6 +211,8 @@ fn solve_from(
         eigenvalue: Complex64::new(0.0, k),
         eigenvector,
         velocity_m_s: case.velocity_m_s(speed),
+        frequency_rad_s: case.frequency_rad_s(k * un),
+        frequency_hz: case.frequency_hz(k * un),
     })
 }
 

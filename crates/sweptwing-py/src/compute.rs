@@ -522,7 +522,8 @@ fn bifurcation(
 /// ``"flutter"`` (the linear flutter point) or ``"lco"`` (the time-domain LCO at
 /// ``speed_ratio`` = U/U_L of each point's own flutter speed). ``threads`` sizes a local thread
 /// pool (None: all cores). Returns a dict of columns in grid order: one per axis, then kind,
-/// speed, speed_normal, frequency_ratio, velocity_m_s, and for ``"lco"`` lco_kind,
+/// speed, speed_normal, frequency_ratio, velocity_m_s, frequency_rad_s, frequency_hz, and for
+/// ``"lco"`` lco_kind,
 /// amplitude_deg, mean_deg, plunge_amplitude, lco_frequency_ratio, period_k, converged.
 /// Releases the GIL; Ctrl-C stops it between points.
 #[pyfunction]

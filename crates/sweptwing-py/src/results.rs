@@ -171,6 +171,10 @@ result_class! {
         frequency_ratio: f64,
         /// The speed in m/s (U*·b ω_α), or None when the case has no reference.
         velocity_m_s: Option<f64>,
+        /// The frequency ω in rad/s, or None when the case has no ``[wing.dimensional]``.
+        frequency_rad_s: Option<f64>,
+        /// The frequency ω/(2π) in Hz, or None when the case has no ``[wing.dimensional]``.
+        frequency_hz: Option<f64>,
         /// Sweep angle Λ, degrees.
         sweep_deg: f64,
         /// The lift slope C_Lα used, per radian.
@@ -181,8 +185,8 @@ result_class! {
         eigenvector: Py<PyAny>,
     }
     methods {
-        /// The CLI's keys: kind, speed, speed_normal, frequency_ratio, velocity_m_s, sweep_deg,
-        /// lift_slope.
+        /// The CLI's keys: kind, speed, speed_normal, frequency_ratio, velocity_m_s,
+        /// frequency_rad_s, frequency_hz, sweep_deg, lift_slope.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
             schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
@@ -209,6 +213,10 @@ result_class! {
         frequency_ratio: Py<PyAny>,
         /// Flutter speed in m/s (NaN when the case has no reference).
         velocity_m_s: Py<PyAny>,
+        /// Flutter frequency in rad/s (NaN when the case has no ``[wing.dimensional]``).
+        frequency_rad_s: Py<PyAny>,
+        /// Flutter frequency in Hz (NaN when the case has no ``[wing.dimensional]``).
+        frequency_hz: Py<PyAny>,
         /// The flutter (or divergence) speed U* with Theodorsen's exact C(k).
         speed_theodorsen: Py<PyAny>,
     }
@@ -486,6 +494,10 @@ result_class! {
         plunge_amplitude: Py<PyAny>,
         /// ω/ω_α.
         frequency_ratio: Py<PyAny>,
+        /// ω in rad/s (NaN without ``[wing.dimensional]``).
+        frequency_rad_s: Py<PyAny>,
+        /// ω/(2π) in Hz (NaN without ``[wing.dimensional]``).
+        frequency_hz: Py<PyAny>,
         /// Floquet stability of each point (None where not computed).
         stable: Vec<Option<bool>>,
         /// Largest real part of the Floquet exponents besides the phase mode, per τ (NaN where

@@ -31,12 +31,14 @@ pub struct GridRecord {
 }
 
 /// The columns of a grid point after its axis values: the flutter point, then the LCO.
-const GRID_COLUMNS: [Column; 12] = [
+const GRID_COLUMNS: [Column; 14] = [
     col("kind", "", Text, "flutter, divergence or stable (up to the search limit)"),
     col("speed", "U*", Float, "flutter speed U/(b ω_α)"),
     col("speed_normal", "U*", Float, "U* cos Λ"),
     col("frequency_ratio", "", Float, "ω/ω_α at flutter"),
     col("velocity_m_s", "m/s", OptFloat, "flutter speed in m/s (null without a reference)"),
+    col("frequency_rad_s", "rad/s", OptFloat, "flutter frequency in rad/s (null without [wing.dimensional])"),
+    col("frequency_hz", "Hz", OptFloat, "flutter frequency in Hz (null without [wing.dimensional])"),
     col("lco_kind", "", Text, "what the motion settles into at the point's speed ratio"),
     col("amplitude_deg", "deg", OptFloat, "half the peak-to-peak of θ"),
     col("mean_deg", "deg", OptFloat, "time-averaged θ"),
@@ -47,7 +49,7 @@ const GRID_COLUMNS: [Column; 12] = [
 ];
 
 /// The flutter columns alone.
-const FLUTTER_COLUMNS: usize = 5;
+const FLUTTER_COLUMNS: usize = 7;
 
 impl GridRecord {
     /// The values of axis `k`, one per row.
@@ -69,6 +71,8 @@ impl Record for GridRecord {
                     Value::float(f.speed_normal),
                     Value::float(f.frequency_ratio),
                     Value::opt(f.velocity_m_s),
+                    Value::opt(f.frequency_rad_s),
+                    Value::opt(f.frequency_hz),
                 ];
                 if let Some(l) = &r.lco {
                     let divergent = l.kind == crate::lco::LcoKind::Divergent;

@@ -91,6 +91,8 @@ const FLUTTER_COLUMNS: &[Column] = &[
     col("speed_normal", "U*", Float, "normal speed U* cos Λ"),
     col("frequency_ratio", "", Float, "ω/ω_α of the critical root (0 for divergence)"),
     col("velocity_m_s", "m/s", OptFloat, "the speed in m/s (null without a reference b ω_α)"),
+    col("frequency_rad_s", "rad/s", OptFloat, "the frequency ω in rad/s (null without [wing.dimensional])"),
+    col("frequency_hz", "Hz", OptFloat, "the frequency ω/(2π) in Hz (null without [wing.dimensional])"),
     col("sweep_deg", "deg", Float, "sweep angle Λ"),
     col("lift_slope", "1/rad", Float, "lift slope C_Lα"),
 ];
@@ -106,6 +108,8 @@ impl Record for FlutterRecord {
             Value::float(f.speed_normal),
             Value::float(f.frequency_ratio),
             Value::opt(f.velocity_m_s),
+            Value::opt(f.frequency_rad_s),
+            Value::opt(f.frequency_hz),
             Value::float(self.sweep_deg),
             Value::float(self.lift_slope),
         ]]
@@ -177,6 +181,8 @@ impl Record for FlutterSweepRecord {
         col("speed_normal", "U*", OptFloat, "U* cos Λ"),
         col("frequency_ratio", "", OptFloat, "ω/ω_α at flutter"),
         col("velocity_m_s", "m/s", OptFloat, "flutter speed in m/s (null without a reference)"),
+        col("frequency_rad_s", "rad/s", OptFloat, "flutter frequency in rad/s (null without [wing.dimensional])"),
+        col("frequency_hz", "Hz", OptFloat, "flutter frequency in Hz (null without [wing.dimensional])"),
         col("speed_theodorsen", "U*", OptFloat, "the flutter (or divergence) speed U* with Theodorsen's exact C(k)"),
     ];
     fn rows(&self) -> Vec<Vec<Value>> {
@@ -194,6 +200,8 @@ impl Record for FlutterSweepRecord {
                     Value::opt(f.map(|f| f.speed_normal)),
                     Value::opt(f.map(|f| f.frequency_ratio)),
                     Value::opt(f.and_then(|f| f.velocity_m_s)),
+                    Value::opt(f.and_then(|f| f.frequency_rad_s)),
+                    Value::opt(f.and_then(|f| f.frequency_hz)),
                     Value::opt(t.map(|t| t.speed)),
                 ]
             })
