@@ -175,10 +175,20 @@ pub fn cases(out: &OutArgs) -> Result<(), CliError> {
     dest.write(&render(&ops::presets().table(), out.format()))
 }
 
-pub fn case_show(name: &str, output: Option<&str>) -> Result<(), CliError> {
+/// `case show`: the case as TOML, and with `derived` its conversion ([`ops::derived`]).
+pub fn case_show(name: &str, output: Option<&str>, derived: bool, format: Option<Format>) -> Result<(), CliError> {
     let dest = Destination::new(output)?;
     let case = load_case(name)?;
-    dest.write(&case.to_toml())
+    if !derived {
+        return dest.write(&case.to_toml());
+    }
+    let format = format.unwrap_or(Format::Table);
+    let table = render(&ops::derived(&case).table(), format);
+    match format {
+        // JSON and CSV stay machine-readable: the conversion alone.
+        Format::Json | Format::Csv => dest.write(&table),
+        _ => dest.write(&format!("{}\n{table}", case.to_toml())),
+    }
 }
 
 pub fn flutter(

@@ -415,13 +415,21 @@ fn floquet_parser() -> impl clap::builder::TypedValueParser<Value = sweptwing_co
 
 #[derive(Subcommand)]
 enum CaseCommand {
-    /// Print a case as complete TOML (every key).
+    /// Print a case as complete TOML (every key; a dimensional case's `[wing.dimensional]`
+    /// replaces the keys it determines).
     Show {
         /// Built-in case name or TOML file.
         name: String,
         /// Write to FILE instead of stdout.
         #[arg(long, short, value_name = "FILE")]
         output: Option<String>,
+        /// Then print the conversion: the dimensional inputs and every derived quantity (μ, a,
+        /// x_α, r_α, ω̄, l/b, b, ω_h and ω_α in rad/s and Hz, b ω_α).
+        #[arg(long)]
+        derived: bool,
+        /// Format of the --derived table [default: table].
+        #[arg(long, value_enum, requires = "derived")]
+        format: Option<output::Format>,
     },
 }
 
@@ -495,7 +503,9 @@ fn shorten_words(message: &str) -> String {
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Cases(out) => commands::cases(&out),
-        Command::Case(CaseCommand::Show { name, output }) => commands::case_show(&name, output.as_deref()),
+        Command::Case(CaseCommand::Show { name, output, derived, format }) => {
+            commands::case_show(&name, output.as_deref(), derived, format)
+        }
         Command::Flutter { case, sweep, out, max_speed, aero } => {
             commands::flutter(&case, &sweep, &out, max_speed, aero.into())
         }

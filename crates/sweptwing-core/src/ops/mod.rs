@@ -48,7 +48,7 @@ pub use atlas::{
     AtlasOrbit, AtlasPoint, AtlasRecord, AtlasRequest, AtlasSpeeds, NO_FLUTTER, STABILITY_COLUMNS, atlas,
     atlas_columns, atlas_columns_for, atlas_harmonics,
 };
-pub use case::{Overrides, PresetsRecord, prepare, preset_description, presets};
+pub use case::{DerivedRecord, Overrides, PresetsRecord, derived, prepare, preset_description, presets};
 pub use curves::{CurvesRecord, CurvesRequest, curves, curves_columns};
 pub use diagram::{BifurcationRecord, BifurcationRequest, Direction, bifurcation};
 pub use equilibria::{EquilibriaRecord, EquilibriaRequest, equilibria};
