@@ -6,7 +6,7 @@ use pyo3::exceptions::{PyFileNotFoundError, PyIsADirectoryError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 use std::hash::{Hash, Hasher};
-use sweptwing_core::case::{Case, LiftSlope, PRESETS};
+use sweptwing_core::case::{Case, DETERMINED_BY_DIMENSIONAL, DETERMINED_RULE, Dimensional, LiftSlope, PRESETS};
 
 use sweptwing_core::fields::{FIELDS, Kind};
 
@@ -28,10 +28,20 @@ enum Value {
     None,
 }
 
+/// Whether `[wing.dimensional]` determines the field on this case (it is then not an input).
+fn determined(case: &Case, key: &str) -> bool {
+    case.wing.dimensional.is_some() && DETERMINED_BY_DIMENSIONAL.contains(&key)
+}
+
+/// A field's value as an input: None for a dimensional field without the table and for a field
+/// the table determines (as the TOML leaves them out), so `Case(**case.to_dict()) == case`.
 fn value_of(case: &Case, keyword: &str) -> Value {
     let Some(f) = sweptwing_core::fields::field(keyword) else {
         unreachable!("value_of is only called with keywords from the registry")
     };
+    if (f.is_dimensional() && case.wing.dimensional.is_none()) || determined(case, f.key) {
+        return Value::None;
+    }
     match f.kind {
         Kind::Number { get, .. } => Value::Num(get(case)),
         Kind::Choice { get, .. } => Value::Str(get(case)),
@@ -80,13 +90,56 @@ pub fn set_field(case: &mut Case, key: &str, v: &Bound<'_, PyAny>) -> PyResult<(
     Ok(())
 }
 
+/// `case` with `fields` set, validated. Dimensional keywords (``semi_span_m``, ...) on a case
+/// without ``[wing.dimensional]`` must come all nine together; beside the table, the keywords it
+/// determines (``mu``, ``a``, ``x_alpha``, ``r_alpha``, ``omega_ratio``, ``span_ratio``,
+/// ``b_omega_alpha``) are refused unless None (as ``to_dict`` gives them).
 fn apply(mut case: Case, fields: Option<&Bound<'_, PyDict>>) -> PyResult<Case> {
+    let mut items = Vec::new();
     if let Some(d) = fields {
         for (k, v) in d.iter() {
             let key: String = k.extract()?;
-            set_field(&mut case, &key, &v)?;
+            let Some(f) = sweptwing_core::fields::field(&key) else {
+                return Err(PyValueError::new_err(format!(
+                    "unknown case field '{key}': expected one of {}",
+                    keyword_list()
+                )));
+            };
+            items.push((f, v));
         }
     }
+    let given = |f: &sweptwing_core::fields::Field| items.iter().any(|(g, v)| g.key == f.key && !v.is_none());
+    if case.wing.dimensional.is_none() && items.iter().any(|(f, v)| f.is_dimensional() && !v.is_none()) {
+        let missing: Vec<&str> = FIELDS.iter().filter(|f| f.is_dimensional() && !given(f)).map(|f| f.keyword).collect();
+        if !missing.is_empty() {
+            return Err(PyValueError::new_err(format!(
+                "[wing.dimensional] needs all nine keywords together: missing {}",
+                missing.join(", ")
+            )));
+        }
+        let nan = f64::NAN;
+        case.wing.dimensional = Some(Dimensional {
+            semi_span_m: nan,
+            chord_m: nan,
+            elastic_axis: nan,
+            centre_of_gravity: nan,
+            mass_per_length_kg_m: nan,
+            inertia_per_length_kg_m: nan,
+            ei_n_m2: nan,
+            gj_n_m2: nan,
+            air_density_kg_m3: nan,
+        });
+    }
+    for (f, v) in &items {
+        if v.is_none() && (f.is_dimensional() || determined(&case, f.key)) {
+            continue;
+        }
+        if determined(&case, f.key) {
+            return Err(PyValueError::new_err(format!("{}: {DETERMINED_RULE}", f.keyword)));
+        }
+        set_field(&mut case, f.key, v)?;
+    }
+    case.rederive();
     case.validate().map_err(core_err)?;
     Ok(case)
 }
@@ -409,6 +462,56 @@ impl PyCase {
     fn alpha_deg(&self) -> f64 {
         self.inner.initial.alpha_deg
     }
+    /// Semi-span l along the elastic axis, m (``[wing.dimensional]``), or None for a nondimensional case.
+    #[getter]
+    fn semi_span_m(&self) -> Option<f64> {
+        self.inner.wing.dimensional.map(|d| d.semi_span_m)
+    }
+    /// Chord c = 2b normal to the elastic axis, m (``[wing.dimensional]``), or None for a nondimensional case.
+    #[getter]
+    fn chord_m(&self) -> Option<f64> {
+        self.inner.wing.dimensional.map(|d| d.chord_m)
+    }
+    /// Elastic axis, fraction of the chord from the leading edge (``[wing.dimensional]``), or None for a nondimensional case.
+    #[getter]
+    fn elastic_axis(&self) -> Option<f64> {
+        self.inner.wing.dimensional.map(|d| d.elastic_axis)
+    }
+    /// Centre of gravity, fraction of the chord from the leading edge (``[wing.dimensional]``), or None for a nondimensional case.
+    #[getter]
+    fn centre_of_gravity(&self) -> Option<f64> {
+        self.inner.wing.dimensional.map(|d| d.centre_of_gravity)
+    }
+    /// Mass per length m, kg/m (``[wing.dimensional]``), or None for a nondimensional case.
+    #[getter]
+    fn mass_per_length_kg_m(&self) -> Option<f64> {
+        self.inner.wing.dimensional.map(|d| d.mass_per_length_kg_m)
+    }
+    /// Pitch inertia per length I_α about the elastic axis, kg·m (``[wing.dimensional]``), or None for a nondimensional case.
+    #[getter]
+    fn inertia_per_length_kg_m(&self) -> Option<f64> {
+        self.inner.wing.dimensional.map(|d| d.inertia_per_length_kg_m)
+    }
+    /// Bending stiffness EI, N·m² (``[wing.dimensional]``), or None for a nondimensional case.
+    #[getter]
+    fn ei_n_m2(&self) -> Option<f64> {
+        self.inner.wing.dimensional.map(|d| d.ei_n_m2)
+    }
+    /// Torsional stiffness GJ, N·m² (``[wing.dimensional]``), or None for a nondimensional case.
+    #[getter]
+    fn gj_n_m2(&self) -> Option<f64> {
+        self.inner.wing.dimensional.map(|d| d.gj_n_m2)
+    }
+    /// Air density ρ, kg/m³ (``[wing.dimensional]``), or None for a nondimensional case.
+    #[getter]
+    fn air_density_kg_m3(&self) -> Option<f64> {
+        self.inner.wing.dimensional.map(|d| d.air_density_kg_m3)
+    }
+    /// ω_α in rad/s (``[wing.dimensional]``), or None for a nondimensional case.
+    #[getter]
+    fn omega_alpha_rad_s(&self) -> Option<f64> {
+        self.inner.omega_alpha_rad_s()
+    }
 }
 
 /// Reads a case file; a missing file is `FileNotFoundError`, bad contents `ValueError`.
@@ -501,8 +604,16 @@ mod tests {
         assert_eq!(value_of(&c, "modes"), Value::Str("section"));
         for key in sweptwing_core::fields::numeric_keys() {
             let keyword = field_keyword(key).unwrap();
+            if key.starts_with("wing.dimensional.") {
+                assert!(c.set(key, 0.123).is_err() && value_of(&c, keyword) == Value::None, "{key}");
+                continue;
+            }
             c.set(key, 0.123).unwrap();
             assert_eq!(value_of(&c, keyword), Value::Num(0.123), "{key}");
         }
+        // Beside [wing.dimensional], its inputs are values and the keys it determines are not.
+        let g = Case::goland();
+        assert_eq!(value_of(&g, "chord_m"), Value::Num(1.8288));
+        assert_eq!((value_of(&g, "mu"), value_of(&g, "b_omega_alpha")), (Value::None, Value::None));
     }
 }
