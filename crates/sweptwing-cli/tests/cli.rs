@@ -142,6 +142,65 @@ fn bad_input_exits_2_with_one_line() {
     let bad_syntax = dir.join("bad-syntax.toml");
     std::fs::write(&bad_syntax, "[section\nmu = 3\n").unwrap();
     assert_bad_input(&["flutter", "--case", bad_syntax.to_str().unwrap()], "bad-syntax.toml:1");
+
+    // Dimensional tables: a missing key, a negative stiffness, an elastic axis outside the
+    // chord, a key the table determines given beside it.
+    let goland = stdout(&sweptwing(&["case", "show", "goland"]));
+    let dimensional = [
+        (goland.replace("gj_n_m2 = 990000.0\n", ""), "wing.dimensional.gj_n_m2"),
+        (goland.replace("ei_n_m2 = 9770000.0", "ei_n_m2 = -1.0"), "wing.dimensional.ei_n_m2"),
+        (
+            goland.replace("elastic_axis = 0.33", "elastic_axis = -0.1"),
+            "wing.dimensional.elastic_axis = -0.1: outside the chord",
+        ),
+        (goland.replace("[section]\n", "[section]\nmu = 11\n"), "section.mu: determined by [wing.dimensional]"),
+    ];
+    for (i, (text, needle)) in dimensional.iter().enumerate() {
+        assert_ne!(text, &goland, "{needle}");
+        let path = dir.join(format!("bad-dimensional-{i}.toml"));
+        std::fs::write(&path, text).unwrap();
+        assert_bad_input(&["flutter", "--case", path.to_str().unwrap()], needle);
+    }
+    assert_bad_input(&["atlas", "--param", "gj_n_m2=1e6", "--speed-ratio", "1"], "needs [wing.dimensional]");
+}
+
+/// `case show goland --derived`: the TOML, then every derived quantity; its JSON values agree
+/// with the flutter command's frequency columns (ω = ratio · ω_α, f = ω/2π).
+#[test]
+fn case_show_derived_and_frequencies_in_rad_s_and_hz() {
+    let o = sweptwing(&["case", "show", "goland", "--derived"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(s.starts_with("[section]") && s.contains("[wing.dimensional]"), "{s}");
+    for q in [
+        "mu",
+        "r_alpha",
+        "omega_ratio",
+        "span_ratio",
+        "semichord_m",
+        "omega_h_hz",
+        "omega_alpha_rad_s",
+        "b_omega_alpha",
+    ] {
+        assert!(s.lines().any(|l| l.trim_start().starts_with(&format!("{q} "))), "{q}: {s}");
+    }
+    let o = sweptwing(&["case", "show", "goland", "--derived", "--format", "json"]);
+    let rows: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let value =
+        |q: &str| rows.as_array().unwrap().iter().find(|r| r["quantity"] == q).unwrap()["value"].as_f64().unwrap();
+    let omega_alpha = value("omega_alpha_rad_s");
+    assert!((value("omega_alpha_hz") - omega_alpha / (2.0 * std::f64::consts::PI)).abs() < 1e-12 * omega_alpha);
+    let o = sweptwing(&["flutter", "--case", "goland", "--format", "json"]);
+    let f: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let ratio = f["frequency_ratio"].as_f64().unwrap();
+    assert!((f["frequency_rad_s"].as_f64().unwrap() - ratio * omega_alpha).abs() < 1e-9 * omega_alpha);
+    assert!((f["velocity_m_s"].as_f64().unwrap() - f["speed"].as_f64().unwrap() * value("b_omega_alpha")).abs() < 1e-9);
+    // Without a table: no dimensional reference, and null frequencies.
+    let s = stdout(&sweptwing(&["case", "show", "eken-kaya-2015", "--derived"]));
+    assert!(s.contains("no dimensional reference"), "{s}");
+    let f: serde_json::Value =
+        serde_json::from_str(&stdout(&sweptwing(&["flutter", "--case", "lee-1997", "--format", "json"]))).unwrap();
+    assert!(f["frequency_rad_s"].is_null() && f["frequency_hz"].is_null());
 }
 
 #[test]

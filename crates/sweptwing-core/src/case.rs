@@ -823,12 +823,12 @@ impl Case {
         }
         let d = dim.derive(self.wing.bending_root);
         let derived = [
+            ("wing.span_ratio", "wing.dimensional.semi_span_m", d.span_ratio, self.wing.span_ratio),
             ("section.mu", "wing.dimensional.mass_per_length_kg_m", d.mu, self.section.mu),
             ("section.a", "wing.dimensional.elastic_axis", d.a, self.section.a),
             ("section.x_alpha", "wing.dimensional.centre_of_gravity", d.x_alpha, self.section.x_alpha),
             ("section.r_alpha", "wing.dimensional.inertia_per_length_kg_m", d.r_alpha, self.section.r_alpha),
             ("section.omega_ratio", "wing.dimensional.ei_n_m2", d.omega_ratio, self.section.omega_ratio),
-            ("wing.span_ratio", "wing.dimensional.semi_span_m", d.span_ratio, self.wing.span_ratio),
         ];
         for (key, from, value, _) in derived {
             let f = field(key).expect("the determined keys are fields");

@@ -84,7 +84,7 @@ pub mod stability_region;
 pub mod sweep;
 pub mod theodorsen;
 
-pub use case::{Aero, Case, Initial, LiftSlope, ModeShapes, Reference, Section, Springs, Wagner, Wing};
+pub use case::{Aero, Case, Dimensional, Initial, LiftSlope, ModeShapes, Reference, Section, Springs, Wagner, Wing};
 pub use control::Control;
 pub use error::{Error, Shown};
 pub use flutter::{Flutter, FlutterKind, FlutterOptions};
