@@ -17,13 +17,15 @@ KEYWORDS = [
     "pitch_preload_deg",
     "plunge_kind", "plunge_gamma5", "plunge_gap_start", "plunge_gap_width", "plunge_inner_ratio", "plunge_preload",
     "modes", "sweep_deg", "span_ratio", "bending_root",
+    "semi_span_m", "chord_m", "elastic_axis", "centre_of_gravity", "mass_per_length_kg_m",
+    "inertia_per_length_kg_m", "ei_n_m2", "gj_n_m2", "air_density_kg_m3",
     "lift_slope", "section_lift_slope", "aspect_ratio", "psi1", "psi2", "eps1", "eps2",
     "b_omega_alpha", "alpha_deg",
 ]  # fmt: skip
 
 
 def test_presets_and_defaults(eken, lee):
-    assert sw.PRESETS == ("eken-kaya-2015", "lee-1997", "lee-1997-freeplay")
+    assert sw.PRESETS == ("eken-kaya-2015", "lee-1997", "lee-1997-freeplay", "goland", "hale-patil-2001")
     assert sw.Case() == eken
     assert eken.mu == 37.8 and eken.a == -0.2 and eken.x_alpha == 0.12 and eken.r_alpha == 0.526
     assert eken.omega_ratio == 0.136 and eken.gamma_alpha == 3.0 and eken.sweep_deg == 0.0
@@ -54,6 +56,62 @@ def test_to_dict_round_trips(eken, lee):
         assert sw.Case(**d) == c
         for k, v in d.items():
             assert getattr(c, k) == v
+        assert c.semi_span_m is None and c.omega_alpha_rad_s is None
+
+
+GOLAND = dict(semi_span_m=6.096, chord_m=1.8288, elastic_axis=0.33, centre_of_gravity=0.43,
+              mass_per_length_kg_m=35.71, inertia_per_length_kg_m=8.64, ei_n_m2=9.77e6, gj_n_m2=0.99e6,
+              air_density_kg_m3=1.225)  # fmt: skip
+
+
+def test_dimensional_keywords_determine_the_section():
+    g = sw.Case.preset("goland")
+    # The nine keywords on the eken-kaya-2015 defaults, with the preset's other fields, give the preset.
+    c = sw.Case(**GOLAND, bending_root=g.bending_root, lift_slope="2pi", gamma_alpha=0.0,
+                aspect_ratio=g.aspect_ratio)  # fmt: skip
+    assert c == g
+    b = 1.8288 / 2
+    assert math.isclose(g.mu, 35.71 / (math.pi * 1.225 * b * b), rel_tol=1e-14)
+    assert math.isclose(g.a, -0.34, rel_tol=1e-14) and math.isclose(g.x_alpha, 0.2, rel_tol=1e-14)
+    assert math.isclose(g.omega_alpha_rad_s, math.pi / 2 / 6.096 * math.sqrt(0.99e6 / 8.64), rel_tol=1e-13)
+    assert math.isclose(g.b_omega_alpha, b * g.omega_alpha_rad_s, rel_tol=1e-15)
+    # to_dict states the inputs: the determined keys are None, and it round trips.
+    d = g.to_dict()
+    assert list(d) == KEYWORDS and d["mu"] is None and d["b_omega_alpha"] is None and d["chord_m"] == 1.8288
+    assert sw.Case(**d) == g and pickle.loads(pickle.dumps(g)) == g
+    assert sw.Case.from_toml_str(g.to_toml()) == g
+    # replace re-derives: four times GJ doubles ω_α.
+    h = g.replace(gj_n_m2=4 * 0.99e6)
+    assert math.isclose(h.omega_alpha_rad_s, 2 * g.omega_alpha_rad_s, rel_tol=1e-14)
+    assert math.isclose(h.omega_ratio, g.omega_ratio / 2, rel_tol=1e-14)
+    f = sw.flutter(g)
+    assert math.isclose(f.frequency_rad_s, f.frequency_ratio * g.omega_alpha_rad_s, rel_tol=1e-14)
+    assert math.isclose(f.frequency_hz, f.frequency_rad_s / (2 * math.pi), rel_tol=1e-14)
+    assert sw.flutter("lee-1997").frequency_rad_s is None
+
+
+@pytest.mark.parametrize(
+    ("fields", "needle"),
+    [
+        ({k: v for k, v in GOLAND.items() if k not in ("gj_n_m2", "chord_m")}, "missing chord_m, gj_n_m2"),
+        ({**GOLAND, "ei_n_m2": -1.0}, "wing.dimensional.ei_n_m2"),
+        ({**GOLAND, "elastic_axis": 1.5}, "wing.dimensional.elastic_axis = 1.5: outside the chord"),
+        ({**GOLAND, "mu": 11.0}, "mu: determined by [wing.dimensional]"),
+        ({**GOLAND, "b_omega_alpha": 80.0}, "b_omega_alpha: determined by [wing.dimensional]"),
+        ({**GOLAND, "modes": "section"}, "wing.modes"),
+    ],
+)
+def test_bad_dimensional_keywords_name_the_field(fields, needle):
+    with pytest.raises(ValueError) as e:
+        sw.Case(**fields)
+    assert needle in str(e.value) and "\n" not in str(e.value)
+
+
+def test_dimensional_fields_need_the_table(eken):
+    with pytest.raises(ValueError, match=r"missing"):
+        eken.replace(gj_n_m2=1e6)
+    with pytest.raises(ValueError, match=r"span_ratio: determined by \[wing.dimensional\]"):
+        sw.Case.preset("goland").replace(span_ratio=5.0)
 
 
 def test_replace_is_a_validated_copy(eken):

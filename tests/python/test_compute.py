@@ -11,9 +11,10 @@ import sweptwing as sw
 
 # The CLI's JSON keys of each command (crates/sweptwing-cli/src/commands.rs).
 CLI_KEYS = {
-    "flutter": ["kind", "speed", "speed_normal", "frequency_ratio", "velocity_m_s", "sweep_deg", "lift_slope"],
+    "flutter": ["kind", "speed", "speed_normal", "frequency_ratio", "velocity_m_s", "frequency_rad_s",
+                "frequency_hz", "sweep_deg", "lift_slope"],
     "flutter-sweep": ["sweep_deg", "lift_slope", "lift_slope_value", "kind", "speed", "speed_normal",
-                      "frequency_ratio", "velocity_m_s", "speed_theodorsen"],
+                      "frequency_ratio", "velocity_m_s", "frequency_rad_s", "frequency_hz", "speed_theodorsen"],
     "vg": ["speed", "root", "real", "imag", "growth_rate", "damping_ratio", "frequency_ratio"],
     "simulate": ["tau", "xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4"],
     "lco": ["kind", "amplitude_deg", "mean_deg", "plunge_amplitude", "frequency_ratio", "period_k", "tau_end",
@@ -22,7 +23,7 @@ CLI_KEYS = {
            "harmonics", "all_harmonics", "residual", "truncation", "stable", "leading_exponent", "speed",
            "speed_ratio"],
     "branch": ["speed_ratio", "speed", "velocity_m_s", "amplitude_deg", "mean_deg", "plunge_amplitude",
-               "frequency_ratio", "stable", "leading_exponent", "label", "label_at", "truncation"],
+               "frequency_ratio", "frequency_rad_s", "frequency_hz", "stable", "leading_exponent", "label", "label_at", "truncation"],
     "jumps": ["source", "event", "speed_ratio", "speed_ratio_to"],
     "bifurcation": ["speed_ratio", "direction", "alpha_deg", "kind", "mean_deg", "converged"],
 }  # fmt: skip
@@ -392,7 +393,8 @@ def test_strided_speed_ratios_are_copied(lee):
 
 def test_grid_sweep_core(eken):
     t = sw._core.grid_sweep(eken, {"sweep_deg": [0.0, 30.0], "mu": [30.0, 40.0, 50.0]}, "flutter", 1)
-    assert list(t) == ["sweep_deg", "mu", "kind", "speed", "speed_normal", "frequency_ratio", "velocity_m_s"]
+    assert list(t) == ["sweep_deg", "mu", "kind", "speed", "speed_normal", "frequency_ratio", "velocity_m_s",
+                       "frequency_rad_s", "frequency_hz"]
     np.testing.assert_array_equal(t["sweep_deg"], [0, 0, 0, 30, 30, 30])
     np.testing.assert_array_equal(t["mu"], [30, 40, 50] * 2)
     assert t["speed"][4] == sw.flutter(eken.replace(sweep_deg=30.0, mu=40.0)).speed

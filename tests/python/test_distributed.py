@@ -36,7 +36,7 @@ def test_local_sweep_matches_single_flutter_calls(eken):
     table = sweep(eken, GRID)
     assert isinstance(table, pd.DataFrame)
     assert list(table.columns) == ["sweep_deg", "mu", "kind", "speed", "speed_normal", "frequency_ratio",
-                                   "velocity_m_s"]  # fmt: skip
+                                   "velocity_m_s", "frequency_rad_s", "frequency_hz"]  # fmt: skip
     assert len(table) == 30
     np.testing.assert_array_equal(table["sweep_deg"], np.repeat(GRID["sweep_deg"], 3))
     np.testing.assert_array_equal(table["mu"], np.tile(GRID["mu"], 10))

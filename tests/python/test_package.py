@@ -107,6 +107,7 @@ def test_stubs_state_every_field_of_the_registry():
     registry's keywords in its order."""
     props, _ = _stub_classes()["Case"]
     keywords = [f[1] for f in sw._core._fields()]
-    derived = {"lift_slope_value"}  # the slope in use, computed from lift_slope
+    # The slope in use (computed from lift_slope) and ω_α (from [wing.dimensional]).
+    derived = {"lift_slope_value", "omega_alpha_rad_s"}
     assert set(keywords) == props - derived, sorted(set(keywords) ^ (props - derived))
     assert list(sw.Case.preset("lee-1997").to_dict()) == keywords

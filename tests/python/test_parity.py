@@ -87,7 +87,7 @@ def assert_parity(json_value, py_dict: dict, what: str) -> None:
 
 
 def test_flutter(swept):
-    for case in ["lee-1997", swept]:
+    for case in ["lee-1997", swept, "goland"]:
         assert_parity(cli("flutter", "--case", case), sw.flutter(case).to_dict(), f"flutter {case}")
         assert_parity(
             cli("flutter", "--case", case, "--aero", "theodorsen"),
@@ -103,7 +103,7 @@ def test_flutter(swept):
 
 
 def test_flutter_sweep(swept):
-    for case in ["lee-1997", swept]:
+    for case in ["lee-1997", swept, "hale-patil-2001"]:
         assert_parity(
             cli("flutter-sweep", "--case", case, "--sweep-deg=-30:60:15"),
             sw.flutter_sweep(case, np.arange(-30.0, 61.0, 15.0)).to_dict(),

@@ -179,8 +179,9 @@ impl PyCase {
     }
 
     /// A built-in case by name: ``"eken-kaya-2015"`` (Eken & Kaya 2015, Table 1, Λ = 0, 3-D lift
-    /// slope, b·ω_α = 28.1587 m/s) or ``"lee-1997"`` (Lee, Gong & Wong 1997 typical section,
-    /// γ_α = 80).
+    /// slope, b·ω_α = 28.1587 m/s), ``"lee-1997"`` (Lee, Gong & Wong 1997 typical section,
+    /// γ_α = 80), ``"lee-1997-freeplay"``, or the dimensional ``"goland"`` (Goland 1945) and
+    /// ``"hale-patil-2001"`` (Patil, Hodges & Cesnik 2001) wings.
     #[staticmethod]
     fn preset(name: &str) -> PyResult<Self> {
         Case::preset(name).map(|inner| Self { inner }).ok_or_else(|| {

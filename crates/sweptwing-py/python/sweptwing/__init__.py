@@ -21,7 +21,7 @@ speed; time is reduced time τ = U_n t/b; angles are in degrees where the name e
 and in radians in state vectors [ξ, ξ′, θ, θ′, w1, w2, w3, w4]; frequencies are ω/ω_α.
 
 Every function takes a case as a :class:`Case`, a preset name (``"eken-kaya-2015"``,
-``"lee-1997"``, ``"lee-1997-freeplay"``) or a TOML file path, plus the overrides ``sweep_deg=`` and ``lift_slope=``.
+``"lee-1997"``, ``"lee-1997-freeplay"``, ``"goland"``, ``"hale-patil-2001"``) or a TOML file path, plus the overrides ``sweep_deg=`` and ``lift_slope=``.
 Results are small objects whose attribute names are the CLI's JSON keys, with ``to_dict()``;
 arrays are numpy. Bad input raises ``ValueError`` naming the field; a computation that cannot
 finish raises ``RuntimeError``. Long computations release the GIL and stop on Ctrl-C.

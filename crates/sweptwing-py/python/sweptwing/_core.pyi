@@ -179,6 +179,36 @@ class Case:
     @property
     def alpha_deg(self) -> float:
         """Initial pitch θ(0), degrees."""
+    @property
+    def semi_span_m(self) -> Optional[float]:
+        """Semi-span l along the elastic axis, m ([wing.dimensional]), or None."""
+    @property
+    def chord_m(self) -> Optional[float]:
+        """Chord c = 2b normal to the elastic axis, m ([wing.dimensional]), or None."""
+    @property
+    def elastic_axis(self) -> Optional[float]:
+        """Elastic axis, fraction of the chord from the leading edge ([wing.dimensional]), or None."""
+    @property
+    def centre_of_gravity(self) -> Optional[float]:
+        """Centre of gravity, fraction of the chord from the leading edge ([wing.dimensional]), or None."""
+    @property
+    def mass_per_length_kg_m(self) -> Optional[float]:
+        """Mass per length m, kg/m ([wing.dimensional]), or None."""
+    @property
+    def inertia_per_length_kg_m(self) -> Optional[float]:
+        """Pitch inertia per length I_α about the elastic axis, kg·m ([wing.dimensional]), or None."""
+    @property
+    def ei_n_m2(self) -> Optional[float]:
+        """Bending stiffness EI, N·m² ([wing.dimensional]), or None."""
+    @property
+    def gj_n_m2(self) -> Optional[float]:
+        """Torsional stiffness GJ, N·m² ([wing.dimensional]), or None."""
+    @property
+    def air_density_kg_m3(self) -> Optional[float]:
+        """Air density ρ, kg/m³ ([wing.dimensional]), or None."""
+    @property
+    def omega_alpha_rad_s(self) -> Optional[float]:
+        """ω_α in rad/s ([wing.dimensional]), or None."""
 
 @final
 class Flutter:
@@ -191,6 +221,8 @@ class Flutter:
         speed_normal: float,
         frequency_ratio: float,
         velocity_m_s: Optional[float],
+        frequency_rad_s: Optional[float],
+        frequency_hz: Optional[float],
         sweep_deg: float,
         lift_slope: float,
         eigenvalue: complex,
@@ -208,6 +240,10 @@ class Flutter:
     def frequency_ratio(self) -> float: ...
     @property
     def velocity_m_s(self) -> Optional[float]: ...
+    @property
+    def frequency_rad_s(self) -> Optional[float]: ...
+    @property
+    def frequency_hz(self) -> Optional[float]: ...
     @property
     def sweep_deg(self) -> float: ...
     @property
@@ -231,6 +267,8 @@ class FlutterSweep:
         speed_normal: Any,
         frequency_ratio: Any,
         velocity_m_s: Any,
+        frequency_rad_s: Any,
+        frequency_hz: Any,
         speed_theodorsen: Any,
     ) -> FlutterSweep: ...
     def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
@@ -252,6 +290,10 @@ class FlutterSweep:
     def frequency_ratio(self) -> _FloatArray: ...
     @property
     def velocity_m_s(self) -> _FloatArray: ...
+    @property
+    def frequency_rad_s(self) -> _FloatArray: ...
+    @property
+    def frequency_hz(self) -> _FloatArray: ...
     @property
     def speed_theodorsen(self) -> _FloatArray: ...
 
@@ -477,6 +519,8 @@ class Branch:
         mean_deg: Any,
         plunge_amplitude: Any,
         frequency_ratio: Any,
+        frequency_rad_s: Any,
+        frequency_hz: Any,
         stable: List[Optional[bool]],
         leading_exponent: Any,
         label: List[Optional[str]],
@@ -504,6 +548,10 @@ class Branch:
     def plunge_amplitude(self) -> _FloatArray: ...
     @property
     def frequency_ratio(self) -> _FloatArray: ...
+    @property
+    def frequency_rad_s(self) -> _FloatArray: ...
+    @property
+    def frequency_hz(self) -> _FloatArray: ...
     @property
     def stable(self) -> List[Optional[bool]]: ...
     @property
