@@ -22,8 +22,9 @@ CLI_KEYS = {
     "hb": ["kind", "amplitude_deg", "mean_deg", "plunge_amplitude", "frequency_ratio", "period_k", "tau_end",
            "harmonics", "all_harmonics", "residual", "truncation", "stable", "leading_exponent", "speed",
            "speed_ratio"],
-    "branch": ["speed_ratio", "speed", "velocity_m_s", "amplitude_deg", "mean_deg", "plunge_amplitude",
-               "frequency_ratio", "frequency_rad_s", "frequency_hz", "stable", "leading_exponent", "label", "label_at", "truncation"],
+    "branch": ["speed_ratio", "speed", "velocity_m_s", "frequency_rad_s", "frequency_hz", "amplitude_deg",
+               "mean_deg", "plunge_amplitude", "frequency_ratio", "stable", "leading_exponent", "label",
+               "label_at", "truncation"],
     "jumps": ["source", "event", "speed_ratio", "speed_ratio_to"],
     "bifurcation": ["speed_ratio", "direction", "alpha_deg", "kind", "mean_deg", "converged"],
 }  # fmt: skip

@@ -148,10 +148,14 @@ def test_hb(swept):
         assert_parity(j, py, f"hb {case} {speed}")
 
 
-def test_branch(swept):
-    for case in ["lee-1997", swept]:
+def test_branch(swept, tmp_path):
+    # The Goland wing with a hardening pitch spring: a dimensional branch, frequencies in rad/s and Hz.
+    goland = tmp_path / "goland-cubic.toml"
+    goland.write_text(sw.Case.preset("goland").replace(gamma_alpha=3.0).to_toml())
+    for case in ["lee-1997", swept, str(goland)]:
         j = cli("branch", "--case", case, "--to", "1.4", "--harmonics", "5")
         assert_parity(j, sw.branch(case, to=1.4, harmonics=5).to_dict(), f"branch {case}")
+    assert all(row["frequency_rad_s"] is not None for row in j)
 
 
 def test_jumps(swept):

@@ -289,7 +289,9 @@ fn branch_writes_csv_by_extension_and_labels_the_branch_point() {
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(&path).unwrap();
     let mut lines = csv.lines();
-    assert!(lines.next().unwrap().starts_with("speed_ratio,speed,velocity_m_s,amplitude_deg,"));
+    assert!(
+        lines.next().unwrap().starts_with("speed_ratio,speed,velocity_m_s,frequency_rad_s,frequency_hz,amplitude_deg,")
+    );
     let rows: Vec<&str> = lines.collect();
     assert!(rows[0].contains(",hopf,"));
     assert_eq!(rows.iter().filter(|r| r.contains(",branch-point,")).count(), 1, "{csv}");

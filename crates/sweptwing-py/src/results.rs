@@ -486,6 +486,10 @@ result_class! {
         speed: Py<PyAny>,
         /// Speed in m/s (NaN without a reference).
         velocity_m_s: Py<PyAny>,
+        /// ω in rad/s (NaN without ``[wing.dimensional]``).
+        frequency_rad_s: Py<PyAny>,
+        /// ω/(2π) in Hz (NaN without ``[wing.dimensional]``).
+        frequency_hz: Py<PyAny>,
         /// Half the peak-to-peak of θ, degrees.
         amplitude_deg: Py<PyAny>,
         /// Mean of θ, degrees.
@@ -494,10 +498,6 @@ result_class! {
         plunge_amplitude: Py<PyAny>,
         /// ω/ω_α.
         frequency_ratio: Py<PyAny>,
-        /// ω in rad/s (NaN without ``[wing.dimensional]``).
-        frequency_rad_s: Py<PyAny>,
-        /// ω/(2π) in Hz (NaN without ``[wing.dimensional]``).
-        frequency_hz: Py<PyAny>,
         /// Floquet stability of each point (None where not computed).
         stable: Vec<Option<bool>>,
         /// Largest real part of the Floquet exponents besides the phase mode, per τ (NaN where

@@ -515,12 +515,12 @@ class Branch:
         speed_ratio: Any,
         speed: Any,
         velocity_m_s: Any,
+        frequency_rad_s: Any,
+        frequency_hz: Any,
         amplitude_deg: Any,
         mean_deg: Any,
         plunge_amplitude: Any,
         frequency_ratio: Any,
-        frequency_rad_s: Any,
-        frequency_hz: Any,
         stable: List[Optional[bool]],
         leading_exponent: Any,
         label: List[Optional[str]],
@@ -541,6 +541,10 @@ class Branch:
     @property
     def velocity_m_s(self) -> _FloatArray: ...
     @property
+    def frequency_rad_s(self) -> _FloatArray: ...
+    @property
+    def frequency_hz(self) -> _FloatArray: ...
+    @property
     def amplitude_deg(self) -> _FloatArray: ...
     @property
     def mean_deg(self) -> _FloatArray: ...
@@ -548,10 +552,6 @@ class Branch:
     def plunge_amplitude(self) -> _FloatArray: ...
     @property
     def frequency_ratio(self) -> _FloatArray: ...
-    @property
-    def frequency_rad_s(self) -> _FloatArray: ...
-    @property
-    def frequency_hz(self) -> _FloatArray: ...
     @property
     def stable(self) -> List[Optional[bool]]: ...
     @property
