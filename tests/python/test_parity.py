@@ -87,7 +87,7 @@ def assert_parity(json_value, py_dict: dict, what: str) -> None:
 
 
 def test_flutter(swept):
-    for case in ["lee-1997", swept]:
+    for case in ["lee-1997", swept, "goland"]:
         assert_parity(cli("flutter", "--case", case), sw.flutter(case).to_dict(), f"flutter {case}")
         assert_parity(
             cli("flutter", "--case", case, "--aero", "theodorsen"),
@@ -103,7 +103,7 @@ def test_flutter(swept):
 
 
 def test_flutter_sweep(swept):
-    for case in ["lee-1997", swept]:
+    for case in ["lee-1997", swept, "hale-patil-2001"]:
         assert_parity(
             cli("flutter-sweep", "--case", case, "--sweep-deg=-30:60:15"),
             sw.flutter_sweep(case, np.arange(-30.0, 61.0, 15.0)).to_dict(),
@@ -148,10 +148,14 @@ def test_hb(swept):
         assert_parity(j, py, f"hb {case} {speed}")
 
 
-def test_branch(swept):
-    for case in ["lee-1997", swept]:
+def test_branch(swept, tmp_path):
+    # The Goland wing with a hardening pitch spring: a dimensional branch, frequencies in rad/s and Hz.
+    goland = tmp_path / "goland-cubic.toml"
+    goland.write_text(sw.Case.preset("goland").replace(gamma_alpha=3.0).to_toml())
+    for case in ["lee-1997", swept, str(goland)]:
         j = cli("branch", "--case", case, "--to", "1.4", "--harmonics", "5")
         assert_parity(j, sw.branch(case, to=1.4, harmonics=5).to_dict(), f"branch {case}")
+    assert all(row["frequency_rad_s"] is not None for row in j)
 
 
 def test_jumps(swept):

@@ -217,11 +217,14 @@ pub fn flutter_of(sys: &ModalSystem, options: &FlutterOptions) -> Result<Flutter
     };
     let lam = if lam.im < 0.0 { lam.conj() } else { lam };
     let speed = un / cos;
+    let frequency_ratio = abs(lam.im) * un;
     Ok(Flutter {
         kind,
         speed,
         speed_normal: un,
-        frequency_ratio: abs(lam.im) * un,
+        frequency_ratio,
+        frequency_rad_s: sys.case().frequency_rad_s(frequency_ratio),
+        frequency_hz: sys.case().frequency_hz(frequency_ratio),
         eigenvalue: lam,
         eigenvector: leading(&sys.eigenvector(lam, un)),
         velocity_m_s: case_velocity(sys.case(), speed),
@@ -309,6 +312,8 @@ fn flutter_from(ts: &ModalTheodorsen, fj: &Flutter, c: &impl Fn(f64) -> Complex6
         speed,
         speed_normal: un,
         frequency_ratio: k * un,
+        frequency_rad_s: case.frequency_rad_s(k * un),
+        frequency_hz: case.frequency_hz(k * un),
         eigenvalue: Complex64::new(0.0, k),
         eigenvector,
         velocity_m_s: case.velocity_m_s(speed),
