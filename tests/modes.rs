@@ -121,3 +121,48 @@ fn vg_with_several_modes_crosses_at_the_flutter_speed() {
     let freq = w[0].roots[r].frequency_ratio.abs();
     assert!((freq - f.frequency_ratio).abs() < 0.02 * f.frequency_ratio, "{freq} vs {}", f.frequency_ratio);
 }
+
+/// The Goland wing (Goland 1945: 137.2 m/s, 70.7 rad/s, as the literature quotes it): with
+/// Theodorsen's function and 2+2 modes or more within 1 % in speed and 1.5 % in frequency; with
+/// Jones's lags within 1 % and 2.5 %; beside the independent strip-theory results of 137.3 m/s and
+/// 70.1 rad/s (Theodorsen) and 137.6 m/s and 69.4 rad/s (Jones), to the digits quoted; and
+/// converged: less than 0.1 % from 2+2 to 4+4.
+#[test]
+fn goland_wing_against_the_literature() {
+    let o = FlutterOptions::default();
+    let base = Case::preset("goland").unwrap();
+    let at = |n: u8| {
+        let mut c = base;
+        c.wing.bending_modes = n;
+        c.wing.torsion_modes = n;
+        let j = multimode::boundary(&c, &o).unwrap();
+        let t = multimode::boundary_theodorsen(&c, &o).unwrap();
+        (j, t)
+    };
+    let figures = |f: &sweptwing_core::Flutter| (f.velocity_m_s.unwrap(), f.frequency_rad_s.unwrap());
+    for n in 2..=4 {
+        let (j, t) = at(n);
+        let ((vj, wj), (vt, wt)) = (figures(&j), figures(&t));
+        assert!(rel(vt, 137.2) < 0.01 && rel(wt, 70.7) < 0.015, "{n}+{n} Theodorsen: {vt} m/s, {wt} rad/s");
+        assert!(rel(vj, 137.2) < 0.01 && rel(wj, 70.7) < 0.025, "{n}+{n} Jones: {vj} m/s, {wj} rad/s");
+        assert!((vt - 137.3).abs() < 0.05 && (wt - 70.1).abs() < 0.05, "{n}+{n} Theodorsen: {vt}, {wt}");
+        assert!((vj - 137.6).abs() < 0.05 && (wj - 69.4).abs() < 0.05, "{n}+{n} Jones: {vj}, {wj}");
+    }
+    let ((j2, t2), (j4, t4)) = (at(2), at(4));
+    for (a, b) in [(j2, j4), (t2, t4)] {
+        assert!(rel(a.speed, b.speed) < 1e-3 && rel(a.frequency_ratio, b.frequency_ratio) < 1e-3);
+    }
+}
+
+/// The HALE wing of Patil, Hodges & Cesnik (2001), 32.21 m/s and 22.61 rad/s from their
+/// geometrically exact beam with finite-state aerodynamics: strip theory with Theodorsen's
+/// function and 4+4 modes comes within 1 % in speed and 1.5 % in frequency, untuned.
+#[test]
+fn hale_wing_against_patil_hodges_and_cesnik() {
+    let mut c = Case::preset("hale-patil-2001").unwrap();
+    c.wing.bending_modes = 4;
+    c.wing.torsion_modes = 4;
+    let t = multimode::boundary_theodorsen(&c, &FlutterOptions::default()).unwrap();
+    let (v, w) = (t.velocity_m_s.unwrap(), t.frequency_rad_s.unwrap());
+    assert!(rel(v, 32.21) < 0.01 && rel(w, 22.61) < 0.015, "{v} m/s, {w} rad/s");
+}

@@ -246,6 +246,8 @@ result_class! {
         frequency_ratio: Py<PyAny>,
         /// Flutter speed in m/s, Jones (NaN without a reference).
         velocity_m_s: Py<PyAny>,
+        /// Flutter frequency in rad/s, Jones (NaN without a dimensional wing).
+        frequency_rad_s: Py<PyAny>,
         /// The Jones speed against the row before, percent (NaN for the first row).
         speed_change_pct: Py<PyAny>,
         /// Flutter speed U* with Theodorsen's function.
@@ -254,6 +256,8 @@ result_class! {
         frequency_ratio_theodorsen: Py<PyAny>,
         /// Flutter speed in m/s with Theodorsen's function.
         velocity_m_s_theodorsen: Py<PyAny>,
+        /// Flutter frequency in rad/s with Theodorsen's function.
+        frequency_rad_s_theodorsen: Py<PyAny>,
         /// The Theodorsen speed against the row before, percent.
         speed_theodorsen_change_pct: Py<PyAny>,
     }

@@ -326,10 +326,12 @@ impl Record for FlutterModesRecord {
         col("speed", "U*", Float, "flutter speed U/(b ω_α), Jones"),
         col("frequency_ratio", "", Float, "ω/ω_α at flutter, Jones"),
         col("velocity_m_s", "m/s", OptFloat, "flutter speed in m/s, Jones (null without a reference)"),
+        col("frequency_rad_s", "rad/s", OptFloat, "flutter frequency, Jones (null without a dimensional wing)"),
         col("speed_change_pct", "%", OptFloat, "Jones speed against the row before"),
         col("speed_theodorsen", "U*", Float, "flutter speed with Theodorsen's function"),
         col("frequency_ratio_theodorsen", "", Float, "ω/ω_α at flutter, Theodorsen"),
         col("velocity_m_s_theodorsen", "m/s", OptFloat, "flutter speed in m/s, Theodorsen"),
+        col("frequency_rad_s_theodorsen", "rad/s", OptFloat, "flutter frequency, Theodorsen"),
         col("speed_theodorsen_change_pct", "%", OptFloat, "Theodorsen speed against the row before"),
     ];
     fn rows(&self) -> Vec<Vec<Value>> {
@@ -342,10 +344,12 @@ impl Record for FlutterModesRecord {
                     Value::float(r.jones.speed),
                     Value::float(r.jones.frequency_ratio),
                     Value::opt(r.jones.velocity_m_s),
+                    Value::opt(r.jones.frequency_rad_s),
                     Value::opt(change_pct(&self.rows, i, |r| r.jones.speed)),
                     Value::float(r.theodorsen.speed),
                     Value::float(r.theodorsen.frequency_ratio),
                     Value::opt(r.theodorsen.velocity_m_s),
+                    Value::opt(r.theodorsen.frequency_rad_s),
                     Value::opt(change_pct(&self.rows, i, |r| r.theodorsen.speed)),
                 ]
             })
