@@ -1085,8 +1085,31 @@ fn modes_section(out: &mut Out, case: &Case) -> Result<(), CliError> {
         format!("largest difference {single:+.1} % with 1+1, {converged:+.1} % with 3+3"),
         if converged.abs() < 3.0 { "matches (within 3 %)" } else { "the agreement rests on the single mode" },
     );
+    // Real wings against the literature: the flutter point with 1+1 to 4+4 modes.
+    for (name, file, source, speed, frequency) in REAL_WINGS {
+        let wing = Case::preset(name).ok_or_else(|| CliError::compute(format!("no preset {name}")))?;
+        let record = op(|c| ops::flutter_modes(&wing, &ops::FlutterModesRequest::default(), c))?;
+        out.table(file, &record.table(), Format::Csv)?;
+        let last = record.rows.last().ok_or_else(|| CliError::compute("flutter-modes gave no rows"))?;
+        let t = &last.theodorsen;
+        let (v, w) = (t.velocity_m_s.unwrap_or(f64::NAN), t.frequency_rad_s.unwrap_or(f64::NAN));
+        let (dv, dw) = (100.0 * (v - speed) / speed, 100.0 * (w - frequency) / frequency);
+        out.find(
+            &format!("{name}: flutter with Theodorsen's function, {0}+{0} modes (`{file}`)", last.modes),
+            format!("{speed} m/s, {frequency} rad/s ({source})"),
+            format!("{v:.2} m/s ({dv:+.2} %), {w:.2} rad/s ({dw:+.2} %)"),
+            if dv.abs() < 1.0 && dw.abs() < 1.5 { "matches (1 % and 1.5 %)" } else { "differs" },
+        );
+    }
     Ok(())
 }
+
+/// The dimensional wings of the literature: preset, data file, source, flutter speed (m/s)
+/// and frequency (rad/s).
+const REAL_WINGS: [(&str, &str, &str, f64, f64); 2] = [
+    ("goland", "goland_modes.csv", "Goland 1945", 137.2, 70.7),
+    ("hale-patil-2001", "hale_modes.csv", "Patil, Hodges & Cesnik 2001", 32.21, 22.61),
+];
 
 fn report(out: &mut Out, case: &Case, quick: bool, seconds: f64) -> Result<(), CliError> {
     let mut md = String::new();
