@@ -144,6 +144,17 @@ fn main() {
                 black_box(flutter::flutter(black_box(&case), black_box(&o)).expect("solves"));
             })
         }
+        modes if modes.starts_with("flutter/goland-") => {
+            // flutter/goland-N+N: the Goland wing with N bending and N torsion modes.
+            let n: u8 = modes["flutter/goland-".len()..].split('+').next().and_then(|n| n.parse().ok()).expect("N+N");
+            let mut case = Case::preset("goland").expect("preset");
+            case.wing.bending_modes = n;
+            case.wing.torsion_modes = n;
+            let o = FlutterOptions::default();
+            measure(iters, reps, || {
+                black_box(sweptwing_core::multimode::boundary(black_box(&case), black_box(&o)).expect("solves"));
+            })
+        }
         "batch_step/lanes4" => {
             let mut b = batch_of::<4>();
             measure(iters, reps, || black_box(&mut b).step())
