@@ -163,7 +163,7 @@ macro_rules! key {
 
 /// Every key of a case file, with the two presets' values (as `case show` prints them) and
 /// typical physical values.
-const KEYS: [Key; 35] = [
+const KEYS: [Key; 37] = [
     key!(0, "mu", "37.8", "100.0", ["37.8", "100.0", "20.0", "5.0", "500.0", "1.0", "100"]),
     key!(0, "a", "-0.2", "-0.5", ["-0.5", "-0.2", "0.0", "0.3", "-1.0", "1.0"]),
     key!(0, "x_alpha", "0.12", "0.25", ["0.25", "0.12", "0.0", "-0.1", "0.5", "2.0"]),
@@ -185,6 +185,8 @@ const KEYS: [Key; 35] = [
         "1.8752166549277474",
         ["1.8752166549277474", "1.875104068711961", "1.0", "4.694"]
     ),
+    key!(2, "bending_modes", "", "", ["1", "2", "4", "3"]),
+    key!(2, "torsion_modes", "", "", ["1", "2", "4", "1.5"]),
     key!(3, "lift_slope", "\"3d\"", "\"2pi\"", ["\"2pi\"", "\"3d\"", "6.0", "5.5", "3", "\"6.0\""], Kind::LiftSlope),
     key!(3, "section_lift_slope", "6.283185307179586", "6.283185307179586", ["6.283185307179586", "5.7", "1.0"]),
     key!(3, "aspect_ratio", "12.4", "12.4", ["12.4", "6.0", "1.0", "100.0", "0.5"]),
@@ -485,6 +487,18 @@ fn lift_slope() -> S<Vec<String>> {
     )
 }
 
+/// `--modes N+M`: the sane counts (the 4+4 runs are the slowest), and the malformed.
+fn modes() -> S<Vec<String>> {
+    opt(
+        0.12,
+        "--modes",
+        mix(
+            &["2+2", "1+1", "1+2", "3+1", "4+4"],
+            &["5+1", "0+1", "2x2", "+", "2+", "-1+2", "2.5+1", "", "256+1", "1+1+1"],
+        ),
+    )
+}
+
 fn sweep_deg() -> S<Vec<String>> {
     opt(
         0.4,
@@ -540,7 +554,7 @@ fn command() -> S<Cmd> {
         &["flutter"],
         Flag,
         true,
-        vec![lift_slope(), sweep_deg(), opt(0.2, "--max-speed", mix(&["20", "50", "100"], HOSTILE_NUM))],
+        vec![lift_slope(), modes(), sweep_deg(), opt(0.2, "--max-speed", mix(&["20", "50", "100"], HOSTILE_NUM))],
     );
     let flutter_sweep = cmd(
         "flutter-sweep",
@@ -549,6 +563,7 @@ fn command() -> S<Cmd> {
         true,
         vec![
             lift_slope(),
+            modes(),
             opt(
                 0.9,
                 "--sweep-deg",
@@ -587,6 +602,7 @@ fn command() -> S<Cmd> {
         true,
         vec![
             lift_slope(),
+            modes(),
             sweep_deg(),
             opt(
                 0.95,
@@ -620,6 +636,7 @@ fn command() -> S<Cmd> {
         true,
         vec![
             lift_slope(),
+            modes(),
             sweep_deg(),
             speed(),
             opt(0.3, "--dt", mix(&["0.05", "0.1", "0.02"], HOSTILE_DT)),
@@ -639,14 +656,15 @@ fn command() -> S<Cmd> {
         true,
         vec![
             lift_slope(),
+            modes(),
             sweep_deg(),
             speed(),
             opt(0.3, "--dt", mix(&["0.05", "0.1"], HOSTILE_DT)),
             opt(0.95, "--tau-end", mix(&["200", "100", "500"], HOSTILE_TAU)),
         ],
     );
-    let hb = cmd("hb", &["hb"], Flag, true, vec![lift_slope(), sweep_deg(), speed(), harmonics(0.5)]);
-    let equilibria = cmd("equilibria", &["equilibria"], Flag, true, vec![lift_slope(), sweep_deg(), speed()]);
+    let hb = cmd("hb", &["hb"], Flag, true, vec![lift_slope(), modes(), sweep_deg(), speed(), harmonics(0.5)]);
+    let equilibria = cmd("equilibria", &["equilibria"], Flag, true, vec![lift_slope(), modes(), sweep_deg(), speed()]);
     let branch = cmd(
         "branch",
         &["branch"],
@@ -654,6 +672,7 @@ fn command() -> S<Cmd> {
         true,
         vec![
             lift_slope(),
+            modes(),
             sweep_deg(),
             harmonics(0.8),
             opt(0.97, "--to", mix(&["1.3", "1.2", "1.5"], HOSTILE_RATIO)),
@@ -673,6 +692,7 @@ fn command() -> S<Cmd> {
         true,
         vec![
             lift_slope(),
+            modes(),
             sweep_deg(),
             harmonics(0.8),
             opt(0.95, "--to", mix(&["1.2", "1.3"], HOSTILE_RATIO)),
@@ -690,6 +710,7 @@ fn command() -> S<Cmd> {
         true,
         vec![
             lift_slope(),
+            modes(),
             sweep_deg(),
             opt(0.5, "--from", mix(&["0.9", "1.1", "0.5"], HOSTILE_RATIO)),
             opt(0.6, "--to", mix(&["1.5", "2", "1.2"], HOSTILE_RATIO)),
@@ -703,6 +724,17 @@ fn command() -> S<Cmd> {
             switch(0.15, "--batched"),
         ],
     );
+    let flutter_modes = cmd(
+        "flutter-modes",
+        &["flutter-modes"],
+        Flag,
+        true,
+        vec![
+            lift_slope(),
+            sweep_deg(),
+            opt(0.6, "--max-modes", mix(&["1", "2", "3", "4"], &["0", "5", "-1", "256", "2.5", "abc", ""])),
+        ],
+    );
     let show = cmd("case show", &["case", "show"], Positional, false, vec![]);
     let cases = cmd("cases", &["cases"], NoCase, true, vec![]);
     let nothing = cmd("(none)", &[], NoCase, false, vec![]);
@@ -710,6 +742,7 @@ fn command() -> S<Cmd> {
     prop_oneof![
         12 => flutter,
         8 => flutter_sweep,
+        4 => flutter_modes,
         8 => vg,
         12 => simulate,
         10 => lco,
@@ -1139,6 +1172,7 @@ fn row_bound(run: &Run, args: &[String]) -> f64 {
     match run.cmd {
         "cases" => sweptwing_core::case::PRESETS.len() as f64,
         "flutter" | "lco" | "hb" => 1.0,
+        "flutter-modes" => sweptwing_core::modes::MAX_MODES as f64,
         // The equilibria (at most one per region and seed) and one row per region.
         "equilibria" => (sweptwing_core::equilibria::MAX_EQUILIBRIA + sweptwing_core::equilibria::MAX_REGIONS) as f64,
         "flutter-sweep" if has(args, "--table2") => 4.0,
@@ -1159,7 +1193,8 @@ fn row_bound(run: &Run, args: &[String]) -> f64 {
         "vg" => {
             let spec = last_value(args, &["--speeds"]).unwrap_or("0.5:8:76");
             let n = spec.split(':').nth(2).and_then(|n| n.trim().parse::<f64>().ok()).unwrap_or(0.0);
-            n * 8.0
+            // Eight roots per speed for one mode of each, up to 4(4 + 4) with several.
+            n * 4.0 * 2.0 * sweptwing_core::modes::MAX_MODES as f64
         }
         "simulate" => {
             let (dt, tau) = (f("--dt", 0.05), f("--tau-end", 1000.0));
