@@ -111,6 +111,28 @@ def test_flutter_sweep(swept):
         )
 
 
+def test_flutter_modes(swept):
+    for case in [swept, "goland"]:
+        assert_parity(
+            cli("flutter-modes", "--case", case, "--max-modes", "3"),
+            sw.flutter_modes(case, 3).to_dict(),
+            f"flutter-modes {case}",
+        )
+    # Several modes through --modes and through the case's fields.
+    several = sw.Case.preset("goland").replace(bending_modes=2, torsion_modes=3)
+    for aero in ["jones", "theodorsen"]:
+        assert_parity(
+            cli("flutter", "--case", "goland", "--modes", "2+3", "--aero", aero),
+            sw.flutter(several, aero=aero).to_dict(),
+            f"flutter --modes 2+3 --aero {aero}",
+        )
+    assert_parity(
+        cli("vg", "--case", "goland", "--modes", "2+3", "--speeds", "0.5:2:4"),
+        sw.vg(several, np.linspace(0.5, 2.0, 4)).to_dict(),
+        "vg --modes 2+3",
+    )
+
+
 def test_vg(swept):
     for case in ["lee-1997", swept]:
         assert_parity(

@@ -274,34 +274,36 @@ result_class! {
 
 result_class! {
     /// Damping and frequency of every root against speed (``sweptwing vg``), the roots tracked by
-    /// continuity: arrays of shape (n, 8), one column per root, so that
-    /// ``plt.plot(r.speed, r.damping_ratio)`` draws the V-g diagram.
+    /// continuity: arrays of shape (n, r), one column per root (r = 8 for one bending and one
+    /// torsion mode, 4(N + M) for several), so that ``plt.plot(r.speed, r.damping_ratio)`` draws
+    /// the V-g diagram.
     Vg <ops::VgRecord> {
         /// Free-stream speeds U*, shape (n,).
         speed: Py<PyAny>,
-        /// Root numbers 0..7, shape (8,).
+        /// Root numbers 0..r−1, shape (r,).
         root: Py<PyAny>,
-        /// Re λ per unit τ, shape (n, 8).
+        /// Re λ per unit τ, shape (n, r).
         real: Py<PyAny>,
-        /// Im λ per unit τ, shape (n, 8).
+        /// Im λ per unit τ, shape (n, r).
         imag: Py<PyAny>,
-        /// Growth rate σ/ω_α = Re λ · U_n* (positive is unstable), shape (n, 8).
+        /// Growth rate σ/ω_α = Re λ · U_n* (positive is unstable), shape (n, r).
         growth_rate: Py<PyAny>,
-        /// Damping ratio ζ = −Re λ/|λ|, shape (n, 8).
+        /// Damping ratio ζ = −Re λ/|λ|, shape (n, r).
         damping_ratio: Py<PyAny>,
-        /// ω/ω_α = Im λ · U_n*, shape (n, 8).
+        /// ω/ω_α = Im λ · U_n*, shape (n, r).
         frequency_ratio: Py<PyAny>,
-        /// λ per unit τ, complex, shape (n, 8).
+        /// λ per unit τ, complex, shape (n, r).
         eigenvalue: Py<PyAny>,
     }
     methods {
-        /// The CLI's rows (one per speed and root, 8n rows): speed, root, real, imag,
+        /// The CLI's rows (one per speed and root, r·n rows): speed, root, real, imag,
         /// growth_rate, damping_ratio, frequency_ratio.
         fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
             let np = py.import("numpy")?;
             let n: usize = self.speed.bind(py).len()?;
             let d = PyDict::new(py);
-            d.set_item("speed", np.call_method1("repeat", (self.speed.bind(py), 8))?)?;
+            let roots: usize = self.root.bind(py).len()?;
+            d.set_item("speed", np.call_method1("repeat", (self.speed.bind(py), roots))?)?;
             d.set_item("root", np.call_method1("tile", (self.root.bind(py), n))?)?;
             for (k, v) in [
                 ("real", &self.real),

@@ -354,7 +354,7 @@ class FlutterSweep:
 
 @final
 class Vg:
-    """Damping and frequency of every tracked root against speed, arrays of shape (n, 8)."""
+    """Damping and frequency of every tracked root against speed, arrays of shape (n, r), r = 4(N + M) roots."""
 
     def __new__(
         cls,
