@@ -43,6 +43,52 @@ use crate::model::{Model, State, idx};
 use core::f64::consts::PI;
 use num_complex::Complex64;
 
+/// What the balance needs of a system at one speed: the harmonic operator D(λ) on the two
+/// coordinates the springs act on (ξ, θ; with several modes ξ₁, θ₁, the linear higher modes
+/// eliminated exactly, [`crate::multimode::CondensedSystem`]), its rate dD/dλ, the restoring
+/// laws and the factors of the restoring force in the two equations (A11, B11).
+pub trait Balanced {
+    /// D(λ).
+    fn dynamic_matrix(&self, lambda: Complex64) -> [[Complex64; 2]; 2];
+    /// dD/dλ.
+    fn dynamic_matrix_rate(&self, lambda: Complex64) -> [[Complex64; 2]; 2];
+    /// The laws of the plunge and pitch springs.
+    fn laws(&self) -> &[crate::restoring::Law; 2];
+    /// The factors of the restoring force in the plunge and pitch equations (A11, B11).
+    fn restoring_gains(&self) -> [f64; 2];
+    /// Cubic spring constants (γ_ξ, γ_α).
+    fn cubic_stiffness(&self) -> [f64; 2];
+    /// U_n*.
+    fn speed_normal(&self) -> f64;
+}
+
+impl Balanced for Model {
+    #[inline]
+    fn dynamic_matrix(&self, lambda: Complex64) -> [[Complex64; 2]; 2] {
+        Model::dynamic_matrix(self, lambda)
+    }
+    #[inline]
+    fn dynamic_matrix_rate(&self, lambda: Complex64) -> [[Complex64; 2]; 2] {
+        Model::dynamic_matrix_rate(self, lambda)
+    }
+    #[inline]
+    fn laws(&self) -> &[crate::restoring::Law; 2] {
+        Model::laws(self)
+    }
+    #[inline]
+    fn restoring_gains(&self) -> [f64; 2] {
+        [self.coefficients.a[10], self.coefficients.b[10]]
+    }
+    #[inline]
+    fn cubic_stiffness(&self) -> [f64; 2] {
+        Model::cubic_stiffness(self)
+    }
+    #[inline]
+    fn speed_normal(&self) -> f64 {
+        Model::speed_normal(self)
+    }
+}
+
 /// Highest harmonic H a solution can carry.
 pub const MAX_ORDER: usize = 25;
 /// Most unknowns of the balance (full set: 2 + 4H) plus one continuation parameter.
@@ -397,7 +443,7 @@ impl HarmonicBalance {
 
 /// Residual R(u) of the balance at model `model` (see the module docs), for the unknowns `u`
 /// (coefficients with ω in θ's first-sine slot). Writes `layout.unknowns()` entries.
-pub fn residual(model: &Model, layout: &Layout, u: &[f64], r: &mut [f64]) {
+pub fn residual<B: Balanced + ?Sized>(model: &B, layout: &Layout, u: &[f64], r: &mut [f64]) {
     let (f, omega) = unpack(layout, u);
     let nl = nonlinear_coefficients(model, layout, &f);
     for i in 0..layout.terms() {
@@ -417,7 +463,12 @@ pub fn residual(model: &Model, layout: &Layout, u: &[f64], r: &mut [f64]) {
 }
 
 /// The Jacobian ∂R/∂u (row-major into `jac`, `layout.unknowns()` square).
-pub fn jacobian(model: &Model, layout: &Layout, u: &[f64], jac: &mut [[f64; MAX_UNKNOWNS]; MAX_UNKNOWNS]) {
+pub fn jacobian<B: Balanced + ?Sized>(
+    model: &B,
+    layout: &Layout,
+    u: &[f64],
+    jac: &mut [[f64; MAX_UNKNOWNS]; MAX_UNKNOWNS],
+) {
     let n = layout.unknowns();
     let (f, omega) = unpack(layout, u);
     for row in jac.iter_mut().take(n) {
@@ -518,10 +569,10 @@ pub fn jacobian(model: &Model, layout: &Layout, u: &[f64], jac: &mut [[f64; MAX_
 }
 
 /// Gains of the cubic terms in the equations: A11 γ_ξ (plunge) and B11 γ_α (pitch).
-fn cubic_gains(model: &Model) -> [f64; 2] {
-    let (a, b) = (&model.coefficients.a, &model.coefficients.b);
+fn cubic_gains<B: Balanced + ?Sized>(model: &B) -> [f64; 2] {
+    let gain = model.restoring_gains();
     let g = model.cubic_stiffness();
-    [a[10] * g[0], b[10] * g[1]]
+    [gain[0] * g[0], gain[1] * g[1]]
 }
 
 /// cos kφ, sin kφ for k = 0..=m by the angle-addition recurrence.
@@ -537,7 +588,7 @@ fn trig_table(p: f64, m: usize, c: &mut [f64], s: &mut [f64]) {
 
 /// Fourier coefficients of the restoring excess [A11 e_ξ(ξ), B11 e_α(θ)]: the cubic and
 /// quintic terms by AFT, the piecewise laws exactly piece by piece ([`piecewise_coefficients`]).
-fn nonlinear_coefficients(model: &Model, layout: &Layout, f: &Fourier) -> Fourier {
+fn nonlinear_coefficients<B: Balanced + ?Sized>(model: &B, layout: &Layout, f: &Fourier) -> Fourier {
     let gains = cubic_gains(model);
     let quintic = quintic_gains(model);
     let mut out = Fourier::default();
@@ -580,14 +631,14 @@ fn nonlinear_coefficients(model: &Model, layout: &Layout, f: &Fourier) -> Fourie
 
 /// AFT samples of the smooth laws: [`Layout::samples`] (4M + 4, exact for the cube), or 6M + 4
 /// when a law is quintic (x⁵ of a series up to M reaches 5M, which must not alias onto ≤ M).
-fn aft_samples(model: &Model, layout: &Layout) -> usize {
+fn aft_samples<B: Balanced + ?Sized>(model: &B, layout: &Layout) -> usize {
     if quintic_gains(model) == [0.0, 0.0] { layout.samples() } else { 6 * layout.order() + 4 }
 }
 
 /// Gains of the quintic terms in the equations: A11 γ₅ (plunge) and B11 γ₅ (pitch), zero for
 /// the other laws.
-fn quintic_gains(model: &Model) -> [f64; 2] {
-    let gain = [model.coefficients.a[10], model.coefficients.b[10]];
+fn quintic_gains<B: Balanced + ?Sized>(model: &B) -> [f64; 2] {
+    let gain = model.restoring_gains();
     let laws = model.laws();
     core::array::from_fn(|d| match laws[d] {
         crate::restoring::Law::Polynomial { gamma5, .. } => gain[d] * gamma5,
@@ -596,8 +647,8 @@ fn quintic_gains(model: &Model) -> [f64; 2] {
 }
 
 /// A11 (plunge) or B11 (pitch): the factor of the restoring force in its equation.
-fn excess_gain(model: &Model, dof: usize) -> f64 {
-    if dof == PLUNGE { model.coefficients.a[10] } else { model.coefficients.b[10] }
+fn excess_gain<B: Balanced + ?Sized>(model: &B, dof: usize) -> f64 {
+    model.restoring_gains()[if dof == PLUNGE { 0 } else { 1 }]
 }
 
 /// Most crossings of the switching surfaces per period and degree of freedom: a series up to
@@ -836,7 +887,11 @@ fn max_abs(v: &[f64]) -> f64 {
 }
 
 /// Solves the balance at `model` by damped Newton from `guess` (its layout and coefficients).
-pub fn solve(model: &Model, guess: &HarmonicBalance, options: &HbOptions) -> Result<HarmonicBalance, Error> {
+pub fn solve<B: Balanced + ?Sized>(
+    model: &B,
+    guess: &HarmonicBalance,
+    options: &HbOptions,
+) -> Result<HarmonicBalance, Error> {
     let layout = guess.layout;
     let n = layout.unknowns();
     let mut u = [0.0; MAX_UNKNOWNS];
@@ -911,8 +966,8 @@ pub fn solve(model: &Model, guess: &HarmonicBalance, options: &HbOptions) -> Res
 
 /// A converged balance is an orbit, unless it is (nearly) the equilibrium: refuses motions below
 /// [`EQUILIBRIUM_AMPLITUDE`] or below [`EQUILIBRIUM_FRACTION`] of the start's size `start_size`.
-fn finish(
-    model: &Model,
+fn finish<B: Balanced + ?Sized>(
+    model: &B,
     layout: &Layout,
     u: &[f64],
     residual: f64,

@@ -150,6 +150,142 @@ impl ModalSystem {
     }
 }
 
+/// The several-mode system at one speed seen from the two coordinates the springs act on
+/// (ξ₁, θ₁), for the harmonic balance: the higher modes are linear, so on every harmonic their
+/// amplitudes follow from (ξ₁, θ₁) exactly, X_l = −D_ll⁻¹ D_ln X_n, and the balance of the two
+/// spring coordinates is that of the Schur complement
+///
+/// ```text
+/// D_red(λ) = D_nn − D_nl D_ll⁻¹ D_ln,   dD_red = dD_nn − dD_nl Y − D_nl D_ll⁻¹ (dD_ln − dD_ll Y),  Y = D_ll⁻¹ D_ln,
+/// ```
+///
+/// with n = {ξ₁, θ₁} and l the other coordinates (a condensation without approximation; for
+/// one mode of each D_red = D).
+#[derive(Debug, Clone)]
+pub struct CondensedSystem {
+    projected: Projected,
+    structural: crate::galerkin::DofMatrix,
+    counts: ModeCounts,
+    eps: [f64; 2],
+    laws: [crate::restoring::Law; 2],
+    cubic: [f64; 2],
+    speed_normal: f64,
+}
+
+impl CondensedSystem {
+    /// The system at normal speed U_n*.
+    pub fn new(sys: &ModalSystem, speed_normal: f64) -> Self {
+        let case = sys.case();
+        let projected = sys.projected(speed_normal);
+        Self {
+            structural: projected.structural_with_springs(case),
+            projected,
+            counts: sys.counts(),
+            eps: [case.aero.wagner.eps1, case.aero.wagner.eps2],
+            laws: case.springs.laws(),
+            cubic: [case.springs.gamma_xi, case.springs.gamma_alpha],
+            speed_normal,
+        }
+    }
+
+    /// The amplitudes of every coordinate q (order [ξ₁..ξ_N, θ₁..θ_M]) on harmonic λ = ikω
+    /// from those of ξ₁ and θ₁: X_l = −D_ll⁻¹ D_ln X_n.
+    pub fn expand(&self, lambda: Complex64, xi1: Complex64, theta1: Complex64) -> Vec<Complex64> {
+        let (n, l) = self.split();
+        let d = self.full(lambda, false);
+        let mut out = vec![Complex64::new(0.0, 0.0); self.counts.dof()];
+        out[n[0]] = xi1;
+        out[n[1]] = theta1;
+        if l.is_empty() {
+            return out;
+        }
+        let dll = DMatrix::from_fn(l.len(), l.len(), |r, c| d[(l[r], l[c])]);
+        let rhs = nalgebra::DVector::from_fn(l.len(), |r, _| -(d[(l[r], n[0])] * xi1 + d[(l[r], n[1])] * theta1));
+        let nan = Complex64::new(f64::NAN, f64::NAN);
+        let xl = dll.lu().solve(&rhs).unwrap_or_else(|| nalgebra::DVector::from_element(l.len(), nan));
+        for (k, &q) in l.iter().enumerate() {
+            out[q] = xl[k];
+        }
+        out
+    }
+
+    /// (n, l): the places of ξ₁ and θ₁ in q, and the others.
+    fn split(&self) -> ([usize; 2], Vec<usize>) {
+        let n = [0, self.counts.bending];
+        (n, (0..self.counts.dof()).filter(|q| !n.contains(q)).collect())
+    }
+
+    /// D(λ) (or dD/dλ with `rate`) of every coordinate.
+    fn full(&self, lambda: Complex64, rate: bool) -> DMatrix<Complex64> {
+        let d = self.counts.dof();
+        let p = &self.projected;
+        let one = Complex64::new(1.0, 0.0);
+        let (l1, l2) = (one / (lambda + self.eps[0]), one / (lambda + self.eps[1]));
+        DMatrix::from_fn(d, d, |r, c| {
+            if rate {
+                lambda * (2.0 * p.mass[r][c]) + p.damping[r][c] - l1 * l1 * p.lag[0][r][c] - l2 * l2 * p.lag[1][r][c]
+            } else {
+                lambda * lambda * p.mass[r][c]
+                    + lambda * p.damping[r][c]
+                    + (p.stiffness[r][c] + self.structural[r][c])
+                    + l1 * p.lag[0][r][c]
+                    + l2 * p.lag[1][r][c]
+            }
+        })
+    }
+
+    /// D_red and, with `rate`, dD_red/dλ.
+    fn condensed(&self, lambda: Complex64, rate: bool) -> [[Complex64; 2]; 2] {
+        let (n, l) = self.split();
+        let d = self.full(lambda, false);
+        let pick = |m: &DMatrix<Complex64>, r: usize, c: usize| m[(r, c)];
+        let nan = Complex64::new(f64::NAN, f64::NAN);
+        if l.is_empty() {
+            let m = if rate { self.full(lambda, true) } else { d };
+            return [[pick(&m, n[0], n[0]), pick(&m, n[0], n[1])], [pick(&m, n[1], n[0]), pick(&m, n[1], n[1])]];
+        }
+        let block = |m: &DMatrix<Complex64>, rows: &[usize], cols: &[usize]| {
+            DMatrix::from_fn(rows.len(), cols.len(), |r, c| m[(rows[r], cols[c])])
+        };
+        let lu = block(&d, &l, &l).lu();
+        let dln = block(&d, &l, &n);
+        let Some(y) = lu.solve(&dln) else { return [[nan; 2]; 2] };
+        let dnl = block(&d, &n, &l);
+        let out = if rate {
+            let dd = self.full(lambda, true);
+            let inner = block(&dd, &l, &n) - block(&dd, &l, &l) * &y;
+            let Some(z) = lu.solve(&inner) else { return [[nan; 2]; 2] };
+            block(&dd, &n, &n) - block(&dd, &n, &l) * &y - &dnl * z
+        } else {
+            block(&d, &n, &n) - &dnl * &y
+        };
+        [[out[(0, 0)], out[(0, 1)]], [out[(1, 0)], out[(1, 1)]]]
+    }
+}
+
+impl crate::harmonic_balance::Balanced for CondensedSystem {
+    fn dynamic_matrix(&self, lambda: Complex64) -> [[Complex64; 2]; 2] {
+        self.condensed(lambda, false)
+    }
+    fn dynamic_matrix_rate(&self, lambda: Complex64) -> [[Complex64; 2]; 2] {
+        self.condensed(lambda, true)
+    }
+    fn laws(&self) -> &[crate::restoring::Law; 2] {
+        &self.laws
+    }
+    fn restoring_gains(&self) -> [f64; 2] {
+        // The unit-spring structural stiffness of ξ₁ and θ₁: A11 and B11 for one mode.
+        let n = self.counts.bending;
+        [self.projected.structural[0][0], self.projected.structural[n][n]]
+    }
+    fn cubic_stiffness(&self) -> [f64; 2] {
+        self.cubic
+    }
+    fn speed_normal(&self) -> f64 {
+        self.speed_normal
+    }
+}
+
 /// The right singular vector of `d` with the smallest singular value, scaled to 1 at index
 /// `theta1` (θ₁'s place in q), or to unit largest entry when θ₁ does not move.
 fn null_vector(d: &DMatrix<Complex64>, theta1: usize) -> Vec<Complex64> {
@@ -362,6 +498,49 @@ mod tests {
             for r in 0..8 {
                 for c in 0..8 {
                     assert!((m[(r, c)] - j[(r, c)]).abs() <= 1e-13 * (1.0 + m[(r, c)].abs()), "[{r}][{c}]");
+                }
+            }
+        }
+    }
+
+    /// The condensed operator: for one mode of each the model's D(λ); for several, singular at
+    /// the flutter eigenvalue of J (det D = det D_ll · det D_red), with its rate the derivative.
+    #[test]
+    fn the_condensed_operator_is_exact() {
+        use crate::harmonic_balance::Balanced;
+        let mut case = Case::eken_kaya_2015();
+        case.wing.sweep_deg = 30.0;
+        let lam = Complex64::new(0.01, 0.4);
+        let m = Aeroelastic::new(&case).unwrap().at_speed_normal(2.0).unwrap();
+        let c = CondensedSystem::new(&ModalSystem::new(&case).unwrap(), 2.0);
+        let (a, b) = (m.dynamic_matrix(lam), Balanced::dynamic_matrix(&c, lam));
+        for r in 0..2 {
+            for k in 0..2 {
+                assert!((a[r][k] - b[r][k]).norm() < 1e-13 * (1.0 + a[r][k].norm()));
+            }
+        }
+        for (n, mm) in [(2u8, 2u8), (3, 1), (1, 3)] {
+            case.wing.bending_modes = n;
+            case.wing.torsion_modes = mm;
+            let sys = ModalSystem::new(&case).unwrap();
+            let f = flutter_of(&sys, &FlutterOptions::default()).unwrap();
+            let c = CondensedSystem::new(&sys, f.speed_normal);
+            let det = |l: Complex64| {
+                let d = Balanced::dynamic_matrix(&c, l);
+                d[0][0] * d[1][1] - d[0][1] * d[1][0]
+            };
+            let d = Balanced::dynamic_matrix(&c, f.eigenvalue);
+            let scale = d[0][0].norm() * d[1][1].norm() + d[0][1].norm() * d[1][0].norm();
+            assert!(det(f.eigenvalue).norm() < 1e-9 * scale, "{n}+{mm}: {}", det(f.eigenvalue));
+            let h = 1e-6;
+            let fd = |r: usize, k: usize| {
+                let (p, q) = (Balanced::dynamic_matrix(&c, lam + h), Balanced::dynamic_matrix(&c, lam - h));
+                (p[r][k] - q[r][k]) / (2.0 * h)
+            };
+            let rate = Balanced::dynamic_matrix_rate(&c, lam);
+            for r in 0..2 {
+                for k in 0..2 {
+                    assert!((fd(r, k) - rate[r][k]).norm() < 1e-6 * (1.0 + rate[r][k].norm()), "{n}+{mm} [{r}][{k}]");
                 }
             }
         }
