@@ -62,6 +62,125 @@ use crate::model::{Model, State, idx};
 use crate::restoring::{Region, region_of};
 use core::ops::ControlFlow;
 
+/// What the stepper ([`Rk4`], [`located_step`]), [`run`] and the LCO measurement need of a model
+/// whose first-order state has `S` components, the first eight in the single-mode layout
+/// [ξ₁, ξ₁′, θ₁, θ₁′, w1..w4] ([`idx`]): the right-hand side with the initial-value forcing's
+/// accelerations, the smooth field of one region of the piecewise laws (which act on ξ₁ and
+/// θ₁), the switching surfaces, the Wagner lags, and the step checks. [`Model`] (S = 8) and
+/// [`crate::modal::ModalModel`] (S = 4(N + M)) implement it.
+pub trait Dynamics<const S: usize>: Copy {
+    /// The accelerations per unit φ′(τ) of the initial-value forcing of a run from a given
+    /// state (one per acceleration row).
+    type Forcing: Copy + PartialEq;
+
+    /// The forcing of a run that starts at `x0` with zero lag states.
+    fn forcing_of(&self, x0: &[f64; S]) -> Self::Forcing;
+
+    /// No forcing (a run that continues an earlier motion).
+    fn no_forcing(&self) -> Self::Forcing;
+
+    /// F(X) with the forcing `amp` × `s` (s = φ′(τ) at this τ), the piecewise laws evaluated in
+    /// the regions X lies in.
+    fn rhs_forced(&self, x: &[f64; S], amp: &Self::Forcing, s: f64) -> [f64; S];
+
+    /// F(X) on the smooth field of `regions` of the piecewise laws (like [`Model::rhs_in`]).
+    fn rhs_forced_in(&self, x: &[f64; S], amp: &Self::Forcing, s: f64, regions: [Region; 2]) -> [f64; S];
+
+    /// The regions of ξ₁ and θ₁ relative to their laws' switching surfaces.
+    fn regions_of(&self, x: &[f64; S]) -> [Region; 2];
+
+    /// Per degree of freedom (ξ₁, θ₁), its switching surfaces (±∞ for a smooth law).
+    fn surfaces_of(&self) -> &[[f64; 2]; 2];
+
+    /// Whether a law is piecewise.
+    fn piecewise(&self) -> bool;
+
+    /// The Wagner coefficients.
+    fn wagner_of(&self) -> &crate::case::Wagner;
+
+    /// Wagner lag rates ε₁, ε₂.
+    fn lags(&self) -> [f64; 2];
+
+    /// U_n* of the model.
+    fn normal_speed(&self) -> f64;
+
+    /// ω̄ = ω_h/ω_α of the case.
+    fn frequency_ratio(&self) -> f64;
+
+    /// The range of steps a run accepts (`(dt_min, dt_max)`, see [`step_range`]).
+    fn steps_accepted(&self) -> Result<(f64, f64), Error>;
+
+    /// RK4's stability limit at state `x` ([`stable_step_at`]); `f64::INFINITY` for no claim.
+    fn stable_step_of(&self, x: &[f64; S]) -> f64;
+}
+
+impl Dynamics<8> for Model {
+    type Forcing = [f64; 2];
+
+    #[inline(always)]
+    fn forcing_of(&self, x0: &State) -> [f64; 2] {
+        self.initial_forcing(x0[idx::XI], x0[idx::THETA])
+    }
+
+    #[inline(always)]
+    fn no_forcing(&self) -> [f64; 2] {
+        [0.0, 0.0]
+    }
+
+    #[inline(always)]
+    fn rhs_forced(&self, x: &State, amp: &[f64; 2], s: f64) -> State {
+        self.rhs(x, [amp[0] * s, amp[1] * s])
+    }
+
+    #[inline(always)]
+    fn rhs_forced_in(&self, x: &State, amp: &[f64; 2], s: f64, regions: [Region; 2]) -> State {
+        self.rhs_in(x, [amp[0] * s, amp[1] * s], regions)
+    }
+
+    #[inline(always)]
+    fn regions_of(&self, x: &State) -> [Region; 2] {
+        self.regions(x)
+    }
+
+    #[inline(always)]
+    fn surfaces_of(&self) -> &[[f64; 2]; 2] {
+        self.switching_surfaces()
+    }
+
+    #[inline(always)]
+    fn piecewise(&self) -> bool {
+        self.is_piecewise()
+    }
+
+    #[inline(always)]
+    fn wagner_of(&self) -> &crate::case::Wagner {
+        self.wagner()
+    }
+
+    #[inline(always)]
+    fn lags(&self) -> [f64; 2] {
+        self.lag_rates()
+    }
+
+    #[inline(always)]
+    fn normal_speed(&self) -> f64 {
+        self.speed_normal()
+    }
+
+    #[inline(always)]
+    fn frequency_ratio(&self) -> f64 {
+        self.omega_ratio()
+    }
+
+    fn steps_accepted(&self) -> Result<(f64, f64), Error> {
+        step_range(self)
+    }
+
+    fn stable_step_of(&self, x: &State) -> f64 {
+        stable_step_at(self, x)
+    }
+}
+
 /// Below this the forcing's exponentials are flushed to zero: far under the rounding of any
 /// state of size 1e-200 or more, and far above the subnormal range.
 const FORCING_FLUSH: f64 = 1e-290;
@@ -114,10 +233,15 @@ pub fn step_range(model: &Model) -> Result<(f64, f64), Error> {
 /// least dt_min ([`Error::StepTooSmall`]) of [`step_range`]. Costs one 8×8 eigenvalue
 /// decomposition (~10 µs).
 pub fn check_step(model: &Model, dt: f64) -> Result<(), Error> {
+    check_step_of(model, dt)
+}
+
+/// [`check_step`] for any [`Dynamics`]: the range is its [`Dynamics::steps_accepted`].
+pub fn check_step_of<M: Dynamics<S>, const S: usize>(model: &M, dt: f64) -> Result<(), Error> {
     if !(dt.is_finite() && dt > 0.0) {
         return Err(Error::InvalidArgument { name: "dt", value: dt, allowed: "must be a finite number > 0" });
     }
-    let (dt_min, dt_max) = step_range(model)?;
+    let (dt_min, dt_max) = model.steps_accepted()?;
     if dt > dt_max {
         return Err(Error::StepUnstable { dt, dt_max });
     }
@@ -161,13 +285,14 @@ pub enum Switching {
 /// [`Switching::Stepped`] step would.
 pub const MAX_SWITCHES_PER_STEP: u32 = 4;
 
-/// A classical RK4 stepper for one model at one speed.
+/// A classical RK4 stepper for one model at one speed: the single-mode [`Model`] by default,
+/// any [`Dynamics`] of `S` states.
 #[derive(Debug, Clone, Copy)]
-pub struct Rk4 {
-    model: Model,
+pub struct Rk4<M: Dynamics<S> = Model, const S: usize = 8> {
+    model: M,
     dt: f64,
     steps: u64,
-    amp: [f64; 2],
+    amp: M::Forcing,
     lag: [f64; 2],
     half: [f64; 2],
     /// The model is piecewise and the stepper locates its switches.
@@ -178,20 +303,20 @@ pub struct Rk4 {
     switches: u64,
 }
 
-impl Rk4 {
+impl<M: Dynamics<S>, const S: usize> Rk4<M, S> {
     /// A stepper with step `dt` (> 0, in τ) for a run that starts at τ = 0 from `x0`. With
     /// `forced`, the initial-value forcing of a run started at (ξ(0), θ(0)) with zero lag states
     /// is included (paper Eqs. 21-22); a run that continues an earlier motion (lag states already
     /// built up) passes `false`.
-    pub fn new(model: Model, dt: f64, x0: &State, forced: bool) -> Result<Self, Error> {
+    pub fn new(model: M, dt: f64, x0: &[f64; S], forced: bool) -> Result<Self, Error> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(Error::InvalidArgument { name: "dt", value: dt, allowed: "must be a finite number > 0" });
         }
-        let w = *model.wagner();
-        let amp = if forced { model.initial_forcing(x0[idx::XI], x0[idx::THETA]) } else { [0.0, 0.0] };
-        let lag = if forced && amp != [0.0, 0.0] { [w.psi1 * w.eps1, w.psi2 * w.eps2] } else { [0.0, 0.0] };
+        let w = *model.wagner_of();
+        let amp = if forced { model.forcing_of(x0) } else { model.no_forcing() };
+        let lag = if forced && amp != model.no_forcing() { [w.psi1 * w.eps1, w.psi2 * w.eps2] } else { [0.0, 0.0] };
         Ok(Self {
-            located: model.is_piecewise(),
+            located: model.piecewise(),
             model,
             dt,
             steps: 0,
@@ -206,13 +331,13 @@ impl Rk4 {
     /// The stepper with switching treatment `switching` ([`Switching::Located`] by default;
     /// no effect on smooth springs).
     pub fn with_switching(mut self, switching: Switching) -> Self {
-        self.located = self.model.is_piecewise() && switching == Switching::Located;
+        self.located = self.model.piecewise() && switching == Switching::Located;
         self
     }
 
     /// How the stepper treats switching surfaces (`Located` for a smooth model).
     pub fn switching(&self) -> Switching {
-        if self.located || !self.model.is_piecewise() { Switching::Located } else { Switching::Stepped }
+        if self.located || !self.model.piecewise() { Switching::Located } else { Switching::Stepped }
     }
 
     /// Steps so far that located at least one switching-surface crossing, and the crossings
@@ -224,13 +349,13 @@ impl Rk4 {
     /// [`Rk4::new`] for a step the user chose: the step is first checked with [`check_step`]
     /// (one eigenvalue decomposition). Internal users whose step is derived from a resolved
     /// period (Floquet, harmonic-balance starts) or already checked use [`Rk4::new`].
-    pub fn checked(model: Model, dt: f64, x0: &State, forced: bool) -> Result<Self, Error> {
-        check_step(&model, dt)?;
+    pub fn checked(model: M, dt: f64, x0: &[f64; S], forced: bool) -> Result<Self, Error> {
+        check_step_of(&model, dt)?;
         Self::new(model, dt, x0, forced)
     }
 
     /// The model.
-    pub fn model(&self) -> &Model {
+    pub fn model(&self) -> &M {
         &self.model
     }
 
@@ -244,48 +369,43 @@ impl Rk4 {
         self.steps as f64 * self.dt
     }
 
-    #[inline(always)]
-    fn drive(&self, l0: f64, l1: f64) -> [f64; 2] {
-        let s = l0 + l1;
-        [self.amp[0] * s, self.amp[1] * s]
-    }
-
     /// F(X) at the current τ.
     #[inline]
-    pub fn slope(&self, x: &State) -> State {
-        self.model.rhs(x, self.drive(self.lag[0], self.lag[1]))
+    pub fn slope(&self, x: &[f64; S]) -> [f64; S] {
+        self.model.rhs_forced(x, &self.amp, self.lag[0] + self.lag[1])
     }
 
     /// One RK4 step from `x` at the current τ; advances τ by dτ and returns X(τ + dτ).
     #[inline]
-    pub fn step(&mut self, x: &State) -> State {
+    pub fn step(&mut self, x: &[f64; S]) -> [f64; S] {
         self.step_with_slope(x).0
     }
 
     /// One RK4 step, also returning F(X) at the start of the step (the first stage), which
     /// Hermite interpolation inside the step needs.
     #[inline]
-    pub fn step_with_slope(&mut self, x: &State) -> (State, State) {
+    pub fn step_with_slope(&mut self, x: &[f64; S]) -> ([f64; S], [f64; S]) {
         if self.located {
             return self.step_located(x);
         }
         let h = self.dt;
         let m = &self.model;
+        let amp = &self.amp;
         let [l0, l1] = self.lag;
         let [h0, h1] = self.half;
         let (m0, m1) = (l0 * h0, l1 * h1);
         let (e0, e1) = (m0 * h0, m1 * h1);
-        let d_mid = self.drive(m0, m1);
+        let s_mid = m0 + m1;
 
-        let k1 = m.rhs(x, self.drive(l0, l1));
-        let t: State = core::array::from_fn(|i| x[i] + 0.5 * h * k1[i]);
-        let k2 = m.rhs(&t, d_mid);
-        let t: State = core::array::from_fn(|i| x[i] + 0.5 * h * k2[i]);
-        let k3 = m.rhs(&t, d_mid);
-        let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
-        let k4 = m.rhs(&t, self.drive(e0, e1));
+        let k1 = m.rhs_forced(x, amp, l0 + l1);
+        let t: [f64; S] = core::array::from_fn(|i| x[i] + 0.5 * h * k1[i]);
+        let k2 = m.rhs_forced(&t, amp, s_mid);
+        let t: [f64; S] = core::array::from_fn(|i| x[i] + 0.5 * h * k2[i]);
+        let k3 = m.rhs_forced(&t, amp, s_mid);
+        let t: [f64; S] = core::array::from_fn(|i| x[i] + h * k3[i]);
+        let k4 = m.rhs_forced(&t, amp, e0 + e1);
         let sixth = h / 6.0;
-        let out: State = core::array::from_fn(|i| x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
+        let out: [f64; S] = core::array::from_fn(|i| x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
 
         self.steps += 1;
         self.lag = [if e0 < FORCING_FLUSH { 0.0 } else { e0 }, if e1 < FORCING_FLUSH { 0.0 } else { e1 }];
@@ -296,7 +416,7 @@ impl Rk4 {
     /// The forcing's exponentials at the step's end are the plain step's (l·h·h), whatever
     /// crossings the step located, so τ and the forcing stay on the grid of whole steps.
     #[inline(never)]
-    fn step_located(&mut self, x: &State) -> (State, State) {
+    fn step_located(&mut self, x: &[f64; S]) -> ([f64; S], [f64; S]) {
         let (out, k1, n) = located_step(&self.model, self.dt, x, self.lag, self.half, self.amp);
         if n > 0 {
             self.event_steps += 1;
@@ -317,33 +437,29 @@ impl Rk4 {
 /// accelerations per unit φ′. Returns the end state, the first stage k1 and the exponentials at
 /// the end (not flushed). The operations of [`Rk4::step_with_slope`], with `rhs_in` for `rhs`.
 #[inline(always)]
-pub(crate) fn region_step(
-    m: &Model,
-    x: &State,
+pub(crate) fn region_step<M: Dynamics<S>, const S: usize>(
+    m: &M,
+    x: &[f64; S],
     h: f64,
     lag: [f64; 2],
     half: [f64; 2],
-    amp: [f64; 2],
+    amp: M::Forcing,
     regions: [Region; 2],
-) -> (State, State, [f64; 2]) {
+) -> ([f64; S], [f64; S], [f64; 2]) {
     let [l0, l1] = lag;
     let [h0, h1] = half;
     let (m0, m1) = (l0 * h0, l1 * h1);
     let (e0, e1) = (m0 * h0, m1 * h1);
-    let drive = |a: f64, b: f64| {
-        let s = a + b;
-        [amp[0] * s, amp[1] * s]
-    };
-    let d_mid = drive(m0, m1);
-    let k1 = m.rhs_in(x, drive(l0, l1), regions);
-    let t: State = core::array::from_fn(|i| x[i] + 0.5 * h * k1[i]);
-    let k2 = m.rhs_in(&t, d_mid, regions);
-    let t: State = core::array::from_fn(|i| x[i] + 0.5 * h * k2[i]);
-    let k3 = m.rhs_in(&t, d_mid, regions);
-    let t: State = core::array::from_fn(|i| x[i] + h * k3[i]);
-    let k4 = m.rhs_in(&t, drive(e0, e1), regions);
+    let s_mid = m0 + m1;
+    let k1 = m.rhs_forced_in(x, &amp, l0 + l1, regions);
+    let t: [f64; S] = core::array::from_fn(|i| x[i] + 0.5 * h * k1[i]);
+    let k2 = m.rhs_forced_in(&t, &amp, s_mid, regions);
+    let t: [f64; S] = core::array::from_fn(|i| x[i] + 0.5 * h * k2[i]);
+    let k3 = m.rhs_forced_in(&t, &amp, s_mid, regions);
+    let t: [f64; S] = core::array::from_fn(|i| x[i] + h * k3[i]);
+    let k4 = m.rhs_forced_in(&t, &amp, e0 + e1, regions);
     let sixth = h / 6.0;
-    let out: State = core::array::from_fn(|i| x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
+    let out: [f64; S] = core::array::from_fn(|i| x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
     (out, k1, [e0, e1])
 }
 
@@ -359,14 +475,21 @@ pub(crate) fn region_step(
 /// to [`Model::rhs`] at `x`) and the number of crossings located. A step without a crossing is
 /// exactly its trial step (the same bits as the batch kernel's).
 #[inline]
-pub fn located_step(m: &Model, h: f64, x: &State, lag: [f64; 2], half: [f64; 2], amp: [f64; 2]) -> (State, State, u32) {
-    let mut regions = m.regions(x);
+pub fn located_step<M: Dynamics<S>, const S: usize>(
+    m: &M,
+    h: f64,
+    x: &[f64; S],
+    lag: [f64; 2],
+    half: [f64; 2],
+    amp: M::Forcing,
+) -> ([f64; S], [f64; S], u32) {
+    let mut regions = m.regions_of(x);
     let (mut out, k1, _) = region_step(m, x, h, lag, half, amp, regions);
-    let surfaces = m.switching_surfaces();
+    let surfaces = m.surfaces_of();
     let Some(mut next) = next_switch(x, &out, h, regions, surfaces) else {
         return (out, k1, 0);
     };
-    let eps = m.lag_rates();
+    let eps = m.lags();
     let (mut xs, mut span, mut lag_s, mut half_s) = (*x, h, lag, half);
     let mut n = 0;
     loop {
@@ -405,9 +528,9 @@ pub fn located_step(m: &Model, h: f64, x: &State, lag: [f64; 2], half: [f64; 2],
 /// `regions`: (fraction of the step, degree of freedom, its new region), the earliest over the
 /// piecewise degrees of freedom (surfaces ±∞ for a smooth law, never switched).
 #[inline(always)]
-pub(crate) fn next_switch(
-    x0: &State,
-    x1: &State,
+pub(crate) fn next_switch<const S: usize>(
+    x0: &[f64; S],
+    x1: &[f64; S],
     h: f64,
     regions: [Region; 2],
     surfaces: &[[f64; 2]; 2],
@@ -477,7 +600,7 @@ fn first_switch(y0: f64, y1: f64, d0: f64, d1: f64, h: f64, r: Region, s: [f64; 
 /// step of length `h` has its extremum, for rates d0, d1 of opposite signs: the one root of
 /// y′(t) = c + 2b t + 3a t² in (0, 1), with y = y0 + c t + b t² + a t³.
 #[inline]
-fn extremum(y0: f64, y1: f64, d0: f64, d1: f64, h: f64) -> f64 {
+pub(crate) fn extremum(y0: f64, y1: f64, d0: f64, d1: f64, h: f64) -> f64 {
     let c = h * d0;
     let b = 3.0 * (y1 - y0) - 2.0 * h * d0 - h * d1;
     let a = 2.0 * (y0 - y1) + h * d0 + h * d1;
@@ -526,7 +649,7 @@ impl PoincareSection {
 
 /// One crossing of a Poincaré section, located inside the step.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Crossing {
+pub struct Crossing<const S: usize = 8> {
     /// Which of the run's sections (its index in [`RunOptions::sections`]).
     pub section: usize,
     /// Whether the component was increasing through the level.
@@ -534,28 +657,28 @@ pub struct Crossing {
     /// τ of the crossing.
     pub tau: f64,
     /// The interpolated state at the crossing.
-    pub state: State,
+    pub state: [f64; S],
 }
 
 /// What a run reports to its caller while it goes. Every method may stop the run by returning
 /// `ControlFlow::Break(())`.
-pub trait Sink {
+pub trait Sink<const S: usize = 8> {
     /// Every `every`-th state (and the initial one), with its τ.
-    fn sample(&mut self, _tau: f64, _x: &State) -> ControlFlow<()> {
+    fn sample(&mut self, _tau: f64, _x: &[f64; S]) -> ControlFlow<()> {
         ControlFlow::Continue(())
     }
     /// Every crossing of one of the run's Poincaré sections.
-    fn crossing(&mut self, _c: &Crossing) -> ControlFlow<()> {
+    fn crossing(&mut self, _c: &Crossing<S>) -> ControlFlow<()> {
         ControlFlow::Continue(())
     }
     /// After every step, with the new state (for running measurements that need every step).
-    fn step(&mut self, _tau: f64, _x: &State) -> ControlFlow<()> {
+    fn step(&mut self, _tau: f64, _x: &[f64; S]) -> ControlFlow<()> {
         ControlFlow::Continue(())
     }
 }
 
 /// A sink that keeps nothing.
-impl Sink for () {}
+impl<const S: usize> Sink<S> for () {}
 
 /// Stop once the motion has come to rest: over `windows` consecutive windows of `window` τ,
 /// the peak-to-peak range of both ξ and θ stayed below `threshold`.
@@ -641,7 +764,7 @@ pub enum StopReason {
 
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Outcome {
+pub struct Outcome<const S: usize = 8> {
     /// Why it stopped.
     pub reason: StopReason,
     /// τ at the stop (for divergence: where it happened).
@@ -649,19 +772,19 @@ pub struct Outcome {
     /// Steps taken.
     pub steps: u64,
     /// The last state.
-    pub state: State,
+    pub state: [f64; S],
 }
 
 /// Runs `rk` from `x0` (at the stepper's current τ) under `options`, reporting to `sink`.
 ///
 /// Each step is watched by a [`Watch`] (bounds, section crossings, the sink, rest detection,
 /// the stop flag), the same per-step code the lockstep runs of [`crate::settle`] use.
-pub fn run<S: Sink + ?Sized>(
-    rk: &mut Rk4,
-    x0: &State,
+pub fn run<M: Dynamics<S>, K: Sink<S> + ?Sized, const S: usize>(
+    rk: &mut Rk4<M, S>,
+    x0: &[f64; S],
     options: &RunOptions<'_>,
-    sink: &mut S,
-) -> Result<Outcome, Error> {
+    sink: &mut K,
+) -> Result<Outcome<S>, Error> {
     let mut watch = Watch::new(options, rk.model(), rk.dt(), rk.tau())?;
     let mut x = *x0;
     if let Some(reason) = watch.begin(rk.tau(), &x, sink) {
@@ -684,15 +807,15 @@ pub fn run<S: Sink + ?Sized>(
 /// `before` to `after`. A state outside the bounds ([`StopReason::Diverged`] from
 /// [`Watch::after_step`]) is told from a numerical instability by the local Jacobian at
 /// `before`, the last state inside ([`divergence`]); the outcome's state is `after` either way.
-pub(crate) fn ended(
-    model: &Model,
+pub(crate) fn ended<M: Dynamics<S>, const S: usize>(
+    model: &M,
     dt: f64,
     reason: StopReason,
     steps: u64,
     tau: f64,
-    before: &State,
-    after: &State,
-) -> Outcome {
+    before: &[f64; S],
+    after: &[f64; S],
+) -> Outcome<S> {
     let reason = if reason == StopReason::Diverged { divergence(model, dt, *before) } else { reason };
     Outcome { reason, tau, steps, state: *after }
 }
@@ -721,7 +844,12 @@ impl<'a> Watch<'a> {
     /// checked first: τ_end finite and ≥ 0, `every` ≥ 1, bounds > 0, sections on a component
     /// 0..=7 at a finite level, and the decay stop's threshold and window > 0
     /// ([`Error::InvalidArgument`] naming the setting).
-    pub fn new(options: &RunOptions<'a>, model: &Model, dt: f64, tau0: f64) -> Result<Self, Error> {
+    pub fn new<M: Dynamics<S>, const S: usize>(
+        options: &RunOptions<'a>,
+        model: &M,
+        dt: f64,
+        tau0: f64,
+    ) -> Result<Self, Error> {
         let o = options;
         check_tau_end(o.tau_end)?;
         if o.every == 0 {
@@ -742,7 +870,7 @@ impl<'a> Watch<'a> {
             });
         }
         let decay = match o.decay {
-            Some(d) => Some(DecayWatch::new(&d, model.speed_normal(), model.omega_ratio(), tau0)?),
+            Some(d) => Some(DecayWatch::new(&d, model.normal_speed(), model.frequency_ratio(), tau0)?),
             None => None,
         };
         Ok(Self {
@@ -780,7 +908,12 @@ impl<'a> Watch<'a> {
     /// The start of the run at τ = `tau0` from `x0`: the first sample. `Some` when the sink
     /// stopped the run there ([`StopReason::Sink`], no step taken).
     #[inline]
-    pub fn begin<S: Sink + ?Sized>(&self, tau0: f64, x0: &State, sink: &mut S) -> Option<StopReason> {
+    pub fn begin<K: Sink<S> + ?Sized, const S: usize>(
+        &self,
+        tau0: f64,
+        x0: &[f64; S],
+        sink: &mut K,
+    ) -> Option<StopReason> {
         sink.sample(tau0, x0).is_break().then_some(StopReason::Sink)
     }
 
@@ -794,16 +927,16 @@ impl<'a> Watch<'a> {
     /// between the step's ends.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    pub fn after_step<S: Sink + ?Sized>(
+    pub fn after_step<K: Sink<S> + ?Sized, const S: usize>(
         &mut self,
         n: u64,
         tau0: f64,
         tau1: f64,
-        x: &State,
-        x1: &State,
-        f0: &State,
-        slope: impl Fn(&State) -> State,
-        sink: &mut S,
+        x: &[f64; S],
+        x1: &[f64; S],
+        f0: &[f64; S],
+        slope: impl Fn(&[f64; S]) -> [f64; S],
+        sink: &mut K,
     ) -> Option<StopReason> {
         if !(abs(x1[idx::THETA]) <= self.theta_bound
             && abs(x1[idx::XI]) <= self.xi_bound
@@ -830,7 +963,13 @@ impl<'a> Watch<'a> {
     /// the bounds and crossed none of the sections: the sink's per-step and sampled states, rest
     /// detection and the stop flag.
     #[inline(always)]
-    pub fn moved<S: Sink + ?Sized>(&mut self, n: u64, tau1: f64, x1: &State, sink: &mut S) -> Option<StopReason> {
+    pub fn moved<K: Sink<S> + ?Sized, const S: usize>(
+        &mut self,
+        n: u64,
+        tau1: f64,
+        x1: &[f64; S],
+        sink: &mut K,
+    ) -> Option<StopReason> {
         if sink.step(tau1, x1).is_break() {
             return Some(StopReason::Sink);
         }
@@ -877,11 +1016,11 @@ pub fn stable_step_at(model: &Model, x: &State) -> f64 {
 /// Only called after the step loop has ended, so it costs the loop nothing.
 #[cold]
 #[inline(never)]
-fn divergence(model: &Model, dt: f64, last: State) -> StopReason {
+fn divergence<M: Dynamics<S>, const S: usize>(model: &M, dt: f64, last: [f64; S]) -> StopReason {
     if !last.iter().all(|v| v.is_finite()) {
         return StopReason::Diverged;
     }
-    let limit = stable_step_at(model, &last);
+    let limit = model.stable_step_of(&last);
     if dt > limit { StopReason::NumericalInstability { dt_max: STEP_SAFETY * limit } } else { StopReason::Diverged }
 }
 
@@ -918,7 +1057,7 @@ impl DecayWatch {
     }
 
     #[inline]
-    fn quiet(&mut self, tau: f64, x: &State) -> bool {
+    fn quiet<const S: usize>(&mut self, tau: f64, x: &[f64; S]) -> bool {
         for (k, &i) in [idx::XI, idx::THETA].iter().enumerate() {
             self.lo[k] = self.lo[k].min(x[i]);
             self.hi[k] = self.hi[k].max(x[i]);
@@ -972,21 +1111,21 @@ pub(crate) fn crossing_fraction(y0: f64, y1: f64, d0: f64, d1: f64, h: f64, leve
 }
 
 /// One RK4 step as its cubic Hermite interpolant sees it: the states and slopes at both ends.
-struct StepEnds<'a> {
-    x0: &'a State,
-    x1: &'a State,
-    f0: &'a State,
-    f1: &'a State,
+struct StepEnds<'a, const S: usize> {
+    x0: &'a [f64; S],
+    x1: &'a [f64; S],
+    f0: &'a [f64; S],
+    f1: &'a [f64; S],
     h: f64,
     tau0: f64,
 }
 
 /// Locates the crossing of section `s` inside the step and interpolates the whole state there.
-fn locate(step: &StepEnds<'_>, s: &PoincareSection, section: usize, rising: bool) -> Crossing {
+fn locate<const S: usize>(step: &StepEnds<'_, S>, s: &PoincareSection, section: usize, rising: bool) -> Crossing<S> {
     let StepEnds { x0, x1, f0, f1, h, tau0 } = *step;
     let c = s.component;
     let t = crossing_fraction(x0[c], x1[c], f0[c], f1[c], h, s.level);
-    let state: State = core::array::from_fn(|i| hermite(x0[i], x1[i], f0[i], f1[i], h, t));
+    let state: [f64; S] = core::array::from_fn(|i| hermite(x0[i], x1[i], f0[i], f1[i], h, t));
     Crossing { section, rising, tau: tau0 + t * h, state }
 }
 

@@ -28,7 +28,7 @@
 use crate::control::Control;
 use crate::error::Error;
 use crate::integrate::{
-    Crossing, DecayStop, Outcome, PoincareSection, Rk4, RunOptions, STEP_SAFETY, Sink, StopReason, run,
+    Crossing, DecayStop, Dynamics, Outcome, PoincareSection, Rk4, RunOptions, STEP_SAFETY, Sink, StopReason, run,
 };
 use crate::math::abs;
 use crate::model::{Model, State, idx};
@@ -222,7 +222,7 @@ pub(crate) struct Meter {
 
 impl Meter {
     /// A meter for a run from `x0` at `tau0` under `options`.
-    pub(crate) fn new(options: &LcoOptions, tau0: f64, x0: &State) -> Self {
+    pub(crate) fn new<const S: usize>(options: &LcoOptions, tau0: f64, x0: &[f64; S]) -> Self {
         Self {
             block: options.block,
             rel_tol: options.rel_tol,
@@ -291,8 +291,8 @@ impl Meter {
     }
 }
 
-impl Sink for Meter {
-    fn crossing(&mut self, c: &Crossing) -> ControlFlow<()> {
+impl<const S: usize> Sink<S> for Meter {
+    fn crossing(&mut self, c: &Crossing<S>) -> ControlFlow<()> {
         // Running integrals up to the crossing (trapezoid on the partial step).
         let dtau = c.tau - self.last_tau;
         let int_theta = self.int_theta + 0.5 * dtau * (self.last[0] + c.state[idx::THETA]);
@@ -342,7 +342,7 @@ impl Sink for Meter {
         ControlFlow::Continue(())
     }
 
-    fn step(&mut self, tau: f64, x: &State) -> ControlFlow<()> {
+    fn step(&mut self, tau: f64, x: &[f64; S]) -> ControlFlow<()> {
         let h = tau - self.last_tau;
         self.int_theta += 0.5 * h * (self.last[0] + x[idx::THETA]);
         self.int_xi += 0.5 * h * (self.last[1] + x[idx::XI]);
@@ -376,11 +376,24 @@ pub fn measure_controlled(
     options: &LcoOptions,
     control: &Control<'_>,
 ) -> Result<Lco, Error> {
+    Ok(measure_of(model, x0, forced, options, control)?.0)
+}
+
+/// [`measure_controlled`] of any [`Dynamics`] of `S` states (several modes,
+/// [`crate::modal::ModalModel`]): the measurement, whose `state` holds the first eight
+/// components (the single-mode places), and the whole final state.
+pub fn measure_of<M: Dynamics<S>, const S: usize>(
+    model: &M,
+    x0: &[f64; S],
+    forced: bool,
+    options: &LcoOptions,
+    control: &Control<'_>,
+) -> Result<(Lco, [f64; S]), Error> {
     check_options(options)?;
     let mut rk = Rk4::checked(*model, options.dt, x0, forced)?;
     let mut meter = Meter::new(options, 0.0, x0);
     let out = run(&mut rk, x0, &run_options(options, control.stop_flag()), &mut meter)?;
-    finish(&meter, &out, model, options)
+    Ok((finish(&meter, &out, model, options)?, out.state))
 }
 
 /// The sections a measurement watches: θ′ = 0 (pitch extrema, index 0) and ξ′ = 0 (plunge
@@ -426,10 +439,15 @@ pub(crate) fn run_options<'a>(o: &LcoOptions, stop: Option<&'a core::sync::atomi
 /// out of bounds → divergent; decayed → equilibrium; settled or at τ_max → the LCO (or aperiodic
 /// motion) over the newest whole periods, refused as [`Error::NumericalInstability`] when the
 /// step does not resolve its extremes (see [`measure_controlled`]).
-pub(crate) fn finish(meter: &Meter, out: &Outcome, model: &Model, options: &LcoOptions) -> Result<Lco, Error> {
+pub(crate) fn finish<M: Dynamics<S>, const S: usize>(
+    meter: &Meter,
+    out: &Outcome<S>,
+    model: &M,
+    options: &LcoOptions,
+) -> Result<Lco, Error> {
     let o = options;
-    let un = model.speed_normal();
-    let state = out.state;
+    let un = model.normal_speed();
+    let state: State = core::array::from_fn(|i| out.state[i]);
     let at_rest = |converged| Lco {
         kind: LcoKind::Equilibrium,
         amplitude_deg: 0.0,
@@ -488,10 +506,10 @@ pub(crate) fn finish(meter: &Meter, out: &Outcome, model: &Model, options: &LcoO
             // The step must resolve the motion it measured, as `check_step` asks of the system at
             // rest: a hardening spring's cycle is faster than the linear system, and a step too
             // coarse for it can sustain a spurious, numerical cycle.
-            let mut extreme = [0.0; 8];
+            let mut extreme = [0.0; S];
             extreme[idx::XI] = abs(s.xi_mean) + s.xi_amplitude;
             extreme[idx::THETA] = abs(s.mean) + s.amplitude;
-            let limit = crate::integrate::stable_step_at(model, &extreme);
+            let limit = model.stable_step_of(&extreme);
             if o.dt > STEP_SAFETY * limit {
                 return Err(Error::NumericalInstability { tau: out.tau, dt_max: STEP_SAFETY * limit });
             }
