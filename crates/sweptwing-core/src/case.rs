@@ -617,7 +617,7 @@ impl Case {
             Some(Kind::Number { set, .. }) => set(self, value),
             Some(Kind::LiftSlope) => self.aero.lift_slope = LiftSlope::Value(value),
             Some(Kind::Count { set, .. }) => {
-                if !(value.fract() == 0.0 && (0.0..=f64::from(u8::MAX)).contains(&value)) {
+                if !(libm::trunc(value) == value && (0.0..=f64::from(u8::MAX)).contains(&value)) {
                     let f = crate::fields::field(field).expect("the field was found");
                     return Err(Error::InvalidField { field: f.key, value, allowed: "must be a whole number" });
                 }

@@ -151,6 +151,16 @@ pub enum Error {
         /// M.
         torsion: u8,
     },
+    /// A several-mode model was built with a state size that is not 4(N + M) of the case.
+    #[error("a model of {state} states was asked for {bending} bending and {torsion} torsion modes, which have {}", 4 * (*.bending as usize + *.torsion as usize))]
+    StateDimension {
+        /// The state size asked for.
+        state: usize,
+        /// N.
+        bending: u8,
+        /// M.
+        torsion: u8,
+    },
     /// The computation was interrupted (Ctrl-C, `KeyboardInterrupt`) before it had a result.
     #[error("interrupted")]
     Interrupted,

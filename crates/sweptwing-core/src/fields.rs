@@ -101,7 +101,7 @@ impl Field {
             }
             Kind::Choice { .. } => Ok(()),
             Kind::Count { min, max, allowed, .. } => {
-                if v.is_finite() && v.fract() == 0.0 && v >= f64::from(min) && v <= f64::from(max) {
+                if v.is_finite() && libm::trunc(v) == v && v >= f64::from(min) && v <= f64::from(max) {
                     Ok(())
                 } else {
                     Err(Error::InvalidField { field: self.key, value: v, allowed })

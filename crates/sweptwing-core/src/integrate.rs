@@ -218,14 +218,20 @@ pub fn step_range(model: &Model) -> Result<(f64, f64), Error> {
         return Ok((0.0, 0.0));
     }
     let ev = crate::flutter::eigenvalues(model)?;
-    let dt_max = STEP_SAFETY * stable_step(&ev);
+    Ok(step_range_of(&ev))
+}
+
+/// [`step_range`] from the eigenvalues of the linear system at rest: dt_max = [`STEP_SAFETY`]
+/// × [`stable_step`], dt_min = [`MIN_STEP_FRACTION`] × the fastest period.
+pub fn step_range_of(ev: &[num_complex::Complex64]) -> (f64, f64) {
+    let dt_max = STEP_SAFETY * stable_step(ev);
     let mut period = f64::INFINITY;
-    for l in &ev {
+    for l in ev {
         let t = if l.im != 0.0 { 2.0 * core::f64::consts::PI / abs(l.im) } else { 1.0 / abs(l.re) };
         period = period.min(t);
     }
     let dt_min = if period.is_finite() { MIN_STEP_FRACTION * period } else { 0.0 };
-    Ok((dt_min, dt_max))
+    (dt_min, dt_max)
 }
 
 /// Checks a user-given step dτ for `model` before a run: a finite number > 0

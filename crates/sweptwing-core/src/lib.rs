@@ -74,6 +74,7 @@ pub mod io;
 pub mod lco;
 pub mod lyapunov;
 mod math;
+pub mod modal;
 pub mod model;
 pub mod modes;
 #[cfg(feature = "std")]

@@ -186,6 +186,7 @@ fn solve_from(
 /// two unknowns) from `start` = (k, U_n*), with central-difference derivatives, to
 /// [`NEWTON_TOL`] in relative step ([`Error::NoConvergence`] if not within
 /// [`NEWTON_ITERATIONS`]).
+#[cfg_attr(not(feature = "std"), allow(dead_code))]
 pub(crate) fn newton_on_determinant(det: &impl Fn(f64, f64) -> Complex64, start: [f64; 2]) -> Result<[f64; 2], Error> {
     newton_on(&|k, un| Ok::<_, Error>(det(k, un)), start)
 }
