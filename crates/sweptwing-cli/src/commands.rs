@@ -253,7 +253,7 @@ struct StateWriter<'a> {
     dest: &'a Destination,
     format: Format,
     out: Option<Box<dyn Write>>,
-    json: Vec<[f64; 9]>,
+    json: Vec<[f64; 11]>,
     error: Option<CliError>,
     /// Whether the operation got as far as running (its input was valid).
     ran: bool,
@@ -317,26 +317,28 @@ impl StateWriter<'_> {
 }
 
 impl RowSink for StateWriter<'_> {
-    fn row(&mut self, tau: f64, x: &State) -> ControlFlow<()> {
+    fn row(&mut self, tau: f64, x: &State, tip: [f64; 2]) -> ControlFlow<()> {
         let first = self.out.is_none() && self.json.is_empty();
         if first && self.header().is_break() {
             return ControlFlow::Break(());
         }
         match self.format {
             Format::Json => {
-                let mut r = [0.0; 9];
+                let mut r = [0.0; 11];
                 r[0] = tau;
-                r[1..].copy_from_slice(x);
+                r[1..9].copy_from_slice(x);
+                r[9..].copy_from_slice(&tip);
                 self.json.push(r);
                 ControlFlow::Continue(())
             }
             Format::Csv => {
-                let cells: Vec<String> = std::iter::once(tau).chain(x.iter().copied()).map(row_number).collect();
+                let cells: Vec<String> =
+                    std::iter::once(tau).chain(x.iter().copied()).chain(tip).map(row_number).collect();
                 self.line(&format!("{}\n", cells.join(",")))
             }
             Format::Table => {
                 let cells: String =
-                    std::iter::once(tau).chain(x.iter().copied()).map(|v| format!("{v:>14.6e}")).collect();
+                    std::iter::once(tau).chain(x.iter().copied()).chain(tip).map(|v| format!("{v:>14.6e}")).collect();
                 self.line(&format!("{cells}\n"))
             }
         }

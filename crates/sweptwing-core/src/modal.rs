@@ -379,6 +379,126 @@ impl<const S: usize> ModalModel<S> {
     }
 }
 
+/// Work to do with a model of `S` = 4(N + M) states, `S` chosen at run time from the mode
+/// counts by [`for_state_dim`].
+pub trait ForStateDim {
+    /// What the work gives.
+    type Output;
+    /// Does the work with `S` states.
+    fn with<const S: usize>(self) -> Result<Self::Output, Error>;
+}
+
+/// Runs `work` with `S` = 4(N + M) of `counts` (8, 12, …, 32): the one place where the state
+/// size of several modes is instantiated.
+pub fn for_state_dim<V: ForStateDim>(counts: ModeCounts, work: V) -> Result<V::Output, Error> {
+    match counts.state_dim() {
+        8 => work.with::<8>(),
+        12 => work.with::<12>(),
+        16 => work.with::<16>(),
+        20 => work.with::<20>(),
+        24 => work.with::<24>(),
+        28 => work.with::<28>(),
+        32 => work.with::<32>(),
+        s => Err(Error::StateDimension { state: s, bending: counts.bending as u8, torsion: counts.torsion as u8 }),
+    }
+}
+
+/// The initial state of a case's run with `S` states: θ₁(0) from `initial.alpha_deg`,
+/// everything else zero.
+pub fn initial_state<const S: usize>(case: &Case) -> [f64; S] {
+    let mut x = [0.0; S];
+    x[crate::model::idx::THETA] = case.initial_pitch();
+    x
+}
+
+/// A [`crate::integrate::Sink`] that follows the range of the tip twist and tip deflection
+/// over a run: at every step, and at the extrema inside a step (where the rate changes sign)
+/// on the cubic Hermite interpolant of the tip value with its rate as slope (the rates are
+/// state components, so no field evaluation is needed).
+#[derive(Debug, Clone, Copy)]
+pub struct TipRange {
+    tip: Tip,
+    dt: f64,
+    prev: [(f64, f64); 2],
+    lo: [f64; 2],
+    hi: [f64; 2],
+}
+
+impl TipRange {
+    /// The range of a run with step `dt` from `x0`.
+    pub fn new<const S: usize>(tip: Tip, dt: f64, x0: &[f64; S]) -> Self {
+        let prev = [tip.twist(x0), tip.deflection(x0)];
+        Self { tip, dt, prev, lo: [prev[0].0, prev[1].0], hi: [prev[0].0, prev[1].0] }
+    }
+
+    /// Half the peak-to-peak of (tip twist, radians; tip deflection, semichords).
+    pub fn amplitudes(&self) -> [f64; 2] {
+        [0.5 * (self.hi[0] - self.lo[0]), 0.5 * (self.hi[1] - self.lo[1])]
+    }
+}
+
+impl<const S: usize> crate::integrate::Sink<S> for TipRange {
+    fn step(&mut self, _tau: f64, x: &[f64; S]) -> core::ops::ControlFlow<()> {
+        let now = [self.tip.twist(x), self.tip.deflection(x)];
+        for k in 0..2 {
+            let ((y0, d0), (y1, d1)) = (self.prev[k], now[k]);
+            let mut lo = self.lo[k].min(y1);
+            let mut hi = self.hi[k].max(y1);
+            if d0 * d1 < 0.0 {
+                let t = crate::integrate::extremum(y0, y1, d0, d1, self.dt);
+                let y = crate::integrate::hermite(y0, y1, d0, d1, self.dt, t);
+                lo = lo.min(y);
+                hi = hi.max(y);
+            }
+            self.lo[k] = lo;
+            self.hi[k] = hi;
+        }
+        self.prev = now;
+        core::ops::ControlFlow::Continue(())
+    }
+}
+
+/// The amplitudes (half the peak-to-peak) of the tip twist (degrees) and tip deflection
+/// (semichords) of a measured motion `lco` whose whole final state is `state`: the range over
+/// a further run from that state (no forcing) with the measurement's step, one period of an
+/// LCO (the fundamental, T = 2π U_n*/(ω/ω_α)), or `block` mean cycles of bounded motion without
+/// a period; 0 at rest, +∞ when divergent, NaN when nothing was measured.
+pub fn tip_amplitudes<M: Dynamics<S>, const S: usize>(
+    model: &M,
+    tip: &Tip,
+    lco: &crate::lco::Lco,
+    state: &[f64; S],
+    options: &crate::lco::LcoOptions,
+    control: &crate::control::Control<'_>,
+) -> Result<[f64; 2], Error> {
+    use crate::lco::LcoKind;
+    let period = match (lco.kind, lco.frequency_ratio) {
+        (LcoKind::Divergent, _) => return Ok([f64::INFINITY; 2]),
+        (LcoKind::Equilibrium, _) => return Ok([0.0; 2]),
+        (_, None) => return Ok([f64::NAN; 2]),
+        (_, Some(f)) => 2.0 * core::f64::consts::PI * model.normal_speed() / f,
+    };
+    let span = if lco.kind == LcoKind::Lco { period } else { options.block as f64 * period };
+    let mut rk = crate::integrate::Rk4::new(*model, options.dt, state, false)?;
+    let run_options = crate::integrate::RunOptions {
+        dt: options.dt,
+        tau_end: span,
+        every: u64::MAX,
+        sections: &[],
+        decay: None,
+        theta_bound: f64::INFINITY,
+        xi_bound: f64::INFINITY,
+        stop: control.stop_flag(),
+    };
+    let mut range = TipRange::new(*tip, options.dt, state);
+    let out = crate::integrate::run(&mut rk, state, &run_options, &mut range)?;
+    if out.reason == crate::integrate::StopReason::Interrupted {
+        return Err(Error::Interrupted);
+    }
+    let [twist, deflection] = range.amplitudes();
+    Ok([twist.to_degrees(), deflection])
+}
+
 #[cfg(feature = "std")]
 fn eigenvalues<const S: usize>(j: &[[f64; S]; S]) -> Option<std::vec::Vec<num_complex::Complex64>> {
     if !j.iter().flatten().all(|v| v.is_finite()) {

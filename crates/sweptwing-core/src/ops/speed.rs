@@ -50,3 +50,21 @@ pub fn check_speed_ratios(ratios: &[f64]) -> Result<(), Error> {
     }
     ratios.iter().try_for_each(|&r| crate::flutter::Speed::check_ratio(r))
 }
+
+/// [`resolve_speed`] for a case with any mode counts: the boundary is
+/// [`crate::multimode::boundary`] (the single-mode path for one mode of each).
+pub fn resolve_speed_of_case(case: &crate::Case, speed: Speed) -> Result<SpeedPoint, Error> {
+    let boundary = || crate::multimode::boundary(case, &FlutterOptions::default());
+    match speed {
+        Speed::Free(u) => {
+            let u = Speed::free_speed(u)?;
+            let flutter = boundary().ok().filter(|f| f.kind != FlutterKind::Stable);
+            Ok(SpeedPoint { speed: u, speed_ratio: flutter.map(|f| u / f.speed), flutter })
+        }
+        Speed::Ratio(r) => {
+            Speed::check_ratio(r)?;
+            let f = boundary()?;
+            Ok(SpeedPoint { speed: Speed::ratio_speed(r, &f)?, speed_ratio: Some(r), flutter: Some(f) })
+        }
+    }
+}

@@ -6,8 +6,10 @@ use super::speed::{Speed, SpeedPoint, resolve_speed};
 use crate::case::Case;
 use crate::control::Control;
 use crate::error::{Error, Shown};
-use crate::integrate::{DecayStop, Rk4, RunOptions, Sink, StopReason, initial_state, run};
-use crate::lco::{Lco, LcoKind, LcoOptions, measure_controlled};
+use crate::galerkin::{ModeCounts, ModePairIntegrals};
+use crate::integrate::{DecayStop, Dynamics, Rk4, RunOptions, Sink, StopReason, initial_state, run};
+use crate::lco::{Lco, LcoKind, LcoOptions, measure_controlled, measure_of};
+use crate::modal::{ForStateDim, ModalModel, Tip, for_state_dim, tip_amplitudes};
 use crate::model::{Aeroelastic, State};
 use core::ops::ControlFlow;
 use std::format;
@@ -15,8 +17,9 @@ use std::string::String;
 use std::vec;
 use std::vec::Vec;
 
-/// The columns of a time history: τ and the eight states, in state order. This is the one list
-/// of state names.
+/// The columns of a time history: τ, the eight states in state order (for several modes the
+/// first bending and torsion modes' places), then the tip twist and tip deflection over all the
+/// modes. This is the one list of state names.
 pub const STATE_COLUMNS: &[Column] = &[
     col("tau", "τ", Float, "reduced time τ = U_n t/b"),
     col("xi", "b", Float, "plunge ξ = h/b"),
@@ -27,13 +30,16 @@ pub const STATE_COLUMNS: &[Column] = &[
     col("w2", "", Float, "Wagner lag state w2"),
     col("w3", "", Float, "Wagner lag state w3"),
     col("w4", "", Float, "Wagner lag state w4"),
+    col("tip_twist_deg", "deg", Float, "tip twist Σⱼ θⱼ φ_α,j(1) over the torsion modes"),
+    col("tip_deflection", "b", Float, "tip deflection Σᵢ ξᵢ φ_h,i(1) over the bending modes"),
 ];
 
 /// Where the rows of a time history go, one at a time (nothing is kept unless the sink keeps
 /// it). Returning `Break` stops the run (e.g. a write failed).
 pub trait RowSink {
-    /// One sampled state at τ.
-    fn row(&mut self, tau: f64, state: &State) -> ControlFlow<()>;
+    /// One sampled state at τ (the eight single-mode places) with `tip` = [tip twist in
+    /// degrees, tip deflection in semichords].
+    fn row(&mut self, tau: f64, state: &State, tip: [f64; 2]) -> ControlFlow<()>;
 }
 
 /// A time history by RK4 from the case's initial condition.
@@ -54,7 +60,7 @@ pub struct SimulateRequest {
     /// Cap on the steps.
     pub max_steps: u64,
     /// Start from this state (continuing a motion, no initial-value forcing) instead of the
-    /// case's initial condition.
+    /// case's initial condition; with several modes the higher modes start at rest.
     pub start: Option<State>,
 }
 
@@ -182,19 +188,22 @@ impl Record for SimulateRecord {
     }
 }
 
-/// A [`RowSink`] that keeps every row: τ and the states, in one flat buffer each.
+/// A [`RowSink`] that keeps every row: τ, the states and the tip values, in one flat buffer
+/// each.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct History {
     /// τ of each row.
     pub tau: Vec<f64>,
     /// The states, 8 per row.
     pub states: Vec<f64>,
+    /// Tip twist (degrees) and tip deflection, 2 per row.
+    pub tips: Vec<f64>,
 }
 
 impl History {
     /// Room for `rows` rows (callers pass the request's row count, itself capped).
     pub fn with_capacity(rows: usize) -> Self {
-        Self { tau: Vec::with_capacity(rows), states: Vec::with_capacity(8 * rows) }
+        Self { tau: Vec::with_capacity(rows), states: Vec::with_capacity(8 * rows), tips: Vec::with_capacity(2 * rows) }
     }
     /// The rows, as (τ, state).
     pub fn rows(&self) -> impl Iterator<Item = (f64, &[f64])> {
@@ -203,9 +212,10 @@ impl History {
 }
 
 impl RowSink for History {
-    fn row(&mut self, tau: f64, state: &State) -> ControlFlow<()> {
+    fn row(&mut self, tau: f64, state: &State, tip: [f64; 2]) -> ControlFlow<()> {
         self.tau.push(tau);
         self.states.extend_from_slice(state);
+        self.tips.extend_from_slice(&tip);
         ControlFlow::Continue(())
     }
 }
@@ -214,14 +224,98 @@ struct Rows<'a> {
     sink: &'a mut dyn RowSink,
     rows: u64,
     stopped: bool,
+    tip: Tip,
 }
 
-impl Sink for Rows<'_> {
-    fn sample(&mut self, tau: f64, x: &State) -> ControlFlow<()> {
+impl<const S: usize> Sink<S> for Rows<'_> {
+    fn sample(&mut self, tau: f64, x: &[f64; S]) -> ControlFlow<()> {
         self.rows += 1;
-        let r = self.sink.row(tau, x);
+        let state: State = core::array::from_fn(|i| x[i]);
+        let tip = [self.tip.twist(x).0.to_degrees(), self.tip.deflection(x).0];
+        let r = self.sink.row(tau, &state, tip);
         self.stopped |= r.is_break();
         r
+    }
+}
+
+/// One time history of `model` from `x0`, its rows to `rows`.
+fn run_rows<M: Dynamics<S>, const S: usize>(
+    model: M,
+    x0: &[f64; S],
+    forced: bool,
+    request: &SimulateRequest,
+    control: &Control<'_>,
+    rows: &mut Rows<'_>,
+) -> Result<(StopReason, f64, u64), Error> {
+    let mut rk = Rk4::checked(model, request.dt, x0, forced)?;
+    let options = RunOptions {
+        dt: request.dt,
+        tau_end: request.tau_end,
+        every: request.every,
+        decay: request.decay_stop.then(DecayStop::default),
+        stop: control.stop_flag(),
+        ..RunOptions::default()
+    };
+    let outcome = run(&mut rk, x0, &options, rows)?;
+    Ok((outcome.reason, outcome.tau, outcome.steps))
+}
+
+/// A case with several modes at one normal speed: its mode-pair integrals and the speed, from
+/// which [`for_state_dim`] builds the [`ModalModel`] of its state size.
+#[derive(Clone, Copy)]
+struct Several<'r> {
+    case: &'r Case,
+    integrals: &'r ModePairIntegrals,
+    speed_normal: f64,
+}
+
+impl Several<'_> {
+    fn model<const S: usize>(&self) -> Result<ModalModel<S>, Error> {
+        ModalModel::with_integrals(self.case, self.integrals, self.speed_normal)
+    }
+}
+
+/// A several-mode case checked for the time-domain operations (its mass matrix positive
+/// definite) with its integrals and the speed resolved by [`super::speed::resolve_speed_of_case`].
+fn several(case: &Case, speed: Speed) -> Result<(ModePairIntegrals, SpeedPoint), Error> {
+    crate::multimode::ModalSystem::new(case)?;
+    let point = super::speed::resolve_speed_of_case(case, speed)?;
+    Ok((ModePairIntegrals::of(case), point))
+}
+
+struct SimulateSeveral<'r, 's> {
+    at: Several<'r>,
+    request: &'r SimulateRequest,
+    control: &'r Control<'s>,
+    rows: &'r mut Rows<'s>,
+}
+
+impl ForStateDim for SimulateSeveral<'_, '_> {
+    type Output = (StopReason, f64, u64);
+    fn with<const S: usize>(self) -> Result<Self::Output, Error> {
+        let model = self.at.model::<S>()?;
+        let (x0, forced) = match self.request.start {
+            Some(x) => (core::array::from_fn(|i| x.get(i).copied().unwrap_or(0.0)), false),
+            None => (crate::modal::initial_state::<S>(self.at.case), true),
+        };
+        run_rows(model, &x0, forced, self.request, self.control, self.rows)
+    }
+}
+
+struct LcoSeveral<'r, 's> {
+    at: Several<'r>,
+    options: &'r LcoOptions,
+    control: &'r Control<'s>,
+}
+
+impl ForStateDim for LcoSeveral<'_, '_> {
+    type Output = (Lco, [f64; 2]);
+    fn with<const S: usize>(self) -> Result<Self::Output, Error> {
+        let model = self.at.model::<S>()?;
+        let x0 = crate::modal::initial_state::<S>(self.at.case);
+        let (lco, state) = measure_of(&model, &x0, true, self.options, self.control)?;
+        let tips = tip_amplitudes(&model, &Tip::of(self.at.integrals), &lco, &state, self.options, self.control)?;
+        Ok((lco, tips))
     }
 }
 
@@ -234,34 +328,37 @@ pub fn simulate(
     sink: &mut dyn RowSink,
 ) -> Result<SimulateRecord, Error> {
     request.size()?;
-    let sys = Aeroelastic::new(case)?;
-    let speed = resolve_speed(&sys, request.speed)?;
-    let (x0, forced) = match request.start {
-        Some(x) => (x, false),
-        None => (initial_state(case), true),
+    let counts = ModeCounts::of(case);
+    let (speed, (reason, tau_end, steps), rows) = if counts.single() {
+        let sys = Aeroelastic::new(case)?;
+        let speed = resolve_speed(&sys, request.speed)?;
+        let (x0, forced) = match request.start {
+            Some(x) => (x, false),
+            None => (initial_state(case), true),
+        };
+        let model = sys.at_speed(speed.speed)?;
+        let mut rows = Rows { sink, rows: 0, stopped: false, tip: Tip::of(&ModePairIntegrals::of(case)) };
+        let ran = run_rows(model, &x0, forced, request, control, &mut rows)?;
+        (speed, ran, rows.rows)
+    } else {
+        case.validate()?;
+        let (integrals, speed) = several(case, request.speed)?;
+        let at = Several { case, integrals: &integrals, speed_normal: speed.speed * case.cos_sweep() };
+        let mut rows = Rows { sink, rows: 0, stopped: false, tip: Tip::of(&integrals) };
+        let ran = for_state_dim(counts, SimulateSeveral { at, request, control, rows: &mut rows })?;
+        (speed, ran, rows.rows)
     };
-    let mut rk = Rk4::checked(sys.at_speed(speed.speed)?, request.dt, &x0, forced)?;
-    let options = RunOptions {
-        dt: request.dt,
-        tau_end: request.tau_end,
-        every: request.every,
-        decay: request.decay_stop.then(DecayStop::default),
-        stop: control.stop_flag(),
-        ..RunOptions::default()
-    };
-    let mut rows = Rows { sink, rows: 0, stopped: false };
-    let outcome = run(&mut rk, &x0, &options, &mut rows)?;
-    let stop = match outcome.reason {
+    let stop = match reason {
         StopReason::EndTime => SimulateStop::EndTime,
         StopReason::Decayed => SimulateStop::Decayed,
         StopReason::Diverged => SimulateStop::Diverged,
         StopReason::Interrupted => SimulateStop::Interrupted,
         StopReason::Sink => SimulateStop::Stopped,
         StopReason::NumericalInstability { dt_max } => {
-            return Err(Error::NumericalInstability { tau: outcome.tau, dt_max });
+            return Err(Error::NumericalInstability { tau: tau_end, dt_max });
         }
     };
-    Ok(SimulateRecord { speed, stop, tau_end: outcome.tau, steps: outcome.steps, rows: rows.rows })
+    Ok(SimulateRecord { speed, stop, tau_end, steps, rows })
 }
 
 /// The motion a run from the case's initial condition settles into.
@@ -298,7 +395,27 @@ pub struct LcoRecord {
     /// The largest Lyapunov exponent of the settled motion per unit τ, when asked for (`None` as
     /// well for a divergent run).
     pub lyapunov: Option<Option<f64>>,
+    /// Half the peak-to-peak of the tip twist Σⱼ θⱼ φ_α,j(1), degrees, and of the tip
+    /// deflection Σᵢ ξᵢ φ_h,i(1), semichords, over one further period run on from the final
+    /// state ([`crate::modal::tip_amplitudes`]; 0 at rest, +∞ when divergent).
+    pub tip: [f64; 2],
 }
+
+/// The tip columns of [`LcoRecord`].
+pub const TIP_COLUMNS: [Column; 2] = [
+    col(
+        "tip_twist_deg",
+        "deg",
+        OptFloat,
+        "half the peak-to-peak of the tip twist Σⱼ θⱼ φ_α,j(1) over one period (null when divergent)",
+    ),
+    col(
+        "tip_deflection",
+        "b",
+        OptFloat,
+        "half the peak-to-peak of the tip deflection Σᵢ ξᵢ φ_h,i(1) over one period (null when divergent)",
+    ),
+];
 
 /// The `lyapunov` column of [`LcoRecord`] (present when asked for).
 pub const LYAPUNOV: Column = col(
@@ -328,16 +445,18 @@ impl Record for LcoRecord {
         MOTION_COLUMNS[4],
         MOTION_COLUMNS[5],
         MOTION_COLUMNS[6],
+        TIP_COLUMNS[0],
+        TIP_COLUMNS[1],
         CONVERGED,
         SPEED,
         SPEED_RATIO,
     ];
     const SINGLE: bool = true;
     fn table(&self) -> Table {
-        const WITH_LYAPUNOV: [Column; 11] = {
-            let mut c = [LYAPUNOV; 11];
+        const WITH_LYAPUNOV: [Column; 13] = {
+            let mut c = [LYAPUNOV; 13];
             let mut i = 0;
-            while i < 10 {
+            while i < 12 {
                 c[i] = <LcoRecord as Record>::COLUMNS[i];
                 i += 1;
             }
@@ -364,6 +483,8 @@ impl Record for LcoRecord {
                 Value::opt(m.frequency_ratio),
                 Value::int(m.period_k),
                 Value::float(m.tau_end),
+                unless_divergent(self.tip[0]),
+                unless_divergent(self.tip[1]),
                 Value::Bool(m.converged),
                 Value::float(self.speed.speed),
                 Value::opt(self.speed.speed_ratio),
@@ -398,11 +519,23 @@ pub fn lco(case: &Case, request: &LcoRequest, control: &Control<'_>) -> Result<L
         ..SimulateRequest::default()
     };
     steps_request.size()?;
+    let options = LcoOptions { dt: request.dt, tau_max: request.tau_end, ..LcoOptions::default() };
+    let counts = ModeCounts::of(case);
+    if !counts.single() {
+        case.validate()?;
+        if request.lyapunov {
+            return Err(Error::SeveralModes { bending: case.wing.bending_modes, torsion: case.wing.torsion_modes });
+        }
+        let (integrals, speed) = several(case, request.speed)?;
+        let at = Several { case, integrals: &integrals, speed_normal: speed.speed * case.cos_sweep() };
+        let (lco, tip) = for_state_dim(counts, LcoSeveral { at, options: &options, control })?;
+        return Ok(LcoRecord { speed, lco, tau_limit: request.tau_end, lyapunov: None, tip });
+    }
     let sys = Aeroelastic::new(case)?;
     let speed = resolve_speed(&sys, request.speed)?;
-    let options = LcoOptions { dt: request.dt, tau_max: request.tau_end, ..LcoOptions::default() };
     let model = sys.at_speed(speed.speed)?;
     let mut lco = measure_controlled(&model, &initial_state(case), true, &options, control)?;
+    let tip = tip_amplitudes(&model, &Tip::of(&ModePairIntegrals::of(case)), &lco, &lco.state, &options, control)?;
     // The exponent when asked for, and always for an aperiodic motion with measured cycles,
     // which it classifies (chaotic, quasi-periodic or still aperiodic).
     let exponent = if lco.kind != LcoKind::Divergent && (request.lyapunov || crate::lco::needs_exponent(&lco)) {
@@ -418,7 +551,7 @@ pub fn lco(case: &Case, request: &LcoRequest, control: &Control<'_>) -> Result<L
         None
     };
     let lyapunov = request.lyapunov.then_some(exponent);
-    Ok(LcoRecord { speed, lco, tau_limit: request.tau_end, lyapunov })
+    Ok(LcoRecord { speed, lco, tau_limit: request.tau_end, lyapunov, tip })
 }
 
 /// The motion settled into at each of several speed ratios, each run from the case's initial
@@ -492,10 +625,13 @@ impl Record for LcoSweepRecord {
                     lco: p.lco,
                     tau_limit: 0.0,
                     lyapunov: None,
+                    tip: [f64::NAN; 2],
                 }
                 .rows()
                 .remove(0);
                 row.pop();
+                // No tip columns in a sweep.
+                row.drain(7..9);
                 row.insert(0, Value::float(p.speed_ratio));
                 row
             })
