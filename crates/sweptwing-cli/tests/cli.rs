@@ -175,6 +175,46 @@ fn lco_json_has_the_documented_keys() {
     assert!(v["lyapunov"].as_f64().unwrap().abs() < 1e-3, "zero on a limit cycle: {v}");
 }
 
+/// `lco` with several modes runs, and its tip twist is the sum over the torsion modes; for one
+/// mode of each (φ_α(1) = 1) it is the pitch amplitude itself.
+#[test]
+fn lco_with_several_modes_and_the_tip_columns() {
+    let json = |args: &[&str]| -> serde_json::Value {
+        let o = sweptwing(&[args, &["--format", "json"]].concat());
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        serde_json::from_str(&stdout(&o)).unwrap()
+    };
+    let one = json(&["lco", "--case", "eken-kaya-2015", "--speed-ratio", "1.2"]);
+    assert_eq!(one["kind"], "lco");
+    let (amp, tip) = (one["amplitude_deg"].as_f64().unwrap(), one["tip_twist_deg"].as_f64().unwrap());
+    assert!((tip / amp - 1.0).abs() < 1e-6, "1+1: tip twist {tip} vs amplitude {amp}");
+    assert!(one["tip_deflection"].as_f64().unwrap() > 0.0);
+    let two = json(&["lco", "--case", "eken-kaya-2015", "--modes", "2+2", "--speed-ratio", "1.2"]);
+    assert_eq!(two["kind"], "lco", "{two}");
+    assert_eq!(two["period_k"], 1);
+    let tip2 = two["tip_twist_deg"].as_f64().unwrap();
+    assert!(tip2.is_finite() && tip2 > 0.0, "{two}");
+    assert!((two["speed_ratio"].as_f64().unwrap() - 1.2).abs() < 1e-12);
+    // The simulate rows carry the tip columns too.
+    let o = sweptwing(&[
+        "simulate",
+        "--case",
+        "eken-kaya-2015",
+        "--modes",
+        "2+2",
+        "--speed-ratio",
+        "1.2",
+        "--tau-end",
+        "5",
+        "--format",
+        "csv",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let header = out.lines().next().unwrap();
+    assert!(header.ends_with(",w4,tip_twist_deg,tip_deflection"), "{header}");
+}
+
 #[test]
 fn time_domain_bad_input_exits_2() {
     assert_bad_input(&["simulate", "--case", "lee-1997"], "--speed");
