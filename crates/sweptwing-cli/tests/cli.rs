@@ -150,11 +150,16 @@ fn simulate_writes_tau_and_the_eight_states() {
     assert!(o.status.success(), "{}", stderr(&o));
     let s = stdout(&o);
     let lines: Vec<&str> = s.lines().collect();
-    assert_eq!(lines[0], "tau,xi,xi_rate,theta,theta_rate,w1,w2,w3,w4");
+    assert_eq!(lines[0], "tau,xi,xi_rate,theta,theta_rate,w1,w2,w3,w4,tip_twist_deg,tip_deflection");
     // τ = 0, 1, ..., 10 with dτ = 0.05 and every 20th step.
     assert_eq!(lines.len(), 1 + 11);
     assert!(lines[11].starts_with("10,"));
     assert!(lines[1].starts_with("0,0,0,0.017453292519943295,"));
+    // One mode of each with φ_α(1) = 1: the tip twist is θ in degrees.
+    for line in &lines[1..] {
+        let v: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
+        assert!((v[9] - v[3].to_degrees()).abs() < 1e-12 * (1.0 + v[9].abs()), "{line}");
+    }
 }
 
 #[test]
