@@ -277,7 +277,11 @@ fn simulate(
         let r = ops::simulate(&c, &request, control, &mut h)?;
         Ok((r, h))
     })?;
-    let extras = [("tau", arr1(py, h.tau).into_bound(py)), ("states", arr2(py, h.states, 8)?.into_bound(py))];
+    let extras = [
+        ("tau", arr1(py, h.tau).into_bound(py)),
+        ("states", arr2(py, h.states, 8)?.into_bound(py)),
+        ("tips", arr2(py, h.tips, 2)?.into_bound(py)),
+    ];
     result(py, &r, &extras, Simulation::from_dict)
 }
 

@@ -333,6 +333,9 @@ result_class! {
         tau_end: f64,
         /// RK4 steps taken.
         steps: u64,
+        /// Tip twist Σⱼ θⱼ φ_α,j(1) in degrees and tip deflection Σᵢ ξᵢ φ_h,i(1) in semichords,
+        /// shape (n, 2), over all the modes (the states hold the first modes' places).
+        tips: Py<PyAny>,
     }
     methods {
         /// Plunge ξ = h/b, shape (n,) (a view of ``states[:, 0]``).
@@ -375,12 +378,24 @@ result_class! {
         fn w4<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
             column(self.states.bind(py), 7)
         }
-        /// The CLI's columns: tau and the eight states by name (views, no copies).
+        /// Tip twist in degrees, shape (n,) (a view of ``tips[:, 0]``).
+        #[getter]
+        fn tip_twist_deg<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+            column(self.tips.bind(py), 0)
+        }
+        /// Tip deflection in semichords, shape (n,) (a view of ``tips[:, 1]``).
+        #[getter]
+        fn tip_deflection<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+            column(self.tips.bind(py), 1)
+        }
+        /// The CLI's columns: tau, the eight states and the tip values by name (views, no
+        /// copies).
         fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
             let d = PyDict::new(py);
             d.set_item("tau", self.tau.bind(py))?;
             for (i, c) in ops::STATE_COLUMNS[1..].iter().enumerate() {
-                d.set_item(c.name, column(self.states.bind(py), i)?)?;
+                let (array, k) = if i < 8 { (&self.states, i) } else { (&self.tips, i - 8) };
+                d.set_item(c.name, column(array.bind(py), k)?)?;
             }
             Ok(d)
         }
@@ -425,6 +440,12 @@ result_class! {
         /// ≈ 0 a limit cycle or torus, < 0 rest. None unless asked for (``lyapunov=True``) and
         /// when divergent.
         lyapunov: Option<f64>,
+        /// Half the peak-to-peak of the tip twist Σⱼ θⱼ φ_α,j(1) over one period, degrees (None
+        /// when divergent).
+        tip_twist_deg: Option<f64>,
+        /// Half the peak-to-peak of the tip deflection Σᵢ ξᵢ φ_h,i(1), semichords (None when
+        /// divergent).
+        tip_deflection: Option<f64>,
     }
     methods {
         /// The CLI's keys.

@@ -341,7 +341,7 @@ class Vg:
 
 @final
 class Simulation:
-    """A time history: ``tau`` (n,) and ``states`` (n, 8)."""
+    """A time history: ``tau`` (n,), ``states`` (n, 8) and ``tips`` (n, 2)."""
 
     def __new__(
         cls,
@@ -352,6 +352,7 @@ class Simulation:
         reason: str,
         tau_end: float,
         steps: int,
+        tips: Any,
     ) -> Simulation: ...
     def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
     def __len__(self) -> int: ...
@@ -386,6 +387,12 @@ class Simulation:
     def w3(self) -> _FloatArray: ...
     @property
     def w4(self) -> _FloatArray: ...
+    @property
+    def tips(self) -> _FloatArray: ...
+    @property
+    def tip_twist_deg(self) -> _FloatArray: ...
+    @property
+    def tip_deflection(self) -> _FloatArray: ...
 
 @final
 class Lco:
@@ -406,6 +413,8 @@ class Lco:
         plunge_mean: float,
         state: Any,
         lyapunov: Optional[float],
+        tip_twist_deg: Optional[float],
+        tip_deflection: Optional[float],
     ) -> Lco: ...
     def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
     def to_dict(self) -> Dict[str, Any]: ...
@@ -435,6 +444,10 @@ class Lco:
     def state(self) -> _FloatArray: ...
     @property
     def lyapunov(self) -> Optional[float]: ...
+    @property
+    def tip_twist_deg(self) -> Optional[float]: ...
+    @property
+    def tip_deflection(self) -> Optional[float]: ...
 
 @final
 class HarmonicBalance:
