@@ -218,3 +218,47 @@ fn freeplay_located_runs_batches_and_exponents_do_not_allocate() {
     assert!(lambda.is_finite());
     assert_eq!(count, 0, "allocations during the freeplay runs");
 }
+
+#[test]
+fn several_mode_model_and_run_do_not_allocate() {
+    let mut case = Case::eken_kaya_2015();
+    case.wing.bending_modes = 2;
+    case.wing.torsion_modes = 2;
+    let (count, (outcome, tally, amplitudes)) = allocations_during(|| {
+        // The model of 2+2 at a speed above flutter, built and marched with both sections.
+        let model = sweptwing_core::modal::ModalModel::<16>::new(&case, 4.4 * case.cos_sweep()).unwrap();
+        let x0 = sweptwing_core::modal::initial_state::<16>(&case);
+        let mut rk = Rk4::new(model, integrate::DEFAULT_DT, &x0, true).unwrap();
+        let sections = [PoincareSection::PITCH_EXTREMA, PoincareSection::PLUNGE_EXTREMA];
+        let options = RunOptions { tau_end: 5000.0, every: 100, sections: &sections, ..RunOptions::default() };
+        let mut tally = Tally16::default();
+        let outcome = integrate::run(&mut rk, &x0, &options, &mut tally).unwrap();
+        // The tip range over a further stretch.
+        let integrals = sweptwing_core::galerkin::ModePairIntegrals::of(&case);
+        let tip = sweptwing_core::modal::Tip::of(&integrals);
+        let mut range = sweptwing_core::modal::TipRange::new(tip, integrate::DEFAULT_DT, &outcome.state);
+        let mut rk = Rk4::new(model, integrate::DEFAULT_DT, &outcome.state, false).unwrap();
+        let more = RunOptions { tau_end: 100.0, decay: None, ..RunOptions::default() };
+        integrate::run(&mut rk, &outcome.state, &more, &mut range).unwrap();
+        black_box((outcome, tally, range.amplitudes()))
+    });
+    assert_eq!(outcome.reason, StopReason::EndTime, "{outcome:?}");
+    assert!(tally.maxima > 100, "{} pitch maxima", tally.maxima);
+    assert!(amplitudes[0] > 0.1, "{amplitudes:?}");
+    assert_eq!(count, 0, "allocations during the several-mode run");
+}
+
+/// [`Tally`] of a 16-state run.
+#[derive(Default)]
+struct Tally16 {
+    maxima: u64,
+}
+
+impl Sink<16> for Tally16 {
+    fn crossing(&mut self, c: &Crossing<16>) -> ControlFlow<()> {
+        if c.section == 0 && !c.rising {
+            self.maxima += 1;
+        }
+        ControlFlow::Continue(())
+    }
+}

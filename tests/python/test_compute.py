@@ -15,9 +15,10 @@ CLI_KEYS = {
     "flutter-sweep": ["sweep_deg", "lift_slope", "lift_slope_value", "kind", "speed", "speed_normal",
                       "frequency_ratio", "velocity_m_s", "speed_theodorsen"],
     "vg": ["speed", "root", "real", "imag", "growth_rate", "damping_ratio", "frequency_ratio"],
-    "simulate": ["tau", "xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4"],
+    "simulate": ["tau", "xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4", "tip_twist_deg",
+                 "tip_deflection"],
     "lco": ["kind", "amplitude_deg", "mean_deg", "plunge_amplitude", "frequency_ratio", "period_k", "tau_end",
-            "converged", "speed", "speed_ratio"],
+            "tip_twist_deg", "tip_deflection", "converged", "speed", "speed_ratio"],
     "hb": ["kind", "amplitude_deg", "mean_deg", "plunge_amplitude", "frequency_ratio", "period_k", "tau_end",
            "harmonics", "all_harmonics", "residual", "truncation", "stable", "leading_exponent", "speed",
            "speed_ratio"],
@@ -431,8 +432,19 @@ def test_flutter_modes_converges_and_its_first_row_is_the_single_mode_boundary(e
 
 def test_several_modes_are_refused_where_not_yet_supported(eken):
     with pytest.raises(ValueError, match="bending_modes = 2"):
-        sw.lco(eken.replace(bending_modes=2), speed_ratio=1.2)
+        sw.harmonic_balance(eken.replace(bending_modes=2), speed_ratio=1.2)
     with pytest.raises(ValueError, match="bending_modes"):
         eken.replace(bending_modes=5)
     with pytest.raises(ValueError, match="bending_modes"):
         eken.replace(bending_modes=1.5)
+
+
+def test_lco_and_simulate_with_several_modes(eken):
+    one = sw.lco(eken, speed_ratio=1.2)
+    assert abs(one.tip_twist_deg / one.amplitude_deg - 1.0) < 1e-6
+    two = sw.lco(eken.replace(bending_modes=2, torsion_modes=2), speed_ratio=1.2)
+    assert two.kind == "lco" and two.period_k == 1
+    assert two.tip_twist_deg != two.amplitude_deg and two.tip_twist_deg > 0.0
+    r = sw.simulate(eken.replace(bending_modes=2, torsion_modes=2), speed_ratio=1.2, tau_end=10.0)
+    assert r.states.shape[1] == 8 and r.tips.shape == (len(r), 2)
+    assert list(r.to_dict())[-2:] == ["tip_twist_deg", "tip_deflection"]

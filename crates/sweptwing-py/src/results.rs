@@ -426,6 +426,12 @@ result_class! {
         period_k: usize,
         /// τ at which the run stopped.
         tau_end: f64,
+        /// Half the peak-to-peak of the tip twist Σⱼ θⱼ φ_α,j(1) over one period, degrees (None
+        /// when divergent).
+        tip_twist_deg: Option<f64>,
+        /// Half the peak-to-peak of the tip deflection Σᵢ ξᵢ φ_h,i(1), semichords (None when
+        /// divergent).
+        tip_deflection: Option<f64>,
         /// Whether the transient settled before ``tau_end``.
         converged: bool,
         /// Free-stream speed U*.
@@ -440,12 +446,6 @@ result_class! {
         /// ≈ 0 a limit cycle or torus, < 0 rest. None unless asked for (``lyapunov=True``) and
         /// when divergent.
         lyapunov: Option<f64>,
-        /// Half the peak-to-peak of the tip twist Σⱼ θⱼ φ_α,j(1) over one period, degrees (None
-        /// when divergent).
-        tip_twist_deg: Option<f64>,
-        /// Half the peak-to-peak of the tip deflection Σᵢ ξᵢ φ_h,i(1), semichords (None when
-        /// divergent).
-        tip_deflection: Option<f64>,
     }
     methods {
         /// The CLI's keys.

@@ -1,13 +1,15 @@
 //! Runs the no-alloc core without `std` or an allocator and exits 0 when the answers are
 //! right: the lee-1997 flutter speed, a short RK4 run, and three LCO measurements on two
-//! lockstep lanes equal to the single-trajectory ones.
+//! lockstep lanes equal to the single-trajectory ones, and the limit cycle of a 2+2 mode
+//! model.
 #![no_std]
 #![no_main]
 
 use sweptwing_core::Case;
 use sweptwing_core::flutter::{FlutterOptions, flutter};
 use sweptwing_core::integrate::{Rk4, initial_state};
-use sweptwing_core::lco::{LcoKind, LcoOptions, measure};
+use sweptwing_core::lco::{LcoKind, LcoOptions, measure, measure_of};
+use sweptwing_core::modal::{self, ModalModel};
 use sweptwing_core::model::Aeroelastic;
 use sweptwing_core::settle::{Work, measure_all};
 
@@ -58,6 +60,16 @@ fn check() -> Result<(), i32> {
     });
     if wrong != 0 || done != 3 {
         return Err(11);
+    }
+    // Two bending and two torsion modes of eken-kaya-2015 above flutter: a limit cycle.
+    let mut two = Case::eken_kaya_2015();
+    two.wing.bending_modes = 2;
+    two.wing.torsion_modes = 2;
+    let model = ModalModel::<16>::new(&two, 4.4 * two.cos_sweep()).map_err(|_| 12)?;
+    let x0 = modal::initial_state::<16>(&two);
+    let (lco, state) = measure_of(&model, &x0, true, &o, &sweptwing_core::Control::NONE).map_err(|_| 13)?;
+    if lco.kind != LcoKind::Lco || !(lco.amplitude_deg > 10.0) || !state.iter().all(|v| v.is_finite()) {
+        return Err(14);
     }
     Ok(())
 }

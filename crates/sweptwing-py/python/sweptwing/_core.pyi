@@ -407,14 +407,14 @@ class Lco:
         frequency_ratio: Optional[float],
         period_k: int,
         tau_end: float,
+        tip_twist_deg: Optional[float],
+        tip_deflection: Optional[float],
         converged: bool,
         speed: float,
         speed_ratio: Optional[float],
         plunge_mean: float,
         state: Any,
         lyapunov: Optional[float],
-        tip_twist_deg: Optional[float],
-        tip_deflection: Optional[float],
     ) -> Lco: ...
     def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
     def to_dict(self) -> Dict[str, Any]: ...
