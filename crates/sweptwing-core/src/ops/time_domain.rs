@@ -320,7 +320,8 @@ impl ForStateDim for LcoSeveral<'_, '_> {
 }
 
 /// Runs a time history, streaming every `every`-th state to `sink` (in whole rows, as they
-/// come: a front end that writes them keeps what was done when the run stops).
+/// come: a front end that writes them keeps what was done when the run stops). Any mode
+/// counts: several modes march the [`crate::modal::ModalModel`] of their state size.
 pub fn simulate(
     case: &Case,
     request: &SimulateRequest,
@@ -509,7 +510,9 @@ impl Record for LcoRecord {
     }
 }
 
-/// Measures what the motion settles into at one speed.
+/// Measures what the motion settles into at one speed. With several modes
+/// ([`crate::modal::ModalModel`]) the Lyapunov exponent is not available yet: asking for it is
+/// refused ([`Error::SeveralModes`]) and a bounded motion without a period stays `aperiodic`.
 pub fn lco(case: &Case, request: &LcoRequest, control: &Control<'_>) -> Result<LcoRecord, Error> {
     let steps_request = SimulateRequest {
         dt: request.dt,
