@@ -77,7 +77,8 @@ pub fn invert(m: &DofMatrix, d: usize) -> Option<DofMatrix> {
                 p = r;
             }
         }
-        if !(abs(a[p][col]) > 1e-14 * scale) {
+        // A vanishing pivot, or a NaN one: singular.
+        if abs(a[p][col]).partial_cmp(&(1e-14 * scale)) != Some(core::cmp::Ordering::Greater) {
             return None;
         }
         a.swap(col, p);
