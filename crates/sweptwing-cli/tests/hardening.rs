@@ -177,7 +177,7 @@ fn ctrl_c_stops_a_long_simulation_on_a_whole_row() {
     let (o, secs) = interrupt(spawn(&args), Duration::from_millis(800));
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     assert!(secs < PROMPT, "{secs} s from SIGINT to exit");
-    assert!(assert_whole_csv(&file, 9) > 100);
+    assert!(assert_whole_csv(&file, sweptwing_core::ops::STATE_COLUMNS.len()) > 100);
 }
 
 #[test]
