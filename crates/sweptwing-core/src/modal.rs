@@ -662,6 +662,42 @@ mod tests {
         }
     }
 
+    /// A freeplay pitch spring on a cantilever wing, one mode of each: the several-mode field in
+    /// every region is the single-mode one, and a located RK4 run through the gap follows the
+    /// single-mode run to rounding (the same switches).
+    #[test]
+    fn one_mode_each_with_freeplay_is_the_single_mode_model() {
+        use crate::integrate::{Rk4, Switching};
+        let mut case = Case::eken_kaya_2015();
+        case.springs.gamma_alpha = 0.0;
+        case.springs.pitch = crate::case::SpringLaw::freeplay(0.5);
+        let un = 3.4;
+        let single = Aeroelastic::new(&case).unwrap().at_speed_normal(un).unwrap();
+        let modal = ModalModel::<8>::new(&case, un).unwrap();
+        let x = [0.05, -0.02, 0.1, 0.03, -0.05, 0.06, 0.07, -0.08];
+        for r in [[INSIDE, BELOW], [INSIDE, INSIDE], [INSIDE, ABOVE]] {
+            let f = modal.rhs_in(&x, &[0.0; MAX_DOF], 0.0, r);
+            let g = single.rhs_in(&x, [0.0; 2], r);
+            for i in 0..8 {
+                assert!((f[i] - g[i]).abs() < 1e-14 * (1.0 + g[i].abs()), "{r:?} {i}: {} {}", f[i], g[i]);
+            }
+        }
+        let x0 = crate::integrate::initial_state(&case);
+        let mut a = Rk4::new(single, 0.05, &x0, true).unwrap();
+        let mut b = Rk4::new(modal, 0.05, &x0, true).unwrap();
+        assert_eq!(b.switching(), Switching::Located);
+        let (mut xa, mut xb) = (x0, x0);
+        for _ in 0..4000 {
+            xa = a.step(&xa);
+            xb = b.step(&xb);
+        }
+        assert!(a.switch_counts().1 > 10, "{:?}", a.switch_counts());
+        assert_eq!(a.switch_counts(), b.switch_counts());
+        for i in 0..8 {
+            assert!((xa[i] - xb[i]).abs() < 1e-9 * (1.0 + xa[i].abs()), "{i}: {} {}", xa[i], xb[i]);
+        }
+    }
+
     #[test]
     fn a_wrong_state_size_is_refused() {
         let mut case = Case::eken_kaya_2015();
