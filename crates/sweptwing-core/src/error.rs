@@ -165,9 +165,19 @@ pub enum Error {
     /// A computation that takes one bending and one torsion mode so far was asked of a case with
     /// more (`wing.bending_modes`, `wing.torsion_modes`).
     #[error(
-        "wing.bending_modes = {bending}, wing.torsion_modes = {torsion}: this computation takes one mode of each so far; flutter, flutter-sweep and table2 take up to 4 of each"
+        "wing.bending_modes = {bending}, wing.torsion_modes = {torsion}: this computation takes one mode of each so far; flutter, flutter-sweep, table2, simulate and lco (without the Lyapunov exponent) take up to 4 of each"
     )]
     SeveralModes {
+        /// N.
+        bending: u8,
+        /// M.
+        torsion: u8,
+    },
+    /// A several-mode model was built with a state size that is not 4(N + M) of the case.
+    #[error("a model of {state} states was asked for {bending} bending and {torsion} torsion modes, which have {}", 4 * (*.bending as usize + *.torsion as usize))]
+    StateDimension {
+        /// The state size asked for.
+        state: usize,
         /// N.
         bending: u8,
         /// M.

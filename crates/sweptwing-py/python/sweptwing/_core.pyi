@@ -389,7 +389,7 @@ class Vg:
 
 @final
 class Simulation:
-    """A time history: ``tau`` (n,) and ``states`` (n, 8)."""
+    """A time history: ``tau`` (n,), ``states`` (n, 8) and ``tips`` (n, 2)."""
 
     def __new__(
         cls,
@@ -400,6 +400,7 @@ class Simulation:
         reason: str,
         tau_end: float,
         steps: int,
+        tips: Any,
     ) -> Simulation: ...
     def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
     def __len__(self) -> int: ...
@@ -434,6 +435,12 @@ class Simulation:
     def w3(self) -> _FloatArray: ...
     @property
     def w4(self) -> _FloatArray: ...
+    @property
+    def tips(self) -> _FloatArray: ...
+    @property
+    def tip_twist_deg(self) -> _FloatArray: ...
+    @property
+    def tip_deflection(self) -> _FloatArray: ...
 
 @final
 class Lco:
@@ -448,6 +455,8 @@ class Lco:
         frequency_ratio: Optional[float],
         period_k: int,
         tau_end: float,
+        tip_twist_deg: Optional[float],
+        tip_deflection: Optional[float],
         converged: bool,
         speed: float,
         speed_ratio: Optional[float],
@@ -483,6 +492,10 @@ class Lco:
     def state(self) -> _FloatArray: ...
     @property
     def lyapunov(self) -> Optional[float]: ...
+    @property
+    def tip_twist_deg(self) -> Optional[float]: ...
+    @property
+    def tip_deflection(self) -> Optional[float]: ...
 
 @final
 class HarmonicBalance:
