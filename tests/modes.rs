@@ -166,3 +166,37 @@ fn hale_wing_against_patil_hodges_and_cesnik() {
     let (v, w) = (t.velocity_m_s.unwrap(), t.frequency_rad_s.unwrap());
     assert!(rel(v, 32.21) < 0.01 && rel(w, 22.61) < 0.015, "{v} m/s, {w} rad/s");
 }
+
+/// Harmonic balance on the two spring coordinates with the linear higher modes condensed out
+/// exactly, against RK4 on the full 4(N+M)-state system: the same agreement for 2+2 and 3+3 as
+/// for 1+1 (nine odd harmonics, 1e-4 in amplitude and frequency, as tests/harmonic_balance.rs
+/// holds the single-mode balance).
+#[test]
+fn harmonic_balance_with_several_modes_agrees_with_time_marching() {
+    use sweptwing_core::flutter::Speed;
+    use sweptwing_core::harmonic_balance::{HarmonicSet, HbOptions, Layout, guess_from_mode, solve};
+    use sweptwing_core::multimode::CondensedSystem;
+    use sweptwing_core::ops::{self, Control, LcoRequest};
+    let mut amplitudes = Vec::new();
+    for n in [1u8, 2, 3] {
+        for ratio in [1.05, 1.2] {
+            let case = eken(30.0, n, n);
+            let request = LcoRequest { speed: Speed::Ratio(ratio), ..LcoRequest::default() };
+            let l = ops::lco(&case, &request, &Control::NONE).unwrap().lco;
+            assert!(l.converged && l.period_k == 1, "{n}+{n} at {ratio}: {l:?}");
+            let sys = ModalSystem::new(&case).unwrap();
+            let f = multimode::flutter_of(&sys, &FlutterOptions::default()).unwrap();
+            let un = ratio * f.speed_normal;
+            let condensed = CondensedSystem::new(&sys, un);
+            let w = l.frequency_ratio.unwrap();
+            let layout = Layout::new(HarmonicSet::Odd, 17).unwrap();
+            let guess = guess_from_mode(layout, un, w / un, f.eigenvector[0], l.amplitude_deg.to_radians());
+            let sol = solve(&condensed, &guess, &HbOptions::default()).unwrap();
+            let (ea, ef) = (rel(sol.extent().amplitude.to_degrees(), l.amplitude_deg), rel(sol.frequency_ratio(), w));
+            assert!(ea < 1e-4 && ef < 1e-4, "{n}+{n} at {ratio}: amplitude error {ea:.2e}, frequency error {ef:.2e}");
+            amplitudes.push(l.amplitude_deg);
+        }
+    }
+    // The higher modes change the answer (so the condensation carries something).
+    assert!(rel(amplitudes[2], amplitudes[0]) > 1e-3, "{amplitudes:?}");
+}
