@@ -200,3 +200,84 @@ fn harmonic_balance_with_several_modes_agrees_with_time_marching() {
     // The higher modes change the answer (so the condensation carries something).
     assert!(rel(amplitudes[2], amplitudes[0]) > 1e-3, "{amplitudes:?}");
 }
+
+/// Floquet stability of a several-mode orbit: Hill's method on the full 4(N+M)-state system
+/// against the monodromy matrix of that system by central differences of RK4 over one period
+/// from the orbit (the state rebuilt from the condensed balance: the higher modes' harmonics
+/// X_l = −D_ll⁻¹ D_ln X_n, the lag states X/(ikω + ε)).
+#[test]
+fn hill_exponents_of_several_modes_agree_with_the_monodromy_matrix() {
+    use sweptwing_core::flutter::Speed;
+    use sweptwing_core::integrate::Rk4;
+    use sweptwing_core::modal::ModalModel;
+    use sweptwing_core::ops::{self, Control, HbRequest};
+    const S: usize = 16;
+    let case = eken(30.0, 2, 2);
+    let request = HbRequest { speed: Speed::Ratio(1.2), ..HbRequest::default() };
+    let r = ops::hb(&case, &request, &Control::NONE).unwrap();
+    let sol = &r.solution;
+    let sys = ModalSystem::new(&case).unwrap();
+    let un = sol.speed_normal;
+    let condensed = multimode::CondensedSystem::new(&sys, un);
+    let w = case.aero.wagner;
+    let counts = sys.counts();
+    // The full state at phase 0.
+    let mut x = [0.0; S];
+    for k in 0..=sol.layout.order() {
+        if !sol.layout.contains(k) {
+            continue;
+        }
+        let f = &sol.fourier;
+        let lam = Complex64::new(0.0, k as f64 * sol.omega);
+        let xn = |d: usize| Complex64::new(f.cos[d][k], -f.sin[d][k]);
+        let q = condensed.expand(lam, xn(0), xn(1));
+        for (c, &qc) in q.iter().enumerate() {
+            let [a, v, w1, w2] = counts.slots(c);
+            x[a] += qc.re;
+            x[v] += (lam * qc).re;
+            x[w1] += (qc / (lam + w.eps1)).re;
+            x[w2] += (qc / (lam + w.eps2)).re;
+        }
+    }
+    let model = ModalModel::<S>::new(&case, un).unwrap();
+    let period = 2.0 * std::f64::consts::PI / sol.omega;
+    let steps = 4000;
+    let dt = period / steps as f64;
+    let flow = |x0: [f64; S]| {
+        let mut rk = Rk4::new(model, dt, &x0, false).unwrap();
+        let mut y = x0;
+        for _ in 0..steps {
+            y = rk.step(&y);
+        }
+        y
+    };
+    // On the orbit: one period returns to the start (to the balance's truncation).
+    let back = flow(x);
+    let size = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let miss = x.iter().zip(&back).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(miss < 1e-4 * size, "one period misses the start by {miss:e} (size {size})");
+    let h = 1e-6 * size;
+    let mut mono = nalgebra::DMatrix::<f64>::zeros(S, S);
+    for c in 0..S {
+        let (mut p, mut m) = (x, x);
+        p[c] += h;
+        m[c] -= h;
+        let (fp, fm) = (flow(p), flow(m));
+        for r in 0..S {
+            mono[(r, c)] = (fp[r] - fm[r]) / (2.0 * h);
+        }
+    }
+    let mut exps: Vec<f64> = mono.complex_eigenvalues().iter().map(|mu| mu.norm().ln() / period).collect();
+    exps.sort_by(|a, b| b.total_cmp(a));
+    // The leading non-trivial exponent: skip the phase mode (multiplier 1, exponent ≈ 0).
+    let phase = exps.iter().enumerate().min_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).unwrap().0;
+    let lead_mono = exps.iter().enumerate().find(|(i, _)| *i != phase).unwrap().1;
+    let lead_hill = r.leading_exponent;
+    println!("2+2 at 1.2 U_F: leading exponent, Hill {lead_hill:.9}, monodromy by RK4 differences {lead_mono:.9}");
+    assert!(r.stable && lead_hill < 0.0);
+    assert!(
+        (lead_hill - lead_mono).abs() < 1e-3 * lead_hill.abs().max(1e-3),
+        "Hill {lead_hill} vs monodromy {lead_mono}"
+    );
+    assert!(r.stability_note.is_some(), "the note says the stability is by Hill's method");
+}

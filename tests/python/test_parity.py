@@ -168,6 +168,10 @@ def test_hb(swept):
         j = cli("hb", "--case", case, *speed, "--harmonics", "5", "--all-harmonics")
         py = sw.harmonic_balance(case, harmonics=5, all_harmonics=True, **kw).to_dict()
         assert_parity(j, py, f"hb {case} {speed}")
+    # Several modes: the condensed balance with Hill's stability.
+    several = sw.Case(sweep_deg=30.0, bending_modes=2, torsion_modes=2)
+    j = cli("hb", "--sweep-deg", "30", "--modes", "2+2", "--speed-ratio", "1.2")
+    assert_parity(j, sw.harmonic_balance(several, speed_ratio=1.2).to_dict(), "hb --modes 2+2")
 
 
 def test_branch(swept, tmp_path):

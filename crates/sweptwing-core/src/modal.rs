@@ -273,6 +273,26 @@ impl<const S: usize> ModalModel<S> {
         self.counts
     }
 
+    /// The acceleration row (the rate slot) of every coordinate, in q order.
+    pub fn rate_rows(&self) -> [usize; MAX_DOF] {
+        core::array::from_fn(|r| self.slots[r][1])
+    }
+
+    /// `map[r][d]`: q_r″ per unit restoring excess of ξ₁ (d = 0) and θ₁ (d = 1).
+    pub fn excess_map(&self) -> &[[f64; 2]; MAX_DOF] {
+        &self.map
+    }
+
+    /// The cubic spring constants (γ_ξ, γ_α) and the quintic ones (γ₅, 0 unless polynomial).
+    pub fn spring_constants(&self) -> ([f64; 2], [f64; 2]) {
+        (self.gamma, self.gamma5)
+    }
+
+    /// Whether a spring law is piecewise-linear.
+    pub fn is_piecewise(&self) -> bool {
+        self.piecewise
+    }
+
     /// U_n* of this model.
     pub fn speed_normal(&self) -> f64 {
         self.speed_normal

@@ -32,22 +32,62 @@ pub fn hill_exponents(model: &Model, sol: &HarmonicBalance, harmonics: usize) ->
             instead: "use the monodromy matrix (--floquet monodromy, the default)",
         });
     }
-    let nh = harmonics.max(1);
-    let nb = 2 * nh + 1;
-    let n = 8 * nb;
-    let w = sol.omega;
-    let m = sol.layout.order();
-    // Quintic terms c⁽⁵⁾ x⁵ of polynomial laws: tangent 5 c⁽⁵⁾ x⁴.
     let map = model.excess_map();
     let g5: [f64; 2] = core::array::from_fn(|d| match model.laws()[d] {
         crate::restoring::Law::Polynomial { gamma5, .. } => gamma5,
         _ => 0.0,
     });
+    let j = model.linear_matrix();
+    let system = HillSystem {
+        linear: DMatrix::from_fn(8, 8, |r, c| j[(r, c)]),
+        rate_rows: &[idx::XI_RATE, idx::THETA_RATE],
+        cubic: &model.cubic(),
+        excess_map: &map,
+        gamma5: g5,
+    };
+    let all = hill_exponents_of(&system, sol, harmonics)?;
+    Ok(core::array::from_fn(|i| all[i]))
+}
+
+/// What Hill's method needs of a smooth system: its linear matrix J (S × S, the state layout
+/// of [`crate::galerkin::ModeCounts::slots`], so that ξ₁ and θ₁ are components 0 and 2), the
+/// acceleration row of every coordinate, and per coordinate the cubic coefficients of ξ₁³ and
+/// θ₁³ in its acceleration and its acceleration per unit restoring excess of ξ₁ and θ₁ (for
+/// the quintic terms γ₅ of polynomial laws).
+pub struct HillSystem<'a> {
+    /// J.
+    pub linear: DMatrix<f64>,
+    /// The acceleration rows of the coordinates.
+    pub rate_rows: &'a [usize],
+    /// Per coordinate: the coefficients of ξ₁³ and θ₁³ in its acceleration.
+    pub cubic: &'a [[f64; 2]],
+    /// Per coordinate: its acceleration per unit excess of ξ₁ and θ₁.
+    pub excess_map: &'a [[f64; 2]],
+    /// γ₅ of ξ₁ and θ₁ (0 unless polynomial).
+    pub gamma5: [f64; 2],
+}
+
+/// The S physical Floquet exponents (per unit τ) of a harmonic-balance orbit of `system` by
+/// Hill's method, sorted by real part, largest first (module docs; [`hill_exponents`] for one
+/// mode of each).
+pub fn hill_exponents_of(
+    system: &HillSystem<'_>,
+    sol: &HarmonicBalance,
+    harmonics: usize,
+) -> Result<Vec<Complex64>, Error> {
+    let dim = system.linear.nrows();
+    let nh = harmonics.max(1);
+    let nb = 2 * nh + 1;
+    let n = dim * nb;
+    let w = sol.omega;
+    let m = sol.layout.order();
+    // Quintic terms c⁽⁵⁾ x⁵ of polynomial laws: tangent 5 c⁽⁵⁾ x⁴.
+    let (map, g5) = (system.excess_map, system.gamma5);
     let quintic = g5 != [0.0, 0.0];
     // Samples enough to integrate basis × x² × basis exactly: degree ≤ 2·nh + 2m (x⁴: + 4m).
     let ns = if quintic { 2 * (2 * nh + 4 * m) + 4 } else { 2 * (2 * nh + 2 * m) + 4 };
-    let c = model.cubic();
-    let j = model.linear_matrix();
+    let c = system.cubic;
+    let j = &system.linear;
     // basis(b, φ): b = 0 → 1, b = 2k−1 → cos kφ, b = 2k → sin kφ.
     let basis = |b: usize, p: f64| -> f64 {
         if b == 0 {
@@ -83,24 +123,24 @@ pub fn hill_exponents(model: &Model, sol: &HarmonicBalance, harmonics: usize) ->
         }
     }
     let mut h = DMatrix::<f64>::zeros(n, n);
-    let at = |b: usize, i: usize| b * 8 + i;
+    let at = |b: usize, i: usize| b * dim + i;
     for b in 0..nb {
-        for r in 0..8 {
-            for q in 0..8 {
+        for r in 0..dim {
+            for q in 0..dim {
                 h[(at(b, r), at(b, q))] = j[(r, q)];
             }
         }
         // −Ω: (Ω P)_cos k = kω P_sin k, (Ω P)_sin k = −kω P_cos k.
         if b > 0 && b % 2 == 1 {
             let k = b.div_ceil(2) as f64;
-            for i in 0..8 {
+            for i in 0..dim {
                 h[(at(b, i), at(b + 1, i))] -= k * w;
                 h[(at(b + 1, i), at(b, i))] += k * w;
             }
         }
         for q in 0..nb {
             let (vx, vt) = (gx[b * nb + q], gt[b * nb + q]);
-            for (row, acc) in [(idx::XI_RATE, 0), (idx::THETA_RATE, 1)] {
+            for (acc, &row) in system.rate_rows.iter().enumerate() {
                 h[(at(b, row), at(q, idx::XI))] += 3.0 * c[acc][0] * vx;
                 h[(at(b, row), at(q, idx::THETA))] += 3.0 * c[acc][1] * vt;
                 if quintic {
@@ -120,7 +160,7 @@ pub fn hill_exponents(model: &Model, sol: &HarmonicBalance, harmonics: usize) ->
     // Imaginary-part sorting; among equal |Im| prefer the positive copy (a −1 multiplier
     // shows as the pair σ ± iω/2).
     all.sort_by(|a, b| a.im.abs().total_cmp(&b.im.abs()).then(b.im.total_cmp(&a.im)));
-    let mut out: [Complex64; 8] = core::array::from_fn(|i| all[i]);
-    out.sort_by(|a, b| b.re.total_cmp(&a.re));
-    Ok(out)
+    all.truncate(dim);
+    all.sort_by(|a, b| b.re.total_cmp(&a.re));
+    Ok(all)
 }

@@ -19,7 +19,7 @@ pub mod hill;
 pub mod monodromy;
 
 #[cfg(feature = "std")]
-pub use hill::{DEFAULT_HILL_HARMONICS, hill_exponents};
+pub use hill::{DEFAULT_HILL_HARMONICS, HillSystem, hill_exponents, hill_exponents_of};
 pub use monodromy::{
     MAX_SWITCHES, MONODROMY_MAX_STEPS, MONODROMY_MIN_STEPS, MONODROMY_STEP_PHASE, MONODROMY_TOL, Monodromy, Orbit, RK4,
     RK6, TABLEAU, Tableau, fastest_frequency, flow_monodromy, monodromy, monodromy_exponents, monodromy_exponents_near,

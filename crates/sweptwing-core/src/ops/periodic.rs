@@ -81,7 +81,13 @@ pub struct HbRecord {
     pub stable: bool,
     /// Largest real part of the exponents besides the phase mode.
     pub leading_exponent: f64,
+    /// How the stability was computed, when not as asked (several modes: Hill's method).
+    pub stability_note: Option<&'static str>,
 }
+
+/// The note of a several-mode balance whose stability was asked of the monodromy matrix.
+const HILL_FOR_SEVERAL_MODES: &str =
+    "stability by Hill's method on the full state: the monodromy matrix takes one mode of each so far";
 
 impl Record for HbRecord {
     const COLUMNS: &'static [Column] = &[
@@ -124,20 +130,24 @@ impl Record for HbRecord {
         ]]
     }
     fn notes(&self) -> Vec<String> {
+        let mut notes: Vec<String> = self.stability_note.map(String::from).into_iter().collect();
         let t = self.solution.truncation();
         if t > TRUNCATION_WARN {
-            return vec![format!(
+            notes.push(format!(
                 "the top harmonic carries {t:.1e} of the motion: raise --harmonics for a converged answer"
-            )];
+            ));
         }
-        Vec::new()
+        notes
     }
 }
 
 /// The limit cycle at one speed, started from the motion a time-domain run settles into, with
 /// its Floquet stability.
-pub fn hb(case: &Case, request: &HbRequest, _control: &Control<'_>) -> Result<HbRecord, Error> {
+pub fn hb(case: &Case, request: &HbRequest, control: &Control<'_>) -> Result<HbRecord, Error> {
     let layout = request.harmonics.layout()?;
+    if !crate::galerkin::ModeCounts::of(case).single() {
+        return hb_several(case, request, layout, control);
+    }
     let sys = Aeroelastic::new(case)?;
     let speed = resolve_speed(&sys, request.speed)?;
     let solution =
@@ -150,7 +160,89 @@ pub fn hb(case: &Case, request: &HbRequest, _control: &Control<'_>) -> Result<Hb
         leading_exponent: crate::floquet::leading_real_part(&exponents),
         solution,
         exponents,
+        stability_note: None,
     })
+}
+
+/// [`hb`] with several modes: the balance on ξ₁ and θ₁ with the linear higher modes condensed
+/// out exactly ([`crate::multimode::CondensedSystem`]), started from the time-domain LCO at the
+/// speed (its amplitude and frequency on the flutter mode's shape), else from the flutter mode;
+/// the stability by Hill's method on the full 4(N + M)-state system (the monodromy matrix
+/// takes one mode of each so far, and a note says so when it was asked for). The record keeps
+/// the eight exponents of largest real part. Piecewise springs are refused (Hill's method
+/// needs smooth ones).
+fn hb_several(case: &Case, request: &HbRequest, layout: Layout, control: &Control<'_>) -> Result<HbRecord, Error> {
+    use crate::harmonic_balance::{MODE_START_AMPLITUDE, guess_from_mode, solve};
+    case.validate()?;
+    if !case.springs.smooth() {
+        return Err(Error::NonSmooth {
+            what: "the harmonic balance of several modes (its stability by Hill's method)",
+            instead: "use one mode of each, or `lco --modes` in the time domain",
+        });
+    }
+    let speed = super::speed::resolve_speed_of_case(case, request.speed)?;
+    let flutter = match speed.flutter {
+        Some(f) => f,
+        None => crate::multimode::boundary(case, &crate::flutter::FlutterOptions::default())?,
+    };
+    let sys = crate::multimode::ModalSystem::new(case)?;
+    let un = speed.speed * case.cos_sweep();
+    let run = super::time_domain::lco(
+        case,
+        &super::time_domain::LcoRequest { speed: Speed::Free(speed.speed), ..Default::default() },
+        control,
+    )?
+    .lco;
+    let (omega, amplitude) = match run.frequency_ratio {
+        Some(w) if run.kind == crate::lco::LcoKind::Lco => (w / un, run.amplitude_deg.to_radians()),
+        _ => (flutter.eigenvalue.im, MODE_START_AMPLITUDE),
+    };
+    let guess = guess_from_mode(layout, un, omega, flutter.eigenvector[0], amplitude);
+    let solution = solve(&crate::multimode::CondensedSystem::new(&sys, un), &guess, &HbOptions::default())?;
+    let harmonics = crate::continuation::hill_harmonics(solution.layout.order());
+    let all = crate::modal::for_state_dim(
+        sys.counts(),
+        HillOfSeveral { case, integrals: sys.integrals(), speed_normal: un, solution: &solution, harmonics },
+    )?;
+    let exponents: [Complex64; 8] = core::array::from_fn(|i| all[i]);
+    Ok(HbRecord {
+        speed,
+        harmonics: request.harmonics,
+        stable: crate::floquet::is_stable(&exponents, STABILITY_TOL),
+        leading_exponent: crate::floquet::leading_real_part(&exponents),
+        solution,
+        exponents,
+        stability_note: (request.floquet != Method::Hill).then_some(HILL_FOR_SEVERAL_MODES),
+    })
+}
+
+/// Hill's exponents of an orbit of the several-mode system with `S` states.
+struct HillOfSeveral<'a> {
+    case: &'a Case,
+    integrals: &'a crate::galerkin::ModePairIntegrals,
+    speed_normal: f64,
+    solution: &'a HarmonicBalance,
+    harmonics: usize,
+}
+
+impl crate::modal::ForStateDim for HillOfSeveral<'_> {
+    type Output = Vec<Complex64>;
+    fn with<const S: usize>(self) -> Result<Vec<Complex64>, Error> {
+        let m = crate::modal::ModalModel::<S>::with_integrals(self.case, self.integrals, self.speed_normal)?;
+        let d = m.counts().dof();
+        let j = m.linear_matrix();
+        let (gamma, gamma5) = m.spring_constants();
+        let map = m.excess_map();
+        let cubic: Vec<[f64; 2]> = (0..d).map(|r| [map[r][0] * gamma[0], map[r][1] * gamma[1]]).collect();
+        let system = crate::floquet::HillSystem {
+            linear: nalgebra::DMatrix::from_fn(S, S, |r, c| j[r][c]),
+            rate_rows: &m.rate_rows()[..d],
+            cubic: &cubic,
+            excess_map: &map[..d],
+            gamma5,
+        };
+        crate::floquet::hill_exponents_of(&system, self.solution, self.harmonics)
+    }
 }
 
 /// The LCO branch from the flutter point (or from a given speed) by continuation.
