@@ -153,15 +153,29 @@ pub fn hb(case: &Case, request: &HbRequest, control: &Control<'_>) -> Result<HbR
     let solution =
         crate::harmonic_balance::solve_at(&sys, speed.speed, layout, speed.flutter.as_ref(), &HbOptions::default())?;
     let exponents = crate::continuation::stability(&sys, &solution, request.floquet)?;
-    Ok(HbRecord {
-        speed,
-        harmonics: request.harmonics,
-        stable: crate::floquet::is_stable(&exponents, STABILITY_TOL),
-        leading_exponent: crate::floquet::leading_real_part(&exponents),
-        solution,
-        exponents,
-        stability_note: None,
-    })
+    Ok(HbRecord::new(speed, request.harmonics, solution, exponents, None))
+}
+
+impl HbRecord {
+    /// The record of an orbit with its exponents: stable within [`STABILITY_TOL`], and the
+    /// leading real part besides the phase mode.
+    fn new(
+        speed: SpeedPoint,
+        harmonics: Harmonics,
+        solution: HarmonicBalance,
+        exponents: [Complex64; 8],
+        stability_note: Option<&'static str>,
+    ) -> Self {
+        Self {
+            speed,
+            harmonics,
+            stable: crate::floquet::is_stable(&exponents, STABILITY_TOL),
+            leading_exponent: crate::floquet::leading_real_part(&exponents),
+            solution,
+            exponents,
+            stability_note,
+        }
+    }
 }
 
 /// [`hb`] with several modes: the balance on ξ₁ and θ₁ with the linear higher modes condensed
@@ -205,15 +219,8 @@ fn hb_several(case: &Case, request: &HbRequest, layout: Layout, control: &Contro
         HillOfSeveral { case, integrals: sys.integrals(), speed_normal: un, solution: &solution, harmonics },
     )?;
     let exponents: [Complex64; 8] = core::array::from_fn(|i| all[i]);
-    Ok(HbRecord {
-        speed,
-        harmonics: request.harmonics,
-        stable: crate::floquet::is_stable(&exponents, STABILITY_TOL),
-        leading_exponent: crate::floquet::leading_real_part(&exponents),
-        solution,
-        exponents,
-        stability_note: (request.floquet != Method::Hill).then_some(HILL_FOR_SEVERAL_MODES),
-    })
+    let note = (request.floquet != Method::Hill).then_some(HILL_FOR_SEVERAL_MODES);
+    Ok(HbRecord::new(speed, request.harmonics, solution, exponents, note))
 }
 
 /// Hill's exponents of an orbit of the several-mode system with `S` states.
