@@ -286,6 +286,54 @@ impl crate::harmonic_balance::Balanced for CondensedSystem {
     }
 }
 
+/// The 4(N + M) Floquet exponents (per unit τ, largest real part first) of a balanced orbit of
+/// the several-mode system by Hill's method on the full state ([`crate::floquet::HillSystem`]:
+/// J of [`crate::modal::ModalModel`], the springs' tangent of ξ₁ and θ₁ in every acceleration
+/// row), with the perturbation harmonics of [`crate::continuation::hill_harmonics`].
+pub fn hill_exponents(
+    sys: &ModalSystem,
+    sol: &crate::harmonic_balance::HarmonicBalance,
+) -> Result<Vec<Complex64>, Error> {
+    let harmonics = crate::continuation::hill_harmonics(sol.layout.order());
+    let work = HillOfSeveral {
+        case: sys.case(),
+        integrals: sys.integrals(),
+        speed_normal: sol.speed_normal,
+        solution: sol,
+        harmonics,
+    };
+    crate::modal::for_state_dim(sys.counts(), work)
+}
+
+/// Hill's exponents of an orbit of the several-mode system with `S` states.
+struct HillOfSeveral<'a> {
+    case: &'a Case,
+    integrals: &'a crate::galerkin::ModePairIntegrals,
+    speed_normal: f64,
+    solution: &'a crate::harmonic_balance::HarmonicBalance,
+    harmonics: usize,
+}
+
+impl crate::modal::ForStateDim for HillOfSeveral<'_> {
+    type Output = Vec<Complex64>;
+    fn with<const S: usize>(self) -> Result<Vec<Complex64>, Error> {
+        let m = crate::modal::ModalModel::<S>::with_integrals(self.case, self.integrals, self.speed_normal)?;
+        let d = m.counts().dof();
+        let j = m.linear_matrix();
+        let (gamma, gamma5) = m.spring_constants();
+        let map = m.excess_map();
+        let cubic: Vec<[f64; 2]> = (0..d).map(|r| [map[r][0] * gamma[0], map[r][1] * gamma[1]]).collect();
+        let system = crate::floquet::HillSystem {
+            linear: nalgebra::DMatrix::from_fn(S, S, |r, c| j[r][c]),
+            rate_rows: &m.rate_rows()[..d],
+            cubic: &cubic,
+            excess_map: &map[..d],
+            gamma5,
+        };
+        crate::floquet::hill_exponents_of(&system, self.solution, self.harmonics)
+    }
+}
+
 /// The right singular vector of `d` with the smallest singular value, scaled to 1 at index
 /// `theta1` (θ₁'s place in q), or to unit largest entry when θ₁ does not move.
 fn null_vector(d: &DMatrix<Complex64>, theta1: usize) -> Vec<Complex64> {

@@ -213,43 +213,10 @@ fn hb_several(case: &Case, request: &HbRequest, layout: Layout, control: &Contro
     };
     let guess = guess_from_mode(layout, un, omega, flutter.eigenvector[0], amplitude);
     let solution = solve(&crate::multimode::CondensedSystem::new(&sys, un), &guess, &HbOptions::default())?;
-    let harmonics = crate::continuation::hill_harmonics(solution.layout.order());
-    let all = crate::modal::for_state_dim(
-        sys.counts(),
-        HillOfSeveral { case, integrals: sys.integrals(), speed_normal: un, solution: &solution, harmonics },
-    )?;
+    let all = crate::multimode::hill_exponents(&sys, &solution)?;
     let exponents: [Complex64; 8] = core::array::from_fn(|i| all[i]);
     let note = (request.floquet != Method::Hill).then_some(HILL_FOR_SEVERAL_MODES);
     Ok(HbRecord::new(speed, request.harmonics, solution, exponents, note))
-}
-
-/// Hill's exponents of an orbit of the several-mode system with `S` states.
-struct HillOfSeveral<'a> {
-    case: &'a Case,
-    integrals: &'a crate::galerkin::ModePairIntegrals,
-    speed_normal: f64,
-    solution: &'a HarmonicBalance,
-    harmonics: usize,
-}
-
-impl crate::modal::ForStateDim for HillOfSeveral<'_> {
-    type Output = Vec<Complex64>;
-    fn with<const S: usize>(self) -> Result<Vec<Complex64>, Error> {
-        let m = crate::modal::ModalModel::<S>::with_integrals(self.case, self.integrals, self.speed_normal)?;
-        let d = m.counts().dof();
-        let j = m.linear_matrix();
-        let (gamma, gamma5) = m.spring_constants();
-        let map = m.excess_map();
-        let cubic: Vec<[f64; 2]> = (0..d).map(|r| [map[r][0] * gamma[0], map[r][1] * gamma[1]]).collect();
-        let system = crate::floquet::HillSystem {
-            linear: nalgebra::DMatrix::from_fn(S, S, |r, c| j[r][c]),
-            rate_rows: &m.rate_rows()[..d],
-            cubic: &cubic,
-            excess_map: &map[..d],
-            gamma5,
-        };
-        crate::floquet::hill_exponents_of(&system, self.solution, self.harmonics)
-    }
 }
 
 /// The LCO branch from the flutter point (or from a given speed) by continuation.
