@@ -281,3 +281,39 @@ fn hill_exponents_of_several_modes_agree_with_the_monodromy_matrix() {
     );
     assert!(r.stability_note.is_some(), "the note says the stability is by Hill's method");
 }
+
+/// The LCO branch of several modes from the flutter point (the condensed balance continued in
+/// speed) against RK4 on the full state at points along it.
+#[test]
+fn a_several_mode_branch_agrees_with_time_marching() {
+    use sweptwing_core::continuation::{BranchOptions, branch};
+    use sweptwing_core::flutter::Speed;
+    use sweptwing_core::ops::{self, Control, LcoRequest};
+    let case = eken(30.0, 2, 2);
+    let options = BranchOptions { to: 1.25, stability: false, ..BranchOptions::default() };
+    let b = branch(&case, &options).unwrap();
+    let single = branch(&eken(30.0, 1, 1), &options).unwrap();
+    assert!(rel(b.flutter.speed, multimode::flutter(&case, &FlutterOptions::default()).unwrap().speed) < 1e-12);
+    let mut checked = 0;
+    for p in b.points.iter().filter(|p| p.speed_ratio > 1.05) {
+        if checked == 3 || (checked > 0 && p.speed_ratio < 1.05 + 0.06 * checked as f64) {
+            continue;
+        }
+        let request = LcoRequest { speed: Speed::Ratio(p.speed_ratio), ..LcoRequest::default() };
+        let l = ops::lco(&case, &request, &Control::NONE).unwrap().lco;
+        assert!(l.converged && l.period_k == 1);
+        assert!(
+            rel(p.amplitude_deg, l.amplitude_deg) < 1e-4,
+            "{}: {} vs {}",
+            p.speed_ratio,
+            p.amplitude_deg,
+            l.amplitude_deg
+        );
+        assert!(rel(p.frequency_ratio, l.frequency_ratio.unwrap()) < 1e-4);
+        checked += 1;
+    }
+    assert_eq!(checked, 3);
+    // And it is not the single-mode branch.
+    let last = |b: &sweptwing_core::continuation::Branch| b.points.last().unwrap().amplitude_deg;
+    assert!(rel(last(&b), last(&single)) > 1e-3);
+}

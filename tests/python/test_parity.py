@@ -182,6 +182,10 @@ def test_branch(swept, tmp_path):
         j = cli("branch", "--case", case, "--to", "1.4", "--harmonics", "5")
         assert_parity(j, sw.branch(case, to=1.4, harmonics=5).to_dict(), f"branch {case}")
     assert all(row["frequency_rad_s"] is not None for row in j)
+    # Several modes (the branch without its stability).
+    j = cli("branch", "--case", str(goland), "--modes", "2+2", "--to", "1.3", "--harmonics", "5", "--no-stability")
+    py = sw.branch(sw.Case.from_toml(str(goland)).replace(bending_modes=2, torsion_modes=2), to=1.3, harmonics=5, stability=False)
+    assert_parity(j, py.to_dict(), "branch --modes 2+2")
 
 
 def test_jumps(swept):

@@ -189,9 +189,110 @@ pub enum BranchEnd {
     Unbounded,
 }
 
+/// The wing a branch is continued on: the single-mode model, or several modes condensed
+/// exactly onto ξ₁ and θ₁ ([`crate::multimode::CondensedSystem`]).
+#[derive(Clone, Copy)]
+enum Wing<'a> {
+    One(&'a Aeroelastic),
+    Several(&'a crate::multimode::ModalSystem),
+}
+
+impl Wing<'_> {
+    /// The balanced system at U_n*.
+    fn at(&self, speed_normal: f64) -> Result<AtSpeed, Error> {
+        match self {
+            Wing::One(s) => Ok(AtSpeed::One(s.at_speed_normal(speed_normal)?)),
+            Wing::Several(m) => {
+                if !(speed_normal.is_finite() && speed_normal > 0.0) {
+                    return Err(Error::InvalidArgument {
+                        name: "speed",
+                        value: speed_normal,
+                        allowed: "must be a finite number > 0",
+                    });
+                }
+                Ok(AtSpeed::Several(Box::new(crate::multimode::CondensedSystem::new(m, speed_normal))))
+            }
+        }
+    }
+
+    /// The single-mode model at U_n* (the branches from a speed need it: time-domain start,
+    /// switching surfaces).
+    fn one(&self, speed_normal: f64) -> Result<crate::model::Model, Error> {
+        match self {
+            Wing::One(s) => s.at_speed_normal(speed_normal),
+            Wing::Several(m) => Err(several_modes(m.case())),
+        }
+    }
+
+    fn case(&self) -> &Case {
+        match self {
+            Wing::One(s) => s.case(),
+            Wing::Several(m) => m.case(),
+        }
+    }
+
+    fn flutter(&self) -> Result<Flutter, Error> {
+        match self {
+            Wing::One(s) => flutter_of(s, &FlutterOptions::default()),
+            Wing::Several(m) => crate::multimode::flutter_of(m, &FlutterOptions::default()),
+        }
+    }
+}
+
+fn several_modes(case: &Case) -> Error {
+    Error::SeveralModes { bending: case.wing.bending_modes, torsion: case.wing.torsion_modes }
+}
+
+/// A [`Wing`] at one speed. The single-mode model stays unboxed: the corrector builds one per
+/// residual, and the several-mode system is the large one.
+#[allow(clippy::large_enum_variant)]
+enum AtSpeed {
+    One(crate::model::Model),
+    Several(Box<crate::multimode::CondensedSystem>),
+}
+
+impl crate::harmonic_balance::Balanced for AtSpeed {
+    fn dynamic_matrix(&self, lambda: Complex64) -> [[Complex64; 2]; 2] {
+        match self {
+            AtSpeed::One(m) => m.dynamic_matrix(lambda),
+            AtSpeed::Several(c) => crate::harmonic_balance::Balanced::dynamic_matrix(c.as_ref(), lambda),
+        }
+    }
+    fn dynamic_matrix_rate(&self, lambda: Complex64) -> [[Complex64; 2]; 2] {
+        match self {
+            AtSpeed::One(m) => m.dynamic_matrix_rate(lambda),
+            AtSpeed::Several(c) => crate::harmonic_balance::Balanced::dynamic_matrix_rate(c.as_ref(), lambda),
+        }
+    }
+    fn laws(&self) -> &[crate::restoring::Law; 2] {
+        match self {
+            AtSpeed::One(m) => m.laws(),
+            AtSpeed::Several(c) => crate::harmonic_balance::Balanced::laws(c.as_ref()),
+        }
+    }
+    fn restoring_gains(&self) -> [f64; 2] {
+        match self {
+            AtSpeed::One(m) => crate::harmonic_balance::Balanced::restoring_gains(m),
+            AtSpeed::Several(c) => crate::harmonic_balance::Balanced::restoring_gains(c.as_ref()),
+        }
+    }
+    fn cubic_stiffness(&self) -> [f64; 2] {
+        match self {
+            AtSpeed::One(m) => m.cubic_stiffness(),
+            AtSpeed::Several(c) => crate::harmonic_balance::Balanced::cubic_stiffness(c.as_ref()),
+        }
+    }
+    fn speed_normal(&self) -> f64 {
+        match self {
+            AtSpeed::One(m) => m.speed_normal(),
+            AtSpeed::Several(c) => crate::harmonic_balance::Balanced::speed_normal(c.as_ref()),
+        }
+    }
+}
+
 /// The continuation state: a validated system, its flutter point and the harmonic layout.
 struct Continuer<'a> {
-    sys: &'a Aeroelastic,
+    sys: Wing<'a>,
     layout: Layout,
     un_l: f64,
     n: usize,
@@ -263,8 +364,8 @@ pub const NEAR_FOLD_POINTS: usize = 3;
 pub const CLASSIFY_FREQUENCY_TOL: f64 = 0.05;
 
 impl Continuer<'_> {
-    fn model(&self, rho: f64) -> Result<crate::model::Model, Error> {
-        self.sys.at_speed_normal(rho * self.un_l)
+    fn model(&self, rho: f64) -> Result<AtSpeed, Error> {
+        self.sys.at(rho * self.un_l)
     }
 
     /// R(z) into r (n entries).
@@ -396,18 +497,27 @@ fn norm2(a: &Vector, n: usize) -> f64 {
 /// ([`hill_harmonics`]): a perturbation of an orbit carrying harmonics up to H needs a few more
 /// than H to resolve the physical exponents (checked against the monodromy matrix in the tests).
 pub fn stability(sys: &Aeroelastic, sol: &HarmonicBalance, method: Method) -> Result<[Complex64; 8], Error> {
-    Ok(stability_near(sys, sol, method, 1.0)?.0)
+    Ok(stability_near(Wing::One(sys), sol, method, 1.0)?.0)
 }
 
 /// [`stability`] with the leading multiplier's size expected near `growth` (a neighbour's on the
 /// branch, for the monodromy matrix's steps: [`crate::floquet::monodromy_exponents_near`]);
 /// returns the exponents and this orbit's leading multiplier size.
 fn stability_near(
-    sys: &Aeroelastic,
+    sys: Wing<'_>,
     sol: &HarmonicBalance,
     method: Method,
     growth: f64,
 ) -> Result<([Complex64; 8], f64), Error> {
+    // Several modes: Hill's method on the full state (the monodromy matrix takes one mode of
+    // each so far); the eight exponents of largest real part.
+    let sys = match sys {
+        Wing::One(s) => s,
+        Wing::Several(m) => {
+            let all = crate::multimode::hill_exponents(m, sol)?;
+            return Ok((core::array::from_fn(|i| all[i]), 1.0));
+        }
+    };
     let model = sys.at_speed_normal(sol.speed_normal)?;
     match method {
         Method::Monodromy => {
@@ -506,12 +616,27 @@ fn check_to(to: f64) -> Result<(), Error> {
 /// [`branch`] under a [`Control`]: the stop flag is polled before every continuation step and
 /// every stability point; a stop returns [`Error::Interrupted`].
 pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) -> Result<Branch, Error> {
-    let sys = Aeroelastic::new(case)?;
+    let (one, several);
+    let sys = if crate::galerkin::ModeCounts::of(case).single() {
+        one = Aeroelastic::new(case)?;
+        Wing::One(&one)
+    } else {
+        several = crate::multimode::ModalSystem::new(case)?;
+        Wing::Several(&several)
+    };
     let o = options;
     check_branch_options(o)?;
     let layout = Layout::new(o.set, o.harmonics)?;
+    // Several modes: the branch itself; the stability of its points needs the monodromy
+    // matrix, which takes one mode of each so far (Hill's method at every point of a
+    // 4(N + M)-state orbit costs minutes).
+    if let Wing::Several(_) = sys
+        && (o.stability || o.from.is_some())
+    {
+        return Err(several_modes(case));
+    }
     if let Some(from) = o.from {
-        return branch_from(&sys, o, layout, from, control);
+        return branch_from(sys, o, layout, from, control);
     }
     if !case.springs.smooth() {
         return Err(Error::NonSmooth {
@@ -525,7 +650,7 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
                    unbounded and no limit cycle exists; give a cubic stiffness",
         });
     }
-    let fl = flutter_of(&sys, &FlutterOptions::default())?;
+    let fl = sys.flutter()?;
     match fl.kind {
         FlutterKind::Flutter => {}
         FlutterKind::Divergence => {
@@ -534,7 +659,7 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
         FlutterKind::Stable => return Err(Error::NoFlutter { up_to: fl.speed }),
     }
     let n = layout.unknowns();
-    let c = Continuer { sys: &sys, layout, un_l: fl.speed_normal, n };
+    let c = Continuer { sys, layout, un_l: fl.speed_normal, n };
     let omega0 = fl.eigenvalue.im;
     let a_slot = layout.slot(PITCH, 1, false);
 
@@ -615,7 +740,7 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
         None,
     )?;
     if o.stability {
-        label_stability(&sys, &mut points, o.floquet, control)?;
+        label_stability(sys, &mut points, o.floquet, control)?;
     }
     Ok(Branch { flutter: fl, criticality, hopf_coefficient, points, end })
 }
@@ -833,23 +958,25 @@ fn start_at(sys: &Aeroelastic, fl: &Flutter, from: f64, layout: Layout) -> Resul
 /// `criticality` is then [`Criticality::Subcritical`] (LCOs below U_L) and its
 /// `hopf_coefficient` NaN. Smooth springs may start here too.
 fn branch_from(
-    sys: &Aeroelastic,
+    wing: Wing<'_>,
     o: &BranchOptions,
     layout: Layout,
     from: f64,
     control: &Control<'_>,
 ) -> Result<Branch, Error> {
+    let Wing::One(sys) = wing else { return Err(several_modes(wing.case())) };
     let fl = flutter_of(sys, &FlutterOptions::default())?;
     if fl.kind == FlutterKind::Stable {
         return Err(Error::NoFlutter { up_to: fl.speed });
     }
     let n = layout.unknowns();
-    let c = Continuer { sys, layout, un_l: fl.speed_normal, n };
+    let c = Continuer { sys: wing, layout, un_l: fl.speed_normal, n };
     let first = start_at(sys, &fl, from, layout)?;
     let mut z0 = [0.0; MAX_UNKNOWNS];
     pack(&layout, &first.fourier, first.omega, &mut z0[..n]);
     z0[n] = from;
-    let start_crossed = surfaces_crossed(&c.model(from)?, &first);
+    let single = |rho: f64| wing.one(rho * fl.speed_normal);
+    let start_crossed = surfaces_crossed(&single(from)?, &first);
     let start_size = {
         let e = first.extent();
         e.amplitude.max(e.plunge_amplitude)
@@ -877,7 +1004,7 @@ fn branch_from(
     // Past the grazing point: the orbit no longer crosses a switching surface it crossed at
     // the start.
     let grazed = |z: &Vector| -> bool {
-        match (c.solution(z), c.model(z[n])) {
+        match (c.solution(z), single(z[n])) {
             (Ok(sol), Ok(model)) => {
                 let now = surfaces_crossed(&model, &sol);
                 (0..2).any(|d| (0..2).any(|k| start_crossed[d][k] && !now[d][k]))
@@ -888,7 +1015,7 @@ fn branch_from(
     // On the gap's edge: the orbit overshoots every surface it crossed at the start by less
     // than GRAZING_TOL of the gap, or no longer reaches one.
     let on_edge = |z: &Vector| -> bool {
-        let (Ok(sol), Ok(model)) = (c.solution(z), c.model(z[n])) else { return false };
+        let (Ok(sol), Ok(model)) = (c.solution(z), single(z[n])) else { return false };
         (0..2).any(|d| {
             let Some([s1, s2]) = model.surfaces(d) else { return false };
             let (lo, hi) = series_range(&sol, d);
@@ -899,7 +1026,7 @@ fn branch_from(
     let boundary = Boundary { past: &grazed, on: &on_edge };
     let end = follow(&c, o, control, &mut points, z0, t0, &make_point, &stop, Some(&boundary))?;
     if o.stability {
-        label_stability(sys, &mut points, o.floquet, control)?;
+        label_stability(wing, &mut points, o.floquet, control)?;
     }
     Ok(Branch { flutter: fl, criticality: Criticality::Subcritical, hopf_coefficient: f64::NAN, points, end })
 }
@@ -907,7 +1034,7 @@ fn branch_from(
 /// Floquet exponents of every point (in parallel: each point is independent), then labels
 /// where the stability changes away from a fold.
 fn label_stability(
-    sys: &Aeroelastic,
+    sys: Wing<'_>,
     points: &mut [BranchPoint],
     method: Method,
     control: &Control<'_>,
@@ -975,7 +1102,10 @@ fn label_stability(
 /// speed where the even-harmonic block of the linearisation about the symmetric orbit is
 /// singular ([`crate::curves::symmetry_breaking_at`]). Kept as interpolated from the exponents
 /// where the orbits are not symmetric or the solve lands outside the pair.
-fn refine_branch_point(sys: &Aeroelastic, points: &mut [BranchPoint], i: usize) {
+fn refine_branch_point(sys: Wing<'_>, points: &mut [BranchPoint], i: usize) {
+    // Several modes: the label stays where the exponents put it (the curves take one mode of
+    // each so far).
+    let Wing::One(sys) = sys else { return };
     let (Some(guess), Some(at)) = (points[i].solution.as_ref(), points[i].label_at) else { return };
     let flutter_speed = points[i].speed / points[i].speed_ratio;
     let (lo, hi) = {

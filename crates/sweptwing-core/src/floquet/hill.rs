@@ -16,6 +16,11 @@ use nalgebra::{DMatrix, Schur};
 use num_complex::Complex64;
 use std::vec::Vec;
 
+/// Most rows of a Hill matrix (states × perturbation harmonics): its real Schur decomposition
+/// costs ~n³, about two seconds at 1024 (4 + 4 modes with nine harmonics); one mode of each
+/// stays below 500 at the largest harmonic count, 25.
+pub const MAX_HILL_ROWS: usize = 1024;
+
 /// Default Hill truncation: perturbation harmonics 0..=N.
 pub const DEFAULT_HILL_HARMONICS: usize = 8;
 
@@ -79,6 +84,14 @@ pub fn hill_exponents_of(
     let nh = harmonics.max(1);
     let nb = 2 * nh + 1;
     let n = dim * nb;
+    if n > MAX_HILL_ROWS {
+        return Err(Error::Cap {
+            what: "Hill matrix rows",
+            requested: n as f64,
+            cap: MAX_HILL_ROWS as f64,
+            how: "use fewer harmonics or fewer modes",
+        });
+    }
     let w = sol.omega;
     let m = sol.layout.order();
     // Quintic terms c⁽⁵⁾ x⁵ of polynomial laws: tangent 5 c⁽⁵⁾ x⁴.
