@@ -130,25 +130,7 @@ fn marched_growth_rate(case: &Case, speed: f64) -> f64 {
     let model = Aeroelastic::new(&lin).unwrap().at_speed(speed).unwrap();
     let x0 = initial_state(&lin);
     let mut rk = Rk4::new(model, 0.02, &x0, true).unwrap();
-    let mut x = x0;
-    let mut peaks: Vec<(f64, f64)> = Vec::new();
-    let (mut prev, mut prev2) = (f64::NAN, f64::NAN);
-    while rk.tau() < 3000.0 {
-        x = rk.step(&x);
-        let th = x[2];
-        if prev > prev2 && prev >= th && prev > 0.0 {
-            peaks.push((rk.tau() - rk.dt(), prev));
-        }
-        prev2 = prev;
-        prev = th;
-    }
-    // Fit ln(peak) against τ over the last half of the peaks.
-    let tail = &peaks[peaks.len() / 2..];
-    let n = tail.len() as f64;
-    let (mt, ml) = tail.iter().fold((0.0, 0.0), |(a, b), &(t, p)| (a + t / n, b + p.ln() / n));
-    let (num, den) =
-        tail.iter().fold((0.0, 0.0), |(a, b), &(t, p)| (a + (t - mt) * (p.ln() - ml), b + (t - mt).powi(2)));
-    num / den
+    sweptwing_tests::peak_growth_rate(&mut rk, x0, 3000.0)
 }
 
 #[test]

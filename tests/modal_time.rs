@@ -24,24 +24,7 @@ fn marched_growth_rate<const S: usize>(case: &Case, speed: f64) -> f64 {
     let dt = (0.5 * dt_max).min(0.02);
     let x0 = initial_state::<S>(case);
     let mut rk = Rk4::checked(model, dt, &x0, true).unwrap();
-    let mut x = x0;
-    let mut peaks: Vec<(f64, f64)> = Vec::new();
-    let (mut prev, mut prev2) = (f64::NAN, f64::NAN);
-    while rk.tau() < 4000.0 {
-        x = rk.step(&x);
-        let th = x[2];
-        if prev > prev2 && prev >= th && prev > 0.0 {
-            peaks.push((rk.tau() - rk.dt(), prev));
-        }
-        prev2 = prev;
-        prev = th;
-    }
-    let tail = &peaks[peaks.len() / 2..];
-    let n = tail.len() as f64;
-    let (mt, ml) = tail.iter().fold((0.0, 0.0), |(a, b), &(t, p)| (a + t / n, b + p.ln() / n));
-    let (num, den) =
-        tail.iter().fold((0.0, 0.0), |(a, b), &(t, p)| (a + (t - mt) * (p.ln() - ml), b + (t - mt).powi(2)));
-    num / den
+    sweptwing_tests::peak_growth_rate(&mut rk, x0, 4000.0)
 }
 
 fn least_stable_rate(case: &Case, speed: f64) -> f64 {

@@ -1,6 +1,7 @@
 //! Several bending and torsion modes (MODEL.md §4b): the one-mode limit against the single-mode
-//! path, the frequency-domain solve against the eigenvalues, the eigenvalues against time
-//! marching of X′ = J X, and convergence in the number of modes.
+//! path, the frequency-domain solve against the eigenvalues, V-g, the balance, its stability and
+//! its branch against time marching, and the literature's wings (the eigenvalues against time
+//! marching of the several-mode model are in tests/modal_time.rs).
 
 use num_complex::Complex64;
 use sweptwing_core::multimode::{self, ModalSystem};
@@ -52,53 +53,6 @@ fn the_frequency_domain_solve_with_the_jones_function_is_the_eigenvalue_boundary
         assert_eq!(eig.kind, FlutterKind::Flutter);
         assert!(rel(freq.speed, eig.speed) < 1e-9, "{sweep}° {n}+{m}: {} vs {}", freq.speed, eig.speed);
         assert!(rel(freq.frequency_ratio, eig.frequency_ratio) < 1e-8, "{sweep}° {n}+{m}");
-    }
-}
-
-/// RK4 on X′ = J X (2 + 2 and 3 + 3 modes) from a random state: past the flutter speed the
-/// motion grows at the least stable eigenvalue's rate, below it it decays at that rate.
-#[test]
-fn the_eigenvalues_agree_with_time_marching() {
-    for (n, m) in [(2u8, 2u8), (3, 3)] {
-        let case = eken(30.0, n, m);
-        let sys = ModalSystem::new(&case).unwrap();
-        let f = multimode::flutter_of(&sys, &FlutterOptions::default()).unwrap();
-        for factor in [0.97, 1.03] {
-            let un = f.speed_normal * factor;
-            let j = sys.linear_matrix(un).unwrap();
-            let ev = sys.eigenvalues(un).unwrap();
-            let lead =
-                ev.iter().cloned().fold(Complex64::new(f64::NEG_INFINITY, 0.0), |a, e| if e.re > a.re { e } else { a });
-            let s = j.nrows();
-            let mut x = nalgebra::DVector::from_fn(s, |i, _| ((i * 7919 % 13) as f64 - 6.0) * 1e-3);
-            let dt = 0.02;
-            let rk = |x: &nalgebra::DVector<f64>| {
-                let k1 = &j * x;
-                let k2 = &j * (x + &k1 * (0.5 * dt));
-                let k3 = &j * (x + &k2 * (0.5 * dt));
-                let k4 = &j * (x + &k3 * dt);
-                x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0)
-            };
-            // Let the faster roots die out, then measure the growth of the envelope over many
-            // periods of the flutter mode (norms at whole periods of its frequency).
-            let period = 2.0 * std::f64::consts::PI / lead.im.abs();
-            let steps_per_period = (period / dt).round() as usize;
-            for _ in 0..(40 * steps_per_period) {
-                x = rk(&x);
-            }
-            let n0 = x.norm();
-            let periods = 40;
-            for _ in 0..(periods * steps_per_period) {
-                x = rk(&x);
-            }
-            let rate = (x.norm() / n0).ln() / (periods * steps_per_period) as f64 / dt;
-            assert!(
-                (rate - lead.re).abs() < 0.05 * lead.re.abs() + 1e-5,
-                "{n}+{m} at {factor} U_F: {rate} vs {}",
-                lead.re
-            );
-            assert_eq!(rate > 0.0, factor > 1.0);
-        }
     }
 }
 

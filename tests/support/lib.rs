@@ -104,3 +104,31 @@ pub fn run_single(
     let out = integrate::run(&mut rk, x0, &options, &mut sink).unwrap();
     (sink.found, out)
 }
+
+/// The growth rate per unit τ of a linear run: RK4 from its start state `x0` up to `tau_end`,
+/// with ln(peak of θ) fitted against τ by least squares over the second half of the peaks, once
+/// the least-stable mode dominates. For the eigenvalues-against-time-marching checks.
+pub fn peak_growth_rate<M: sweptwing_core::integrate::Dynamics<S>, const S: usize>(
+    rk: &mut sweptwing_core::integrate::Rk4<M, S>,
+    x0: [f64; S],
+    tau_end: f64,
+) -> f64 {
+    let mut x = x0;
+    let mut peaks: Vec<(f64, f64)> = Vec::new();
+    let (mut prev, mut prev2) = (f64::NAN, f64::NAN);
+    while rk.tau() < tau_end {
+        x = rk.step(&x);
+        let th = x[sweptwing_core::model::idx::THETA];
+        if prev > prev2 && prev >= th && prev > 0.0 {
+            peaks.push((rk.tau() - rk.dt(), prev));
+        }
+        prev2 = prev;
+        prev = th;
+    }
+    let tail = &peaks[peaks.len() / 2..];
+    let n = tail.len() as f64;
+    let (mt, ml) = tail.iter().fold((0.0, 0.0), |(a, b), &(t, p)| (a + t / n, b + p.ln() / n));
+    let (num, den) =
+        tail.iter().fold((0.0, 0.0), |(a, b), &(t, p)| (a + (t - mt) * (p.ln() - ml), b + (t - mt).powi(2)));
+    num / den
+}
