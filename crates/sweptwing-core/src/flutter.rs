@@ -144,8 +144,8 @@ pub fn eigenvalues(model: &Model) -> Result<[Complex64; 8], Error> {
     Ok(out)
 }
 
-/// The eigenvalue with the largest real part.
-fn least_stable(ev: &[Complex64; 8]) -> Complex64 {
+/// The eigenvalue with the largest real part (of any spectrum: one mode of each or several).
+pub(crate) fn least_stable(ev: &[Complex64]) -> Complex64 {
     let mut best = ev[0];
     for &e in &ev[1..] {
         // Among a conjugate pair, report the one with positive frequency.

@@ -8,7 +8,7 @@
 
 use crate::case::Case;
 use crate::error::Error;
-use crate::flutter::{Flutter, FlutterKind, FlutterOptions, SCHUR_MAX_ITERATIONS, crossing, kind_of};
+use crate::flutter::{Flutter, FlutterKind, FlutterOptions, SCHUR_MAX_ITERATIONS, crossing, kind_of, least_stable};
 use crate::galerkin::{ModeCounts, ModePairIntegrals, Projected};
 use crate::math::abs;
 use crate::theodorsen::{SMALLEST_K, jones, theodorsen};
@@ -359,16 +359,6 @@ fn null_vector(d: &DMatrix<Complex64>, theta1: usize) -> Vec<Complex64> {
     v.iter().map(|e| e / scale).collect()
 }
 
-fn least_stable(ev: &[Complex64]) -> Complex64 {
-    let mut best = ev[0];
-    for &e in &ev[1..] {
-        if e.re > best.re || (e.re == best.re && e.im > best.im) {
-            best = e;
-        }
-    }
-    best
-}
-
 /// The single-mode places of the state eigenvector (its first eight components, module
 /// [`crate::galerkin`]'s layout), for [`Flutter::eigenvector`].
 fn leading(x: &[Complex64]) -> [Complex64; 8] {
@@ -411,12 +401,8 @@ pub fn flutter_of(sys: &ModalSystem, options: &FlutterOptions) -> Result<Flutter
         frequency_hz: sys.case().frequency_hz(frequency_ratio),
         eigenvalue: lam,
         eigenvector: leading(&sys.eigenvector(lam, un)),
-        velocity_m_s: case_velocity(sys.case(), speed),
+        velocity_m_s: sys.case().velocity_m_s(speed),
     })
-}
-
-fn case_velocity(case: &Case, speed: f64) -> Option<f64> {
-    case.velocity_m_s(speed)
 }
 
 /// The case's system with its Wagner coefficients and quasi-steady (ψ₁ = ψ₂ = 0), for the
