@@ -147,6 +147,10 @@ def test_simulate(swept):
         kw = {"speed_ratio": float(speed[1])} if speed[0] == "--speed-ratio" else {"speed": float(speed[1])}
         j = cli("simulate", "--case", case, *speed, "--tau-end", "20", "--every", "7")
         assert_parity(j, sw.simulate(case, tau_end=20.0, every=7, **kw).to_dict(), f"simulate {case} {speed}")
+    # Several modes: the 16-state model, the tip columns.
+    several = sw.Case(sweep_deg=30.0, bending_modes=2, torsion_modes=2)
+    j = cli("simulate", "--sweep-deg", "30", "--modes", "2+2", "--speed-ratio", "1.2", "--tau-end", "20", "--every", "7")
+    assert_parity(j, sw.simulate(several, speed_ratio=1.2, tau_end=20.0, every=7).to_dict(), "simulate --modes 2+2")
 
 
 def test_lco(swept):
@@ -160,6 +164,9 @@ def test_lco(swept):
     p = Path(swept).with_name("linear.toml")
     p.write_text(d)
     assert_parity(cli("lco", "--case", str(p), "--speed-ratio", "1.2"), sw.lco(case, 1.2).to_dict(), "lco divergent")
+    several = sw.Case(sweep_deg=30.0, bending_modes=2, torsion_modes=2)
+    j = cli("lco", "--sweep-deg", "30", "--modes", "2+2", "--speed-ratio", "1.2")
+    assert_parity(j, sw.lco(several, speed_ratio=1.2).to_dict(), "lco --modes 2+2")
 
 
 def test_hb(swept):

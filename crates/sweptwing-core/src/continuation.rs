@@ -509,14 +509,11 @@ fn stability_near(
     method: Method,
     growth: f64,
 ) -> Result<([Complex64; 8], f64), Error> {
-    // Several modes: Hill's method on the full state (the monodromy matrix takes one mode of
-    // each so far); the eight exponents of largest real part.
+    // Several modes: `branch_with` refuses their stability (the monodromy matrix takes one
+    // mode of each so far; `hb` uses Hill's method for a single orbit).
     let sys = match sys {
         Wing::One(s) => s,
-        Wing::Several(m) => {
-            let all = crate::multimode::hill_exponents(m, sol)?;
-            return Ok((core::array::from_fn(|i| all[i]), 1.0));
-        }
+        Wing::Several(m) => return Err(several_modes(m.case())),
     };
     let model = sys.at_speed_normal(sol.speed_normal)?;
     match method {
