@@ -155,8 +155,9 @@ fn harmonic_balance_with_several_modes_agrees_with_time_marching() {
     assert!(rel(amplitudes[2], amplitudes[0]) > 1e-3, "{amplitudes:?}");
 }
 
-/// Floquet stability of a several-mode orbit: Hill's method on the full 4(N+M)-state system
-/// against the monodromy matrix of that system by central differences of RK4 over one period
+/// Floquet stability of a several-mode orbit, three ways: the monodromy matrix of the
+/// variational equations along the balanced orbit (`hb`'s default), Hill's method on the full
+/// 4(N+M)-state system, and the monodromy matrix by central differences of RK4 over one period
 /// from the orbit (the state rebuilt from the condensed balance: the higher modes' harmonics
 /// X_l = −D_ll⁻¹ D_ln X_n, the lag states X/(ikω + ε)).
 #[test]
@@ -226,14 +227,124 @@ fn hill_exponents_of_several_modes_agree_with_the_monodromy_matrix() {
     // The leading non-trivial exponent: skip the phase mode (multiplier 1, exponent ≈ 0).
     let phase = exps.iter().enumerate().min_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).unwrap().0;
     let lead_mono = exps.iter().enumerate().find(|(i, _)| *i != phase).unwrap().1;
-    let lead_hill = r.leading_exponent;
-    println!("2+2 at 1.2 U_F: leading exponent, Hill {lead_hill:.9}, monodromy by RK4 differences {lead_mono:.9}");
-    assert!(r.stable && lead_hill < 0.0);
-    assert!(
-        (lead_hill - lead_mono).abs() < 1e-3 * lead_hill.abs().max(1e-3),
-        "Hill {lead_hill} vs monodromy {lead_mono}"
+    let hill =
+        sweptwing_core::continuation::stability_of_several(&sys, sol, sweptwing_core::floquet::Method::Hill).unwrap();
+    let lead_hill = sweptwing_core::floquet::leading_real_part(&hill);
+    let lead_var = r.leading_exponent;
+    println!(
+        "2+2 at 1.2 U_F: leading exponent, variational monodromy {lead_var:.9}, Hill {lead_hill:.9}, \
+         monodromy by RK4 differences {lead_mono:.9}"
     );
-    assert!(r.stability_note.is_some(), "the note says the stability is by Hill's method");
+    assert!(r.stable && lead_var < 0.0 && lead_hill < 0.0);
+    for (name, other) in [("Hill", lead_hill), ("RK4 differences", *lead_mono)] {
+        assert!(
+            (lead_var - other).abs() < 1e-3 * lead_var.abs().max(1e-3),
+            "variational monodromy {lead_var} vs {name} {other}"
+        );
+    }
+    // The full spectrum: every one of the 16 exponents of the variational monodromy matrix
+    // matches one of Hill's (Hill's truncation is the coarser of the two).
+    let var = sweptwing_core::continuation::stability_of_several(&sys, sol, sweptwing_core::floquet::Method::Monodromy)
+        .unwrap();
+    assert_eq!(var.len(), S);
+    for e in &var {
+        let near = hill.iter().map(|h| (h - e).norm()).fold(f64::INFINITY, f64::min);
+        assert!(near < 1e-4 * (1.0 + e.norm()), "exponent {e} has no partner in Hill's (nearest {near:e})");
+    }
+}
+
+/// The several-mode monodromy matrix with one mode of each is the single-mode one: the same
+/// exponents along the 30° branch, stable and unstable orbits alike.
+#[test]
+fn the_several_mode_monodromy_matrix_with_one_mode_each_is_the_single_mode_one() {
+    use sweptwing_core::continuation::{BranchOptions, branch, stability};
+    use sweptwing_core::floquet::{Method, monodromy_exponents_of_several};
+    use sweptwing_core::model::Aeroelastic;
+    for case in [eken(30.0, 1, 1), eken(60.0, 1, 1)] {
+        let b = branch(&case, &BranchOptions { to: 1.4, stability: false, ..BranchOptions::default() }).unwrap();
+        let (one, several) = (Aeroelastic::new(&case).unwrap(), ModalSystem::new(&case).unwrap());
+        let mut checked = 0;
+        for p in b.points.iter().step_by(3) {
+            let Some(sol) = p.solution.as_ref() else { continue };
+            let single = stability(&one, sol, Method::Monodromy).unwrap();
+            let m = monodromy_exponents_of_several(&several, sol, 1.0).unwrap();
+            assert_eq!(m.exponents.len(), 8);
+            for (a, b) in m.exponents.iter().zip(&single) {
+                assert!((a - b).norm() < 1e-9 * (1.0 + b.norm()), "{}: {a} vs {b}", p.speed_ratio);
+            }
+            checked += 1;
+        }
+        assert!(checked >= 4, "{checked}");
+    }
+}
+
+/// Stability along a several-mode branch: at 30° (supercritical, no bifurcation up to
+/// 1.25 U_F) every orbit of the 2+2 branch is stable, and those are the orbits RK4 on the full
+/// state settles into (`a_several_mode_branch_agrees_with_time_marching`). At 60° the 2+2
+/// branch with all harmonics breaks its symmetry: the branch point it labels lies between a
+/// speed where RK4 from rest settles on a symmetric motion (mean pitch 0) and one where it
+/// settles on an asymmetric one; the exponents of its unstable orbits are Hill's too.
+#[test]
+fn stability_along_several_mode_branches() {
+    use sweptwing_core::continuation::{BranchOptions, Label, branch, stability_of_several};
+    use sweptwing_core::floquet::{Method, leading_real_part};
+    use sweptwing_core::flutter::Speed;
+    use sweptwing_core::harmonic_balance::HarmonicSet;
+    use sweptwing_core::ops::{self, Control, LcoRequest};
+    let options = BranchOptions { to: 1.25, ..BranchOptions::default() };
+    let b = branch(&eken(30.0, 2, 2), &options).unwrap();
+    let with_stability: Vec<_> = b.points.iter().filter(|p| p.stable.is_some()).collect();
+    assert!(with_stability.len() > 5);
+    assert!(with_stability.iter().all(|p| p.stable == Some(true)), "every 30° orbit is stable");
+
+    let case = eken(60.0, 2, 2);
+    let options = BranchOptions { to: 1.24, set: HarmonicSet::All, ..BranchOptions::default() };
+    let b = branch(&case, &options).unwrap();
+    let bp = b
+        .points
+        .iter()
+        .find(|p| p.label == Some(Label::BranchPoint))
+        .and_then(|p| p.label_at)
+        .expect("the 2+2 branch at 60° breaks its symmetry below 1.24 U_F");
+    println!("60°, 2+2: symmetry-breaking branch point at {bp:.4} U_F");
+    assert!(bp > 1.1 && bp < 1.24, "{bp}");
+    let mean = |ratio: f64| {
+        let l = ops::lco(&case, &LcoRequest { speed: Speed::Ratio(ratio), ..LcoRequest::default() }, &Control::NONE)
+            .unwrap()
+            .lco;
+        assert!(l.converged, "{ratio}");
+        l.mean_deg
+    };
+    let (below, above) = (mean(bp - 0.005), mean(bp + 0.015));
+    println!("RK4 mean pitch: {below:.2e}° at {:.4}, {above:.3}° at {:.4}", bp - 0.005, bp + 0.015);
+    assert!(below.abs() < 1e-4 && above.abs() > 1.0, "{below} {above}");
+    // Each stability change carries a label placed between its two points.
+    for w in b.points.windows(2) {
+        if let (Some(a), Some(c)) = (w[0].stable, w[1].stable)
+            && a != c
+            && w[1].label.is_some()
+        {
+            let at = w[1].label_at.unwrap();
+            let (lo, hi) = (w[0].speed_ratio.min(w[1].speed_ratio), w[0].speed_ratio.max(w[1].speed_ratio));
+            assert!((lo - 1e-12..=hi + 1e-12).contains(&at), "{at} outside [{lo}, {hi}]");
+        }
+    }
+    // The unstable orbits' leading exponents by Hill's method on the full state.
+    let sys = ModalSystem::new(&case).unwrap();
+    let mut unstable = 0;
+    // Hill's truncation (H + 4 perturbation harmonics) is coarse on these large orbits; with
+    // more it closes on the monodromy matrix's value.
+    for p in b.points.iter().filter(|p| p.stable == Some(false)).step_by(3).take(3) {
+        let sol = p.solution.as_ref().unwrap();
+        let hill = leading_real_part(&stability_of_several(&sys, sol, Method::Hill).unwrap());
+        let fine = leading_real_part(&multimode::hill_exponents_with(&sys, sol, 25).unwrap());
+        let ours = p.leading_exponent.unwrap();
+        println!("{:.4}: monodromy {ours:.9}, Hill (N = 13) {hill:.9}, Hill (N = 25) {fine:.9}", p.speed_ratio);
+        assert!(fine > 0.0 && (ours - fine).abs() < 1e-4 * fine, "{}: monodromy {ours} vs Hill {fine}", p.speed_ratio);
+        assert!((ours - fine).abs() <= (ours - hill).abs());
+        unstable += 1;
+    }
+    assert!(unstable >= 2, "{unstable}");
 }
 
 /// The LCO branch of several modes from the flutter point (the condensed balance continued in
@@ -270,4 +381,94 @@ fn a_several_mode_branch_agrees_with_time_marching() {
     // And it is not the single-mode branch.
     let last = |b: &sweptwing_core::continuation::Branch| b.points.last().unwrap().amplitude_deg;
     assert!(rel(last(&b), last(&single)) > 1e-3);
+}
+
+/// The eken-kaya-2015 wing with ±0.25° pitch freeplay and no cubic terms, N + M modes.
+fn eken_freeplay(n: u8, m: u8) -> Case {
+    let mut c = eken(0.0, n, m);
+    c.springs.gamma_alpha = 0.0;
+    c.springs.gamma_xi = 0.0;
+    c.springs.pitch = sweptwing_core::case::SpringLaw::freeplay(sweptwing_core::case::FREEPLAY_GAP_DEG);
+    c
+}
+
+/// Piecewise springs with several modes: the condensed balance of a freeplay LCO converges in
+/// its harmonics onto the RK4 LCO of the full state (located switches), its monodromy matrix is
+/// split at the switches (with one mode of each it is the single-mode matrix), and the branch
+/// from a speed follows RK4 down towards the gap.
+#[test]
+fn freeplay_with_several_modes_against_time_marching() {
+    use sweptwing_core::continuation::{BranchOptions, branch, stability};
+    use sweptwing_core::floquet::{Method, monodromy_exponents_of_several};
+    use sweptwing_core::flutter::Speed;
+    use sweptwing_core::ops::{self, Control, Harmonics, HbRequest, LcoRequest};
+    let case = eken_freeplay(2, 2);
+    let lco = |ratio: f64| {
+        let l = ops::lco(&case, &LcoRequest { speed: Speed::Ratio(ratio), ..LcoRequest::default() }, &Control::NONE)
+            .unwrap()
+            .lco;
+        assert!(l.converged && l.period_k == 1, "{ratio}: {l:?}");
+        l
+    };
+    let hb = |h: usize| {
+        let request = HbRequest {
+            speed: Speed::Ratio(0.9),
+            harmonics: Harmonics { harmonics: h, all: false },
+            ..HbRequest::default()
+        };
+        ops::hb(&case, &request, &Control::NONE).unwrap()
+    };
+    let l = lco(0.9);
+    let (coarse, fine) = (hb(9), hb(25));
+    let err = |r: &ops::HbRecord| rel(r.solution.extent().amplitude.to_degrees(), l.amplitude_deg);
+    println!(
+        "2+2 freeplay at 0.9 U_L: RK4 {:.6}°, HB H=9 error {:.2e}, H=25 error {:.2e}",
+        l.amplitude_deg,
+        err(&coarse),
+        err(&fine)
+    );
+    assert!(err(&fine) < err(&coarse) && err(&fine) < 1e-4, "{} {}", err(&coarse), err(&fine));
+    assert!(rel(fine.solution.frequency_ratio(), l.frequency_ratio.unwrap()) < 1e-4);
+    assert!(fine.stable, "RK4 settles on it, so it is stable");
+    // Hill's method refuses piecewise springs here as for one mode of each.
+    let hill = ops::hb(
+        &case,
+        &HbRequest { speed: Speed::Ratio(0.9), floquet: Method::Hill, ..HbRequest::default() },
+        &Control::NONE,
+    );
+    assert!(matches!(hill, Err(sweptwing_core::Error::NonSmooth { .. })), "{hill:?}");
+
+    // One mode of each through the split several-mode monodromy matrix.
+    let one = eken_freeplay(1, 1);
+    let b = branch(&one, &BranchOptions { from: Some(0.9), to: 0.6, stability: false, ..BranchOptions::default() })
+        .unwrap();
+    let (sys1, sys_n) = (sweptwing_core::model::Aeroelastic::new(&one).unwrap(), ModalSystem::new(&one).unwrap());
+    let mut checked = 0;
+    for p in b.points.iter().step_by(4) {
+        let sol = p.solution.as_ref().unwrap();
+        let single = stability(&sys1, sol, Method::Monodromy).unwrap();
+        let several = monodromy_exponents_of_several(&sys_n, sol, 1.0).unwrap();
+        for (a, c) in several.exponents.iter().zip(&single) {
+            assert!((a - c).norm() < 1e-9 * (1.0 + c.norm()), "{}: {a} vs {c}", p.speed_ratio);
+        }
+        checked += 1;
+    }
+    assert!(checked >= 3, "{checked}");
+
+    // The 2+2 branch from 0.9 U_L down: its stable points are RK4's LCOs.
+    let b = branch(&case, &BranchOptions { from: Some(0.9), to: 0.7, ..BranchOptions::default() }).unwrap();
+    let mut compared = 0;
+    for p in b.points.iter().filter(|p| p.stable == Some(true) && p.speed_ratio < 0.85).step_by(3).take(2) {
+        let l = lco(p.speed_ratio);
+        // H = 9 odd harmonics: the balance's truncation error above (~3e-4).
+        assert!(
+            rel(p.amplitude_deg, l.amplitude_deg) < 1e-3,
+            "{}: {} vs {}",
+            p.speed_ratio,
+            p.amplitude_deg,
+            l.amplitude_deg
+        );
+        compared += 1;
+    }
+    assert_eq!(compared, 2);
 }

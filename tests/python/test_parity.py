@@ -189,10 +189,23 @@ def test_branch(swept, tmp_path):
         j = cli("branch", "--case", case, "--to", "1.4", "--harmonics", "5")
         assert_parity(j, sw.branch(case, to=1.4, harmonics=5).to_dict(), f"branch {case}")
     assert all(row["frequency_rad_s"] is not None for row in j)
-    # Several modes (the branch without its stability).
-    j = cli("branch", "--case", str(goland), "--modes", "2+2", "--to", "1.3", "--harmonics", "5", "--no-stability")
-    py = sw.branch(sw.Case.from_toml(str(goland)).replace(bending_modes=2, torsion_modes=2), to=1.3, harmonics=5, stability=False)
+    # Several modes, with the stability of the full state.
+    j = cli("branch", "--case", str(goland), "--modes", "2+2", "--to", "1.3", "--harmonics", "5")
+    py = sw.branch(sw.Case.from_toml(str(goland)).replace(bending_modes=2, torsion_modes=2), to=1.3, harmonics=5)
     assert_parity(j, py.to_dict(), "branch --modes 2+2")
+    assert any(row["stable"] is not None for row in j)
+    # Several modes from a speed, with pitch freeplay.
+    freeplay = tmp_path / "eken-freeplay.toml"
+    freeplay.write_text(
+        sw.Case.preset("eken-kaya-2015")
+        .replace(gamma_alpha=0.0, gamma_xi=0.0, pitch_kind="piecewise", pitch_gap_start_deg=-0.25, pitch_gap_width_deg=0.5)
+        .to_toml()
+    )
+    j = cli("branch", "--case", str(freeplay), "--modes", "2+2", "--from", "0.9", "--to", "0.7", "--harmonics", "5")
+    py = sw.branch(
+        sw.Case.from_toml(str(freeplay)).replace(bending_modes=2, torsion_modes=2), from_=0.9, to=0.7, harmonics=5
+    )
+    assert_parity(j, py.to_dict(), "branch --modes 2+2 --from 0.9")
 
 
 def test_jumps(swept):

@@ -215,15 +215,7 @@ impl Wing<'_> {
         }
     }
 
-    /// The single-mode model at U_n* (the branches from a speed need it: time-domain start,
-    /// switching surfaces).
-    fn one(&self, speed_normal: f64) -> Result<crate::model::Model, Error> {
-        match self {
-            Wing::One(s) => s.at_speed_normal(speed_normal),
-            Wing::Several(m) => Err(several_modes(m.case())),
-        }
-    }
-
+    /// The case.
     fn case(&self) -> &Case {
         match self {
             Wing::One(s) => s.case(),
@@ -237,10 +229,6 @@ impl Wing<'_> {
             Wing::Several(m) => crate::multimode::flutter_of(m, &FlutterOptions::default()),
         }
     }
-}
-
-fn several_modes(case: &Case) -> Error {
-    Error::SeveralModes { bending: case.wing.bending_modes, torsion: case.wing.torsion_modes }
 }
 
 /// A [`Wing`] at one speed. The single-mode model stays unboxed: the corrector builds one per
@@ -497,31 +485,45 @@ fn norm2(a: &Vector, n: usize) -> f64 {
 /// ([`hill_harmonics`]): a perturbation of an orbit carrying harmonics up to H needs a few more
 /// than H to resolve the physical exponents (checked against the monodromy matrix in the tests).
 pub fn stability(sys: &Aeroelastic, sol: &HarmonicBalance, method: Method) -> Result<[Complex64; 8], Error> {
-    Ok(stability_near(Wing::One(sys), sol, method, 1.0)?.0)
+    let (ex, _) = stability_near(Wing::One(sys), sol, method, 1.0)?;
+    Ok(core::array::from_fn(|i| ex[i]))
+}
+
+/// The 4(N + M) Floquet exponents (per τ, largest real part first) of a balanced orbit of the
+/// several-mode system: by its monodromy matrix ([`crate::floquet::monodromy_exponents_of_several`])
+/// or by Hill's method on the full state ([`crate::multimode::hill_exponents`]).
+pub fn stability_of_several(
+    sys: &crate::multimode::ModalSystem,
+    sol: &HarmonicBalance,
+    method: Method,
+) -> Result<Vec<Complex64>, Error> {
+    Ok(stability_near(Wing::Several(sys), sol, method, 1.0)?.0)
 }
 
 /// [`stability`] with the leading multiplier's size expected near `growth` (a neighbour's on the
 /// branch, for the monodromy matrix's steps: [`crate::floquet::monodromy_exponents_near`]);
-/// returns the exponents and this orbit's leading multiplier size.
+/// returns the exponents (8, or 4(N + M) for several modes) and this orbit's leading multiplier
+/// size.
 fn stability_near(
     sys: Wing<'_>,
     sol: &HarmonicBalance,
     method: Method,
     growth: f64,
-) -> Result<([Complex64; 8], f64), Error> {
-    // Several modes: `branch_with` refuses their stability (the monodromy matrix takes one
-    // mode of each so far; `hb` uses Hill's method for a single orbit).
-    let sys = match sys {
-        Wing::One(s) => s,
-        Wing::Several(m) => return Err(several_modes(m.case())),
-    };
-    let model = sys.at_speed_normal(sol.speed_normal)?;
-    match method {
-        Method::Monodromy => {
-            let m = crate::floquet::monodromy_exponents_near(&model, sol, growth)?;
-            Ok((m.exponents, m.growth))
+) -> Result<(Vec<Complex64>, f64), Error> {
+    match (sys, method) {
+        (Wing::One(s), Method::Monodromy) => {
+            let m = crate::floquet::monodromy_exponents_near(&s.at_speed_normal(sol.speed_normal)?, sol, growth)?;
+            Ok((m.exponents.to_vec(), m.growth))
         }
-        Method::Hill => Ok((hill_exponents(&model, sol, hill_harmonics(sol.layout.order()))?, 1.0)),
+        (Wing::One(s), Method::Hill) => {
+            let model = s.at_speed_normal(sol.speed_normal)?;
+            Ok((hill_exponents(&model, sol, hill_harmonics(sol.layout.order()))?.to_vec(), 1.0))
+        }
+        (Wing::Several(m), Method::Monodromy) => {
+            let r = crate::floquet::monodromy_exponents_of_several(m, sol, growth)?;
+            Ok((r.exponents, r.growth))
+        }
+        (Wing::Several(m), Method::Hill) => Ok((crate::multimode::hill_exponents(m, sol)?, 1.0)),
     }
 }
 
@@ -624,14 +626,6 @@ pub fn branch_with(case: &Case, options: &BranchOptions, control: &Control<'_>) 
     let o = options;
     check_branch_options(o)?;
     let layout = Layout::new(o.set, o.harmonics)?;
-    // Several modes: the branch itself; the stability of its points needs the monodromy
-    // matrix, which takes one mode of each so far (Hill's method at every point of a
-    // 4(N + M)-state orbit costs minutes).
-    if let Wing::Several(_) = sys
-        && (o.stability || o.from.is_some())
-    {
-        return Err(several_modes(case));
-    }
     if let Some(from) = o.from {
         return branch_from(sys, o, layout, from, control);
     }
@@ -902,13 +896,19 @@ fn series_range(sol: &HarmonicBalance, dof: usize) -> (f64, f64) {
     })
 }
 
-/// Which switching surfaces of `model`'s piecewise springs the orbit of `sol` crosses:
+/// The switching surfaces of degree of freedom `dof` (0 plunge ξ₁, 1 pitch θ₁) of the restoring
+/// laws, in the state's units; `None` for a smooth law.
+fn surfaces(laws: &[crate::restoring::Law; 2], dof: usize) -> Option<[f64; 2]> {
+    laws[dof].piecewise().map(|p| p.surfaces())
+}
+
+/// Which switching surfaces of the piecewise springs `laws` the orbit of `sol` crosses:
 /// `[dof][surface]`.
-fn surfaces_crossed(model: &crate::model::Model, sol: &HarmonicBalance) -> [[bool; 2]; 2] {
+fn surfaces_crossed(laws: &[crate::restoring::Law; 2], sol: &HarmonicBalance) -> [[bool; 2]; 2] {
     let mut out = [[false; 2]; 2];
     let mut buf = [0.0; crate::harmonic_balance::MAX_CROSSINGS];
     for (dof, row) in out.iter_mut().enumerate() {
-        if let Some(levels) = model.surfaces(dof) {
+        if let Some(levels) = surfaces(laws, dof) {
             for (slot, level) in row.iter_mut().zip(levels) {
                 *slot =
                     crate::harmonic_balance::crossings(&sol.fourier, dof, sol.layout.order(), &[level], &mut buf) > 0;
@@ -948,6 +948,49 @@ fn start_at(sys: &Aeroelastic, fl: &Flutter, from: f64, layout: Layout) -> Resul
     solve(&model, &g, &options).map_err(|e| last.unwrap_or(e))
 }
 
+/// [`start_at`] for several modes: the condensed balance seeded from the period-1 LCO the
+/// time-domain run of the full state from the case's initial condition settles into (its ξ₁
+/// and θ₁ over one period), else from the linear flutter mode with
+/// [`crate::harmonic_balance::MODE_START_AMPLITUDE`] of pitch.
+fn start_at_several(
+    m: &crate::multimode::ModalSystem,
+    fl: &Flutter,
+    from: f64,
+    layout: Layout,
+) -> Result<HarmonicBalance, Error> {
+    crate::modal::for_state_dim(m.counts(), StartSeveral { m, fl, from, layout })
+}
+
+struct StartSeveral<'a> {
+    m: &'a crate::multimode::ModalSystem,
+    fl: &'a Flutter,
+    from: f64,
+    layout: Layout,
+}
+
+impl crate::modal::ForStateDim for StartSeveral<'_> {
+    type Output = HarmonicBalance;
+    fn with<const S: usize>(self) -> Result<HarmonicBalance, Error> {
+        use crate::harmonic_balance::{HbOptions, MODE_START_AMPLITUDE, guess_from_state_of, solve};
+        let (m, fl, layout) = (self.m, self.fl, self.layout);
+        let un = self.from * fl.speed_normal;
+        let model = crate::modal::ModalModel::<S>::with_integrals(m.case(), m.integrals(), un)?;
+        let condensed = crate::multimode::CondensedSystem::new(m, un);
+        let options = HbOptions::default();
+        let x0 = crate::modal::initial_state::<S>(m.case());
+        let (run, state) = crate::lco::measure_of(&model, &x0, true, &Default::default(), &Control::NONE)?;
+        let mut last = None;
+        if let (crate::lco::LcoKind::Lco, 1, Some(w)) = (run.kind, run.period_k, run.frequency_ratio) {
+            match solve(&condensed, &guess_from_state_of(&model, layout, &state, w / un)?, &options) {
+                Ok(s) => return Ok(s),
+                Err(e) => last = Some(e),
+            }
+        }
+        let g = guess_from_mode(layout, un, fl.eigenvalue.im, fl.eigenvector[0], MODE_START_AMPLITUDE);
+        solve(&condensed, &g, &options).map_err(|e| last.unwrap_or(e))
+    }
+}
+
 /// A branch started from the limit cycle at U/U_L = `from` ([`start_at`]) and continued towards `options.to`, through folds, until it reaches
 /// `to`, grazes a switching surface ([`BranchEnd::Grazing`]) or grows unbounded
 /// ([`BranchEnd::Unbounded`]). The start for piecewise-linear springs, whose LCOs exist below
@@ -961,19 +1004,21 @@ fn branch_from(
     from: f64,
     control: &Control<'_>,
 ) -> Result<Branch, Error> {
-    let Wing::One(sys) = wing else { return Err(several_modes(wing.case())) };
-    let fl = flutter_of(sys, &FlutterOptions::default())?;
+    let fl = wing.flutter()?;
     if fl.kind == FlutterKind::Stable {
         return Err(Error::NoFlutter { up_to: fl.speed });
     }
     let n = layout.unknowns();
     let c = Continuer { sys: wing, layout, un_l: fl.speed_normal, n };
-    let first = start_at(sys, &fl, from, layout)?;
+    let first = match wing {
+        Wing::One(sys) => start_at(sys, &fl, from, layout)?,
+        Wing::Several(m) => start_at_several(m, &fl, from, layout)?,
+    };
+    let laws = wing.case().springs.laws();
     let mut z0 = [0.0; MAX_UNKNOWNS];
     pack(&layout, &first.fourier, first.omega, &mut z0[..n]);
     z0[n] = from;
-    let single = |rho: f64| wing.one(rho * fl.speed_normal);
-    let start_crossed = surfaces_crossed(&single(from)?, &first);
+    let start_crossed = surfaces_crossed(&laws, &first);
     let start_size = {
         let e = first.extent();
         e.amplitude.max(e.plunge_amplitude)
@@ -1001,9 +1046,9 @@ fn branch_from(
     // Past the grazing point: the orbit no longer crosses a switching surface it crossed at
     // the start.
     let grazed = |z: &Vector| -> bool {
-        match (c.solution(z), single(z[n])) {
-            (Ok(sol), Ok(model)) => {
-                let now = surfaces_crossed(&model, &sol);
+        match c.solution(z) {
+            Ok(sol) => {
+                let now = surfaces_crossed(&laws, &sol);
                 (0..2).any(|d| (0..2).any(|k| start_crossed[d][k] && !now[d][k]))
             }
             _ => false,
@@ -1012,9 +1057,9 @@ fn branch_from(
     // On the gap's edge: the orbit overshoots every surface it crossed at the start by less
     // than GRAZING_TOL of the gap, or no longer reaches one.
     let on_edge = |z: &Vector| -> bool {
-        let (Ok(sol), Ok(model)) = (c.solution(z), single(z[n])) else { return false };
+        let Ok(sol) = c.solution(z) else { return false };
         (0..2).any(|d| {
-            let Some([s1, s2]) = model.surfaces(d) else { return false };
+            let Some([s1, s2]) = surfaces(&laws, d) else { return false };
             let (lo, hi) = series_range(&sol, d);
             let tol = GRAZING_TOL * (s2 - s1).max(f64::MIN_POSITIVE);
             (start_crossed[d][0] && lo - s1 > -tol) || (start_crossed[d][1] && hi - s2 < tol)
@@ -1041,7 +1086,7 @@ fn label_stability(
     // point's steps start from its neighbour's multiplier (an unstable stretch is then
     // integrated once per point, not twice).
     let run = points.len().div_ceil(rayon::current_num_threads().max(1)).max(1);
-    let exponents: Vec<Option<[Complex64; 8]>> = points
+    let exponents: Vec<Option<Vec<Complex64>>> = points
         .par_chunks(run)
         .map(|chunk| {
             let mut growth = 1.0;
@@ -1153,14 +1198,14 @@ fn locate_fold(c: &Continuer<'_>, z: &Vector, t: &Vector, ds: f64) -> Result<Vec
 
 /// Classifies a stability change by the crossing exponent (the leading one besides the phase
 /// mode) at the point past it; `w` is the orbit's ω per τ.
-fn classify(ex: &[Complex64; 8], w: f64) -> Label {
+fn classify(ex: &[Complex64], w: f64) -> Label {
     let ph = phase_mode(ex);
     let (_, lead) = ex
         .iter()
         .enumerate()
         .filter(|(i, _)| *i != ph)
         .max_by(|a, b| a.1.re.total_cmp(&b.1.re))
-        .expect("eight exponents");
+        .expect("at least eight exponents");
     let im = lead.im.abs();
     if im < CLASSIFY_FREQUENCY_TOL * w {
         Label::BranchPoint

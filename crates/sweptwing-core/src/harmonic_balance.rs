@@ -1009,13 +1009,24 @@ pub fn guess_from_mode(
 /// (unforced) from `x`, its ξ and θ are Fourier-analysed on the fly, and the phase is rotated so
 /// that b_1^θ = 0. `omega_guess` is per unit τ.
 pub fn guess_from_state(model: &Model, layout: Layout, x: &State, omega_guess: f64) -> Result<HarmonicBalance, Error> {
+    guess_from_state_of(model, layout, x, omega_guess)
+}
+
+/// [`guess_from_state`] for any [`crate::integrate::Dynamics`] of `S` states whose ξ₁ and θ₁
+/// are components 0 and 2 (several modes, [`crate::modal::ModalModel`]).
+pub fn guess_from_state_of<M: crate::integrate::Dynamics<S>, const S: usize>(
+    model: &M,
+    layout: Layout,
+    x: &[f64; S],
+    omega_guess: f64,
+) -> Result<HarmonicBalance, Error> {
     if !(omega_guess.is_finite() && omega_guess > 0.0) {
         return Err(Error::InvalidArgument { name: "omega", value: omega_guess, allowed: "must be > 0" });
     }
     let steps = GUESS_STEPS;
     let period = 2.0 * PI / omega_guess;
     let dt = period / steps as f64;
-    let mut rk = crate::integrate::Rk4::new(*model, dt, x, false)?;
+    let mut rk = crate::integrate::Rk4::<M, S>::new(*model, dt, x, false)?;
     let m = layout.order();
     let mut f = Fourier::default();
     let mut cs = [0.0; MAX_ORDER + 1];
@@ -1049,7 +1060,7 @@ pub fn guess_from_state(model: &Model, layout: Layout, x: &State, omega_guess: f
         layout,
         fourier: f,
         omega: omega_guess,
-        speed_normal: model.speed_normal(),
+        speed_normal: model.normal_speed(),
         residual: f64::INFINITY,
         iterations: 0,
     })

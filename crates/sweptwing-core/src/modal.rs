@@ -384,8 +384,13 @@ impl<const S: usize> ModalModel<S> {
     /// ∂F/∂X at X: J plus the springs' tangent stiffness (3γx² + 5γ₅x⁴ + the piecewise slope
     /// of the region X lies in) of ξ₁ and θ₁ in the acceleration rows.
     pub fn jacobian(&self, x: &[f64; S]) -> [[f64; S]; S] {
+        self.jacobian_in(x, self.regions(x))
+    }
+
+    /// [`ModalModel::jacobian`] with the piecewise springs' slopes of the given regions (on a
+    /// switching surface, the side a piece of an orbit lies on).
+    pub fn jacobian_in(&self, x: &[f64; S], regions: [Region; 2]) -> [[f64; S]; S] {
         let mut j = self.linear_matrix();
-        let regions = self.regions(x);
         for (dof, c) in [0usize, 2].into_iter().enumerate() {
             let y = x[c];
             let mut t = 3.0 * self.gamma[dof] * y * y + 5.0 * self.gamma5[dof] * y * y * y * y;
@@ -521,7 +526,7 @@ pub fn tip_amplitudes<M: Dynamics<S>, const S: usize>(
 }
 
 #[cfg(feature = "std")]
-fn eigenvalues<const S: usize>(j: &[[f64; S]; S]) -> Option<std::vec::Vec<num_complex::Complex64>> {
+pub(crate) fn eigenvalues<const S: usize>(j: &[[f64; S]; S]) -> Option<std::vec::Vec<num_complex::Complex64>> {
     if !j.iter().flatten().all(|v| v.is_finite()) {
         return None;
     }

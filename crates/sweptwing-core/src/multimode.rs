@@ -294,7 +294,27 @@ pub fn hill_exponents(
     sys: &ModalSystem,
     sol: &crate::harmonic_balance::HarmonicBalance,
 ) -> Result<Vec<Complex64>, Error> {
-    let harmonics = crate::continuation::hill_harmonics(sol.layout.order());
+    if !sys.case().springs.smooth() {
+        return Err(Error::NonSmooth {
+            what: "Hill's method",
+            instead: "use the monodromy matrix (--floquet monodromy, the default)",
+        });
+    }
+    hill_exponents_with(sys, sol, crate::continuation::hill_harmonics(sol.layout.order()))
+}
+
+/// [`hill_exponents`] with perturbation harmonics 0..=`harmonics` (for its convergence).
+pub fn hill_exponents_with(
+    sys: &ModalSystem,
+    sol: &crate::harmonic_balance::HarmonicBalance,
+    harmonics: usize,
+) -> Result<Vec<Complex64>, Error> {
+    if !sys.case().springs.smooth() {
+        return Err(Error::NonSmooth {
+            what: "Hill's method",
+            instead: "use the monodromy matrix (--floquet monodromy, the default)",
+        });
+    }
     let work = HillOfSeveral {
         case: sys.case(),
         integrals: sys.integrals(),

@@ -17,6 +17,8 @@ use num_complex::Complex64;
 #[cfg(feature = "std")]
 pub mod hill;
 pub mod monodromy;
+#[cfg(feature = "std")]
+pub mod several;
 
 #[cfg(feature = "std")]
 pub use hill::{DEFAULT_HILL_HARMONICS, HillSystem, hill_exponents, hill_exponents_of};
@@ -25,6 +27,8 @@ pub use monodromy::{
     RK6, TABLEAU, Tableau, fastest_frequency, flow_monodromy, monodromy, monodromy_exponents, monodromy_exponents_near,
     monodromy_steps, monodromy_with, multipliers,
 };
+#[cfg(feature = "std")]
+pub use several::{SeveralMonodromy, monodromy_exponents_of_several};
 
 /// How the Floquet exponents of a limit cycle are computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -68,7 +72,7 @@ impl core::str::FromStr for Method {
 }
 
 /// The index of the phase mode among exponents: the one closest to zero.
-pub fn phase_mode(exponents: &[Complex64; 8]) -> usize {
+pub fn phase_mode(exponents: &[Complex64]) -> usize {
     let mut best = 0;
     for (i, e) in exponents.iter().enumerate() {
         if e.norm() < exponents[best].norm() {
@@ -87,13 +91,13 @@ pub const STABILITY_TOL: f64 = 1e-7;
 /// Whether an orbit with these exponents (per τ) is stable: every exponent but the phase mode
 /// has a real part below `-tol`... or at most `tol` (a tolerance for the phase mode's neighbours
 /// at bifurcations).
-pub fn is_stable(exponents: &[Complex64; 8], tol: f64) -> bool {
+pub fn is_stable(exponents: &[Complex64], tol: f64) -> bool {
     let p = phase_mode(exponents);
     exponents.iter().enumerate().all(|(i, e)| i == p || e.re < tol)
 }
 
 /// The largest real part among the exponents other than the phase mode.
-pub fn leading_real_part(exponents: &[Complex64; 8]) -> f64 {
+pub fn leading_real_part(exponents: &[Complex64]) -> f64 {
     let p = phase_mode(exponents);
     exponents.iter().enumerate().filter(|(i, _)| *i != p).map(|(_, e)| e.re).fold(f64::NEG_INFINITY, f64::max)
 }

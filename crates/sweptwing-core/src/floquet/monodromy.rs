@@ -84,7 +84,7 @@ pub trait Orbit {
 pub const MAX_SWITCHES: usize = 2 * crate::harmonic_balance::MAX_CROSSINGS;
 
 /// Steps after which the rotated phase point of a Fourier orbit is computed afresh.
-const REANCHOR_STEPS: usize = 64;
+pub(crate) const REANCHOR_STEPS: usize = 64;
 
 /// Fewest steps per period of a monodromy integration.
 pub const MONODROMY_MIN_STEPS: usize = 64;
@@ -356,7 +356,7 @@ pub fn flow_monodromy(model: &Model, x0: &State, period: f64, steps: usize) -> R
 }
 
 /// Samples per period in which [`fastest_frequency`] looks for the orbit's largest deflections.
-const EXTREME_SAMPLES: usize = 256;
+pub(crate) const EXTREME_SAMPLES: usize = 256;
 
 /// The fastest oscillation ω_max = max |Im λ| of the Jacobian along `orbit`, per τ: at the
 /// orbit's largest deflections |ξ|, |θ| (sampled at `EXTREME_SAMPLES` phases), where hardening
@@ -404,7 +404,7 @@ pub fn monodromy_steps(model: &Model, orbit: &impl Orbit, growth: f64) -> Result
 }
 
 /// [`monodromy_steps`] from the phase T ω_max the orbit's fastest oscillation turns through.
-fn steps_for(turns: f64, growth: f64) -> Result<usize, Error> {
+pub(crate) fn steps_for(turns: f64, growth: f64) -> Result<usize, Error> {
     let want = turns / MONODROMY_STEP_PHASE * libm::pow(growth.max(1.0), 1.0 / 6.0);
     if want.is_nan() || want > MONODROMY_MAX_STEPS as f64 {
         return Err(Error::NoConvergence {
@@ -451,7 +451,7 @@ pub fn monodromy_exponents_near(model: &Model, orbit: &impl Orbit, growth: f64) 
 }
 
 /// The index of the trivial multiplier: the one closest to 1.
-fn trivial_index(mults: &[Complex64; 8]) -> usize {
+pub(crate) fn trivial_index(mults: &[Complex64]) -> usize {
     let mut best = 0;
     for (i, m) in mults.iter().enumerate() {
         if (m - 1.0).norm() < (mults[best] - 1.0).norm() {
@@ -463,7 +463,7 @@ fn trivial_index(mults: &[Complex64; 8]) -> usize {
 
 /// The leading nontrivial multiplier: the largest in modulus besides the trivial one, with
 /// Im ≥ 0 (of a complex pair, the upper one).
-fn leading(mults: &[Complex64; 8]) -> Complex64 {
+pub(crate) fn leading(mults: &[Complex64]) -> Complex64 {
     let t = trivial_index(mults);
     let mut best = Complex64::new(0.0, 0.0);
     for (i, m) in mults.iter().enumerate() {

@@ -75,19 +75,13 @@ pub struct HbRecord {
     pub harmonics: Harmonics,
     /// The balance.
     pub solution: HarmonicBalance,
-    /// Floquet exponents per unit τ.
+    /// Floquet exponents per unit τ (with several modes: the eight of largest real part).
     pub exponents: [Complex64; 8],
     /// Stable within [`STABILITY_TOL`].
     pub stable: bool,
     /// Largest real part of the exponents besides the phase mode.
     pub leading_exponent: f64,
-    /// How the stability was computed, when not as asked (several modes: Hill's method).
-    pub stability_note: Option<&'static str>,
 }
-
-/// The note of a several-mode balance whose stability was asked of the monodromy matrix.
-const HILL_FOR_SEVERAL_MODES: &str =
-    "stability by Hill's method on the full state: the monodromy matrix takes one mode of each so far";
 
 impl Record for HbRecord {
     const COLUMNS: &'static [Column] = &[
@@ -130,7 +124,7 @@ impl Record for HbRecord {
         ]]
     }
     fn notes(&self) -> Vec<String> {
-        let mut notes: Vec<String> = self.stability_note.map(String::from).into_iter().collect();
+        let mut notes = Vec::new();
         let t = self.solution.truncation();
         if t > TRUNCATION_WARN {
             notes.push(format!(
@@ -153,27 +147,20 @@ pub fn hb(case: &Case, request: &HbRequest, control: &Control<'_>) -> Result<HbR
     let solution =
         crate::harmonic_balance::solve_at(&sys, speed.speed, layout, speed.flutter.as_ref(), &HbOptions::default())?;
     let exponents = crate::continuation::stability(&sys, &solution, request.floquet)?;
-    Ok(HbRecord::new(speed, request.harmonics, solution, exponents, None))
+    Ok(HbRecord::new(speed, request.harmonics, solution, &exponents))
 }
 
 impl HbRecord {
     /// The record of an orbit with its exponents: stable within [`STABILITY_TOL`], and the
     /// leading real part besides the phase mode.
-    fn new(
-        speed: SpeedPoint,
-        harmonics: Harmonics,
-        solution: HarmonicBalance,
-        exponents: [Complex64; 8],
-        stability_note: Option<&'static str>,
-    ) -> Self {
+    fn new(speed: SpeedPoint, harmonics: Harmonics, solution: HarmonicBalance, exponents: &[Complex64]) -> Self {
         Self {
             speed,
             harmonics,
-            stable: crate::floquet::is_stable(&exponents, STABILITY_TOL),
-            leading_exponent: crate::floquet::leading_real_part(&exponents),
+            stable: crate::floquet::is_stable(exponents, STABILITY_TOL),
+            leading_exponent: crate::floquet::leading_real_part(exponents),
             solution,
-            exponents,
-            stability_note,
+            exponents: core::array::from_fn(|i| exponents[i]),
         }
     }
 }
@@ -181,19 +168,12 @@ impl HbRecord {
 /// [`hb`] with several modes: the balance on ξ₁ and θ₁ with the linear higher modes condensed
 /// out exactly ([`crate::multimode::CondensedSystem`]), started from the time-domain LCO at the
 /// speed (its amplitude and frequency on the flutter mode's shape), else from the flutter mode;
-/// the stability by Hill's method on the full 4(N + M)-state system (the monodromy matrix
-/// takes one mode of each so far, and a note says so when it was asked for). The record keeps
-/// the eight exponents of largest real part. Piecewise springs are refused (Hill's method
-/// needs smooth ones).
+/// the stability of the full 4(N + M)-state system by the method asked for
+/// ([`crate::continuation::stability_of_several`]). The record keeps the eight exponents of
+/// largest real part.
 fn hb_several(case: &Case, request: &HbRequest, layout: Layout, control: &Control<'_>) -> Result<HbRecord, Error> {
     use crate::harmonic_balance::{MODE_START_AMPLITUDE, guess_from_mode, solve};
     case.validate()?;
-    if !case.springs.smooth() {
-        return Err(Error::NonSmooth {
-            what: "the harmonic balance of several modes (its stability by Hill's method)",
-            instead: "use one mode of each, or `lco --modes` in the time domain",
-        });
-    }
     let speed = super::speed::resolve_speed_of_case(case, request.speed)?;
     let flutter = match speed.flutter {
         Some(f) => f,
@@ -213,10 +193,8 @@ fn hb_several(case: &Case, request: &HbRequest, layout: Layout, control: &Contro
     };
     let guess = guess_from_mode(layout, un, omega, flutter.eigenvector[0], amplitude);
     let solution = solve(&crate::multimode::CondensedSystem::new(&sys, un), &guess, &HbOptions::default())?;
-    let all = crate::multimode::hill_exponents(&sys, &solution)?;
-    let exponents: [Complex64; 8] = core::array::from_fn(|i| all[i]);
-    let note = (request.floquet != Method::Hill).then_some(HILL_FOR_SEVERAL_MODES);
-    Ok(HbRecord::new(speed, request.harmonics, solution, exponents, note))
+    let exponents = crate::continuation::stability_of_several(&sys, &solution, request.floquet)?;
+    Ok(HbRecord::new(speed, request.harmonics, solution, &exponents))
 }
 
 /// The LCO branch from the flutter point (or from a given speed) by continuation.
