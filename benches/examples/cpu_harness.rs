@@ -155,6 +155,31 @@ fn main() {
                 black_box(sweptwing_core::multimode::boundary(black_box(&case), black_box(&o)).expect("solves"));
             })
         }
+        modes if modes.starts_with("monodromy/eken-kaya-2015-sweep30-1.2-") => {
+            // monodromy/eken-kaya-2015-sweep30-1.2-N+N: the Floquet exponents of the N+N orbit
+            // at 30°, 1.2 U_F by the several-mode monodromy matrix (and, for comparison, Hill's).
+            let tail = &modes["monodromy/eken-kaya-2015-sweep30-1.2-".len()..];
+            let (n, hill) = match tail.strip_suffix("-hill") {
+                Some(t) => (t, true),
+                None => (tail, false),
+            };
+            let n: u8 = n.split('+').next().and_then(|n| n.parse().ok()).expect("N+N");
+            let mut case = Case::eken_kaya_2015();
+            case.wing.sweep_deg = 30.0;
+            case.wing.bending_modes = n;
+            case.wing.torsion_modes = n;
+            let request = sweptwing_core::ops::HbRequest { speed: Speed::Ratio(1.2), ..Default::default() };
+            let sol = sweptwing_core::ops::hb(&case, &request, &Control::NONE).expect("balances").solution;
+            let sys = sweptwing_core::multimode::ModalSystem::new(&case).expect("valid case");
+            let method =
+                if hill { sweptwing_core::floquet::Method::Hill } else { sweptwing_core::floquet::Method::Monodromy };
+            measure(iters, reps, || {
+                black_box(
+                    sweptwing_core::continuation::stability_of_several(black_box(&sys), black_box(&sol), method)
+                        .expect("exponents"),
+                );
+            })
+        }
         "batch_step/lanes4" => {
             let mut b = batch_of::<4>();
             measure(iters, reps, || black_box(&mut b).step())

@@ -451,8 +451,14 @@ pub fn branch(
 ) -> Result<(), CliError> {
     let dest = Destination::new(out.output.as_deref())?;
     let case = case_of(args, sweep.sweep_deg)?;
-    let request =
-        ops::BranchRequest { to, from, harmonics: harmonics_of(harmonics), stability, floquet: harmonics.floquet };
+    let request = ops::BranchRequest {
+        to,
+        from,
+        harmonics: harmonics_of(harmonics),
+        stability,
+        floquet: harmonics.floquet,
+        ..ops::BranchRequest::default()
+    };
     let r = controlled(None, |c| ops::branch(&case, &request, c))?;
     present(&r, out, &dest)
 }

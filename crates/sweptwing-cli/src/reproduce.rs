@@ -150,7 +150,7 @@ pub fn run(dir: &Path, quick: bool) -> Result<(), CliError> {
     out.section = Section::Freeplay;
     freeplay_section(&mut out, g)?;
     out.section = Section::Modes;
-    modes_section(&mut out, &case)?;
+    modes_section(&mut out, &case, g)?;
     report(&mut out, &case, quick, started.elapsed().as_secs_f64())?;
     eprintln!("wrote {} files to {} in {:.1} s", out.files.len(), dir.display(), started.elapsed().as_secs_f64());
     Ok(())
@@ -765,9 +765,10 @@ fn atlas_section(out: &mut Out, g: &Grids, at60: &SymmetryAt60) -> Result<(), Cl
     let bp = three.branch_point(60.0);
     let past = |v: &[(f64, f64)]| -> Vec<(f64, f64)> { v.iter().copied().filter(|p| p.0 >= 1.75).collect() };
     let (rk_past, hb_past) = (past(&at60.rk4), past(&at60.settled));
-    let before =
-        bp.map_or(0.0, |bp| at60.rk4.iter().filter(|p| p.0 < bp - 0.02).fold(0.0, |m: f64, p| m.max(p.1.abs())));
-    let off = |v: &[(f64, f64)]| !v.is_empty() && v.iter().all(|p| p.1.abs() > 0.5);
+    let before = bp.map_or(0.0, |bp| {
+        at60.rk4.iter().filter(|p| p.0 < bp + SYMMETRY_PROBES[0]).fold(0.0, |m: f64, p| m.max(p.1.abs()))
+    });
+    let off = |v: &[(f64, f64)]| !v.is_empty() && v.iter().all(|p| p.1.abs() > ASYMMETRIC_MEAN_DEG);
     let show = |v: &[(f64, f64)]| {
         let last = v.len().saturating_sub(1);
         [v.first(), v.get(last)]
@@ -792,7 +793,7 @@ fn atlas_section(out: &mut Out, g: &Grids, at60: &SymmetryAt60) -> Result<(), Cl
             show(&rk_past),
             show(&hb_past)
         ),
-        if bracketed && at60.odd_mean < 1e-6 && before < 0.01 && off(&rk_past) && off(&hb_past) {
+        if bracketed && at60.odd_mean < 1e-6 && before < SYMMETRIC_MEAN_DEG && off(&rk_past) && off(&hb_past) {
             "explained: 1.55 < U_BP/U_L < 1.75; odd-harmonic balance, symmetric by construction, cannot follow \
              the asymmetric LCO past it, RK4 and all-harmonic balance do"
         } else if bracketed {
@@ -829,7 +830,7 @@ fn atlas_section(out: &mut Out, g: &Grids, at60: &SymmetryAt60) -> Result<(), Cl
                 (false, true) => "the 2π curve matches, the atlas grid points do not",
                 (false, false) => "differs with 2π too",
             },
-            if three_at_2.iter().all(|p| p.1.abs() > 0.5) {
+            if three_at_2.iter().all(|p| p.1.abs() > ASYMMETRIC_MEAN_DEG) {
                 "; the 3-D slope breaks the symmetry at 45° and 60° already at 2.0"
             } else {
                 ""
@@ -1025,9 +1026,119 @@ const TABLE2_MODES_COLUMNS: &[Column] = &[
     col("change_3_3_pct", "%", Kind::OptFloat, "3+3 against 1+1"),
 ];
 
+/// Points of the 60° all-harmonic branches with several modes: enough to pass the first
+/// branch point (about 60 points with 2+2 and 3+3). Past it, at 60°, the several-mode branch
+/// folds back and forth at pitch amplitudes above 100° with the top harmonic carrying up to a
+/// quarter of the motion (unconverged, and where RK4 diverges by 1.3 U_F), which a branch to
+/// 2.0 U_F would follow for 2000 points.
+const MODES_BRANCH_POINTS: usize = 400;
+
+/// Offsets of the speed ratios (from the branch point) at which RK4 from rest shows the
+/// symmetry of the settled motion: below and past it, as far as Fig. 3b's check at 60° looks
+/// (near the branch point the asymmetric perturbation decays too slowly to settle).
+const SYMMETRY_PROBES: [f64; 2] = [-0.02, 0.02];
+
+/// |mean pitch| (deg) below which a settled motion counts as symmetric, and above which as
+/// asymmetric (Fig. 3b's check at 60°).
+const SYMMETRIC_MEAN_DEG: f64 = 0.01;
+const ASYMMETRIC_MEAN_DEG: f64 = 0.5;
+
+const SYMMETRY_MODES_COLUMNS: &[Column] = &[
+    col("modes", "", Kind::Text, "bending + torsion modes"),
+    col("flutter_speed", "", Kind::Float, "U_F* of the linear system"),
+    col("flutter_m_s", "m/s", Kind::OptFloat, "U_F"),
+    col(
+        "branch_point_ratio",
+        "",
+        Kind::OptFloat,
+        "first symmetry-breaking branch point of the all-harmonic branch, U/U_F",
+    ),
+    col("branch_point_m_s", "m/s", Kind::OptFloat, "its speed"),
+    col("amplitude_deg", "deg", Kind::OptFloat, "pitch amplitude of the symmetric LCO there"),
+    col(
+        "rk4_mean_below_deg",
+        "deg",
+        Kind::OptFloat,
+        "mean pitch RK4 from rest settles on at 0.02 U/U_F below the branch point",
+    ),
+    col("rk4_mean_above_deg", "deg", Kind::OptFloat, "mean pitch RK4 from rest settles on at 0.02 U/U_F past it"),
+];
+
+/// The 60° symmetry-breaking point with 1+1, 2+2 and 3+3 modes (`symmetry_breaking_modes.csv`):
+/// the first branch point of the all-harmonic branch from the flutter point, and the mean pitch
+/// RK4 from rest settles on either side of it.
+fn symmetry_breaking_modes(out: &mut Out, case: &Case, g: &Grids) -> Result<(), CliError> {
+    let mut rows = Vec::new();
+    let mut found: Vec<(u8, Option<f64>, Option<f64>, bool)> = Vec::new();
+    for n in TABLE2_MODES {
+        let mut c = *case;
+        c.wing.sweep_deg = 60.0;
+        c.wing.bending_modes = n;
+        c.wing.torsion_modes = n;
+        let request = ops::BranchRequest {
+            to: 2.0,
+            harmonics: ops::Harmonics { harmonics: g.harmonics, all: true },
+            max_points: MODES_BRANCH_POINTS,
+            ..ops::BranchRequest::default()
+        };
+        let r = op(|ctl| ops::branch(&c, &request, ctl))?;
+        let b = &r.branch;
+        let first = b.points.iter().find(|p| p.label == Some(Label::BranchPoint));
+        let at = first.and_then(|p| p.label_at);
+        let per_ratio = c.velocity_m_s(b.flutter.speed);
+        let mut means = [None, None];
+        if let Some(bp) = at {
+            for (slot, dr) in means.iter_mut().zip(SYMMETRY_PROBES) {
+                let request = ops::LcoRequest { speed: Speed::Ratio(bp + dr), ..ops::LcoRequest::default() };
+                let l = op(|ctl| ops::lco(&c, &request, ctl))?.lco;
+                *slot = (l.kind == LcoKind::Lco || l.kind == LcoKind::Aperiodic).then_some(l.mean_deg);
+            }
+        }
+        let confirmed =
+            matches!(means, [Some(a), Some(b)] if a.abs() < SYMMETRIC_MEAN_DEG && b.abs() > ASYMMETRIC_MEAN_DEG);
+        found.push((n, at, per_ratio.map(|v| at.map_or(f64::NAN, |r| r * v)), confirmed));
+        rows.push(vec![
+            Value::string(format!("{n}+{n}")),
+            Value::float(b.flutter.speed),
+            Value::opt(per_ratio),
+            Value::opt(at),
+            Value::opt(per_ratio.and_then(|v| at.map(|r| r * v))),
+            Value::opt(first.map(|p| p.amplitude_deg)),
+            Value::opt(means[0]),
+            Value::opt(means[1]),
+        ]);
+    }
+    out.table("symmetry_breaking_modes.csv", &figure_table(SYMMETRY_MODES_COLUMNS, rows), Format::Csv)?;
+    let show = |(n, at, m_s, _): &(u8, Option<f64>, Option<f64>, bool)| match at {
+        Some(r) => format!("{r:.4} U_F ({:.0} m/s) with {n}+{n}", m_s.unwrap_or(f64::NAN)),
+        None => format!("none with {n}+{n}"),
+    };
+    let all_confirmed = found.iter().all(|f| f.3);
+    let (one, three) = (found[0].1, found[2].1);
+    let shift = match (one, three) {
+        (Some(a), Some(b)) => 100.0 * (b - a) / a,
+        _ => f64::NAN,
+    };
+    out.find(
+        "The 60° symmetry-breaking point with 1+1, 2+2 and 3+3 modes (`symmetry_breaking_modes.csv`)",
+        "one bending and one torsion mode".into(),
+        format!(
+            "{}; RK4 from rest {} either side of each",
+            found.iter().map(show).collect::<Vec<_>>().join(", "),
+            if all_confirmed { "settles on a symmetric and an asymmetric motion" } else { "does not confirm it" }
+        ),
+        if shift.abs() < 2.0 {
+            "the single mode is converged to 2 %".to_string()
+        } else {
+            format!("the single mode is not converged: 3+3 moves the branch point by {shift:+.0} % of U/U_F")
+        },
+    );
+    Ok(())
+}
+
 /// Table 2 with 1+1, 2+2 and 3+3 modes (`table2_modes.csv`): how far the paper's single-mode
 /// Galerkin is from convergence.
-fn modes_section(out: &mut Out, case: &Case) -> Result<(), CliError> {
+fn modes_section(out: &mut Out, case: &Case, g: &Grids) -> Result<(), CliError> {
     let mut records = Vec::new();
     for n in TABLE2_MODES {
         let mut c = *case;
@@ -1085,6 +1196,7 @@ fn modes_section(out: &mut Out, case: &Case) -> Result<(), CliError> {
         format!("largest difference {single:+.1} % with 1+1, {converged:+.1} % with 3+3"),
         if converged.abs() < 3.0 { "matches (within 3 %)" } else { "the agreement rests on the single mode" },
     );
+    symmetry_breaking_modes(out, case, g)?;
     // Real wings against the literature: the flutter point with 1+1 to 4+4 modes.
     for (name, file, source, speed, frequency) in REAL_WINGS {
         let wing = Case::preset(name).ok_or_else(|| CliError::compute(format!("no preset {name}")))?;

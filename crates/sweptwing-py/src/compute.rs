@@ -436,6 +436,7 @@ fn branch(
         harmonics: ops::Harmonics { harmonics, all: all_harmonics },
         stability,
         floquet: floquet.unwrap_or_default(),
+        ..ops::BranchRequest::default()
     };
     let r = run_op(py, None, move |control| ops::branch(&c, &request, control))?;
     let b = &r.branch;

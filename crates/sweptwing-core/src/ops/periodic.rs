@@ -211,6 +211,8 @@ pub struct BranchRequest {
     pub stability: bool,
     /// How the Floquet stability is computed.
     pub floquet: Method,
+    /// Most points of the branch (ends with `max-points`; at least 3).
+    pub max_points: usize,
 }
 
 impl Default for BranchRequest {
@@ -221,6 +223,7 @@ impl Default for BranchRequest {
             harmonics: Harmonics::default(),
             stability: true,
             floquet: Method::default(),
+            max_points: BranchOptions::default().max_points,
         }
     }
 }
@@ -238,6 +241,7 @@ impl BranchRequest {
             stability: self.stability,
             floquet: self.floquet,
             from: self.from,
+            max_points: self.max_points,
             ..BranchOptions::default()
         })
     }
@@ -452,6 +456,7 @@ pub fn jumps(case: &Case, request: &JumpsRequest, control: &Control<'_>) -> Resu
         harmonics: request.harmonics,
         stability: true,
         floquet: request.floquet,
+        ..BranchRequest::default()
     }
     .options()?;
     let options = JumpOptions { branch, step: request.step, ..JumpOptions::default() };
