@@ -436,9 +436,8 @@ def test_flutter_modes_converges_and_its_first_row_is_the_single_mode_boundary(e
 def test_several_modes_are_refused_where_not_yet_supported(eken):
     with pytest.raises(ValueError, match="bending_modes = 2"):
         sw.equilibria(eken.replace(bending_modes=2), speed_ratio=0.5)
-    with pytest.raises(ValueError, match="bending_modes = 2"):
-        sw.branch(eken.replace(bending_modes=2), to=1.2)  # its stability takes one mode of each so far
-    assert len(sw.branch(eken.replace(bending_modes=2), to=1.2, stability=False).speed_ratio) > 3
+    b = sw.branch(eken.replace(bending_modes=2), to=1.2)
+    assert len(b.speed_ratio) > 3 and all(s is None or s for s in b.stable)
     several = sw.harmonic_balance(eken.replace(bending_modes=2), speed_ratio=1.2)
     assert several.stable and several.amplitude_deg != sw.harmonic_balance(eken, speed_ratio=1.2).amplitude_deg
     with pytest.raises(ValueError, match="bending_modes"):
