@@ -179,34 +179,58 @@ impl HbRecord {
 }
 
 /// [`hb`] with several modes: the balance on ξ₁ and θ₁ with the linear higher modes condensed
-/// out exactly ([`crate::multimode::CondensedSystem`]), started from the time-domain LCO at the
-/// speed (its amplitude and frequency on the flutter mode's shape), else from the flutter mode;
-/// the stability by Hill's method on the full 4(N + M)-state system (the monodromy matrix
-/// takes one mode of each so far, and a note says so when it was asked for). The record keeps
-/// the eight exponents of largest real part. Piecewise springs are refused (Hill's method
-/// needs smooth ones).
+/// out exactly, started from the time-domain LCO at the speed ([`several_orbit`], which the
+/// atlas's stability columns call as well). The monodromy matrix takes one mode of each so far:
+/// a note says that Hill's method was used when the monodromy matrix was asked for.
 fn hb_several(case: &Case, request: &HbRequest, layout: Layout, control: &Control<'_>) -> Result<HbRecord, Error> {
-    use crate::harmonic_balance::{MODE_START_AMPLITUDE, guess_from_mode, solve};
     case.validate()?;
-    if !case.springs.smooth() {
-        return Err(Error::NonSmooth {
-            what: "the harmonic balance of several modes (its stability by Hill's method)",
-            instead: "use one mode of each, or `lco --modes` in the time domain",
-        });
-    }
+    refuse_nonsmooth(case)?;
     let speed = super::speed::resolve_speed_of_case(case, request.speed)?;
-    let flutter = match speed.flutter {
-        Some(f) => f,
-        None => crate::multimode::boundary(case, &crate::flutter::FlutterOptions::default())?,
-    };
-    let sys = crate::multimode::ModalSystem::new(case)?;
-    let un = speed.speed * case.cos_sweep();
     let run = super::time_domain::lco(
         case,
         &super::time_domain::LcoRequest { speed: Speed::Free(speed.speed), ..Default::default() },
         control,
     )?
     .lco;
+    let (solution, exponents) = several_orbit(case, speed.speed, speed.flutter.as_ref(), &run, layout)?;
+    let note = (request.floquet != Method::Hill).then_some(HILL_FOR_SEVERAL_MODES);
+    Ok(HbRecord::new(speed, request.harmonics, solution, exponents, note))
+}
+
+/// Piecewise springs refused for the several-mode balance (Hill's method needs smooth ones).
+fn refuse_nonsmooth(case: &Case) -> Result<(), Error> {
+    if case.springs.smooth() {
+        return Ok(());
+    }
+    Err(Error::NonSmooth {
+        what: "the harmonic balance of several modes (its stability by Hill's method)",
+        instead: "use one mode of each, or `lco --modes` in the time domain",
+    })
+}
+
+/// The limit cycle of a several-mode `case` at free-stream U* = `speed` and its stability: the
+/// balance on ξ₁ and θ₁ with the linear higher modes condensed out exactly
+/// ([`crate::multimode::CondensedSystem`]), started from the time-domain measurement `run` at
+/// that speed (its amplitude and frequency on the flutter mode's shape) when it is an LCO, else
+/// from the flutter mode itself; the stability by Hill's method on the full 4(N + M)-state
+/// system ([`crate::multimode::hill_exponents`]), of which the eight exponents of largest real
+/// part are returned. `flutter` is the case's linear boundary when it has one (`None`: computed
+/// here for its mode shape). Piecewise springs are refused ([`Error::NonSmooth`]).
+pub(crate) fn several_orbit(
+    case: &Case,
+    speed: f64,
+    flutter: Option<&crate::flutter::Flutter>,
+    run: &crate::lco::Lco,
+    layout: Layout,
+) -> Result<(HarmonicBalance, [Complex64; 8]), Error> {
+    use crate::harmonic_balance::{MODE_START_AMPLITUDE, guess_from_mode, solve};
+    refuse_nonsmooth(case)?;
+    let flutter = match flutter {
+        Some(f) => *f,
+        None => crate::multimode::boundary(case, &crate::flutter::FlutterOptions::default())?,
+    };
+    let sys = crate::multimode::ModalSystem::new(case)?;
+    let un = speed * case.cos_sweep();
     let (omega, amplitude) = match run.frequency_ratio {
         Some(w) if run.kind == crate::lco::LcoKind::Lco => (w / un, run.amplitude_deg.to_radians()),
         _ => (flutter.eigenvalue.im, MODE_START_AMPLITUDE),
@@ -214,9 +238,7 @@ fn hb_several(case: &Case, request: &HbRequest, layout: Layout, control: &Contro
     let guess = guess_from_mode(layout, un, omega, flutter.eigenvector[0], amplitude);
     let solution = solve(&crate::multimode::CondensedSystem::new(&sys, un), &guess, &HbOptions::default())?;
     let all = crate::multimode::hill_exponents(&sys, &solution)?;
-    let exponents: [Complex64; 8] = core::array::from_fn(|i| all[i]);
-    let note = (request.floquet != Method::Hill).then_some(HILL_FOR_SEVERAL_MODES);
-    Ok(HbRecord::new(speed, request.harmonics, solution, exponents, note))
+    Ok((solution, core::array::from_fn(|i| all[i])))
 }
 
 /// The LCO branch from the flutter point (or from a given speed) by continuation.

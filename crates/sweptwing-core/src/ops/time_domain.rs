@@ -277,7 +277,7 @@ impl Several<'_> {
 
 /// A several-mode case checked for the time-domain operations (its mass matrix positive
 /// definite) with its integrals and the speed resolved by [`super::speed::resolve_speed_of_case`].
-fn several(case: &Case, speed: Speed) -> Result<(ModePairIntegrals, SpeedPoint), Error> {
+pub(crate) fn several(case: &Case, speed: Speed) -> Result<(ModePairIntegrals, SpeedPoint), Error> {
     crate::multimode::ModalSystem::new(case)?;
     let point = super::speed::resolve_speed_of_case(case, speed)?;
     Ok((ModePairIntegrals::of(case), point))
@@ -317,6 +317,22 @@ impl ForStateDim for LcoSeveral<'_, '_> {
         let tips = tip_amplitudes(&model, &Tip::of(self.at.integrals), &lco, &state, self.options, self.control)?;
         Ok((lco, tips))
     }
+}
+
+/// The several-mode measurement [`lco`] makes of a checked case (see `several`) with its
+/// mode-pair `integrals` at free-stream U* = `speed`: the [`crate::modal::ModalModel`] of its
+/// state size run from the case's initial condition ([`measure_of`]), and the tip amplitudes
+/// of the settled motion. The atlas runs its several-mode points through this, so that each is
+/// `lco`'s bit for bit.
+pub(crate) fn lco_several(
+    case: &Case,
+    integrals: &ModePairIntegrals,
+    speed: f64,
+    options: &LcoOptions,
+    control: &Control<'_>,
+) -> Result<(Lco, [f64; 2]), Error> {
+    let at = Several { case, integrals, speed_normal: speed * case.cos_sweep() };
+    for_state_dim(ModeCounts::of(case), LcoSeveral { at, options, control })
 }
 
 /// Runs a time history, streaming every `every`-th state to `sink` (in whole rows, as they
@@ -530,8 +546,7 @@ pub fn lco(case: &Case, request: &LcoRequest, control: &Control<'_>) -> Result<L
             return Err(Error::SeveralModes { bending: case.wing.bending_modes, torsion: case.wing.torsion_modes });
         }
         let (integrals, speed) = several(case, request.speed)?;
-        let at = Several { case, integrals: &integrals, speed_normal: speed.speed * case.cos_sweep() };
-        let (lco, tip) = for_state_dim(counts, LcoSeveral { at, options: &options, control })?;
+        let (lco, tip) = lco_several(case, &integrals, speed.speed, &options, control)?;
         return Ok(LcoRecord { speed, lco, tau_limit: request.tau_end, lyapunov: None, tip });
     }
     let sys = Aeroelastic::new(case)?;
