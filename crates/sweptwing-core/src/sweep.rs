@@ -4,6 +4,8 @@
 use crate::case::{Case, LiftSlope};
 use crate::error::Error;
 use crate::flutter::{Flutter, FlutterOptions};
+use crate::galerkin::{ModeCounts, ModePairIntegrals};
+use crate::modal::{ForStateDim, for_state_dim};
 use crate::multimode::boundary as flutter;
 use crate::paper::{TABLE2, Table2Row};
 use rayon::prelude::*;
@@ -154,7 +156,9 @@ pub fn continued_sweep(
 }
 
 /// [`continued_sweep`] under a [`Control`]: every run polls the stop flag (a stop returns
-/// [`Error::Interrupted`]) and each finished speed ticks the progress.
+/// [`Error::Interrupted`]) and each finished speed ticks the progress. With several modes each
+/// speed runs on the [`crate::modal::ModalModel`] of 4(N + M) states from the previous run's
+/// whole final state (a given `start` sets the first eight places, the higher modes at rest).
 pub fn continued_sweep_with(
     case: &Case,
     speed_ratios: &[f64],
@@ -162,6 +166,12 @@ pub fn continued_sweep_with(
     start: Option<crate::model::State>,
     control: &Control<'_>,
 ) -> Result<Vec<SweepPoint>, Error> {
+    if !ModeCounts::of(case).single() {
+        let (integrals, fl) = several_setup(case, speed_ratios.len(), Some(options))?;
+        let work =
+            ContinuedSeveral { case, integrals: &integrals, flutter: &fl, speed_ratios, options, start, control };
+        return for_state_dim(ModeCounts::of(case), work);
+    }
     let sys = crate::model::Aeroelastic::new(case)?;
     check_points(speed_ratios.len() as f64, "give fewer speed ratios")?;
     check_steps(speed_ratios.len() as f64, options, "give fewer speed ratios or a shorter tau_max")?;
@@ -195,6 +205,82 @@ pub fn continued_sweep_with(
         out.push(SweepPoint { speed_ratio: r, lco: l });
     }
     Ok(out)
+}
+
+/// A several-mode case checked for a sweep of `points` time-domain runs (validated, its mass
+/// matrix positive definite, the points and, with `steps`, the steps within their caps), with
+/// its mode-pair integrals and its linear flutter point ([`Error::NoFlutter`] when stable).
+fn several_setup(
+    case: &Case,
+    points: usize,
+    steps: Option<&crate::lco::LcoOptions>,
+) -> Result<(ModePairIntegrals, Flutter), Error> {
+    case.validate()?;
+    crate::multimode::ModalSystem::new(case)?;
+    check_points(points as f64, "give fewer speed ratios")?;
+    if let Some(options) = steps {
+        check_steps(points as f64, options, "give fewer speed ratios or a shorter tau_max")?;
+    }
+    let fl = crate::multimode::flutter(case, &FlutterOptions::default())?;
+    if fl.kind == crate::flutter::FlutterKind::Stable {
+        return Err(Error::NoFlutter { up_to: fl.speed });
+    }
+    Ok((ModePairIntegrals::of(case), fl))
+}
+
+/// The several-mode model of `case` at U/U_L = `r` of its flutter point `fl`: U* as
+/// [`crate::flutter::Speed::ratio_speed`] gives it for `ops::lco` (an invalid ratio refused).
+fn modal_at<const S: usize>(
+    case: &Case,
+    integrals: &ModePairIntegrals,
+    fl: &Flutter,
+    r: f64,
+) -> Result<crate::modal::ModalModel<S>, Error> {
+    crate::flutter::Speed::check_ratio(r)?;
+    let u = crate::flutter::Speed::ratio_speed(r, fl)?;
+    crate::modal::ModalModel::with_integrals(case, integrals, u * case.cos_sweep())
+}
+
+/// The start of a several-mode continued run: the given eight single-mode places (the higher
+/// modes at rest, no initial-value forcing), else the case's initial condition (forced).
+fn start_of<const S: usize>(case: &Case, start: Option<crate::model::State>) -> ([f64; S], bool) {
+    match start {
+        Some(x) => (core::array::from_fn(|i| x.get(i).copied().unwrap_or(0.0)), false),
+        None => (crate::modal::initial_state::<S>(case), true),
+    }
+}
+
+/// [`continued_sweep_with`] for several modes: each speed's run on the
+/// [`crate::modal::ModalModel`] of `S` states from the previous run's whole final state.
+struct ContinuedSeveral<'r, 's> {
+    case: &'r Case,
+    integrals: &'r ModePairIntegrals,
+    flutter: &'r Flutter,
+    speed_ratios: &'r [f64],
+    options: &'r crate::lco::LcoOptions,
+    start: Option<crate::model::State>,
+    control: &'r Control<'s>,
+}
+
+impl ForStateDim for ContinuedSeveral<'_, '_> {
+    type Output = Vec<SweepPoint>;
+    fn with<const S: usize>(self) -> Result<Self::Output, Error> {
+        let (mut x, mut forced) = start_of::<S>(self.case, self.start);
+        let mut out = Vec::with_capacity(self.speed_ratios.len());
+        for &r in self.speed_ratios {
+            let model = modal_at::<S>(self.case, self.integrals, self.flutter, r)?;
+            let (l, end) = crate::lco::measure_of(&model, &x, forced, self.options, self.control)?;
+            self.control.tick();
+            // As for one mode: a run that decayed keeps a tiny pitch disturbance.
+            x = end;
+            if l.kind == crate::lco::LcoKind::Equilibrium {
+                x[crate::model::idx::THETA] += EQUILIBRIUM_KICK;
+            }
+            forced = false;
+            out.push(SweepPoint { speed_ratio: r, lco: l });
+        }
+        Ok(out)
+    }
 }
 
 /// Speed ratios (midpoints) where a continued sweep jumps: the relative change of amplitude or
@@ -293,8 +379,8 @@ pub struct BifurcationPoint {
 
 /// Collects pitch maxima.
 struct Maxima(Vec<f64>);
-impl crate::integrate::Sink for Maxima {
-    fn crossing(&mut self, c: &crate::integrate::Crossing) -> core::ops::ControlFlow<()> {
+impl<const S: usize> crate::integrate::Sink<S> for Maxima {
+    fn crossing(&mut self, c: &crate::integrate::Crossing<S>) -> core::ops::ControlFlow<()> {
         if !c.rising {
             self.0.push(c.state[crate::model::idx::THETA].to_degrees());
         }
@@ -316,12 +402,27 @@ pub fn poincare_at(
     o: &BifurcationOptions,
     control: &Control<'_>,
 ) -> Result<(crate::lco::Lco, Vec<f64>), Error> {
+    let (l, points, _) = poincare_of(model, x0, forced, o, control)?;
+    Ok((l, points))
+}
+
+/// [`poincare_at`] for any [`crate::integrate::Dynamics`] of `S` states (several modes,
+/// [`crate::modal::ModalModel`]): the measurement ([`crate::lco::measure_of`]), the Poincaré
+/// points of θ₁ collected from the whole settled state, and that state (where a continued
+/// diagram goes on from).
+pub fn poincare_of<M: crate::integrate::Dynamics<S>, const S: usize>(
+    model: &M,
+    x0: &[f64; S],
+    forced: bool,
+    o: &BifurcationOptions,
+    control: &Control<'_>,
+) -> Result<(crate::lco::Lco, Vec<f64>, [f64; S]), Error> {
     use crate::lco::LcoKind;
-    let l = crate::lco::measure_controlled(model, x0, forced, &o.lco, control)?;
+    let (l, state) = crate::lco::measure_of(model, x0, forced, &o.lco, control)?;
     if matches!(l.kind, LcoKind::Equilibrium | LcoKind::Divergent) {
-        return Ok((l, poincare_points(&l, Vec::new(), o)));
+        return Ok((l, poincare_points(&l, Vec::new(), o), state));
     }
-    let mut rk = crate::integrate::Rk4::new(*model, o.lco.dt, &l.state, false)?;
+    let mut rk = crate::integrate::Rk4::new(*model, o.lco.dt, &state, false)?;
     let sections = [crate::integrate::PoincareSection::PITCH_EXTREMA];
     let run = crate::integrate::RunOptions {
         dt: o.lco.dt,
@@ -334,7 +435,7 @@ pub fn poincare_at(
         stop: control.stop_flag(),
     };
     let mut maxima = Maxima(Vec::new());
-    let out = crate::integrate::run(&mut rk, &l.state, &run, &mut maxima)?;
+    let out = crate::integrate::run(&mut rk, &state, &run, &mut maxima)?;
     match out.reason {
         crate::integrate::StopReason::Interrupted => return Err(Error::Interrupted),
         crate::integrate::StopReason::NumericalInstability { dt_max } => {
@@ -342,7 +443,7 @@ pub fn poincare_at(
         }
         _ => {}
     }
-    Ok((l, poincare_points(&l, maxima.0, o)))
+    Ok((l, poincare_points(&l, maxima.0, o), state))
 }
 
 /// The Poincaré points of a diagram's speed from its measurement `l` and the pitch maxima
@@ -487,6 +588,11 @@ fn classify_aperiodic(
 /// exponent (chaotic, quasi-periodic or aperiodic). `stop` (e.g. set by Ctrl-C) ends the sweep
 /// early with the points done so far;
 /// `progress` is called once per finished speed.
+///
+/// With several modes every speed runs on the [`crate::modal::ModalModel`] of its state size
+/// ([`poincare_of`]: the Poincaré points on θ₁), from rest one run per speed in parallel (the
+/// lockstep lanes take one mode of each), continued from the whole final state; aperiodic
+/// motion is not classified by a Lyapunov exponent (as in `ops::lco`).
 pub fn bifurcation(
     case: &Case,
     speed_ratios: &[f64],
@@ -494,6 +600,13 @@ pub fn bifurcation(
     options: &BifurcationOptions,
     control: &Control<'_>,
 ) -> Result<Vec<BifurcationPoint>, Error> {
+    if !ModeCounts::of(case).single() {
+        speed_ratios.iter().try_for_each(|&r| crate::flutter::Speed::check_ratio(r))?;
+        let (integrals, fl) = several_setup(case, speed_ratios.len(), None)?;
+        let work =
+            DiagramSeveral { case, integrals: &integrals, flutter: &fl, speed_ratios, direction, options, control };
+        return for_state_dim(ModeCounts::of(case), work);
+    }
     let sys = crate::model::Aeroelastic::new(case)?;
     check_points(speed_ratios.len() as f64, "give fewer speed ratios")?;
     let fl = crate::flutter::flutter_of(&sys, &FlutterOptions::default())?;
@@ -514,41 +627,11 @@ pub fn bifurcation(
         let (mut l, alpha_deg) = poincare_at(&model, x0, forced, options, control)?;
         classify_aperiodic(&model, &mut l, options)?;
         control.tick();
-        Ok((
-            BifurcationPoint {
-                speed_ratio: r,
-                direction: dir,
-                kind: l.kind,
-                converged: l.converged,
-                alpha_deg,
-                mean_deg: Some(l.mean_deg).filter(|m| !m.is_nan()),
-            },
-            l.state,
-        ))
+        Ok((diagram_point(r, dir, &l, alpha_deg), l.state))
     };
     let x_rest = crate::integrate::initial_state(case);
-    let continued = |ratios: &[f64], dir: Direction, start: Option<crate::model::State>| -> Result<_, Error> {
-        let mut out = Vec::with_capacity(ratios.len());
-        let (mut x, mut forced) = match start {
-            Some(x) => (x, false),
-            None => (x_rest, true),
-        };
-        for &r in ratios {
-            if control.stopped() {
-                break;
-            }
-            let (p, mut xn) = match point(r, &x, forced, dir) {
-                Err(Error::Interrupted) => break,
-                other => other?,
-            };
-            if p.kind == crate::lco::LcoKind::Equilibrium {
-                xn[crate::model::idx::THETA] += EQUILIBRIUM_KICK;
-            }
-            out.push(p);
-            x = xn;
-            forced = false;
-        }
-        Ok((out, x))
+    let continued = |ratios: &[f64], dir: Direction, start: Option<crate::model::State>| {
+        continued_diagram(ratios, dir, start.map_or((x_rest, true), |x| (x, false)), control, point)
     };
     match direction {
         Direction::FromRest => {
@@ -566,17 +649,123 @@ pub fn bifurcation(
                 .iter()
                 .zip(done)
                 .filter_map(|(&r, d)| d.map(|(l, maxima)| (r, l, maxima)))
-                .map(|(speed_ratio, l, maxima)| BifurcationPoint {
-                    speed_ratio,
-                    direction,
-                    kind: l.kind,
-                    converged: l.converged,
-                    alpha_deg: poincare_points(&l, maxima, options),
-                    mean_deg: Some(l.mean_deg).filter(|m| !m.is_nan()),
+                .map(|(speed_ratio, l, maxima)| {
+                    diagram_point(speed_ratio, direction, &l, poincare_points(&l, maxima, options))
                 })
                 .collect())
         }
-        Direction::Up => Ok(continued(speed_ratios, Direction::Up, None)?.0),
+        _ => diagram_directions(direction, speed_ratios, control, continued),
+    }
+}
+
+/// The diagram's point at U/U_L = `r` from its measurement `l` and its Poincaré points.
+fn diagram_point(r: f64, direction: Direction, l: &crate::lco::Lco, alpha_deg: Vec<f64>) -> BifurcationPoint {
+    BifurcationPoint {
+        speed_ratio: r,
+        direction,
+        kind: l.kind,
+        converged: l.converged,
+        alpha_deg,
+        mean_deg: Some(l.mean_deg).filter(|m| !m.is_nan()),
+    }
+}
+
+/// The continued directions of a diagram over `ratios` in order, each speed's `point` (its
+/// diagram point and final state from a start state, forced or not) run from the previous
+/// speed's final state, the first from `start`; a run that decayed to rest keeps a pitch
+/// disturbance of [`EQUILIBRIUM_KICK`]. A stop ends it with the points done; the last state is
+/// returned for the way back down.
+fn continued_diagram<const S: usize>(
+    ratios: &[f64],
+    dir: Direction,
+    start: ([f64; S], bool),
+    control: &Control<'_>,
+    point: impl Fn(f64, &[f64; S], bool, Direction) -> Result<(BifurcationPoint, [f64; S]), Error>,
+) -> Result<(Vec<BifurcationPoint>, [f64; S]), Error> {
+    let mut out = Vec::with_capacity(ratios.len());
+    let (mut x, mut forced) = start;
+    for &r in ratios {
+        if control.stopped() {
+            break;
+        }
+        let (p, mut xn) = match point(r, &x, forced, dir) {
+            Err(Error::Interrupted) => break,
+            other => other?,
+        };
+        if p.kind == crate::lco::LcoKind::Equilibrium {
+            xn[crate::model::idx::THETA] += EQUILIBRIUM_KICK;
+        }
+        out.push(p);
+        x = xn;
+        forced = false;
+    }
+    Ok((out, x))
+}
+
+/// [`bifurcation`] for several modes: every speed on the [`crate::modal::ModalModel`] of `S`
+/// states with [`poincare_of`] (the Poincaré points on θ₁ as for one mode), the continued
+/// directions from the previous speed's whole final state, from rest one run per speed in
+/// parallel (rayon; the lockstep lanes take one mode of each). Aperiodic motion is not told
+/// apart by its Lyapunov exponent (several modes have none yet), as in `ops::lco`.
+struct DiagramSeveral<'r, 's> {
+    case: &'r Case,
+    integrals: &'r ModePairIntegrals,
+    flutter: &'r Flutter,
+    speed_ratios: &'r [f64],
+    direction: Direction,
+    options: &'r BifurcationOptions,
+    control: &'r Control<'s>,
+}
+
+impl ForStateDim for DiagramSeveral<'_, '_> {
+    type Output = Vec<BifurcationPoint>;
+    fn with<const S: usize>(self) -> Result<Self::Output, Error> {
+        let Self { case, integrals, flutter, speed_ratios, direction, options, control } = self;
+        let point = |r: f64, x0: &[f64; S], forced: bool, dir: Direction| {
+            let model = modal_at::<S>(case, integrals, flutter, r)?;
+            let (l, alpha_deg, state) = poincare_of(&model, x0, forced, options, control)?;
+            control.tick();
+            Ok((diagram_point(r, dir, &l, alpha_deg), state))
+        };
+        let x_rest = crate::modal::initial_state::<S>(case);
+        let continued = |ratios: &[f64], dir: Direction, start: Option<[f64; S]>| {
+            continued_diagram(ratios, dir, start.map_or((x_rest, true), |x| (x, false)), control, point)
+        };
+        match direction {
+            Direction::FromRest => {
+                let done: Vec<Result<Option<BifurcationPoint>, Error>> = speed_ratios
+                    .par_iter()
+                    .map(|&r| {
+                        if control.stopped() {
+                            return Ok(None);
+                        }
+                        match point(r, &x_rest, true, direction) {
+                            Ok((p, _)) => Ok(Some(p)),
+                            Err(Error::Interrupted) => Ok(None),
+                            Err(e) => Err(e),
+                        }
+                    })
+                    .collect();
+                // In input order, the first error that of the first failing speed; a stop leaves
+                // out the speeds not finished.
+                let done: Vec<Option<BifurcationPoint>> = done.into_iter().collect::<Result<_, _>>()?;
+                Ok(done.into_iter().flatten().collect())
+            }
+            _ => diagram_directions(direction, speed_ratios, control, continued),
+        }
+    }
+}
+
+/// The continued directions of a diagram (`Up`, `Down`, `Both`) by `continued` (the speeds in
+/// order from a start state, `None`: from rest), the way down of `Both` from the top speed's
+/// final state.
+fn diagram_directions<X>(
+    direction: Direction,
+    speed_ratios: &[f64],
+    control: &Control<'_>,
+    continued: impl Fn(&[f64], Direction, Option<X>) -> Result<(Vec<BifurcationPoint>, X), Error>,
+) -> Result<Vec<BifurcationPoint>, Error> {
+    match direction {
         Direction::Down => {
             let mut down: Vec<f64> = speed_ratios.to_vec();
             down.sort_by(|a, b| b.total_cmp(a));
@@ -592,6 +781,7 @@ pub fn bifurcation(
             }
             Ok(out)
         }
+        Direction::Up | Direction::FromRest => Ok(continued(speed_ratios, Direction::Up, None)?.0),
     }
 }
 
@@ -620,11 +810,20 @@ pub struct GridRow {
     pub lco: Option<crate::lco::Lco>,
 }
 
+/// How a grid point's LCO is run: on lockstep lanes (one mode of each), or on its own (several
+/// modes: the point's case and U*).
+enum GridRun {
+    Lanes(Box<crate::settle::Work>),
+    Several(Box<Case>, f64),
+}
+
 /// A parallel sweep over the Cartesian product of case-parameter axes (C order: the last axis
 /// varies fastest), each point independent; rows come back in grid order whatever the thread
 /// count. Axis names are TOML keys (see [`Case::set`]). [`Quantity::Lco`] measures every point
 /// from rest on lockstep lanes, each [`crate::lco::measure`] bit for bit; a stop leaves out
-/// the points not finished, and an error is the first failing point's in grid order.
+/// the points not finished, and an error is the first failing point's in grid order. A point
+/// with several modes has the several-mode flutter point and the run of `ops::lco` (one run per
+/// point, in parallel: the lockstep lanes take one mode of each).
 pub fn grid_sweep(
     case: &Case,
     axes: &[(&str, &[f64])],
@@ -639,7 +838,7 @@ pub fn grid_sweep(
     check_points(axes.iter().map(|(_, v)| v.len() as f64).product(), "give fewer values per axis")?;
     let total: usize = axes.iter().map(|(_, v)| v.len()).product();
     // Each point's flutter solve (in parallel); an LCO grid's runs follow on lockstep lanes.
-    let point = |i: usize| -> Result<Option<(GridRow, Option<crate::settle::Work>)>, Error> {
+    let point = |i: usize| -> Result<Option<(GridRow, Option<GridRun>)>, Error> {
         if control.stopped() {
             return Ok(None);
         }
@@ -655,6 +854,22 @@ pub fn grid_sweep(
             c.set(name, v[idx[k]])?;
             values.push(v[idx[k]]);
         }
+        if !ModeCounts::of(&c).single() {
+            // Several modes: the several-mode boundary, and the run of `ops::lco` at the point.
+            c.validate()?;
+            crate::multimode::ModalSystem::new(&c)?;
+            let f = crate::multimode::flutter(&c, &FlutterOptions::default())?;
+            let run = match what {
+                Quantity::Flutter => {
+                    control.tick();
+                    None
+                }
+                Quantity::Lco { speed_ratio } => {
+                    Some(GridRun::Several(Box::new(c), crate::flutter::Speed::ratio_speed(speed_ratio, &f)?))
+                }
+            };
+            return Ok(Some((GridRow { values, flutter: f, lco: None }, run)));
+        }
         let sys = crate::model::Aeroelastic::new(&c)?;
         let f = crate::flutter::flutter_of(&sys, &FlutterOptions::default())?;
         let work = match what {
@@ -667,7 +882,11 @@ pub fn grid_sweep(
                     return Err(Error::NoFlutter { up_to: f.speed });
                 }
                 let model = sys.at_speed(speed_ratio * f.speed)?;
-                Some(crate::settle::Work { model, x0: crate::integrate::initial_state(&c), forced: true })
+                Some(GridRun::Lanes(Box::new(crate::settle::Work {
+                    model,
+                    x0: crate::integrate::initial_state(&c),
+                    forced: true,
+                })))
             }
         };
         Ok(Some((GridRow { values, flutter: f, lco: None }, work)))
@@ -676,16 +895,54 @@ pub fn grid_sweep(
     // The runs of the points before the first that failed, each `lco::measure` bit for bit
     // (ticking the progress as each finishes); errors in grid order.
     let failed = prepared.iter().position(Result::is_err).unwrap_or(total);
-    let work: Vec<crate::settle::Work> =
-        prepared[..failed].iter().filter_map(|p| p.as_ref().ok()?.as_ref()?.1).collect();
-    let mut done = settle_all(&work, &crate::lco::LcoOptions::default(), None, control)?.into_iter();
+    let runs = || prepared[..failed].iter().filter_map(|p| p.as_ref().ok()?.as_ref()?.1.as_ref());
+    let work: Vec<crate::settle::Work> = runs()
+        .filter_map(|r| match r {
+            GridRun::Lanes(w) => Some(**w),
+            GridRun::Several(..) => None,
+        })
+        .collect();
+    let several: Vec<(&Case, f64)> = runs()
+        .filter_map(|r| match r {
+            GridRun::Several(c, u) => Some((&**c, *u)),
+            GridRun::Lanes(_) => None,
+        })
+        .collect();
+    let options = crate::lco::LcoOptions::default();
+    let mut done = settle_all(&work, &options, None, control)?.into_iter();
+    // The several-mode runs in parallel, one per point (the lockstep lanes take one mode).
+    let done_several: Vec<Result<Option<crate::lco::Lco>, Error>> = several
+        .par_iter()
+        .map(|&(c, u)| {
+            if control.stopped() {
+                return Ok(None);
+            }
+            let integrals = ModePairIntegrals::of(c);
+            match crate::ops::lco_several(c, &integrals, u, &options, control) {
+                Ok((lco, _)) => {
+                    control.tick();
+                    Ok(Some(lco))
+                }
+                Err(Error::Interrupted) => Ok(None),
+                Err(e) => Err(e),
+            }
+        })
+        .collect();
+    let mut done_several = done_several.into_iter();
     let mut rows = Vec::new();
     for p in prepared {
-        let Some((mut row, work)) = p? else { continue };
-        if work.is_some() {
-            // Interrupted runs leave their rows out.
-            let Some(Some((lco, _))) = done.next() else { continue };
-            row.lco = Some(lco);
+        let Some((mut row, run)) = p? else { continue };
+        match run {
+            None => {}
+            Some(GridRun::Lanes(_)) => {
+                // Interrupted runs leave their rows out.
+                let Some(Some((lco, _))) = done.next() else { continue };
+                row.lco = Some(lco);
+            }
+            Some(GridRun::Several(..)) => {
+                let Some(Some(lco)) = done_several.next().transpose()? else { continue };
+                row.lco = Some(lco);
+            }
         }
         rows.push(row);
     }
@@ -697,7 +954,9 @@ pub fn grid_sweep(
 /// initial condition, and the pitch maxima after `tau_transient` are the Poincaré points
 /// (distinct to `distinct_tol` of their spread). The fixed-length counterpart of
 /// [`bifurcation`] with [`Direction::FromRest`], for dense diagrams where the throughput
-/// matters; results are in input order and independent of the thread count.
+/// matters; results are in input order and independent of the thread count. The lockstep
+/// batch takes one mode of each: with several modes the same fixed-length runs go one per speed
+/// on RK4 of the [`crate::modal::ModalModel`] (in parallel), with the same points.
 pub fn bifurcation_batched(
     case: &Case,
     speed_ratios: &[f64],
@@ -714,6 +973,21 @@ pub fn bifurcation_batched(
             value: tau_transient,
             allowed: "must be >= 0 and below tau_end",
         });
+    }
+    if !ModeCounts::of(case).single() {
+        speed_ratios.iter().try_for_each(|&r| crate::flutter::Speed::check_ratio(r))?;
+        let (integrals, fl) = several_setup(case, speed_ratios.len(), None)?;
+        let work = BatchedSeveral {
+            case,
+            integrals: &integrals,
+            flutter: &fl,
+            speed_ratios,
+            tau_end,
+            tau_transient,
+            distinct_tol,
+            control,
+        };
+        return for_state_dim(ModeCounts::of(case), work);
     }
     let sys = crate::model::Aeroelastic::new(case)?;
     check_points(speed_ratios.len() as f64, "give fewer speed ratios")?;
@@ -746,38 +1020,119 @@ pub fn bifurcation_batched(
                 .iter()
                 .enumerate()
                 .map(|(lane, &r)| {
-                    use crate::lco::LcoKind;
-                    let mut pts = core::mem::take(&mut maxima[lane]);
                     let end = &outcomes[lane];
                     let theta_end = end.state[crate::model::idx::THETA].to_degrees();
-                    pts.sort_by(f64::total_cmp);
-                    let size = pts.iter().fold(0.0f64, |m, p| m.max(p.abs()));
-                    let spread = pts.last().zip(pts.first()).map_or(0.0, |(a, b)| a - b);
-                    let tol = distinct_tol * spread.max(size).max(AMPLITUDE_FLOOR_DEG);
-                    pts.dedup_by(|a, b| (*a - *b).abs() <= tol);
-                    let (kind, alpha_deg) = if end.reason == crate::integrate::StopReason::Diverged {
-                        (LcoKind::Divergent, Vec::new())
-                    } else if pts.is_empty()
-                        || spread <= REST_SPREAD_DEG && (size - theta_end.abs()).abs() <= REST_SPREAD_DEG
-                    {
-                        // No oscillation left after the transient: at rest.
-                        (LcoKind::Equilibrium, vec![theta_end])
-                    } else if pts.len() <= MAX_PERIODIC_POINTS {
-                        (LcoKind::Lco, pts)
-                    } else {
-                        (LcoKind::Aperiodic, pts)
-                    };
-                    BifurcationPoint {
-                        speed_ratio: r,
-                        direction: Direction::FromRest,
-                        kind,
-                        converged: end.reason != crate::integrate::StopReason::Diverged,
-                        alpha_deg,
-                        mean_deg: None,
-                    }
+                    let diverged = end.reason == crate::integrate::StopReason::Diverged;
+                    batched_point(r, core::mem::take(&mut maxima[lane]), theta_end, diverged, distinct_tol)
                 })
                 .collect())
         })
         .collect::<Result<_, Error>>()?;
     Ok(done.into_iter().flatten().collect())
+}
+
+/// The point of a fixed-length run of [`bifurcation_batched`] at U/U_L = `r` from its pitch
+/// maxima after the transient (degrees, in time order), its final pitch (degrees) and whether
+/// it diverged: the maxima distinct to `distinct_tol` of their spread; at rest when there are
+/// none or they sit within [`REST_SPREAD_DEG`] at the final pitch; aperiodic beyond
+/// [`MAX_PERIODIC_POINTS`].
+fn batched_point(r: f64, mut pts: Vec<f64>, theta_end: f64, diverged: bool, distinct_tol: f64) -> BifurcationPoint {
+    use crate::lco::LcoKind;
+    pts.sort_by(f64::total_cmp);
+    let size = pts.iter().fold(0.0f64, |m, p| m.max(p.abs()));
+    let spread = pts.last().zip(pts.first()).map_or(0.0, |(a, b)| a - b);
+    let tol = distinct_tol * spread.max(size).max(AMPLITUDE_FLOOR_DEG);
+    pts.dedup_by(|a, b| (*a - *b).abs() <= tol);
+    let (kind, alpha_deg) = if diverged {
+        (LcoKind::Divergent, Vec::new())
+    } else if pts.is_empty() || spread <= REST_SPREAD_DEG && (size - theta_end.abs()).abs() <= REST_SPREAD_DEG {
+        // No oscillation left after the transient: at rest.
+        (LcoKind::Equilibrium, vec![theta_end])
+    } else if pts.len() <= MAX_PERIODIC_POINTS {
+        (LcoKind::Lco, pts)
+    } else {
+        (LcoKind::Aperiodic, pts)
+    };
+    BifurcationPoint {
+        speed_ratio: r,
+        direction: Direction::FromRest,
+        kind,
+        converged: !diverged,
+        alpha_deg,
+        mean_deg: None,
+    }
+}
+
+/// Pitch maxima (falling crossings of θ′ = 0) at τ ≥ the transient, degrees.
+struct MaximaAfter {
+    after: f64,
+    maxima: Vec<f64>,
+}
+
+impl<const S: usize> crate::integrate::Sink<S> for MaximaAfter {
+    fn crossing(&mut self, c: &crate::integrate::Crossing<S>) -> core::ops::ControlFlow<()> {
+        if !c.rising && c.tau >= self.after {
+            self.maxima.push(c.state[crate::model::idx::THETA].to_degrees());
+        }
+        core::ops::ControlFlow::Continue(())
+    }
+}
+
+/// [`bifurcation_batched`] for several modes: the same fixed-length runs from the case's
+/// initial condition and the same points ([`batched_point`]), each speed on its own RK4 of the
+/// [`crate::modal::ModalModel`] of `S` states (the SIMD lockstep lanes take one mode of each),
+/// the speeds in parallel (rayon), in input order; a stop leaves out the speeds not finished.
+struct BatchedSeveral<'r, 's> {
+    case: &'r Case,
+    integrals: &'r ModePairIntegrals,
+    flutter: &'r Flutter,
+    speed_ratios: &'r [f64],
+    tau_end: f64,
+    tau_transient: f64,
+    distinct_tol: f64,
+    control: &'r Control<'s>,
+}
+
+impl ForStateDim for BatchedSeveral<'_, '_> {
+    type Output = Vec<BifurcationPoint>;
+    fn with<const S: usize>(self) -> Result<Self::Output, Error> {
+        use crate::integrate::{PoincareSection, RunOptions, StopReason};
+        let x0 = crate::modal::initial_state::<S>(self.case);
+        let sections = [PoincareSection::PITCH_EXTREMA];
+        let run = RunOptions {
+            dt: crate::integrate::DEFAULT_DT,
+            tau_end: self.tau_end,
+            every: u64::MAX,
+            sections: &sections,
+            decay: None,
+            stop: self.control.stop_flag(),
+            ..RunOptions::default()
+        };
+        let done: Vec<Result<Option<BifurcationPoint>, Error>> = self
+            .speed_ratios
+            .par_iter()
+            .map(|&r| {
+                if self.control.stopped() {
+                    return Ok(None);
+                }
+                let model = modal_at::<S>(self.case, self.integrals, self.flutter, r)?;
+                let mut rk = crate::integrate::Rk4::checked(model, run.dt, &x0, true)?;
+                let mut sink = MaximaAfter { after: self.tau_transient, maxima: Vec::new() };
+                let out = crate::integrate::run(&mut rk, &x0, &run, &mut sink)?;
+                match out.reason {
+                    StopReason::Interrupted => return Ok(None),
+                    StopReason::NumericalInstability { dt_max } => {
+                        return Err(Error::NumericalInstability { tau: out.tau, dt_max });
+                    }
+                    _ => {}
+                }
+                self.control.tick();
+                let theta_end = out.state[crate::model::idx::THETA].to_degrees();
+                let diverged = out.reason == StopReason::Diverged;
+                Ok(Some(batched_point(r, sink.maxima, theta_end, diverged, self.distinct_tol)))
+            })
+            .collect();
+        let done: Vec<Option<BifurcationPoint>> = done.into_iter().collect::<Result<_, _>>()?;
+        Ok(done.into_iter().flatten().collect())
+    }
 }
