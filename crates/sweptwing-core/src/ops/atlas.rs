@@ -1,6 +1,7 @@
 //! The atlas: what the wing's motion settles into over a grid of one case field (by default the
 //! sweep angle) against speed, every point run from the case's initial condition on the
-//! lockstep settling integrator ([`crate::settle`]).
+//! lockstep settling integrator ([`crate::settle`]), or, with several modes, on the
+//! several-mode model one point at a time.
 
 use super::limits::{MAX_SWEEP_POINTS, check};
 use super::periodic::{Harmonics, Method, STABILITY_TOL};
@@ -10,6 +11,7 @@ use crate::case::Case;
 use crate::control::Control;
 use crate::error::Error;
 use crate::flutter::{Flutter, FlutterKind, FlutterOptions, Speed, flutter_of};
+use crate::galerkin::ModeCounts;
 use crate::harmonic_balance::Layout;
 use crate::integrate::initial_state;
 use crate::lco::{Lco, LcoKind, LcoOptions};
@@ -305,6 +307,10 @@ impl Record for AtlasRecord {
     }
 }
 
+/// A param value's single-mode system (`None` for several modes) and its linear flutter or
+/// divergence point (`None` when stable up to the search limit).
+type Solved = (Option<Aeroelastic>, Option<Flutter>);
+
 /// A grid point's case: `case` with the param set, validated.
 fn case_at(case: &Case, field: &crate::fields::Field, value: f64) -> Result<Case, Error> {
     let mut c = *case;
@@ -323,6 +329,12 @@ fn case_at(case: &Case, field: &crate::fields::Field, value: f64) -> Result<Case
 /// speed ratios, rows of kind `no-flutter` with nulls (nothing is run there); for free speeds its
 /// points run as usual with a null speed ratio. A stop leaves out the points not finished; an
 /// error is the first failing point's in grid order.
+///
+/// With several modes a param value's boundary is the several-mode one and each point is the
+/// measurement of [`super::lco`] with those modes bit for bit, one run per point in parallel
+/// (the lockstep lanes take one mode of each); with `stability` the orbit columns are those of
+/// [`super::hb`] for several modes (the condensed balance from the settled state, Hill's
+/// method).
 pub fn atlas(case: &Case, request: &AtlasRequest, control: &Control<'_>) -> Result<AtlasRecord, Error> {
     let r = request;
     let (name, values) = (&r.param.0, &r.param.1);
@@ -354,20 +366,29 @@ pub fn atlas(case: &Case, request: &AtlasRequest, control: &Control<'_>) -> Resu
     SimulateRequest { dt: r.dt, tau_end: r.tau_end, every: u64::MAX, ..SimulateRequest::default() }.size()?;
     // Every param value's case, checked before anything runs (the error names the field).
     let cases = values.iter().map(|&v| case_at(case, field, v)).collect::<Result<Vec<_>, _>>()?;
-    // Each case's flutter point, in parallel; errors in param order.
-    let solved: Vec<Result<(Aeroelastic, Option<Flutter>), Error>> = cases
+    // Each case's flutter point, in parallel; errors in param order. A case with several modes
+    // has no single-mode system: its boundary is the several-mode one.
+    let solved: Vec<Result<Solved, Error>> = cases
         .par_iter()
         .map(|c| {
+            if !ModeCounts::of(c).single() {
+                crate::multimode::ModalSystem::new(c)?;
+                let f = crate::multimode::boundary(c, &FlutterOptions::default())?;
+                return Ok((None, Some(f).filter(|f| f.kind != FlutterKind::Stable)));
+            }
             let sys = Aeroelastic::new(c)?;
             let f = flutter_of(&sys, &FlutterOptions::default())?;
-            Ok((sys, Some(f).filter(|f| f.kind != FlutterKind::Stable)))
+            Ok((Some(sys), Some(f).filter(|f| f.kind != FlutterKind::Stable)))
         })
         .collect();
-    // The grid points and their work items, in grid order; each point's param index.
+    // The grid points and their runs, in grid order; each point's param index. One mode of
+    // each runs on lockstep lanes (`work`), several modes one run per point (`several`).
     let mut points = Vec::with_capacity(values.len() * speeds.len());
     let mut at_param = Vec::with_capacity(values.len() * speeds.len());
     let mut systems = Vec::with_capacity(values.len());
+    let mut flutters = Vec::with_capacity(values.len());
     let mut work = Vec::new();
+    let mut several = Vec::new();
     for (j, ((&value, c), solved)) in values.iter().zip(&cases).zip(solved).enumerate() {
         let (sys, flutter) = solved?;
         let x0 = initial_state(c);
@@ -380,15 +401,20 @@ pub fn atlas(case: &Case, request: &AtlasRequest, control: &Control<'_>) -> Resu
                 (AtlasSpeeds::Free(_), f) => (Some(s), f.map(|f| s / f.speed)),
             };
             if let Some(u) = speed {
-                work.push(crate::settle::Work { model: sys.at_speed(u)?, x0, forced: true });
+                match &sys {
+                    Some(sys) => work.push(crate::settle::Work { model: sys.at_speed(u)?, x0, forced: true }),
+                    None => several.push((j, u)),
+                }
             }
             points.push(AtlasPoint { value, speed_ratio, speed, lco: None, orbit: None });
             at_param.push(j);
         }
         systems.push(sys);
+        flutters.push(flutter);
     }
     let options = LcoOptions { dt: r.dt, tau_max: r.tau_end, ..LcoOptions::default() };
     let mut done = crate::sweep::settle_all(&work, &options, None, control)?.into_iter();
+    let mut done_several = settle_several(&cases, &several, &options, control)?.into_iter();
     let requested = points.len();
     let mut kept = Vec::with_capacity(requested);
     for (mut p, j) in points.into_iter().zip(at_param) {
@@ -397,7 +423,8 @@ pub fn atlas(case: &Case, request: &AtlasRequest, control: &Control<'_>) -> Resu
             control.tick();
         } else {
             // Interrupted runs leave their points out.
-            let Some(Some((lco, _))) = done.next() else { continue };
+            let next = if systems[j].is_some() { done.next().map(|d| d.map(|d| d.0)) } else { done_several.next() };
+            let Some(Some(lco)) = next else { continue };
             p.lco = Some(lco);
         }
         kept.push((p, j));
@@ -414,7 +441,11 @@ pub fn atlas(case: &Case, request: &AtlasRequest, control: &Control<'_>) -> Resu
                         if control.stopped() {
                             return None;
                         }
-                        Some(orbit_of(&systems[*j], u, l, layout).unwrap_or(AtlasOrbit::Failed))
+                        let orbit = match &systems[*j] {
+                            Some(sys) => orbit_of(sys, u, l, layout),
+                            None => orbit_several(&cases[*j], u, flutters[*j].as_ref(), l, layout),
+                        };
+                        Some(orbit.unwrap_or(AtlasOrbit::Failed))
                     }
                     _ => None,
                 };
@@ -433,6 +464,52 @@ pub fn atlas(case: &Case, request: &AtlasRequest, control: &Control<'_>) -> Resu
     Ok(AtlasRecord { param: field.key, points, requested, stability: r.stability })
 }
 
+/// The several-mode runs of an atlas, `(case index, U*)` each, in parallel (one run per point:
+/// the lockstep lanes take one mode of each): each point the measurement of [`super::lco`]
+/// ([`super::time_domain::lco_several`]) bit for bit, in input order; `None` where a stop came
+/// first. The error is the first failing point's in input order. Each finished point ticks the
+/// progress.
+fn settle_several(
+    cases: &[Case],
+    runs: &[(usize, f64)],
+    options: &LcoOptions,
+    control: &Control<'_>,
+) -> Result<Vec<Option<Lco>>, Error> {
+    let done: Vec<Result<Option<Lco>, Error>> = runs
+        .par_iter()
+        .map(|&(j, u)| {
+            if control.stopped() {
+                return Ok(None);
+            }
+            let c = &cases[j];
+            let integrals = crate::galerkin::ModePairIntegrals::of(c);
+            match super::time_domain::lco_several(c, &integrals, u, options, control) {
+                Ok((lco, _)) => {
+                    control.tick();
+                    Ok(Some(lco))
+                }
+                Err(Error::Interrupted) => Ok(None),
+                Err(e) => Err(e),
+            }
+        })
+        .collect();
+    done.into_iter().collect()
+}
+
+/// The orbit of a settled periodic point `lco` of a several-mode `case` at U* = `speed`: the
+/// condensed balance and Hill's stability that [`super::hb`] computes for several modes
+/// ([`super::periodic::several_orbit`]), with the columns of [`orbit_of`].
+fn orbit_several(
+    case: &Case,
+    speed: f64,
+    flutter: Option<&Flutter>,
+    lco: &Lco,
+    layout: Layout,
+) -> Result<AtlasOrbit, Error> {
+    let (solution, exponents) = super::periodic::several_orbit(case, speed, flutter, lco, layout)?;
+    Ok(orbit_from(&solution, &exponents))
+}
+
 /// The orbit a settled periodic point `lco` of `sys` at U* = `speed` lies on, by harmonic
 /// balance from its final state, and its Floquet stability by the monodromy matrix.
 fn orbit_of(sys: &Aeroelastic, speed: f64, lco: &Lco, layout: Layout) -> Result<AtlasOrbit, Error> {
@@ -446,15 +523,25 @@ fn orbit_of(sys: &Aeroelastic, speed: f64, lco: &Lco, layout: Layout) -> Result<
     let guess = guess_from_state(&model, layout, &lco.state, ratio / model.speed_normal())?;
     let solution = solve(&model, &guess, &HbOptions::default())?;
     let exponents = crate::continuation::stability(sys, &solution, Method::Monodromy)?;
+    Ok(orbit_from(&solution, &exponents))
+}
+
+/// The atlas's columns of a balanced orbit with its Floquet exponents: the amplitude of θ, the
+/// stability within [`STABILITY_TOL`] and |μ| = exp(Re σ · T) of the leading multiplier besides
+/// the phase mode; [`AtlasOrbit::Failed`] when either is not finite.
+fn orbit_from(
+    solution: &crate::harmonic_balance::HarmonicBalance,
+    exponents: &[num_complex::Complex64; 8],
+) -> AtlasOrbit {
     let period = 2.0 * core::f64::consts::PI / solution.omega;
     let amplitude_deg = solution.extent().amplitude.to_degrees();
-    let leading_multiplier = libm::exp(crate::floquet::leading_real_part(&exponents) * period);
+    let leading_multiplier = libm::exp(crate::floquet::leading_real_part(exponents) * period);
     if !(amplitude_deg.is_finite() && leading_multiplier.is_finite()) {
-        return Ok(AtlasOrbit::Failed);
+        return AtlasOrbit::Failed;
     }
-    Ok(AtlasOrbit::Solved {
+    AtlasOrbit::Solved {
         amplitude_deg,
-        stable: crate::floquet::is_stable(&exponents, STABILITY_TOL),
+        stable: crate::floquet::is_stable(exponents, STABILITY_TOL),
         leading_multiplier,
-    })
+    }
 }

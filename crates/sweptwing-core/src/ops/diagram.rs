@@ -44,7 +44,9 @@ pub struct BifurcationRequest {
     /// Longest settling run at each speed, τ (batched: the length of every run).
     pub tau_end: f64,
     /// From rest only: lockstep batches on the vectorised integrator, each run to `tau_end`,
-    /// the maxima after τ_end/2 (a fixed length instead of the settling test).
+    /// the maxima after τ_end/2 (a fixed length instead of the settling test). The lockstep
+    /// lanes take one mode of each: with several modes the same fixed-length runs go one per
+    /// speed on RK4 (in parallel), and the record's note says so.
     pub batched: bool,
 }
 
@@ -66,7 +68,14 @@ pub struct BifurcationRecord {
     pub points: Vec<BifurcationPoint>,
     /// Speeds asked for (twice the ratios for `both`).
     pub requested: usize,
+    /// How the diagram was run, when not as asked (a batched diagram of several modes:
+    /// [`SEVERAL_MODES_BATCHED`]).
+    pub note: Option<&'static str>,
 }
+
+/// The note of a batched diagram of several modes.
+pub const SEVERAL_MODES_BATCHED: &str = "several modes: each speed ran on its own RK4 of the several-mode model \
+     (the vectorised lockstep lanes take one mode of each), to the same fixed length";
 
 impl Record for BifurcationRecord {
     const COLUMNS: &'static [Column] = &[
@@ -92,6 +101,9 @@ impl Record for BifurcationRecord {
             }
         }
         out
+    }
+    fn notes(&self) -> Vec<String> {
+        self.note.map(String::from).into_iter().collect()
     }
     fn warnings(&self) -> Vec<String> {
         super::schema::interrupted(self.points.len(), self.requested, "speeds").into_iter().collect()
@@ -136,5 +148,7 @@ pub fn bifurcation(
     } else {
         crate::sweep::bifurcation(case, &r.speed_ratios, r.direction, &o, control)?
     };
-    Ok(BifurcationRecord { points, requested })
+    let several = !crate::galerkin::ModeCounts::of(case).single();
+    let note = (r.batched && several).then_some(SEVERAL_MODES_BATCHED);
+    Ok(BifurcationRecord { points, requested, note })
 }
