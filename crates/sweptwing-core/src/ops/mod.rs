@@ -50,7 +50,7 @@ pub use atlas::{
 };
 pub use case::{DerivedRecord, Overrides, PresetsRecord, derived, prepare, preset_description, presets};
 pub use curves::{CurvesRecord, CurvesRequest, curves, curves_columns};
-pub use diagram::{BifurcationRecord, BifurcationRequest, Direction, bifurcation};
+pub use diagram::{BifurcationRecord, BifurcationRequest, Direction, SEVERAL_MODES_BATCHED, bifurcation};
 pub use equilibria::{EquilibriaRecord, EquilibriaRequest, equilibria};
 pub use grid::{GridRecord, GridRequest, grid};
 pub use linear::{
