@@ -213,6 +213,28 @@ def test_bifurcation(swept):
             assert_parity(j, py, f"bifurcation {case} {direction}")
 
 
+def test_maps_with_several_modes():
+    """atlas --modes 2+2 (with and without --stability) and bifurcation --modes 2+2 (continued,
+    from rest and batched) on tiny grids: the several-mode runs, the same through both."""
+    several = sw.Case.preset("eken-kaya-2015").replace(bending_modes=2, torsion_modes=2)
+    base = ["--case", "eken-kaya-2015", "--modes", "2+2"]
+    args = ["atlas", *base, "--param", "sweep_deg=30,60", "--speed-ratio", "0.9,1.2", "--tau-end", "3000"]
+    py = sw._core.atlas(several, ("sweep_deg", [30.0, 60.0]), speed_ratio=[0.9, 1.2], tau_end=3000.0).to_dict()
+    assert py["kind"] == ["equilibrium", "lco", "equilibrium", "lco"]
+    assert_parity(cli(*args), py, "atlas --modes 2+2")
+    args = ["atlas", *base, "--param", "sweep_deg=30", "--speed-ratio", "1.2", "--stability"]
+    py = sw._core.atlas(several, ("sweep_deg", [30.0]), speed_ratio=[1.2], stability=True).to_dict()
+    assert py["stable"] == [True]
+    assert_parity(cli(*args), py, "atlas --modes 2+2 --stability")
+    ratios = np.linspace(1.1, 1.3, 3)
+    for direction, batched in [("up", False), ("from-rest", False), ("from-rest", True)]:
+        args = ["bifurcation", *base, "--from", "1.1", "--to", "1.3", "--points", "3", "--direction", direction,
+                "--tau-end", "1200", *(["--batched"] if batched else [])]  # fmt: skip
+        py = sw.bifurcation(several, ratios, direction, tau_end=1200.0, batched=batched).to_dict()
+        assert len(py["alpha_deg"]) >= 3
+        assert_parity(cli(*args), py, f"bifurcation --modes 2+2 {direction} batched={batched}")
+
+
 def cli_csv(*args: str):
     r = subprocess.run([str(BIN), *args, "--format", "csv"], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
