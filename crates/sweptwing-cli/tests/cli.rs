@@ -279,6 +279,34 @@ fn lco_with_several_modes_and_the_tip_columns() {
     assert!(header.ends_with(",w4,tip_twist_deg,tip_deflection"), "{header}");
 }
 
+/// The maps with several modes: `atlas --modes 2+2` is `lco --modes 2+2` at its point, and a
+/// batched `bifurcation --modes 2+2` notes (above its table) that its speeds ran one by one.
+#[test]
+fn atlas_and_bifurcation_with_several_modes() {
+    let run = |args: &[&str]| {
+        let o = sweptwing(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        o
+    };
+    let base = ["--case", "eken-kaya-2015", "--modes", "2+2", "--format", "json"];
+    let atlas = run(&[&["atlas", "--param", "sweep_deg=60", "--speed-ratio", "1.2"], &base[..]].concat());
+    let atlas: serde_json::Value = serde_json::from_str(&stdout(&atlas)).unwrap();
+    let lco = run(&[&["lco", "--sweep-deg", "60", "--speed-ratio", "1.2"], &base[..]].concat());
+    let lco: serde_json::Value = serde_json::from_str(&stdout(&lco)).unwrap();
+    for key in ["kind", "amplitude_deg", "mean_deg", "frequency_ratio", "period_k", "speed"] {
+        assert_eq!(atlas[0][key], lco[key], "{key}: atlas {atlas}, lco {lco}");
+    }
+    let args = ["bifurcation", "--from", "1.1", "--to", "1.2", "--points", "2", "--direction", "from-rest"];
+    let batched = [&args[..], &["--batched", "--tau-end", "4000"], &base[..4]].concat();
+    let table = stdout(&run(&batched));
+    assert!(table.starts_with("several modes: each speed ran on its own RK4"), "{table}");
+    let rows: serde_json::Value = serde_json::from_str(&stdout(&run(&[&batched[..], &base[4..]].concat()))).unwrap();
+    assert_eq!(rows.as_array().unwrap().len(), 2, "one point per speed, settled: {rows}");
+    assert!(rows.as_array().unwrap().iter().all(|r| r["kind"] == "lco"), "{rows}");
+    let settled = stdout(&run(&[&args[..], &base[..4]].concat()));
+    assert!(!settled.contains("RK4"), "{settled}");
+}
+
 #[test]
 fn time_domain_bad_input_exits_2() {
     assert_bad_input(&["simulate", "--case", "lee-1997"], "--speed");
