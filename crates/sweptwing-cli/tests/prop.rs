@@ -499,6 +499,11 @@ fn modes() -> S<Vec<String>> {
     )
 }
 
+/// `--modes N+M` always, with several modes (the sane counts) or malformed.
+fn several_modes() -> S<Vec<String>> {
+    opt(1.0, "--modes", mix(&["2+2", "1+2", "3+1", "4+4", "2+1"], &["5+1", "0+1", "2x2", "+", "", "1+1+1"]))
+}
+
 fn sweep_deg() -> S<Vec<String>> {
     opt(
         0.4,
@@ -531,6 +536,8 @@ fn speed() -> S<Vec<String>> {
 }
 
 const HOSTILE_TAU: &[&str] = &["0", "-1", "-0", "nan", "inf", "1e308", "1e-300", "1e6", "abc"];
+/// [`HOSTILE_TAU`] without the long runs a user may ask for (1e6: minutes of several modes).
+const HOSTILE_SHORT_TAU: &[&str] = &["0", "-1", "-0", "nan", "inf", "1e308", "1e-300", "abc"];
 const HOSTILE_DT: &[&str] = &["1e-12", "0", "-0.05", "nan", "inf", "1e308", "10", "1e-300", "abc"];
 const HOSTILE_RATIO: &[&str] =
     &["0.5", "1", "0", "-1", "nan", "inf", "-inf", "1e308", "1e-300", "1.0000001", "3", "abc"];
@@ -710,7 +717,6 @@ fn command() -> S<Cmd> {
         true,
         vec![
             lift_slope(),
-            modes(),
             sweep_deg(),
             opt(0.5, "--from", mix(&["0.9", "1.1", "0.5"], HOSTILE_RATIO)),
             opt(0.6, "--to", mix(&["1.5", "2", "1.2"], HOSTILE_RATIO)),
@@ -722,6 +728,48 @@ fn command() -> S<Cmd> {
             opt(0.6, "--direction", mix(&["up", "down", "both", "from-rest"], &["sideways", "", "UP", "from_rest"])),
             opt(0.95, "--tau-end", mix(&["200", "100"], HOSTILE_TAU)),
             switch(0.15, "--batched"),
+        ],
+    );
+    // Several modes run one RK4 per speed (the lockstep lanes take one mode): always a few
+    // speeds and a short run, so that the 4+4 runs end within the CPU cap.
+    let bifurcation_modes = cmd(
+        "bifurcation",
+        &["bifurcation"],
+        Flag,
+        true,
+        vec![
+            lift_slope(),
+            several_modes(),
+            sweep_deg(),
+            opt(0.5, "--from", mix(&["0.9", "1.1", "1.2"], HOSTILE_RATIO)),
+            opt(0.6, "--to", mix(&["1.5", "1.3", "1.2"], HOSTILE_RATIO)),
+            opt(1.0, "--points", mix(&["3", "2", "1"], &["0", "-1", "1000001", "18446744073709551616", "2.5", ""])),
+            opt(0.6, "--direction", mix(&["up", "down", "both", "from-rest"], &["sideways", "", "UP", "from_rest"])),
+            opt(1.0, "--tau-end", mix(&["200", "100", "400"], HOSTILE_SHORT_TAU)),
+            switch(0.3, "--batched"),
+        ],
+    );
+    // The atlas on tiny grids (its default grid is thousands of points), one mode or several.
+    let atlas = cmd(
+        "atlas",
+        &["atlas"],
+        Flag,
+        true,
+        vec![
+            lift_slope(),
+            opt(0.6, "--modes", mix(&["2+2", "1+1", "1+2", "3+1", "4+4"], &["5+1", "0+1", "2x2", "", "1+1+1"])),
+            opt(
+                1.0,
+                "--param",
+                mix(
+                    &["sweep_deg=30", "sweep_deg=0,45", "mu=40", "wing.sweep_deg=60", "gamma_alpha=20"],
+                    &["sweep_deg=", "bogus=1", "sweep_deg=0:60:0", "sweep_deg=nan", "=1", "sweep_deg=95", "mu=-1"],
+                ),
+            ),
+            opt(1.0, "--speed-ratio", mix(&["1.2", "0.9,1.2", "1.1:1.3:0.2"], HOSTILE_RATIO)),
+            opt(1.0, "--tau-end", mix(&["300", "600", "150"], HOSTILE_SHORT_TAU)),
+            opt(0.2, "--dt", mix(&["0.05", "0.02"], HOSTILE_DT)),
+            switch(0.2, "--stability"),
         ],
     );
     let flutter_modes = cmd(
@@ -751,6 +799,8 @@ fn command() -> S<Cmd> {
         8 => branch,
         6 => jumps,
         10 => bifurcation,
+        4 => bifurcation_modes,
+        6 => atlas,
         8 => show,
         4 => cases,
         1 => nothing,
@@ -1217,6 +1267,19 @@ fn row_bound(run: &Run, args: &[String]) -> f64 {
             let collect = sweptwing_core::sweep::DEFAULT_COLLECT_TAU.max(tau.max(0.0));
             let per_speed = collect / sweptwing_core::integrate::DEFAULT_DT / 2.0 + 1.0;
             if tau.is_finite() { points * dirs * per_speed } else { f64::INFINITY }
+        }
+        "atlas" => {
+            // Param values times speeds, each A:B:STEP or a list.
+            let count = |spec: &str| {
+                let parts: Vec<f64> = spec.split(':').map(|p| p.trim().parse().unwrap_or(f64::NAN)).collect();
+                match parts.as_slice() {
+                    [a, b, step] if *step > 0.0 && b >= a => ((b - a) / step + 1e-9).floor() + 1.0,
+                    _ => spec.split(',').count() as f64,
+                }
+            };
+            let param = last_value(args, &["--param"]).unwrap_or("sweep_deg=0:60:1");
+            let values = count(param.split_once('=').map_or(param, |(_, v)| v));
+            values * count(last_value(args, &["--speed-ratio"]).unwrap_or("1:3:0.02"))
         }
         _ => f64::INFINITY,
     }
