@@ -447,6 +447,20 @@ def test_several_modes_are_refused_where_not_yet_supported(eken):
         eken.replace(bending_modes=1.5)
 
 
+def test_maps_with_several_modes(eken):
+    """The grid sweep, the atlas and the diagram with 2+2 modes: each point the 2+2 lco."""
+    two = eken.replace(bending_modes=2, torsion_modes=2)
+    lco = [sw.lco(two.replace(sweep_deg=s), speed_ratio=1.2) for s in (30.0, 45.0)]
+    grid = sw._core.grid_sweep(two, {"sweep_deg": [30.0, 45.0]}, what="lco", speed_ratio=1.2)
+    assert list(grid["amplitude_deg"]) == [l.amplitude_deg for l in lco]
+    atlas = sw._core.atlas(two, ("sweep_deg", [30.0, 45.0]), speed_ratio=[1.2]).to_dict()
+    assert atlas["amplitude_deg"] == [l.amplitude_deg for l in lco]
+    diagram = sw.bifurcation(two.replace(sweep_deg=30.0), [1.2], "from-rest")
+    assert list(diagram.mean_deg) == [lco[0].mean_deg]
+    single = sw.lco(eken.replace(sweep_deg=30.0), speed_ratio=1.2)
+    assert abs(single.amplitude_deg - lco[0].amplitude_deg) > 1e-3 * lco[0].amplitude_deg
+
+
 def test_lco_and_simulate_with_several_modes(eken):
     one = sw.lco(eken, speed_ratio=1.2)
     assert abs(one.tip_twist_deg / one.amplitude_deg - 1.0) < 1e-6
