@@ -50,7 +50,7 @@ pub use atlas::{
 };
 pub use case::{DerivedRecord, Overrides, PresetsRecord, derived, prepare, preset_description, presets};
 pub use curves::{CurvesRecord, CurvesRequest, curves, curves_columns};
-pub use diagram::{BifurcationRecord, BifurcationRequest, Direction, bifurcation};
+pub use diagram::{BifurcationRecord, BifurcationRequest, Direction, SEVERAL_MODES_BATCHED, bifurcation};
 pub use equilibria::{EquilibriaRecord, EquilibriaRequest, equilibria};
 pub use grid::{GridRecord, GridRequest, grid};
 pub use linear::{
@@ -64,6 +64,7 @@ pub use periodic::{
 };
 pub use schema::{Column, Kind, Record, Table, Value};
 pub use speed::{Speed, SpeedPoint, resolve_speed};
+pub(crate) use time_domain::lco_several;
 pub use time_domain::{
     History, LcoRecord, LcoRequest, LcoSweepRecord, LcoSweepRequest, RowSink, STATE_COLUMNS, SimulateRecord,
     SimulateRequest, SimulateStop, lco, lco_sweep, simulate,

@@ -166,35 +166,53 @@ impl HbRecord {
 }
 
 /// [`hb`] with several modes: the balance on ξ₁ and θ₁ with the linear higher modes condensed
-/// out exactly ([`crate::multimode::CondensedSystem`]), started from the time-domain LCO at the
-/// speed (its amplitude and frequency on the flutter mode's shape), else from the flutter mode;
-/// the stability of the full 4(N + M)-state system by the method asked for
-/// ([`crate::continuation::stability_of_several`]). The record keeps the eight exponents of
-/// largest real part.
+/// out exactly, started from the time-domain LCO at the speed, with the stability of the full
+/// 4(N + M)-state system by the method asked for ([`several_orbit`], which the atlas's
+/// stability columns call as well). The record keeps the eight exponents of largest real part.
 fn hb_several(case: &Case, request: &HbRequest, layout: Layout, control: &Control<'_>) -> Result<HbRecord, Error> {
-    use crate::harmonic_balance::{MODE_START_AMPLITUDE, guess_from_mode, solve};
     case.validate()?;
     let speed = super::speed::resolve_speed_of_case(case, request.speed)?;
-    let flutter = match speed.flutter {
-        Some(f) => f,
-        None => crate::multimode::boundary(case, &crate::flutter::FlutterOptions::default())?,
-    };
-    let sys = crate::multimode::ModalSystem::new(case)?;
-    let un = speed.speed * case.cos_sweep();
     let run = super::time_domain::lco(
         case,
         &super::time_domain::LcoRequest { speed: Speed::Free(speed.speed), ..Default::default() },
         control,
     )?
     .lco;
+    let (solution, exponents) =
+        several_orbit(case, speed.speed, speed.flutter.as_ref(), &run, layout, request.floquet)?;
+    Ok(HbRecord::new(speed, request.harmonics, solution, &exponents))
+}
+
+/// The limit cycle of a several-mode `case` at free-stream U* = `speed` and its stability: the
+/// balance on ξ₁ and θ₁ with the linear higher modes condensed out exactly
+/// ([`crate::multimode::CondensedSystem`]), started from the time-domain measurement `run` at
+/// that speed (its amplitude and frequency on the flutter mode's shape) when it is an LCO, else
+/// from the flutter mode itself; the 4(N + M) Floquet exponents of the full state by `method`
+/// ([`crate::continuation::stability_of_several`]), largest real part first. `flutter` is the
+/// case's linear boundary when it has one (`None`: computed here for its mode shape).
+pub(crate) fn several_orbit(
+    case: &Case,
+    speed: f64,
+    flutter: Option<&crate::flutter::Flutter>,
+    run: &crate::lco::Lco,
+    layout: Layout,
+    method: Method,
+) -> Result<(HarmonicBalance, Vec<Complex64>), Error> {
+    use crate::harmonic_balance::{MODE_START_AMPLITUDE, guess_from_mode, solve};
+    let flutter = match flutter {
+        Some(f) => *f,
+        None => crate::multimode::boundary(case, &crate::flutter::FlutterOptions::default())?,
+    };
+    let sys = crate::multimode::ModalSystem::new(case)?;
+    let un = speed * case.cos_sweep();
     let (omega, amplitude) = match run.frequency_ratio {
         Some(w) if run.kind == crate::lco::LcoKind::Lco => (w / un, run.amplitude_deg.to_radians()),
         _ => (flutter.eigenvalue.im, MODE_START_AMPLITUDE),
     };
     let guess = guess_from_mode(layout, un, omega, flutter.eigenvector[0], amplitude);
     let solution = solve(&crate::multimode::CondensedSystem::new(&sys, un), &guess, &HbOptions::default())?;
-    let exponents = crate::continuation::stability_of_several(&sys, &solution, request.floquet)?;
-    Ok(HbRecord::new(speed, request.harmonics, solution, &exponents))
+    let exponents = crate::continuation::stability_of_several(&sys, &solution, method)?;
+    Ok((solution, exponents))
 }
 
 /// The LCO branch from the flutter point (or from a given speed) by continuation.
