@@ -381,3 +381,146 @@ fn a_later_stop_keeps_the_curves_done() {
     assert_eq!(record.curves[0], full.curves[0], "the Hopf curve is kept whole");
     assert!(ops::Record::table(&record).warnings[0].starts_with("interrupted"));
 }
+
+fn with_modes(case: &Case, n: u8) -> Case {
+    let mut c = *case;
+    c.wing.bending_modes = n;
+    c.wing.torsion_modes = n;
+    c
+}
+
+/// The full 4(N + M)-state point at phase 0 of an orbit of the condensed several-mode balance:
+/// every coordinate's harmonics X_l = −D_ll⁻¹ D_ln X_n, the rates ikω X, the lag states
+/// X/(ikω + ε_e).
+fn full_state<const S: usize>(case: &Case, sol: &sweptwing_core::harmonic_balance::HarmonicBalance) -> [f64; S] {
+    use num_complex::Complex64;
+    let sys = sweptwing_core::multimode::ModalSystem::new(case).unwrap();
+    let condensed = sweptwing_core::multimode::CondensedSystem::new(&sys, sol.speed_normal);
+    let w = case.aero.wagner;
+    let counts = sys.counts();
+    let mut x = [0.0; S];
+    for k in (0..=sol.layout.order()).filter(|&k| sol.layout.contains(k)) {
+        let f = &sol.fourier;
+        let lam = Complex64::new(0.0, k as f64 * sol.omega);
+        let xn = |d: usize| Complex64::new(f.cos[d][k], -f.sin[d][k]);
+        for (c, &qc) in condensed.expand(lam, xn(0), xn(1)).iter().enumerate() {
+            let [a, v, w1, w2] = counts.slots(c);
+            x[a] += qc.re;
+            x[v] += (lam * qc).re;
+            x[w1] += (qc / (lam + w.eps1)).re;
+            x[w2] += (qc / (lam + w.eps2)).re;
+        }
+    }
+    x
+}
+
+/// The real eigenvalue nearest +1 of the half-period map's Jacobian P, and det(P − I), = ∂φ_{T/2}/∂x about the
+/// symmetric orbit of the 2+2 model (RK4 on the full state, central differences). The orbit
+/// satisfies x(T/2) = −x(0), so M = (−P)²: the phase mode is P's eigenvalue −1, and a
+/// symmetry-breaking multiplier of M at +1 is P's eigenvalue +1 (independent of the even
+/// block of the balance): det(P − I) = Π(μ − 1) changes sign exactly where a real μ crosses +1.
+fn half_period_multiplier(case: &Case, sol: &sweptwing_core::harmonic_balance::HarmonicBalance) -> (f64, f64) {
+    use sweptwing_core::integrate::Rk4;
+    use sweptwing_core::modal::ModalModel;
+    const S: usize = 16;
+    let x = full_state::<S>(case, sol);
+    let model = ModalModel::<S>::new(case, sol.speed_normal).unwrap();
+    let half = std::f64::consts::PI / sol.omega;
+    let steps = 4000;
+    let dt = half / steps as f64;
+    let flow = |x0: [f64; S]| {
+        let mut rk = Rk4::new(model, dt, &x0, false).unwrap();
+        let mut y = x0;
+        for _ in 0..steps {
+            y = rk.step(&y);
+        }
+        y
+    };
+    // On the symmetric orbit: half a period lands on −x(0) (to the balance's truncation).
+    let size = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let miss = x.iter().zip(&flow(x)).fold(0.0f64, |m, (a, b)| m.max((a + b).abs()));
+    assert!(miss < 1e-4 * size, "half a period misses −x(0) by {miss:e} (size {size})");
+    let h = 1e-6 * size;
+    let mut p = nalgebra::DMatrix::<f64>::zeros(S, S);
+    for c in 0..S {
+        let (mut a, mut b) = (x, x);
+        a[c] += h;
+        b[c] -= h;
+        let (fa, fb) = (flow(a), flow(b));
+        for r in 0..S {
+            p[(r, c)] = (fa[r] - fb[r]) / (2.0 * h);
+        }
+    }
+    let near = p
+        .complex_eigenvalues()
+        .iter()
+        .filter(|mu| mu.im.abs() < 1e-9)
+        .map(|mu| mu.re)
+        .min_by(|a, b| (a - 1.0).abs().total_cmp(&(b - 1.0).abs()))
+        .unwrap();
+    let det = (p - nalgebra::DMatrix::<f64>::identity(S, S)).determinant();
+    (near, det)
+}
+
+/// `symmetry_breaking_at` with two modes of each at 60°: the first sign change of the even
+/// block's signed smallest singular value along the 2+2 branch brackets the speed it finds,
+/// and the half-period map of the full 16-state model (RK4) has its symmetry-breaking
+/// multiplier cross +1 there; 1+1 is the single-mode answer, 3+3 lies near 2+2.
+#[test]
+fn symmetry_breaking_with_several_modes() {
+    use sweptwing_core::curves::{even_block_test, symmetry_breaking_at};
+    let base = swept(&Case::eken_kaya_2015(), 60.0);
+    let options = BranchOptions { stability: false, set: HarmonicSet::Odd, to: 1.8, ..BranchOptions::default() };
+    let mut found = Vec::new();
+    for n in [1u8, 2, 3] {
+        let case = with_modes(&base, n);
+        let b = branch(&case, &options).unwrap();
+        let fl = b.flutter.speed;
+        let mut last: Option<(f64, f64)> = None;
+        let mut at = None;
+        for p in &b.points {
+            let Some(sol) = p.solution.as_ref() else { continue };
+            let g = even_block_test(&case, sol, p.speed).unwrap();
+            if let Some((prev, ratio)) = last
+                && prev * g < 0.0
+            {
+                let (speed, orbit) = symmetry_breaking_at(&case, sol, p.speed).unwrap().expect("a symmetric orbit");
+                let r = speed / fl;
+                let (lo, hi) = (ratio.min(p.speed_ratio), ratio.max(p.speed_ratio));
+                assert!((lo..=hi).contains(&r), "{n}+{n}: {r} outside the sign change {lo}..{hi}");
+                assert!(orbit.extent().mean.abs() < 1e-9);
+                at = Some((speed, orbit));
+                break;
+            }
+            last = Some((g, p.speed_ratio));
+        }
+        let (speed, orbit) = at.unwrap_or_else(|| panic!("{n}+{n}: no sign change of the even block"));
+        eprintln!("{n}+{n} at 60°: symmetry breaking at U/U_L = {:.6}", speed / fl);
+        found.push((speed / fl, speed, orbit));
+    }
+    // The single-mode value (the_branch_point_curve's shooting reference 1.6855).
+    assert!((found[0].0 - 1.6855).abs() < 2e-3, "1+1: {}", found[0].0);
+    // 2+2 against the half-period map: P's multiplier crosses +1 across the speed.
+    // The orbit to H = 17 (at H = 9 its 66° pitch misses −x(0) by ~1e-4 of its size), then
+    // the point again.
+    let case = with_modes(&base, 2);
+    let mut guess = found[1].2;
+    guess.layout = Layout::new(HarmonicSet::Odd, 17).unwrap();
+    let (speed, ref orbit) = symmetry_breaking_at(&case, &guess, found[1].1).unwrap().unwrap();
+    eprintln!("2+2 at 60°, H = 17: U/U_L = {:.6}", speed / found[1].1 * found[1].0);
+    assert!((speed / found[1].1 - 1.0).abs() < 2e-3, "H = 9 → 17 moves it by {}", speed / found[1].1 - 1.0);
+    let sys = sweptwing_core::multimode::ModalSystem::new(&case).unwrap();
+    let multiplier = |factor: f64| {
+        let un = speed * factor * case.cos_sweep();
+        let condensed = sweptwing_core::multimode::CondensedSystem::new(&sys, un);
+        let sol = solve(&condensed, orbit, &HbOptions::default()).unwrap();
+        half_period_multiplier(&case, &sol)
+    };
+    let ((_, below), (at, _), (_, above)) = (multiplier(1.0 - 2e-3), multiplier(1.0), multiplier(1.0 + 2e-3));
+    eprintln!("2+2: half-period multiplier {at:.6} at the point; det(P − I) {below:.3e} below, {above:.3e} above");
+    assert!((at - 1.0).abs() < 1e-3, "2+2: multiplier {at} at the point");
+    assert!(below * above < 0.0, "2+2: det(P − I) {below} below, {above} above");
+    // The higher modes move it (so the condensation carries something), 3+3 less than 2+2 did.
+    assert!((found[1].0 - found[0].0).abs() > 1e-2);
+    assert!((found[2].0 - found[1].0).abs() < (found[1].0 - found[0].0).abs());
+}

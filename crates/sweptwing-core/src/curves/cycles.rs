@@ -24,7 +24,9 @@ use super::Family;
 use super::arclength::{System, difference_jacobian};
 use crate::continuation::HILL_EXTRA_HARMONICS;
 use crate::error::Error;
-use crate::harmonic_balance::{HarmonicBalance, HarmonicSet, Layout, MAX_UNKNOWNS, jacobian, residual, unpack};
+use crate::harmonic_balance::{
+    Balanced, HarmonicBalance, HarmonicSet, Layout, MAX_UNKNOWNS, jacobian, residual, unpack,
+};
 use nalgebra::{DMatrix, DVector};
 use std::cell::RefCell;
 use std::vec::Vec;
@@ -122,7 +124,7 @@ pub fn perturbation_order(odd: &Layout) -> usize {
 /// J_E: the even block of the all-harmonic Jacobian about the symmetric orbit `u` (odd layout),
 /// the perturbation's even harmonics up to [`perturbation_order`] (the orbit's harmonics above
 /// its own M are zero).
-pub(crate) fn even_block(model: &crate::model::Model, odd: &Layout, u: &[f64]) -> Result<DMatrix<f64>, Error> {
+pub(crate) fn even_block<B: Balanced + ?Sized>(model: &B, odd: &Layout, u: &[f64]) -> Result<DMatrix<f64>, Error> {
     let all = Layout::new(HarmonicSet::All, perturbation_order(odd))?;
     let v = embed_odd(odd, &all, u);
     let mut jac = std::boxed::Box::new([[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS]);
@@ -132,7 +134,7 @@ pub(crate) fn even_block(model: &crate::model::Model, odd: &Layout, u: &[f64]) -
 }
 
 /// ∂R/∂u at `u`.
-fn balance_jacobian(model: &crate::model::Model, layout: &Layout, u: &[f64]) -> DMatrix<f64> {
+fn balance_jacobian<B: Balanced + ?Sized>(model: &B, layout: &Layout, u: &[f64]) -> DMatrix<f64> {
     let n = layout.unknowns();
     let mut jac = std::boxed::Box::new([[0.0; MAX_UNKNOWNS]; MAX_UNKNOWNS]);
     jacobian(model, layout, u, &mut jac);
@@ -274,19 +276,25 @@ impl<'a> CycleSystem<'a> {
     pub fn test_value(&self, z: &[f64]) -> Result<f64, Error> {
         let Some(kind) = self.test.bordered() else {
             let n = self.layout.unknowns();
-            let model = self.family.model(z[n + 1], z[n])?;
+            let at = self.family.model(z[n + 1], z[n])?;
+            // Several modes: their seeds come from branches without stability, so no curve of
+            // theirs holds this test.
+            let model = at.one().ok_or(Error::SeveralModes {
+                bending: self.family.system(z[n + 1])?.case().wing.bending_modes,
+                torsion: self.family.system(z[n + 1])?.case().wing.torsion_modes,
+            })?;
             // One step count for the whole curve (twice the rule's at its first point), so that
             // g is a smooth function of z: the rule's count jumps as the orbit changes.
             let orbit = self.orbit(z)?;
             let steps = match self.floquet_steps.get() {
                 Some(s) => s,
                 None => {
-                    let s = FLOQUET_STEP_MARGIN * crate::floquet::monodromy_steps(&model, &orbit, 1.0)?;
+                    let s = FLOQUET_STEP_MARGIN * crate::floquet::monodromy_steps(model, &orbit, 1.0)?;
                     self.floquet_steps.set(Some(s));
                     s
                 }
             };
-            let phi = crate::floquet::monodromy(&model, &orbit, steps)?;
+            let phi = crate::floquet::monodromy(model, &orbit, steps)?;
             let period = 2.0 * core::f64::consts::PI / orbit.omega;
             let exponents = crate::floquet::multipliers(&phi)?.map(|mu| mu.ln() / period);
             return Ok(crate::floquet::leading_real_part(&exponents));

@@ -27,7 +27,7 @@
 
 use crate::error::Error;
 use crate::model::{Model, STATE_DIM, State};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use num_complex::Complex64;
 
 type CVector = SVector<Complex64, STATE_DIM>;
@@ -38,7 +38,7 @@ type CVector = SVector<Complex64, STATE_DIM>;
 pub const PROBE: f64 = 1e-2;
 
 /// det D(iω) of `model`: (Re, Im).
-pub fn hopf_residual(model: &Model, omega: f64) -> [f64; 2] {
+pub fn hopf_residual<B: crate::harmonic_balance::Balanced + ?Sized>(model: &B, omega: f64) -> [f64; 2] {
     let d = model.dynamic_matrix(Complex64::new(0.0, omega));
     let det = d[0][0] * d[1][1] - d[0][1] * d[1][0];
     [det.re, det.im]
@@ -143,6 +143,120 @@ pub fn lyapunov(model: &Model, omega: f64) -> Result<f64, Error> {
     if l1.is_finite() { Ok(l1) } else { Err(failed()) }
 }
 
+/// [`lyapunov`] of the case's system at free-stream U*: the single-mode model, or
+/// [`lyapunov_several`].
+pub(crate) fn lyapunov_of(wing: &super::Wing, speed: f64, omega: f64) -> Result<f64, Error> {
+    match wing {
+        super::Wing::One(s) => lyapunov(&s.at_speed(speed)?, omega),
+        super::Wing::Several(m) => lyapunov_several(m, speed * m.case().cos_sweep(), omega),
+    }
+}
+
+/// The first Lyapunov coefficient of several modes: the formula of the module docs on the
+/// 4(N + M)-state right-hand side of [`crate::modal::ModalModel`] at U_n*, with A its
+/// Jacobian at rest, q the eigenvector of [`crate::multimode::ModalSystem::eigenvector`] for
+/// λ = iω (θ₁ = 1, so l₁ is per τ per rad² of θ₁'s normal-form coordinate), B and C by the
+/// same polarisation. For one mode of each it is [`lyapunov`] to rounding.
+pub fn lyapunov_several(sys: &crate::multimode::ModalSystem, speed_normal: f64, omega: f64) -> Result<f64, Error> {
+    if !sys.case().springs.smooth() {
+        return Err(Error::NonSmooth {
+            what: "the first Lyapunov coefficient",
+            instead: "a freeplay LCO has no small-amplitude Hopf onset: use the describing function or hb/branch --from",
+        });
+    }
+    let q = sys.eigenvector(Complex64::new(0.0, omega), speed_normal);
+    crate::modal::for_state_dim(sys.counts(), SeveralL1 { sys, speed_normal, omega, q })
+}
+
+/// [`lyapunov_several`] with `S` states.
+struct SeveralL1<'a> {
+    sys: &'a crate::multimode::ModalSystem,
+    speed_normal: f64,
+    omega: f64,
+    q: std::vec::Vec<Complex64>,
+}
+
+impl crate::modal::ForStateDim for SeveralL1<'_> {
+    type Output = f64;
+    fn with<const S: usize>(self) -> Result<f64, Error> {
+        let m =
+            crate::modal::ModalModel::<S>::with_integrals(self.sys.case(), self.sys.integrals(), self.speed_normal)?;
+        let none = [0.0; crate::galerkin::MAX_DOF];
+        let f = |x: &DVector<f64>| {
+            let mut y = [0.0; S];
+            y.copy_from_slice(x.as_slice());
+            DVector::from_row_slice(&m.rhs(&y, &none))
+        };
+        let j = m.jacobian(&[0.0; S]);
+        let a = DMatrix::from_fn(S, S, |r, c| j[r][c]);
+        first_lyapunov(&f, &a, &DVector::from_vec(self.q), self.omega)
+    }
+}
+
+/// l₁ of the module docs for any state size: F the right-hand side (F(0) = 0), A = ∂F/∂x at 0,
+/// q the eigenvector of A for iω.
+fn first_lyapunov(
+    f: &dyn Fn(&DVector<f64>) -> DVector<f64>,
+    a: &DMatrix<f64>,
+    q: &DVector<Complex64>,
+    omega: f64,
+) -> Result<f64, Error> {
+    let failed = || Error::NoConvergence {
+        what: "first Lyapunov coefficient (singular system)",
+        iterations: 1,
+        residual: f64::NAN,
+    };
+    let n = a.nrows();
+    let lam = Complex64::new(0.0, omega);
+    let ac = a.map(|x| Complex64::new(x, 0.0));
+    let eye = DMatrix::<Complex64>::identity(n, n);
+    let shifted = ac.transpose() + &eye * lam;
+    let start = q.map(|c| c.conj());
+    let lu = shifted.lu();
+    let mut p = lu.solve(&start).ok_or_else(failed)?;
+    p = lu.solve(&(&p / Complex64::new(p.norm(), 0.0))).ok_or_else(failed)?;
+    let pq = p.dotc(q);
+    if pq.norm() == 0.0 || !pq.is_finite() {
+        return Err(failed());
+    }
+    let p = p / pq.conj();
+    let trilinear = |x: &DVector<f64>, y: &DVector<f64>, z: &DVector<f64>| -> DVector<f64> {
+        let scale = |v: &DVector<f64>| {
+            let m = v.amax();
+            if m == 0.0 { (DVector::zeros(n), 0.0) } else { (v * (PROBE / m), m / PROBE) }
+        };
+        let ((x, sx), (y, sy), (z, sz)) = (scale(x), scale(y), scale(z));
+        let e = f(&(&x + &y + &z)) - f(&(&x + &y)) - f(&(&x + &z)) - f(&(&y + &z)) + f(&x) + f(&y) + f(&z)
+            - f(&DVector::zeros(n));
+        e * (sx * sy * sz)
+    };
+    let bilinear = |x: &DVector<f64>, y: &DVector<f64>| -> DVector<f64> {
+        let (mx, my) = (x.amax(), y.amax());
+        if mx == 0.0 || my == 0.0 {
+            return DVector::zeros(n);
+        }
+        let (x, y) = (x * (PROBE / mx), y * (PROBE / my));
+        (f(&(&x + &y)) - f(&(&x - &y)) - f(&(-&x + &y)) + f(&(-&x - &y))) * (0.25 * mx * my / (PROBE * PROBE))
+    };
+    let parts = |v: &DVector<Complex64>| (v.map(|c| c.re), v.map(|c| c.im));
+    let complex = |re: DVector<f64>, im: DVector<f64>| DVector::from_fn(n, |i, _| Complex64::new(re[i], im[i]));
+    let bilinear_c = |x: &DVector<Complex64>, y: &DVector<Complex64>| {
+        let ((ar, ai), (br, bi)) = (parts(x), parts(y));
+        complex(bilinear(&ar, &br) - bilinear(&ai, &bi), bilinear(&ar, &bi) + bilinear(&ai, &br))
+    };
+    let (u, v) = parts(q);
+    let c = complex(trilinear(&u, &u, &u) + trilinear(&u, &v, &v), trilinear(&u, &u, &v) + trilinear(&v, &v, &v));
+    let qbar = q.map(|c| c.conj());
+    let b_qqbar = bilinear_c(q, &qbar).map(|c| c.re);
+    let h11 = a.clone().lu().solve(&b_qqbar).ok_or_else(failed)?;
+    let b_qq = bilinear_c(q, q);
+    let h20 = (&eye * (lam * 2.0) - &ac).lu().solve(&b_qq).ok_or_else(failed)?;
+    let h11c = h11.map(|x| Complex64::new(x, 0.0));
+    let g = p.dotc(&c) - p.dotc(&bilinear_c(q, &h11c)) * 2.0 + p.dotc(&bilinear_c(&qbar, &h20));
+    let l1 = g.re / (2.0 * omega);
+    if l1.is_finite() { Ok(l1) } else { Err(failed()) }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -165,6 +279,22 @@ mod tests {
             assert!((t[3] - want[1]).abs() < 1e-9 * (1.0 + want[1].abs()), "{} vs {}", t[3], want[1]);
             // No quadratic terms about the equilibrium.
             assert!(bilinear(&model, &e, &e).amax() < 1e-9);
+        }
+    }
+
+    /// Through the several-mode path, one mode of each gives the single-mode l₁.
+    #[test]
+    fn the_several_mode_coefficient_of_one_mode_each_is_the_single_mode_one() {
+        use crate::flutter::{FlutterOptions, flutter_of};
+        for (case, sweep) in [(Case::eken_kaya_2015(), 0.0), (Case::eken_kaya_2015(), 45.0), (Case::lee_1997(), 0.0)] {
+            let mut case = case;
+            case.wing.sweep_deg = sweep;
+            let sys = Aeroelastic::new(&case).unwrap();
+            let fl = flutter_of(&sys, &FlutterOptions::default()).unwrap();
+            let one = lyapunov(&sys.at_speed_normal(fl.speed_normal).unwrap(), fl.eigenvalue.im).unwrap();
+            let modal = crate::multimode::ModalSystem::new(&case).unwrap();
+            let several = lyapunov_several(&modal, fl.speed_normal, fl.eigenvalue.im).unwrap();
+            assert!((one - several).abs() < 1e-7 * one.abs(), "{sweep}°: {one} vs {several}");
         }
     }
 }

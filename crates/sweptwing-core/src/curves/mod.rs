@@ -22,11 +22,12 @@ use crate::control::Control;
 use crate::error::Error;
 use crate::fields::Field;
 use crate::flutter::{FlutterKind, FlutterOptions, flutter_of};
-use crate::harmonic_balance::{HarmonicSet, Layout, PITCH, pack};
+use crate::harmonic_balance::{Balanced, HarmonicSet, Layout, PITCH, pack};
 use crate::model::{Aeroelastic, Model};
 use arclength::{Route, Steps, System, Walk, correct, walk};
 use cycles::{CycleSystem, Test};
 use nalgebra::DVector;
+use num_complex::Complex64;
 use std::cell::RefCell;
 use std::vec::Vec;
 
@@ -212,6 +213,117 @@ pub const SUPERSEDED_TOL: f64 = 1e-7;
 /// at the same parameter value.
 pub const SAME_CURVE_TOL: f64 = 1e-3;
 
+/// The validated system of one case: the single-mode model, or several modes (condensed
+/// exactly onto ξ₁ and θ₁ for the balance, [`crate::multimode::CondensedSystem`]).
+#[derive(Debug, Clone, Copy)]
+#[allow(clippy::large_enum_variant)]
+pub(crate) enum Wing {
+    One(Aeroelastic),
+    Several(crate::multimode::ModalSystem),
+}
+
+impl Wing {
+    /// The case's system: one mode of each by [`Aeroelastic`], more by
+    /// [`crate::multimode::ModalSystem`].
+    pub(crate) fn new(case: &Case) -> Result<Self, Error> {
+        if crate::galerkin::ModeCounts::of(case).single() {
+            Ok(Self::One(Aeroelastic::new(case)?))
+        } else {
+            Ok(Self::Several(crate::multimode::ModalSystem::new(case)?))
+        }
+    }
+
+    /// The case.
+    pub(crate) fn case(&self) -> &Case {
+        match self {
+            Self::One(s) => s.case(),
+            Self::Several(m) => m.case(),
+        }
+    }
+
+    /// The linear flutter point (R. T. Jones's lags).
+    pub(crate) fn flutter(&self) -> Result<crate::flutter::Flutter, Error> {
+        match self {
+            Self::One(s) => flutter_of(s, &FlutterOptions::default()),
+            Self::Several(m) => crate::multimode::flutter_of(m, &FlutterOptions::default()),
+        }
+    }
+
+    /// The balanced system at free-stream U*.
+    pub(crate) fn at_speed(&self, speed: f64) -> Result<At, Error> {
+        match self {
+            Self::One(s) => Ok(At::One(s.at_speed(speed)?)),
+            Self::Several(m) => {
+                if !(speed.is_finite() && speed > 0.0) {
+                    return Err(Error::InvalidArgument {
+                        name: "speed",
+                        value: speed,
+                        allowed: "must be a finite number > 0",
+                    });
+                }
+                let un = speed * m.case().cos_sweep();
+                Ok(At::Several(std::boxed::Box::new(crate::multimode::CondensedSystem::new(m, un))))
+            }
+        }
+    }
+}
+
+/// A [`Wing`] at one speed, for the harmonic balance ([`Balanced`]).
+#[allow(clippy::large_enum_variant)]
+pub(crate) enum At {
+    One(Model),
+    Several(std::boxed::Box<crate::multimode::CondensedSystem>),
+}
+
+impl At {
+    /// The single-mode model (the monodromy matrix and the normal form take it).
+    pub(crate) fn one(&self) -> Option<&Model> {
+        match self {
+            Self::One(m) => Some(m),
+            Self::Several(_) => None,
+        }
+    }
+}
+
+impl Balanced for At {
+    fn dynamic_matrix(&self, lambda: Complex64) -> [[Complex64; 2]; 2] {
+        match self {
+            At::One(m) => Balanced::dynamic_matrix(m, lambda),
+            At::Several(c) => Balanced::dynamic_matrix(c.as_ref(), lambda),
+        }
+    }
+    fn dynamic_matrix_rate(&self, lambda: Complex64) -> [[Complex64; 2]; 2] {
+        match self {
+            At::One(m) => Balanced::dynamic_matrix_rate(m, lambda),
+            At::Several(c) => Balanced::dynamic_matrix_rate(c.as_ref(), lambda),
+        }
+    }
+    fn laws(&self) -> &[crate::restoring::Law; 2] {
+        match self {
+            At::One(m) => Balanced::laws(m),
+            At::Several(c) => Balanced::laws(c.as_ref()),
+        }
+    }
+    fn restoring_gains(&self) -> [f64; 2] {
+        match self {
+            At::One(m) => Balanced::restoring_gains(m),
+            At::Several(c) => Balanced::restoring_gains(c.as_ref()),
+        }
+    }
+    fn cubic_stiffness(&self) -> [f64; 2] {
+        match self {
+            At::One(m) => Balanced::cubic_stiffness(m),
+            At::Several(c) => Balanced::cubic_stiffness(c.as_ref()),
+        }
+    }
+    fn speed_normal(&self) -> f64 {
+        match self {
+            At::One(m) => Balanced::speed_normal(m),
+            At::Several(c) => Balanced::speed_normal(c.as_ref()),
+        }
+    }
+}
+
 /// A one-parameter family of cases: `case` with `field` = lo + s (hi − lo), s ∈ [0, 1].
 pub(crate) struct Family {
     case: Case,
@@ -221,7 +333,7 @@ pub(crate) struct Family {
     /// The unknowns hold U*/scale (a flutter speed of the family), so that speed and the
     /// parameter, scaled to [0, 1], weigh alike in the arclength.
     scale: f64,
-    cache: RefCell<Option<(f64, Aeroelastic)>>,
+    cache: RefCell<Option<(f64, Wing)>>,
 }
 
 impl Family {
@@ -241,7 +353,7 @@ impl Family {
     }
 
     /// The validated system at s.
-    pub(crate) fn system(&self, s: f64) -> Result<Aeroelastic, Error> {
+    pub(crate) fn system(&self, s: f64) -> Result<Wing, Error> {
         if let Some((at, sys)) = self.cache.borrow().as_ref()
             && at.to_bits() == s.to_bits()
         {
@@ -251,13 +363,13 @@ impl Family {
         if let Some(f) = self.field {
             c.set(f.key, self.value(s))?;
         }
-        let sys = Aeroelastic::new(&c)?;
+        let sys = Wing::new(&c)?;
         *self.cache.borrow_mut() = Some((s, sys));
         Ok(sys)
     }
 
-    /// The model at s and scaled speed v (U* = v × scale).
-    pub(crate) fn model(&self, s: f64, v: f64) -> Result<Model, Error> {
+    /// The balanced system at s and scaled speed v (U* = v × scale).
+    pub(crate) fn model(&self, s: f64, v: f64) -> Result<At, Error> {
         self.system(s)?.at_speed(self.speed(v))
     }
 
@@ -354,7 +466,7 @@ impl Boundary<'_> {
                 return Ok(self.family.speed(z[1]));
             }
         }
-        Ok(flutter_of(&self.family.system(s)?, &FlutterOptions::default())?.speed)
+        Ok(self.family.system(s)?.flutter()?.speed)
     }
 }
 
@@ -362,7 +474,7 @@ impl Boundary<'_> {
 /// first of the seeds that has one).
 fn hopf_curve(family: &Family, seeds: &[f64], steps: Steps, control: &Control<'_>) -> Result<Option<Curve>, Error> {
     let Some((s0, fl)) = seeds.iter().find_map(|&s| {
-        let fl = flutter_of(&family.system(s).ok()?, &FlutterOptions::default()).ok()?;
+        let fl = family.system(s).ok()?.flutter().ok()?;
         (fl.kind == FlutterKind::Flutter).then_some((s, fl))
     }) else {
         return Ok(None);
@@ -370,7 +482,7 @@ fn hopf_curve(family: &Family, seeds: &[f64], steps: Steps, control: &Control<'_
     let mut sys = HopfSystem { family };
     let z0 = DVector::from_vec(std::vec![fl.eigenvalue.im, family.scaled(fl.speed), s0]);
     let mut superseded = |z: &DVector<f64>| -> Option<CurveEnd> {
-        let fl = flutter_of(&family.system(z[2]).ok()?, &FlutterOptions::default()).ok()?;
+        let fl = family.system(z[2]).ok()?.flutter().ok()?;
         (fl.speed < family.speed(z[1]) * (1.0 - SUPERSEDED_TOL)).then_some(CurveEnd::Superseded)
     };
     let route = Route { param: 2, bounds: (0.0, 1.0), steps, landmarks: seeds };
@@ -389,7 +501,8 @@ fn hopf_curve(family: &Family, seeds: &[f64], steps: Steps, control: &Control<'_
             label,
         })
     };
-    let l1_at = |z: &DVector<f64>| -> Result<f64, Error> { hopf::lyapunov(&family.model(z[2], z[1])?, z[0]) };
+    let l1_at =
+        |z: &DVector<f64>| -> Result<f64, Error> { hopf::lyapunov_of(&family.system(z[2])?, family.speed(z[1]), z[0]) };
     let l1s: Vec<Option<f64>> = zs.iter().map(|z| l1_at(z).ok()).collect();
     // Bautin points: l₁ changes sign between neighbours; located by Brent's method on s, each
     // trial a Hopf point at fixed s.
@@ -452,10 +565,14 @@ struct Seed {
 fn seeds_at(family: &Family, s: f64, options: &CurveOptions, control: &Control<'_>) -> Result<Vec<Seed>, Error> {
     let sys = family.system(s)?;
     let layout = Layout::new(HarmonicSet::Odd, options.harmonics)?;
+    // Several modes: the branch without its stability (the monodromy matrix takes one mode of
+    // each): its folds and symmetry-breaking points seed curves, its period doublings and torus
+    // points are not found.
     let bo = BranchOptions {
         harmonics: options.harmonics,
         set: HarmonicSet::Odd,
         to: options.to,
+        stability: matches!(sys, Wing::One(_)),
         ..BranchOptions::default()
     };
     let branch = match crate::continuation::branch_with(sys.case(), &bo, control) {
@@ -609,7 +726,9 @@ fn asymmetric_folds(
         let mut last: Option<(f64, usize)> = None;
         for (i, z) in w.points.iter().enumerate() {
             let (fourier, omega) = crate::harmonic_balance::unpack(&all, &z.as_slice()[..na]);
-            let model = family.model(s, z[na])?;
+            let at = family.model(s, z[na])?;
+            // Several modes: no monodromy matrix (one mode of each so far).
+            let Some(model) = at.one() else { continue };
             let orbit = crate::harmonic_balance::HarmonicBalance {
                 layout: all,
                 fourier,
@@ -618,7 +737,7 @@ fn asymmetric_folds(
                 residual: 0.0,
                 iterations: 0,
             };
-            let Ok(m) = crate::floquet::monodromy_exponents(&model, &orbit) else { continue };
+            let Ok(m) = crate::floquet::monodromy_exponents(model, &orbit) else { continue };
             let lead = crate::floquet::leading_real_part(&m.exponents);
             if let Some((prev, j)) = last
                 && prev * lead < 0.0
@@ -747,9 +866,7 @@ pub fn curves(
     // The speed scale: the flutter speed at the first seed that has one.
     let scale = {
         let f = Family::new(case, field, range.0, range.1, 1.0);
-        ss.iter()
-            .find_map(|&s| flutter_of(&f.system(s).ok()?, &FlutterOptions::default()).ok())
-            .map_or(1.0, |fl| fl.speed)
+        ss.iter().find_map(|&s| f.system(s).ok()?.flutter().ok()).map_or(1.0, |fl| fl.speed)
     };
     let family = Family::new(case, field, range.0, range.1, scale);
     let steps = Steps { first: FIRST_STEP, max: MAX_STEP, min: MIN_STEP, max_points: options.max_points };
@@ -919,4 +1036,24 @@ pub fn symmetry_breaking_at(
     correct(&sys, &mut z, &unit(n + 2, n + 1, 1.0), 0.0)?;
     let orbit = sys.orbit(z.as_slice())?;
     Ok(Some((family.speed(z[n]), orbit)))
+}
+
+/// The signed smallest singular value sign(det J_E) σ_min(J_E) of the even block J_E of the
+/// all-harmonic Jacobian about the symmetric orbit `orbit` (odd harmonics) of `case` at
+/// free-stream speed `speed` ([`cycles::even_block`]; several modes through the condensed
+/// balance): it changes sign where the orbit breaks its symmetry.
+pub fn even_block_test(
+    case: &Case,
+    orbit: &crate::harmonic_balance::HarmonicBalance,
+    speed: f64,
+) -> Result<f64, Error> {
+    let layout = Layout::new(HarmonicSet::Odd, orbit.layout.order())?;
+    let n = layout.unknowns();
+    let mut u = [0.0; crate::harmonic_balance::MAX_UNKNOWNS];
+    pack(&layout, &orbit.fourier, orbit.omega, &mut u[..n]);
+    let model = Wing::new(case)?.at_speed(speed)?;
+    let je = cycles::even_block(&model, &layout, &u[..n])?;
+    let det = je.clone().lu().determinant();
+    let smallest = je.singular_values().min();
+    Ok(if det < 0.0 { -smallest } else { smallest })
 }
