@@ -524,3 +524,108 @@ fn symmetry_breaking_with_several_modes() {
     assert!((found[1].0 - found[0].0).abs() > 1e-2);
     assert!((found[2].0 - found[1].0).abs() < (found[1].0 - found[0].0).abs());
 }
+
+/// With two modes of each the Hopf curve over 0°–60° is the several-mode flutter point at
+/// every sweep (det of the condensed dynamic matrix at iω against the eigenvalues of the
+/// 16-state J), and its first Lyapunov coefficient at 30° predicts the slope of the 2+2
+/// branch, ρ − 1 ≈ −ω l₁ a²/(4σ′).
+#[test]
+fn the_several_mode_hopf_curve_is_the_several_mode_flutter() {
+    use sweptwing_core::multimode::{ModalSystem, flutter_of as flutter_several};
+    let case = with_modes(&Case::eken_kaya_2015(), 2);
+    let field = sweptwing_core::fields::field("sweep_deg").unwrap();
+    let options = CurveOptions { seeds: 2, to: 1.05, ..CurveOptions::default() };
+    let curves = sweptwing_core::curves::curves(&case, field, (0.0, 60.0), &options, &Control::NONE).unwrap();
+    let hopf = only(&curves, CurveKind::Hopf);
+    assert_eq!(hopf.len(), 1);
+    let points = &hopf[0].points;
+    assert!(points.len() >= 25, "{} points", points.len());
+    assert_eq!((points[0].value, points.last().unwrap().value), (0.0, 60.0));
+    let mut worst: f64 = 0.0;
+    for p in points {
+        let c = swept(&case, p.value);
+        let f = flutter_several(&ModalSystem::new(&c).unwrap(), &FlutterOptions::default()).unwrap();
+        let rel = (p.speed - f.speed).abs() / f.speed;
+        worst = worst.max(rel);
+        assert!(rel < 1e-8, "at {}°: curve {} vs 2+2 flutter {}", p.value, p.speed, f.speed);
+        assert!((p.frequency_ratio - f.frequency_ratio).abs() < 1e-7 * f.frequency_ratio);
+        assert!(p.lyapunov.is_some_and(|l| l < 0.0), "at {}°: l1 {:?}", p.value, p.lyapunov);
+    }
+    // 1+1 differs (the higher modes carry something).
+    let one = flutter_of(&Aeroelastic::new(&swept(&Case::eken_kaya_2015(), 60.0)).unwrap(), &FlutterOptions::default());
+    let last = points.last().unwrap();
+    assert!((last.speed / one.unwrap().speed - 1.0).abs() > 1e-3);
+    eprintln!("2+2 Hopf curve: {} points, largest relative difference in speed {worst:.2e}", points.len());
+    // l₁ against the branch at 30°.
+    let c = swept(&case, 30.0);
+    let sys = ModalSystem::new(&c).unwrap();
+    let fl = flutter_several(&sys, &FlutterOptions::default()).unwrap();
+    let omega = fl.eigenvalue.im;
+    let l1 = sweptwing_core::curves::hopf::lyapunov_several(&sys, fl.speed_normal, omega).unwrap();
+    let h = 1e-5;
+    let re = |r: f64| {
+        let ev = sys.eigenvalues(r * fl.speed_normal).unwrap();
+        ev.iter().min_by(|a, b| (*a - fl.eigenvalue).norm().total_cmp(&(*b - fl.eigenvalue).norm())).unwrap().re
+    };
+    let sigma = (re(1.0 + h) - re(1.0 - h)) / (2.0 * h);
+    let predicted = -omega * l1 / (4.0 * sigma);
+    let b = branch(&c, &BranchOptions { stability: false, to: 1.2, ..BranchOptions::default() }).unwrap();
+    let rel = (predicted - b.hopf_coefficient).abs() / b.hopf_coefficient.abs();
+    eprintln!("2+2 at 30°: l1 {l1:.6e}, predicted c {predicted:.6e}, branch {:.6e}, rel {rel:.1e}", b.hopf_coefficient);
+    assert!(rel < 1e-3, "predicted {predicted} vs branch {}", b.hopf_coefficient);
+}
+
+/// The 2+2 limit-cycle curves over 55°–60°: at 60° the fold curves pass through the folds of
+/// the 2+2 branch (stability off) and the symmetry-breaking curve through
+/// `symmetry_breaking_at`'s point.
+#[test]
+fn several_mode_fold_and_branch_point_curves_agree_with_the_branch() {
+    let case = with_modes(&Case::eken_kaya_2015(), 2);
+    let field = sweptwing_core::fields::field("sweep_deg").unwrap();
+    let options = CurveOptions { seeds: 2, to: 1.24, ..CurveOptions::default() };
+    let curves = sweptwing_core::curves::curves(&case, field, (55.0, 60.0), &options, &Control::NONE).unwrap();
+    let at60 = |c: &Curve| c.points.iter().find(|p| p.value == 60.0).map(|p| p.speed_ratio);
+    let c60 = swept(&case, 60.0);
+    let b = branch(&c60, &BranchOptions { stability: false, to: 1.24, ..BranchOptions::default() }).unwrap();
+    let folds: Vec<f64> = b.points.iter().filter(|p| p.label == Some(Label::Fold)).map(|p| p.speed_ratio).collect();
+    assert!(folds.len() >= 2, "folds of the 2+2 branch: {folds:?}");
+    let symmetric_folds: Vec<f64> = only(&curves, CurveKind::Fold)
+        .into_iter()
+        .filter(|c| c.points.iter().all(|p| p.mean_deg.abs() < 1e-9))
+        .filter_map(at60)
+        .collect();
+    for f in &folds {
+        let near = symmetric_folds.iter().map(|r| (r - f).abs()).fold(f64::INFINITY, f64::min);
+        eprintln!("2+2 at 60°: branch fold at U/U_L = {f:.6}, nearest fold curve {near:.1e} away");
+        assert!(near < 1e-6, "branch fold {f} vs fold curves {symmetric_folds:?}");
+    }
+    // Inside the range, away from the seeds: the fold curves' points are folds of the branch
+    // at their own sweep.
+    for c in only(&curves, CurveKind::Fold).into_iter().filter(|c| c.points.iter().all(|p| p.mean_deg.abs() < 1e-9)) {
+        let p = c.points.iter().min_by(|p, q| (p.value - 57.5).abs().total_cmp(&(q.value - 57.5).abs())).unwrap();
+        assert!(p.value > 55.5 && p.value < 59.5, "{}", p.value);
+        let options = BranchOptions { stability: false, to: 1.3, ..BranchOptions::default() };
+        let bb = branch(&swept(&case, p.value), &options).unwrap();
+        let near = bb
+            .points
+            .iter()
+            .filter(|q| q.label == Some(Label::Fold))
+            .map(|q| (q.speed_ratio - p.speed_ratio).abs())
+            .fold(f64::INFINITY, f64::min);
+        eprintln!("2+2 at {:.4}°: fold curve at U/U_L = {:.6}, branch fold {near:.1e} away", p.value, p.speed_ratio);
+        assert!(near < 1e-5, "{}°: fold curve {} vs the branch's folds", p.value, p.speed_ratio);
+    }
+    let bp: Vec<f64> = only(&curves, CurveKind::BranchPoint).into_iter().filter_map(at60).collect();
+    assert_eq!(bp.len(), 1, "{bp:?}");
+    let near = b
+        .points
+        .iter()
+        .filter(|p| p.solution.is_some())
+        .min_by(|p, q| (p.speed_ratio - bp[0]).abs().total_cmp(&(q.speed_ratio - bp[0]).abs()));
+    let p = near.unwrap();
+    let (speed, _) =
+        sweptwing_core::curves::symmetry_breaking_at(&c60, p.solution.as_ref().unwrap(), p.speed).unwrap().unwrap();
+    let want = speed / b.flutter.speed;
+    eprintln!("2+2 at 60°: branch-point curve {:.8}, symmetry_breaking_at {want:.8}", bp[0]);
+    assert!((bp[0] - want).abs() < 1e-8);
+}
