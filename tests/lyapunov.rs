@@ -53,3 +53,53 @@ fn the_column_appears_only_when_asked_for() {
     assert_eq!(t.rows[0].len(), t.columns.len());
     assert!(t.index("lyapunov").is_some());
 }
+
+fn with_modes(case: &Case, n: u8) -> Case {
+    let mut c = *case;
+    c.wing.bending_modes = n;
+    c.wing.torsion_modes = n;
+    c
+}
+
+/// Two modes of each (the 16-state model and its Jacobian): at rest the exponent is the
+/// least-stable eigenvalue of the several-mode J, on eken-kaya-2015's period-1 LCO at 1.2 U_L
+/// it is neutral.
+#[test]
+fn with_several_modes_the_exponent_is_the_eigenvalue_at_rest_and_zero_on_a_cycle() {
+    use sweptwing_core::multimode::{ModalSystem, flutter_of as flutter_several};
+    let case = with_modes(&Case::eken_kaya_2015(), 2);
+    let (record, l) = exponent(&case, 0.6);
+    assert_eq!(record.lco.kind, sweptwing_core::lco::LcoKind::Equilibrium);
+    let sys = ModalSystem::new(&case).unwrap();
+    let fl = flutter_several(&sys, &FlutterOptions::default()).unwrap();
+    let lead = sys.eigenvalues(0.6 * fl.speed_normal).unwrap().iter().map(|e| e.re).fold(f64::NEG_INFINITY, f64::max);
+    eprintln!("2+2 at 0.6 U_L: Lyapunov {l:.6e}, least-stable Re λ {lead:.6e}");
+    let bound = 2.0 / sweptwing_core::lyapunov::DEFAULT_DURATION;
+    assert!(l < 0.0 && (l - lead).abs() < bound, "{l} vs {lead}");
+    let (record, l) = exponent(&case, 1.2);
+    assert_eq!(record.lco.kind, sweptwing_core::lco::LcoKind::Lco);
+    assert_eq!(record.lco.period_k, 1);
+    eprintln!("2+2 at 1.2 U_L: Lyapunov {l:.3e} per τ");
+    assert!(l.abs() < sweptwing_core::lco::NEUTRAL_EXPONENT, "{l}");
+}
+
+/// One mode of each through the several-mode path (ModalModel<8>) gives the single-mode
+/// exponent, at rest and on a cycle, from the same state.
+#[test]
+fn one_mode_each_through_the_several_mode_path_is_the_single_mode_exponent() {
+    use sweptwing_core::lyapunov::{LyapunovOptions, modal_exponent, model_exponent};
+    use sweptwing_core::modal::ModalModel;
+    let o = LyapunovOptions { dt: 0.05, transient: 500.0, duration: 5000.0 };
+    for (case, ratio) in [(Case::lee_1997(), 0.8), (Case::lee_1997(), 1.5), (Case::eken_kaya_2015(), 1.2)] {
+        let sys = Aeroelastic::new(&case).unwrap();
+        let fl = flutter_of(&sys, &FlutterOptions::default()).unwrap();
+        let model = sys.at_speed_normal(ratio * fl.speed_normal).unwrap();
+        let mut x0 = [0.0; 8];
+        x0[2] = 3f64.to_radians();
+        x0[0] = 0.01;
+        let one = model_exponent(&model, &x0, &o).unwrap();
+        let several = modal_exponent(&ModalModel::<8>::new(&case, ratio * fl.speed_normal).unwrap(), &x0, &o).unwrap();
+        eprintln!("at {ratio} U_L: single {one:.9e}, several-mode path {several:.9e}");
+        assert!((one - several).abs() < 1e-9 * (1.0 + one.abs()), "{one} vs {several}");
+    }
+}

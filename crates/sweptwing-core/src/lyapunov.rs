@@ -222,6 +222,66 @@ fn located_pair(m: &Model, h: f64, x: &State, v: &State) -> (State, State) {
     (xo, vo)
 }
 
+/// [`model_exponent`] of several modes: the 4(N + M)-state [`crate::modal::ModalModel`]
+/// (unforced) with its Jacobian, the tangent vector carried along the same event-located
+/// sub-steps for a piecewise-linear spring (no saltation, as there).
+pub fn modal_exponent<const S: usize>(
+    model: &crate::modal::ModalModel<S>,
+    x0: &[f64; S],
+    options: &LyapunovOptions,
+) -> Result<f64, Error> {
+    let none = [0.0; crate::galerkin::MAX_DOF];
+    let times = |j: &[[f64; S]; S], v: &[f64; S]| -> [f64; S] {
+        core::array::from_fn(|r| (0..S).map(|c| j[r][c] * v[c]).sum())
+    };
+    if crate::integrate::Dynamics::<S>::piecewise(model) {
+        check(options)?;
+        let h = options.dt;
+        let pair = |x: &[f64; S], v: &[f64; S], h: f64, regions: [Region; 2]| -> ([f64; S], [f64; S]) {
+            let axpy = |a: &[f64; S], s: f64, b: &[f64; S]| core::array::from_fn::<f64, S, _>(|i| a[i] + s * b[i]);
+            let f = |x: &[f64; S], v: &[f64; S]| {
+                (model.rhs_in(x, &none, 1.0, regions), times(&model.jacobian_in(x, regions), v))
+            };
+            let (k1x, k1v) = f(x, v);
+            let (k2x, k2v) = f(&axpy(x, 0.5 * h, &k1x), &axpy(v, 0.5 * h, &k1v));
+            let (k3x, k3v) = f(&axpy(x, 0.5 * h, &k2x), &axpy(v, 0.5 * h, &k2v));
+            let (k4x, k4v) = f(&axpy(x, h, &k3x), &axpy(v, h, &k3v));
+            let sixth = h / 6.0;
+            (
+                core::array::from_fn(|i| x[i] + sixth * (k1x[i] + 2.0 * (k2x[i] + k3x[i]) + k4x[i])),
+                core::array::from_fn(|i| v[i] + sixth * (k1v[i] + 2.0 * (k2v[i] + k3v[i]) + k4v[i])),
+            )
+        };
+        let surfaces = crate::integrate::Dynamics::<S>::surfaces_of(model);
+        let located = |x: &mut [f64; S], v: &mut [f64; S]| {
+            let mut regions = model.regions(x);
+            let (mut xo, mut vo) = pair(x, v, h, regions);
+            let (mut xs, mut vs, mut span) = (*x, *v, h);
+            let mut n = 0;
+            while let Some((t, dof, to)) = crate::integrate::next_switch(&xs, &xo, span, regions, surfaces) {
+                n += 1;
+                let h1 = t * span;
+                if h1 > 0.0 {
+                    (xs, vs) = pair(&xs, &vs, h1, regions);
+                    span -= h1;
+                }
+                regions[dof] = to;
+                if span <= 0.0 {
+                    (xo, vo) = (xs, vs);
+                    break;
+                }
+                (xo, vo) = pair(&xs, &vs, span, regions);
+                if n >= crate::integrate::MAX_SWITCHES_PER_STEP {
+                    break;
+                }
+            }
+            (*x, *v) = (xo, vo);
+        };
+        return benettin(located, x0, options);
+    }
+    largest_exponent::<S>(|x| model.rhs(x, &none), |x, v| times(&model.jacobian(x), v), x0, options)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

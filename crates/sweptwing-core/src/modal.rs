@@ -384,8 +384,13 @@ impl<const S: usize> ModalModel<S> {
     /// ∂F/∂X at X: J plus the springs' tangent stiffness (3γx² + 5γ₅x⁴ + the piecewise slope
     /// of the region X lies in) of ξ₁ and θ₁ in the acceleration rows.
     pub fn jacobian(&self, x: &[f64; S]) -> [[f64; S]; S] {
+        self.jacobian_in(x, self.regions(x))
+    }
+
+    /// ∂F/∂X at X on the smooth field of `regions` of the piecewise laws (like
+    /// [`ModalModel::rhs_in`]).
+    pub fn jacobian_in(&self, x: &[f64; S], regions: [Region; 2]) -> [[f64; S]; S] {
         let mut j = self.linear_matrix();
-        let regions = self.regions(x);
         for (dof, c) in [0usize, 2].into_iter().enumerate() {
             let y = x[c];
             let mut t = 3.0 * self.gamma[dof] * y * y + 5.0 * self.gamma5[dof] * y * y * y * y;

@@ -306,16 +306,31 @@ struct LcoSeveral<'r, 's> {
     at: Several<'r>,
     options: &'r LcoOptions,
     control: &'r Control<'s>,
+    /// Also the largest Lyapunov exponent.
+    lyapunov: bool,
 }
 
 impl ForStateDim for LcoSeveral<'_, '_> {
-    type Output = (Lco, [f64; 2]);
+    type Output = (Lco, [f64; 2], Option<f64>);
     fn with<const S: usize>(self) -> Result<Self::Output, Error> {
         let model = self.at.model::<S>()?;
         let x0 = crate::modal::initial_state::<S>(self.at.case);
-        let (lco, state) = measure_of(&model, &x0, true, self.options, self.control)?;
+        let (mut lco, state) = measure_of(&model, &x0, true, self.options, self.control)?;
         let tips = tip_amplitudes(&model, &Tip::of(self.at.integrals), &lco, &state, self.options, self.control)?;
-        Ok((lco, tips))
+        // As for one mode: when asked for, and for an aperiodic motion with measured cycles.
+        let exponent = if lco.kind != LcoKind::Divergent && (self.lyapunov || crate::lco::needs_exponent(&lco)) {
+            let o = crate::lyapunov::LyapunovOptions {
+                dt: self.options.dt,
+                transient: crate::lyapunov::DEFAULT_TRANSIENT,
+                duration: crate::lyapunov::DEFAULT_DURATION,
+            };
+            let l = crate::lyapunov::modal_exponent(&model, &state, &o)?;
+            crate::lco::classify_by_exponent(&mut lco, l);
+            Some(l)
+        } else {
+            None
+        };
+        Ok((lco, tips, exponent))
     }
 }
 
@@ -510,9 +525,9 @@ impl Record for LcoRecord {
     }
 }
 
-/// Measures what the motion settles into at one speed. With several modes
-/// ([`crate::modal::ModalModel`]) the Lyapunov exponent is not available yet: asking for it is
-/// refused ([`Error::SeveralModes`]) and a bounded motion without a period stays `aperiodic`.
+/// Measures what the motion settles into at one speed. Several modes march the
+/// [`crate::modal::ModalModel`] of their state size, and their Lyapunov exponent is Benettin's
+/// on it with its Jacobian ([`crate::lyapunov::modal_exponent`]).
 pub fn lco(case: &Case, request: &LcoRequest, control: &Control<'_>) -> Result<LcoRecord, Error> {
     let steps_request = SimulateRequest {
         dt: request.dt,
@@ -526,13 +541,12 @@ pub fn lco(case: &Case, request: &LcoRequest, control: &Control<'_>) -> Result<L
     let counts = ModeCounts::of(case);
     if !counts.single() {
         case.validate()?;
-        if request.lyapunov {
-            return Err(Error::SeveralModes { bending: case.wing.bending_modes, torsion: case.wing.torsion_modes });
-        }
         let (integrals, speed) = several(case, request.speed)?;
         let at = Several { case, integrals: &integrals, speed_normal: speed.speed * case.cos_sweep() };
-        let (lco, tip) = for_state_dim(counts, LcoSeveral { at, options: &options, control })?;
-        return Ok(LcoRecord { speed, lco, tau_limit: request.tau_end, lyapunov: None, tip });
+        let work = LcoSeveral { at, options: &options, control, lyapunov: request.lyapunov };
+        let (lco, tip, exponent) = for_state_dim(counts, work)?;
+        let lyapunov = request.lyapunov.then_some(exponent);
+        return Ok(LcoRecord { speed, lco, tau_limit: request.tau_end, lyapunov, tip });
     }
     let sys = Aeroelastic::new(case)?;
     let speed = resolve_speed(&sys, request.speed)?;
