@@ -84,13 +84,20 @@ fn with_several_modes_the_exponent_is_the_eigenvalue_at_rest_and_zero_on_a_cycle
 }
 
 /// One mode of each through the several-mode path (ModalModel<8>) gives the single-mode
-/// exponent, at rest and on a cycle, from the same state.
+/// exponent, at rest, on a cycle and with freeplay, from the same state.
 #[test]
 fn one_mode_each_through_the_several_mode_path_is_the_single_mode_exponent() {
     use sweptwing_core::lyapunov::{LyapunovOptions, modal_exponent, model_exponent};
     use sweptwing_core::modal::ModalModel;
     let o = LyapunovOptions { dt: 0.05, transient: 500.0, duration: 5000.0 };
-    for (case, ratio) in [(Case::lee_1997(), 0.8), (Case::lee_1997(), 1.5), (Case::eken_kaya_2015(), 1.2)] {
+    let cases = [
+        (Case::lee_1997(), 0.8),
+        (Case::lee_1997(), 1.5),
+        (Case::eken_kaya_2015(), 1.2),
+        // Freeplay: the event-located steps carry the tangent through the gap's edges.
+        (Case::lee_1997_freeplay(), 0.8),
+    ];
+    for (case, ratio) in cases {
         let sys = Aeroelastic::new(&case).unwrap();
         let fl = flutter_of(&sys, &FlutterOptions::default()).unwrap();
         let model = sys.at_speed_normal(ratio * fl.speed_normal).unwrap();

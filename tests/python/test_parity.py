@@ -277,6 +277,17 @@ def test_curves():
     assert_parity(cli(*args), py, "curves")
 
 
+def test_curves_with_several_modes():
+    """curves --modes 2+2 and sw._core.curves on the 2+2 case: the Hopf, fold and
+    symmetry-breaking curves of the condensed balance, value for value."""
+    args = ["curves", "--case", "eken-kaya-2015", "--modes", "2+2", "--param", "sweep_deg=55:60", "--seeds", "2",
+            "--to", "1.24"]  # fmt: skip
+    several = sw.Case.preset("eken-kaya-2015").replace(bending_modes=2, torsion_modes=2)
+    py = sw._core.curves(several, ("sweep_deg", (55.0, 60.0)), seeds=2, to=1.24).to_dict()
+    assert {"hopf", "fold", "branch-point"} <= set(py["curve"])
+    assert_parity(cli(*args), py, "curves --modes 2+2")
+
+
 def test_atlas_with_stability():
     args = ["atlas", "--case", "lee-1997", "--param", "sweep_deg=0,30", "--speed-ratio", "1.5,2", "--stability",
             "--tau-end", "5000"]  # fmt: skip
@@ -291,6 +302,12 @@ def test_lco_lyapunov():
     py = sw.lco("lee-1997", 1.5, lyapunov=True)
     same(j["lyapunov"], py.lyapunov, "lco --lyapunov")
     assert_parity({k: v for k, v in j.items() if k != "lyapunov"}, py.to_dict(), "lco --lyapunov (the rest)")
+    # Several modes: Benettin on the 16-state model.
+    several = sw.Case(sweep_deg=30.0, bending_modes=2, torsion_modes=2)
+    j = cli("lco", "--sweep-deg", "30", "--modes", "2+2", "--speed-ratio", "1.2", "--lyapunov")
+    py = sw.lco(several, speed_ratio=1.2, lyapunov=True)
+    same(j["lyapunov"], py.lyapunov, "lco --modes 2+2 --lyapunov")
+    assert_parity({k: v for k, v in j.items() if k != "lyapunov"}, py.to_dict(), "lco --modes 2+2 --lyapunov (the rest)")
 
 
 def test_equilibria(tmp_path):

@@ -661,6 +661,8 @@ fn command() -> S<Cmd> {
             speed(),
             opt(0.3, "--dt", mix(&["0.05", "0.1"], HOSTILE_DT)),
             opt(0.95, "--tau-end", mix(&["200", "100", "500"], HOSTILE_TAU)),
+            // The exponent with any mode counts (Benettin on the 4(N + M)-state model).
+            switch(0.15, "--lyapunov"),
         ],
     );
     let hb = cmd("hb", &["hb"], Flag, true, vec![lift_slope(), modes(), sweep_deg(), speed(), harmonics(0.5)]);

@@ -279,7 +279,24 @@ pub fn modal_exponent<const S: usize>(
         };
         return benettin(located, x0, options);
     }
-    largest_exponent::<S>(|x| model.rhs(x, &none), |x, v| times(&model.jacobian(x), v), x0, options)
+    // Smooth springs: J(x) v = J₀ v + the springs' tangent (3γy² + 5γ₅y⁴) v_y of ξ₁ and θ₁ in
+    // every acceleration row, J₀ formed once.
+    let j0 = model.linear_matrix();
+    let (gamma, gamma5) = model.spring_constants();
+    let map = *model.excess_map();
+    let counts = model.counts();
+    let jvp = |x: &[f64; S], v: &[f64; S]| {
+        let mut out = times(&j0, v);
+        for (dof, c) in [0usize, 2].into_iter().enumerate() {
+            let y = x[c];
+            let t = 3.0 * gamma[dof] * y * y + 5.0 * gamma5[dof] * y * y * y * y;
+            for (r, m) in map.iter().enumerate().take(counts.dof()) {
+                out[counts.slots(r)[1]] += m[dof] * t * v[c];
+            }
+        }
+        out
+    };
+    largest_exponent::<S>(|x| model.rhs(x, &none), jvp, x0, options)
 }
 
 #[cfg(test)]

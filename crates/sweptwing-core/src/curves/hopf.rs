@@ -5,7 +5,10 @@
 //! λ = iω is an eigenvalue of the 8-state Jacobian exactly when det D(iω; U*, p) = 0, D the 2×2
 //! dynamic matrix with the lag states eliminated ([`Model::dynamic_matrix`]). Its real and
 //! imaginary parts are two equations in the three unknowns (ω, U*, s), s the parameter scaled
-//! to [0, 1] over its range.
+//! to [0, 1] over its range. With several modes D is the condensed D_red(iω) =
+//! D_nn − D_nl D_ll⁻¹ D_ln on ξ₁, θ₁ ([`crate::multimode::CondensedSystem`]): det D =
+//! det D_ll · det D_red, so its zeros are the eigenvalues iω of the 4(N + M)-state J wherever
+//! D_ll(iω) is regular.
 //!
 //! # First Lyapunov coefficient (Kuznetsov, *Elements of Applied Bifurcation Theory*, §3.5)
 //! With F(x) = A x + ½ B(x, x) + ⅙ C(x, x, x) + … about the equilibrium x = 0, A q = iω q,

@@ -11,6 +11,12 @@
 //!
 //! Along the Hopf curve the first Lyapunov coefficient l₁ gives the criticality, and its sign
 //! changes locate the Bautin (generalised Hopf) points.
+//!
+//! Several modes: the balance is the condensed one on ξ₁, θ₁ (exact for the linear higher
+//! modes, [`crate::multimode::CondensedSystem`]), D its 2 × 2 D_red, l₁ is taken on the
+//! 4(N + M)-state right-hand side ([`hopf::lyapunov_several`]); the seeding branches have no
+//! stability (the monodromy matrix takes one mode of each), so their folds and
+//! symmetry-breaking points start curves and no period-doubling or torus curve is found.
 
 mod arclength;
 pub mod cycles;
