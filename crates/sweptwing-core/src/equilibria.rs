@@ -25,6 +25,9 @@
 //! neutral (a zero eigenvalue and nothing unstable). A freeplay LCO lives between a neutral or
 //! stable gap and the outer system. No allocation: at most [`MAX_REGIONS`] regions and
 //! [`MAX_EQUILIBRIA`] equilibria.
+//!
+//! The search works on any [`Statics`]: the single-mode [`Model`], or several modes with the
+//! linear higher modes eliminated at rest (D_red(0) on ξ₁, θ₁; [`crate::ops::equilibria`]).
 
 use crate::error::Error;
 use crate::math::{abs, sqrt};
@@ -90,6 +93,11 @@ pub struct Linear {
 /// Classifies X′ = J X of `model`'s case ([`Error::EigenFailed`] names its speed).
 pub fn classify(model: &Model, j: &LinearMatrix) -> Result<Linear, Error> {
     let ev = eigenvalues_of(j).ok_or(Error::EigenFailed { speed_normal: model.speed_normal() })?;
+    Ok(classify_eigenvalues(&ev))
+}
+
+/// Classifies a linear system by its eigenvalues `ev` (not empty).
+pub fn classify_eigenvalues(ev: &[Complex64]) -> Linear {
     let radius = ev.iter().fold(0.0f64, |m, l| m.max(l.norm()));
     let tol = NEUTRAL_TOL * radius.max(f64::MIN_POSITIVE);
     let lead = ev.iter().copied().fold(ev[0], |a, b| if b.re > a.re { b } else { a });
@@ -103,7 +111,58 @@ pub fn classify(model: &Model, j: &LinearMatrix) -> Result<Linear, Error> {
     } else {
         (Stability::Stable, lead)
     };
-    Ok(Linear { stability, leading, zero_eigenvalue })
+    Linear { stability, leading, zero_eigenvalue }
+}
+
+/// What [`equilibria_of`] needs of a system: its two spring coordinates' laws, the static
+/// equations S(ξ, θ) = 0 on them (for several modes with the linear higher modes eliminated
+/// at rest), and the classification of its linear systems.
+pub trait Statics {
+    /// The restoring laws of (ξ, θ).
+    fn laws(&self) -> &[Law; 2];
+    /// The switching surfaces of a piecewise law of coordinate `dof`.
+    fn surfaces(&self, dof: usize) -> Option<[f64; 2]> {
+        self.laws()[dof].piecewise().map(|p| p.surfaces())
+    }
+    /// S(ξ, θ) in `regions` and its Jacobian K = ∂S/∂(ξ, θ).
+    fn statics(&self, q: [f64; 2], regions: [Region; 2]) -> ([f64; 2], [[f64; 2]; 2]);
+    /// The linear system X′ = J_r X + c_r of `regions`, classified.
+    fn region_linear(&self, regions: [Region; 2]) -> Result<Linear, Error>;
+    /// The linearisation at the equilibrium (ξ, θ) = q in `regions`, classified.
+    fn linear_at(&self, q: [f64; 2], regions: [Region; 2]) -> Result<Linear, Error>;
+    /// The state reported for the equilibrium q (the single-mode places: ξ, θ and the lag states
+    /// at rest; with several modes those of ξ₁ and θ₁).
+    fn state(&self, q: [f64; 2]) -> State;
+}
+
+impl Statics for Model {
+    fn laws(&self) -> &[Law; 2] {
+        Model::laws(self)
+    }
+    fn surfaces(&self, dof: usize) -> Option<[f64; 2]> {
+        Model::surfaces(self, dof)
+    }
+    fn statics(&self, q: [f64; 2], regions: [Region; 2]) -> ([f64; 2], [[f64; 2]; 2]) {
+        statics(self, q, regions)
+    }
+    fn region_linear(&self, regions: [Region; 2]) -> Result<Linear, Error> {
+        let (j, _) = self.region_system(regions);
+        classify(self, &j)
+    }
+    fn linear_at(&self, q: [f64; 2], regions: [Region; 2]) -> Result<Linear, Error> {
+        let x = static_state(self, q[0], q[1]);
+        let mut j = self.linear_matrix();
+        let t = self.spring_tangent_in(&x, regions);
+        for (a, row) in [idx::XI_RATE, idx::THETA_RATE].into_iter().enumerate() {
+            for (d, col) in [idx::XI, idx::THETA].into_iter().enumerate() {
+                j[(row, col)] += t[a][d];
+            }
+        }
+        classify(self, &j)
+    }
+    fn state(&self, q: [f64; 2]) -> State {
+        static_state(self, q[0], q[1])
+    }
 }
 
 /// One region of the piecewise laws and its linear system.
@@ -157,7 +216,11 @@ impl Equilibria {
 
 /// The static state X_s(ξ, θ) at rest with the lag states at their static values.
 pub fn static_state(model: &Model, xi: f64, theta: f64) -> State {
-    let [e1, e2] = model.lag_rates();
+    static_state_of(model.lag_rates(), xi, theta)
+}
+
+/// [`static_state`] with the lag rates ε₁, ε₂.
+pub fn static_state_of([e1, e2]: [f64; 2], xi: f64, theta: f64) -> State {
     let mut x = [0.0; STATE_DIM];
     x[idx::XI] = xi;
     x[idx::THETA] = theta;
@@ -199,7 +262,7 @@ fn statics(model: &Model, q: [f64; 2], regions: [Region; 2]) -> ([f64; 2], [[f64
 
 /// The closed interval of a coordinate in region `r` of its law (the real line for a smooth
 /// law).
-fn interval(model: &Model, dof: usize, r: Region) -> (f64, f64) {
+fn interval<T: Statics + ?Sized>(model: &T, dof: usize, r: Region) -> (f64, f64) {
     match model.surfaces(dof) {
         None => (f64::NEG_INFINITY, f64::INFINITY),
         Some([lo, hi]) => match r {
@@ -211,7 +274,7 @@ fn interval(model: &Model, dof: usize, r: Region) -> (f64, f64) {
 }
 
 /// Whether (ξ, θ) lies in the closure of `regions`, to rounding.
-fn within(model: &Model, q: [f64; 2], regions: [Region; 2]) -> bool {
+fn within<T: Statics + ?Sized>(model: &T, q: [f64; 2], regions: [Region; 2]) -> bool {
     (0..2).all(|d| {
         let (lo, hi) = interval(model, d, regions[d]);
         let slack = 1e-12 * (1.0 + abs(q[d]));
@@ -220,7 +283,7 @@ fn within(model: &Model, q: [f64; 2], regions: [Region; 2]) -> bool {
 }
 
 /// Seeds of Newton for the smooth nonlinear laws: the origin and ± each law's scale.
-fn seeds(model: &Model) -> ([[f64; 2]; 5], usize) {
+fn seeds<T: Statics + ?Sized>(model: &T) -> ([[f64; 2]; 5], usize) {
     let mut out = [[0.0; 2]; 5];
     let mut n = 1;
     for (d, law) in model.laws().iter().enumerate() {
@@ -243,6 +306,11 @@ fn seeds(model: &Model) -> ([[f64; 2]; 5], usize) {
 
 /// Every static equilibrium of `model` and the linear system of every region (module docs).
 pub fn equilibria(model: &Model) -> Result<Equilibria, Error> {
+    equilibria_of(model)
+}
+
+/// [`equilibria`] of any [`Statics`] (several modes: [`crate::ops::equilibria`]).
+pub fn equilibria_of<T: Statics + ?Sized>(model: &T) -> Result<Equilibria, Error> {
     let mut out = Equilibria { regions: [None; MAX_REGIONS], equilibria: [None; MAX_EQUILIBRIA] };
     let choices = |d: usize| -> &'static [Region] {
         if model.surfaces(d).is_some() { &[BELOW, INSIDE, ABOVE] } else { &[INSIDE] }
@@ -267,54 +335,38 @@ pub fn equilibria(model: &Model) -> Result<Equilibria, Error> {
     for &r0 in choices(0) {
         for &r1 in choices(1) {
             let regions = [r0, r1];
-            let (j, _) = model.region_system(regions);
-            out.regions[n_regions] = Some(RegionSystem { regions, linear: classify(model, &j)? });
+            out.regions[n_regions] = Some(RegionSystem { regions, linear: model.region_linear(regions)? });
             n_regions += 1;
 
-            let at = |q: [f64; 2]| -> Result<Linear, Error> {
-                let x = static_state(model, q[0], q[1]);
-                let mut j = model.linear_matrix();
-                let t = model.spring_tangent_in(&x, regions);
-                for (a, row) in [idx::XI_RATE, idx::THETA_RATE].into_iter().enumerate() {
-                    for (d, col) in [idx::XI, idx::THETA].into_iter().enumerate() {
-                        j[(row, col)] += t[a][d];
-                    }
-                }
-                classify(model, &j)
-            };
+            let at = |q: [f64; 2]| -> Result<Linear, Error> { model.linear_at(q, regions) };
 
             if smooth_nonlinear {
                 for s in &seed[..n_seeds] {
                     if let Some(q) = newton(model, *s, regions)
                         && within(model, q, regions)
                     {
-                        let e = Equilibrium {
-                            shape: Shape::Point(static_state(model, q[0], q[1])),
-                            regions,
-                            linear: at(q)?,
-                        };
+                        let e = Equilibrium { shape: Shape::Point(model.state(q)), regions, linear: at(q)? };
                         push(e, &mut out);
                     }
                 }
                 continue;
             }
             // Affine in this region: S = K q + s with s = S(0).
-            let (s, k) = statics(model, [0.0; 2], regions);
+            let (s, k) = model.statics([0.0; 2], regions);
             let det = k[0][0] * k[1][1] - k[0][1] * k[1][0];
             let norm2 = k.iter().flatten().map(|v| v * v).sum::<f64>();
             if abs(det) > NEUTRAL_TOL * norm2 {
                 let q = [(-s[0] * k[1][1] + s[1] * k[0][1]) / det, (-s[1] * k[0][0] + s[0] * k[1][0]) / det];
                 if within(model, q, regions) {
-                    let e =
-                        Equilibrium { shape: Shape::Point(static_state(model, q[0], q[1])), regions, linear: at(q)? };
+                    let e = Equilibrium { shape: Shape::Point(model.state(q)), regions, linear: at(q)? };
                     push(e, &mut out);
                 }
             } else if let Some((a, b)) = line(model, k, s, regions) {
                 let linear = at(a)?;
                 let shape = if a == b {
-                    Shape::Point(static_state(model, a[0], a[1]))
+                    Shape::Point(model.state(a))
                 } else {
-                    Shape::Continuum(static_state(model, a[0], a[1]), static_state(model, b[0], b[1]))
+                    Shape::Continuum(model.state(a), model.state(b))
                 };
                 push(Equilibrium { shape, regions, linear }, &mut out);
             }
@@ -350,7 +402,12 @@ fn on_segment(x: &State, a: &State, b: &State) -> bool {
 
 /// The segment of {q : K q + s = 0} (K of rank 1) inside the region's box, if it is consistent
 /// and bounded there.
-fn line(model: &Model, k: [[f64; 2]; 2], s: [f64; 2], regions: [Region; 2]) -> Option<([f64; 2], [f64; 2])> {
+fn line<T: Statics + ?Sized>(
+    model: &T,
+    k: [[f64; 2]; 2],
+    s: [f64; 2],
+    regions: [Region; 2],
+) -> Option<([f64; 2], [f64; 2])> {
     // The larger row of K states the one condition n·q = −s_i; the other row must agree.
     let rows = [k[0][0] * k[0][0] + k[0][1] * k[0][1], k[1][0] * k[1][0] + k[1][1] * k[1][1]];
     let i = if rows[0] >= rows[1] { 0 } else { 1 };
@@ -389,9 +446,9 @@ fn line(model: &Model, k: [[f64; 2]; 2], s: [f64; 2], regions: [Region; 2]) -> O
 }
 
 /// Newton on S(q) = 0 in `regions` from `q`.
-fn newton(model: &Model, mut q: [f64; 2], regions: [Region; 2]) -> Option<[f64; 2]> {
+fn newton<T: Statics + ?Sized>(model: &T, mut q: [f64; 2], regions: [Region; 2]) -> Option<[f64; 2]> {
     for _ in 0..NEWTON_ITERATIONS {
-        let (s, k) = statics(model, q, regions);
+        let (s, k) = model.statics(q, regions);
         let det = k[0][0] * k[1][1] - k[0][1] * k[1][0];
         if det == 0.0 || !det.is_finite() {
             return None;

@@ -165,7 +165,7 @@ pub enum Error {
     /// A computation that takes one bending and one torsion mode so far was asked of a case with
     /// more (`wing.bending_modes`, `wing.torsion_modes`).
     #[error(
-        "wing.bending_modes = {bending}, wing.torsion_modes = {torsion}: this computation takes one mode of each so far (flutter, flutter-sweep, vg, simulate, lco with --lyapunov, hb and curves take up to 4 of each, branch with --no-stability; curves without period-doubling and torus curves)"
+        "wing.bending_modes = {bending}, wing.torsion_modes = {torsion}: this computation takes one mode of each so far (flutter, flutter-sweep, vg, simulate, lco with --lyapunov, hb, curves and equilibria take up to 4 of each, branch with --no-stability; curves without period-doubling and torus curves)"
     )]
     SeveralModes {
         /// N.
