@@ -435,7 +435,10 @@ def test_flutter_modes_converges_and_its_first_row_is_the_single_mode_boundary(e
 
 def test_several_modes_are_refused_where_not_yet_supported(eken):
     with pytest.raises(ValueError, match="bending_modes = 2"):
-        sw.equilibria(eken.replace(bending_modes=2), speed_ratio=0.5)
+        sw.jumps(eken.replace(bending_modes=2), to=1.2)  # the stability along the branch
+    # equilibria takes several modes: the origin, stable below flutter.
+    rest = sw.equilibria(eken.replace(bending_modes=2), speed_ratio=0.5).to_dict()
+    assert rest["what"][0] == "point" and rest["stability"][0] == "stable"
     with pytest.raises(ValueError, match="bending_modes = 2"):
         sw.branch(eken.replace(bending_modes=2), to=1.2)  # its stability takes one mode of each so far
     assert len(sw.branch(eken.replace(bending_modes=2), to=1.2, stability=False).speed_ratio) > 3
