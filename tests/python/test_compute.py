@@ -433,11 +433,15 @@ def test_flutter_modes_converges_and_its_first_row_is_the_single_mode_boundary(e
     assert theodorsen.speed == r.speed_theodorsen[1]
 
 
-def test_several_modes_are_refused_where_not_yet_supported(eken):
-    with pytest.raises(ValueError, match="bending_modes = 2"):
-        sw.equilibria(eken.replace(bending_modes=2), speed_ratio=0.5)
+def test_several_modes_everywhere(eken):
+    # equilibria takes several modes: the origin, stable below flutter.
+    rest = sw.equilibria(eken.replace(bending_modes=2), speed_ratio=0.5).to_dict()
+    assert rest["what"][0] == "point" and rest["stability"][0] == "stable"
     b = sw.branch(eken.replace(bending_modes=2), to=1.2)
     assert len(b.speed_ratio) > 3 and all(s is None or s for s in b.stable)
+    # jumps: the branch's stability and the continued sweeps of the 4(N + M)-state model.
+    j = sw.jumps(eken.replace(bending_modes=2), to=1.2, step=0.05)
+    assert j.branch_up == [] and j.bistable == []
     several = sw.harmonic_balance(eken.replace(bending_modes=2), speed_ratio=1.2)
     assert several.stable and several.amplitude_deg != sw.harmonic_balance(eken, speed_ratio=1.2).amplitude_deg
     with pytest.raises(ValueError, match="bending_modes"):

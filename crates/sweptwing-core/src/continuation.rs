@@ -1145,9 +1145,6 @@ fn label_stability(
 /// singular ([`crate::curves::symmetry_breaking_at`]). Kept as interpolated from the exponents
 /// where the orbits are not symmetric or the solve lands outside the pair.
 fn refine_branch_point(sys: Wing<'_>, points: &mut [BranchPoint], i: usize) {
-    // Several modes: the label stays where the exponents put it (the curves take one mode of
-    // each so far).
-    let Wing::One(sys) = sys else { return };
     let (Some(guess), Some(at)) = (points[i].solution.as_ref(), points[i].label_at) else { return };
     let flutter_speed = points[i].speed / points[i].speed_ratio;
     let (lo, hi) = {
@@ -1370,10 +1367,8 @@ pub fn jumps_with(case: &Case, options: &JumpOptions, control: &Control<'_>) -> 
         .collect();
     let n = intervals as usize;
     let ratios: Vec<f64> = (0..=n).map(|i| o.from + (to - o.from) * i as f64 / n as f64).collect();
-    let up_sweep = crate::sweep::continued_sweep_with(case, &ratios, &o.lco, None, control)?;
-    let top = up_sweep.last().map(|p| p.lco.state);
     let down_ratios: Vec<f64> = ratios.iter().rev().copied().collect();
-    let down_sweep = crate::sweep::continued_sweep_with(case, &down_ratios, &o.lco, top, control)?;
+    let (up_sweep, down_sweep) = crate::sweep::up_and_down_sweeps(case, &ratios, &down_ratios, &o.lco, control)?;
     Ok(Jumps {
         branch: read,
         bifurcations,

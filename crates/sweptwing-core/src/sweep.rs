@@ -168,9 +168,17 @@ pub fn continued_sweep_with(
 ) -> Result<Vec<SweepPoint>, Error> {
     if !ModeCounts::of(case).single() {
         let (integrals, fl) = several_setup(case, speed_ratios.len(), Some(options))?;
-        let work =
-            ContinuedSeveral { case, integrals: &integrals, flutter: &fl, speed_ratios, options, start, control };
-        return for_state_dim(ModeCounts::of(case), work);
+        let work = ContinuedSeveral {
+            case,
+            integrals: &integrals,
+            flutter: &fl,
+            speed_ratios,
+            down: &[],
+            options,
+            start,
+            control,
+        };
+        return Ok(for_state_dim(ModeCounts::of(case), work)?.0);
     }
     let sys = crate::model::Aeroelastic::new(case)?;
     check_points(speed_ratios.len() as f64, "give fewer speed ratios")?;
@@ -257,30 +265,70 @@ struct ContinuedSeveral<'r, 's> {
     integrals: &'r ModePairIntegrals,
     flutter: &'r Flutter,
     speed_ratios: &'r [f64],
+    /// A second sweep started from the first one's last final state, the whole 4(N + M)-state
+    /// one (empty: none).
+    down: &'r [f64],
     options: &'r crate::lco::LcoOptions,
     start: Option<crate::model::State>,
     control: &'r Control<'s>,
 }
 
 impl ForStateDim for ContinuedSeveral<'_, '_> {
-    type Output = Vec<SweepPoint>;
+    type Output = (Vec<SweepPoint>, Vec<SweepPoint>);
     fn with<const S: usize>(self) -> Result<Self::Output, Error> {
-        let (mut x, mut forced) = start_of::<S>(self.case, self.start);
-        let mut out = Vec::with_capacity(self.speed_ratios.len());
-        for &r in self.speed_ratios {
-            let model = modal_at::<S>(self.case, self.integrals, self.flutter, r)?;
-            let (l, end) = crate::lco::measure_of(&model, &x, forced, self.options, self.control)?;
-            self.control.tick();
-            // As for one mode: a run that decayed keeps a tiny pitch disturbance.
-            x = end;
-            if l.kind == crate::lco::LcoKind::Equilibrium {
-                x[crate::model::idx::THETA] += EQUILIBRIUM_KICK;
+        let (x, forced) = start_of::<S>(self.case, self.start);
+        let sweep = |ratios: &[f64], mut x: [f64; S], mut forced: bool| -> Result<_, Error> {
+            let mut out = Vec::with_capacity(ratios.len());
+            let mut last = x;
+            for &r in ratios {
+                let model = modal_at::<S>(self.case, self.integrals, self.flutter, r)?;
+                let (l, end) = crate::lco::measure_of(&model, &x, forced, self.options, self.control)?;
+                self.control.tick();
+                // As for one mode: a run that decayed keeps a tiny pitch disturbance.
+                (x, last) = (end, end);
+                if l.kind == crate::lco::LcoKind::Equilibrium {
+                    x[crate::model::idx::THETA] += EQUILIBRIUM_KICK;
+                }
+                forced = false;
+                out.push(SweepPoint { speed_ratio: r, lco: l });
             }
-            forced = false;
-            out.push(SweepPoint { speed_ratio: r, lco: l });
-        }
-        Ok(out)
+            Ok((out, last))
+        };
+        let (up, top) = sweep(self.speed_ratios, x, forced)?;
+        let down = if self.down.is_empty() { Vec::new() } else { sweep(self.down, top, false)?.0 };
+        Ok((up, down))
     }
+}
+
+/// Two continued sweeps, the second (`down`) started from the first one's last final state, as
+/// [`continued_sweep_with`] twice with the first's last `lco.state` as the second's start; with
+/// several modes the whole 4(N + M)-state final state is carried across (`lco.state` holds its
+/// first eight places).
+pub fn up_and_down_sweeps(
+    case: &Case,
+    up: &[f64],
+    down: &[f64],
+    options: &crate::lco::LcoOptions,
+    control: &Control<'_>,
+) -> Result<(Vec<SweepPoint>, Vec<SweepPoint>), Error> {
+    if !ModeCounts::of(case).single() {
+        let (integrals, fl) = several_setup(case, up.len() + down.len(), Some(options))?;
+        let work = ContinuedSeveral {
+            case,
+            integrals: &integrals,
+            flutter: &fl,
+            speed_ratios: up,
+            down,
+            options,
+            start: None,
+            control,
+        };
+        return for_state_dim(ModeCounts::of(case), work);
+    }
+    let up_sweep = continued_sweep_with(case, up, options, None, control)?;
+    let top = up_sweep.last().map(|p| p.lco.state);
+    let down_sweep = continued_sweep_with(case, down, options, top, control)?;
+    Ok((up_sweep, down_sweep))
 }
 
 /// Speed ratios (midpoints) where a continued sweep jumps: the relative change of amplitude or
@@ -918,8 +966,8 @@ pub fn grid_sweep(
                 return Ok(None);
             }
             let integrals = ModePairIntegrals::of(c);
-            match crate::ops::lco_several(c, &integrals, u, &options, control) {
-                Ok((lco, _)) => {
+            match crate::ops::lco_several(c, &integrals, u, &options, false, control) {
+                Ok((lco, ..)) => {
                     control.tick();
                     Ok(Some(lco))
                 }

@@ -483,8 +483,8 @@ fn settle_several(
             }
             let c = &cases[j];
             let integrals = crate::galerkin::ModePairIntegrals::of(c);
-            match super::time_domain::lco_several(c, &integrals, u, options, control) {
-                Ok((lco, _)) => {
+            match super::time_domain::lco_several(c, &integrals, u, options, false, control) {
+                Ok((lco, ..)) => {
                     control.tick();
                     Ok(Some(lco))
                 }
