@@ -629,3 +629,34 @@ fn several_mode_fold_and_branch_point_curves_agree_with_the_branch() {
     eprintln!("2+2 at 60°: branch-point curve {:.8}, symmetry_breaking_at {want:.8}", bp[0]);
     assert!((bp[0] - want).abs() < 1e-8);
 }
+
+/// With 2+2 modes the torus (Neimark–Sacker) point of the 60° branch continues in sweep, its
+/// Floquet test on the several-mode monodromy matrix: the curve passes through the label of
+/// the branch (with its stability) at 60° and at an interior sweep.
+#[test]
+fn several_mode_torus_curve_agrees_with_the_branch() {
+    let case = with_modes(&Case::eken_kaya_2015(), 2);
+    let field = sweptwing_core::fields::field("sweep_deg").unwrap();
+    let options = CurveOptions { seeds: 2, to: 1.22, ..CurveOptions::default() };
+    let curves = sweptwing_core::curves::curves(&case, field, (59.5, 60.0), &options, &Control::NONE).unwrap();
+    let torus = only(&curves, CurveKind::NeimarkSacker);
+    assert!(!torus.is_empty(), "no torus curve with 2+2 modes at 59.5°–60°");
+    let labels = |sweep: f64| -> Vec<f64> {
+        let b = branch(&swept(&case, sweep), &BranchOptions { to: 1.22, ..BranchOptions::default() }).unwrap();
+        b.points.iter().filter(|p| p.label == Some(Label::NeimarkSacker)).filter_map(|p| p.label_at).collect()
+    };
+    let mut checked = 0;
+    for target in [60.0, 59.75] {
+        let p = torus
+            .iter()
+            .flat_map(|c| c.points.iter())
+            .min_by(|p, q| (p.value - target).abs().total_cmp(&(q.value - target).abs()))
+            .unwrap();
+        assert!((p.value - target).abs() < 0.1, "no torus point near {target}°: nearest {}", p.value);
+        let near = labels(p.value).iter().map(|r| (r - p.speed_ratio).abs()).fold(f64::INFINITY, f64::min);
+        eprintln!("2+2 at {:.4}°: torus curve at U/U_L = {:.6}, branch label {near:.1e} away", p.value, p.speed_ratio);
+        assert!(near < 1e-3, "{}°: torus curve {} vs the branch's labels", p.value, p.speed_ratio);
+        checked += 1;
+    }
+    assert_eq!(checked, 2);
+}

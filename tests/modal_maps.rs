@@ -62,7 +62,8 @@ fn a_several_mode_atlas_point_is_the_several_mode_lco() {
 }
 
 /// With stability, a 2+2 atlas point's orbit is that of `ops::hb` with 2+2 modes (the condensed
-/// balance from the settled state, Hill's stability) at the same speed and harmonics, exactly.
+/// balance from the settled state, the several-mode monodromy matrix) at the same speed and
+/// harmonics, exactly.
 #[test]
 fn a_several_mode_atlas_orbit_is_the_several_mode_hb() {
     let case = eken(30.0, 2, 2);
@@ -77,7 +78,7 @@ fn a_several_mode_atlas_orbit_is_the_several_mode_hb() {
     let Some(AtlasOrbit::Solved { amplitude_deg, stable, leading_multiplier }) = p.orbit else {
         panic!("the balance failed at {p:?}");
     };
-    let hb = HbRequest { speed: Speed::Ratio(1.2), harmonics: ops::atlas_harmonics(), floquet: Method::Hill };
+    let hb = HbRequest { speed: Speed::Ratio(1.2), harmonics: ops::atlas_harmonics(), floquet: Method::Monodromy };
     let hb = ops::hb(&case, &hb, &Control::NONE).unwrap();
     assert_eq!(amplitude_deg, hb.solution.extent().amplitude.to_degrees());
     assert_eq!(stable, hb.stable);

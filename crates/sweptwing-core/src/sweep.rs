@@ -753,8 +753,9 @@ fn continued_diagram<const S: usize>(
 /// [`bifurcation`] for several modes: every speed on the [`crate::modal::ModalModel`] of `S`
 /// states with [`poincare_of`] (the Poincaré points on θ₁ as for one mode), the continued
 /// directions from the previous speed's whole final state, from rest one run per speed in
-/// parallel (rayon; the lockstep lanes take one mode of each). Aperiodic motion is not told
-/// apart by its Lyapunov exponent (several modes have none yet), as in `ops::lco`.
+/// parallel (rayon; the lockstep lanes take one mode of each). An aperiodic point with
+/// measured cycles is classified by its largest Lyapunov exponent
+/// ([`crate::lyapunov::modal_exponent`]), as in `ops::lco`.
 struct DiagramSeveral<'r, 's> {
     case: &'r Case,
     integrals: &'r ModePairIntegrals,
@@ -771,7 +772,16 @@ impl ForStateDim for DiagramSeveral<'_, '_> {
         let Self { case, integrals, flutter, speed_ratios, direction, options, control } = self;
         let point = |r: f64, x0: &[f64; S], forced: bool, dir: Direction| {
             let model = modal_at::<S>(case, integrals, flutter, r)?;
-            let (l, alpha_deg, state) = poincare_of(&model, x0, forced, options, control)?;
+            let (mut l, alpha_deg, state) = poincare_of(&model, x0, forced, options, control)?;
+            if crate::lco::needs_exponent(&l) {
+                let o = crate::lyapunov::LyapunovOptions {
+                    dt: options.lco.dt,
+                    transient: crate::lyapunov::DEFAULT_TRANSIENT,
+                    duration: crate::lyapunov::DEFAULT_DURATION,
+                };
+                let lambda = crate::lyapunov::modal_exponent(&model, &state, &o)?;
+                crate::lco::classify_by_exponent(&mut l, lambda);
+            }
             control.tick();
             Ok((diagram_point(r, dir, &l, alpha_deg), state))
         };

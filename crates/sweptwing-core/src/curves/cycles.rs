@@ -277,15 +277,27 @@ impl<'a> CycleSystem<'a> {
         let Some(kind) = self.test.bordered() else {
             let n = self.layout.unknowns();
             let at = self.family.model(z[n + 1], z[n])?;
-            // Several modes: their seeds come from branches without stability, so no curve of
-            // theirs holds this test.
-            let model = at.one().ok_or(Error::SeveralModes {
-                bending: self.family.system(z[n + 1])?.case().wing.bending_modes,
-                torsion: self.family.system(z[n + 1])?.case().wing.torsion_modes,
-            })?;
             // One step count for the whole curve (twice the rule's at its first point), so that
             // g is a smooth function of z: the rule's count jumps as the orbit changes.
             let orbit = self.orbit(z)?;
+            if let super::Wing::Several(m) = self.family.system(z[n + 1])? {
+                // Several modes: the several-mode monodromy matrix, with the same fixed count.
+                let steps = match self.floquet_steps.get() {
+                    Some(s) => s,
+                    None => {
+                        let s = FLOQUET_STEP_MARGIN * crate::floquet::monodromy_steps_of_several(&m, &orbit, 1.0)?;
+                        self.floquet_steps.set(Some(s));
+                        s
+                    }
+                };
+                let exponents = crate::floquet::monodromy_exponents_with_steps(&m, &orbit, steps)?;
+                return Ok(crate::floquet::leading_real_part(&exponents));
+            }
+            let model = at.one().ok_or(Error::NoConvergence {
+                what: "curve test function (no single-mode model)",
+                iterations: 0,
+                residual: f64::NAN,
+            })?;
             let steps = match self.floquet_steps.get() {
                 Some(s) => s,
                 None => {

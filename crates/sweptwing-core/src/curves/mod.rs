@@ -14,9 +14,8 @@
 //!
 //! Several modes: the balance is the condensed one on ξ₁, θ₁ (exact for the linear higher
 //! modes, [`crate::multimode::CondensedSystem`]), D its 2 × 2 D_red, l₁ is taken on the
-//! 4(N + M)-state right-hand side ([`hopf::lyapunov_several`]); the seeding branches have no
-//! stability (the monodromy matrix takes one mode of each), so their folds and
-//! symmetry-breaking points start curves and no period-doubling or torus curve is found.
+//! 4(N + M)-state right-hand side ([`hopf::lyapunov_several`]), and the Floquet test is the
+//! several-mode monodromy matrix ([`crate::floquet::several`]).
 
 mod arclength;
 pub mod cycles;
@@ -571,14 +570,11 @@ struct Seed {
 fn seeds_at(family: &Family, s: f64, options: &CurveOptions, control: &Control<'_>) -> Result<Vec<Seed>, Error> {
     let sys = family.system(s)?;
     let layout = Layout::new(HarmonicSet::Odd, options.harmonics)?;
-    // Several modes: the branch without its stability (the monodromy matrix takes one mode of
-    // each): its folds and symmetry-breaking points seed curves, its period doublings and torus
-    // points are not found.
     let bo = BranchOptions {
         harmonics: options.harmonics,
         set: HarmonicSet::Odd,
         to: options.to,
-        stability: matches!(sys, Wing::One(_)),
+        stability: true,
         ..BranchOptions::default()
     };
     let branch = match crate::continuation::branch_with(sys.case(), &bo, control) {
@@ -733,25 +729,32 @@ fn asymmetric_folds(
         for (i, z) in w.points.iter().enumerate() {
             let (fourier, omega) = crate::harmonic_balance::unpack(&all, &z.as_slice()[..na]);
             let at = family.model(s, z[na])?;
-            // Several modes: no monodromy matrix (one mode of each so far).
-            let Some(model) = at.one() else { continue };
             let orbit = crate::harmonic_balance::HarmonicBalance {
                 layout: all,
                 fourier,
                 omega,
-                speed_normal: model.speed_normal(),
+                speed_normal: crate::harmonic_balance::Balanced::speed_normal(&at),
                 residual: 0.0,
                 iterations: 0,
             };
-            let Ok(m) = crate::floquet::monodromy_exponents(model, &orbit) else { continue };
-            let lead = crate::floquet::leading_real_part(&m.exponents);
+            let exponents = match (at.one(), family.system(s)?) {
+                (Some(model), _) => match crate::floquet::monodromy_exponents(model, &orbit) {
+                    Ok(m) => m.exponents.to_vec(),
+                    Err(_) => continue,
+                },
+                (None, Wing::Several(m)) => match crate::floquet::monodromy_exponents_of_several(&m, &orbit, 1.0) {
+                    Ok(m) => m.exponents,
+                    Err(_) => continue,
+                },
+                (None, Wing::One(_)) => continue,
+            };
+            let lead = crate::floquet::leading_real_part(&exponents);
             if let Some((prev, j)) = last
                 && prev * lead < 0.0
                 && !turning.iter().any(|&t| t.abs_diff(i) <= crate::continuation::NEAR_FOLD_POINTS)
             {
-                let ph = crate::floquet::phase_mode(&m.exponents);
-                let im = m
-                    .exponents
+                let ph = crate::floquet::phase_mode(&exponents);
+                let im = exponents
                     .iter()
                     .enumerate()
                     .filter(|(k, _)| *k != ph)

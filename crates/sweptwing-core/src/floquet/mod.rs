@@ -28,7 +28,9 @@ pub use monodromy::{
     monodromy_steps, monodromy_with, multipliers,
 };
 #[cfg(feature = "std")]
-pub use several::{SeveralMonodromy, monodromy_exponents_of_several};
+pub use several::{
+    SeveralMonodromy, monodromy_exponents_of_several, monodromy_exponents_with_steps, monodromy_steps_of_several,
+};
 
 /// How the Floquet exponents of a limit cycle are computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -240,3 +240,59 @@ fn multipliers<const S: usize>(phi: &[[f64; S]]) -> Result<Vec<Complex64>, Error
         residual: f64::NAN,
     })
 }
+
+/// The steps per period the rule of [`monodromy_exponents_of_several`] gives the orbit `sol`
+/// whose leading multiplier is expected near `growth` (for a test function that fixes one
+/// count along a curve).
+pub fn monodromy_steps_of_several(sys: &ModalSystem, sol: &HarmonicBalance, growth: f64) -> Result<usize, Error> {
+    for_state_dim(sys.counts(), StepsOf { sys, sol, growth })
+}
+
+/// The Floquet exponents (per τ, largest real part first) of `sol` by Φ(T) with exactly
+/// `steps` steps per period (no convergence check: the count is the caller's).
+pub fn monodromy_exponents_with_steps(
+    sys: &ModalSystem,
+    sol: &HarmonicBalance,
+    steps: usize,
+) -> Result<Vec<Complex64>, Error> {
+    for_state_dim(sys.counts(), Fixed { sys, sol, steps })
+}
+
+struct StepsOf<'a> {
+    sys: &'a ModalSystem,
+    sol: &'a HarmonicBalance,
+    growth: f64,
+}
+
+impl ForStateDim for StepsOf<'_> {
+    type Output = usize;
+    fn with<const S: usize>(self) -> Result<usize, Error> {
+        let m = ModalModel::<S>::with_integrals(self.sys.case(), self.sys.integrals(), self.sol.speed_normal)?;
+        steps_for(self.sol.period() * fastest_frequency(&m, self.sol), self.growth)
+    }
+}
+
+struct Fixed<'a> {
+    sys: &'a ModalSystem,
+    sol: &'a HarmonicBalance,
+    steps: usize,
+}
+
+impl ForStateDim for Fixed<'_> {
+    type Output = Vec<Complex64>;
+    fn with<const S: usize>(self) -> Result<Vec<Complex64>, Error> {
+        let (sol, period) = (self.sol, self.sol.period());
+        if !(period.is_finite() && period > 0.0) || self.steps == 0 {
+            return Err(Error::InvalidArgument {
+                name: "period",
+                value: period,
+                allowed: "must be > 0 with steps > 0",
+            });
+        }
+        let m = ModalModel::<S>::with_integrals(self.sys.case(), self.sys.integrals(), sol.speed_normal)?;
+        let mults = multipliers(&monodromy(&m, sol, self.steps))?;
+        let mut exponents: Vec<Complex64> = mults.iter().map(|mu| mu.ln() / period).collect();
+        exponents.sort_unstable_by(|a, b| b.re.total_cmp(&a.re));
+        Ok(exponents)
+    }
+}
