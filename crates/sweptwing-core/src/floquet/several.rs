@@ -82,8 +82,7 @@ impl ForStateDim for Work<'_> {
             matrix = monodromy(&m, sol, steps);
             mults = multipliers(&matrix)?;
         }
-        let mut exponents: Vec<Complex64> = mults.iter().map(|mu| mu.ln() / period).collect();
-        exponents.sort_unstable_by(|a, b| b.re.total_cmp(&a.re));
+        let exponents = exponents_of(&mults, period);
         let trivial = mults[trivial_index(&mults)];
         Ok(SeveralMonodromy {
             matrix: matrix.iter().map(|r| r.to_vec()).collect(),
@@ -94,6 +93,13 @@ impl ForStateDim for Work<'_> {
             steps,
         })
     }
+}
+
+/// σ = ln μ / T of the multipliers, largest real part first.
+fn exponents_of(mults: &[Complex64], period: f64) -> Vec<Complex64> {
+    let mut exponents: Vec<Complex64> = mults.iter().map(|mu| mu.ln() / period).collect();
+    exponents.sort_unstable_by(|a, b| b.re.total_cmp(&a.re));
+    exponents
 }
 
 /// The full state the Jacobian sees at τ: ξ₁ and θ₁ of the orbit in their places (the first
@@ -290,9 +296,6 @@ impl ForStateDim for Fixed<'_> {
             });
         }
         let m = ModalModel::<S>::with_integrals(self.sys.case(), self.sys.integrals(), sol.speed_normal)?;
-        let mults = multipliers(&monodromy(&m, sol, self.steps))?;
-        let mut exponents: Vec<Complex64> = mults.iter().map(|mu| mu.ln() / period).collect();
-        exponents.sort_unstable_by(|a, b| b.re.total_cmp(&a.re));
-        Ok(exponents)
+        Ok(exponents_of(&multipliers(&monodromy(&m, sol, self.steps))?, period))
     }
 }
