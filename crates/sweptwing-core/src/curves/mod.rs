@@ -1049,7 +1049,7 @@ pub fn symmetry_breaking_at(
 
 /// The signed smallest singular value sign(det J_E) σ_min(J_E) of the even block J_E of the
 /// all-harmonic Jacobian about the symmetric orbit `orbit` (odd harmonics) of `case` at
-/// free-stream speed `speed` ([`cycles::even_block`]; several modes through the condensed
+/// free-stream speed `speed` (the even block of `cycles`; several modes through the condensed
 /// balance): it changes sign where the orbit breaks its symmetry.
 pub fn even_block_test(
     case: &Case,

@@ -16,7 +16,7 @@
 //! A is sparse in its kinematic and lag rows, so (AU)_r = Σ_c A_rc U_c runs over the nonzero
 //! A_rc only. Piecewise springs split the period at the orbit's switching times, each piece on
 //! its own region's tangent, as for one mode of each (the saltation matrix is the identity:
-//! module [`super::monodromy`]).
+//! module [`mod@super::monodromy`]).
 
 use super::monodromy::{EXTREME_SAMPLES, MAX_SWITCHES, Orbit, TABLEAU, leading, steps_for, trivial_index};
 use crate::error::Error;
