@@ -635,3 +635,11 @@ pub fn curves(
         })?;
     present(&r, out, &dest)
 }
+
+/// `sweptwing completions SHELL`: the completion script of `command` on stdout (a closed pipe is
+/// quiet, as for every other output).
+pub fn completions(shell: clap_complete::Shell, command: &mut clap::Command) -> Result<(), CliError> {
+    let mut script = Vec::new();
+    clap_complete::generate(shell, command, "sweptwing", &mut script);
+    Destination::new(None)?.write(&String::from_utf8_lossy(&script))
+}

@@ -346,6 +346,16 @@ enum Command {
         #[arg(long)]
         quick: bool,
     },
+    /// Print the shell completion script of `sweptwing` for bash, zsh, fish, elvish or powershell.
+    #[command(after_help = "Examples:\n  \
+        sweptwing completions bash > ~/.local/share/bash-completion/completions/sweptwing\n  \
+        sweptwing completions zsh > ~/.zfunc/_sweptwing\n  \
+        sweptwing completions fish > ~/.config/fish/completions/sweptwing.fish")]
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
     /// Jump speeds and bistable ranges, from the branch and from time-domain sweeps up and down.
     #[command(allow_negative_numbers = true)]
     Jumps {
@@ -577,6 +587,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             commands::curves(&case, &out, &param, options)
         }
         Command::Reproduce { out, quick } => reproduce::run(&out, quick),
+        Command::Completions { shell } => commands::completions(shell, &mut <Cli as clap::CommandFactory>::command()),
         Command::Jumps { case, sweep, harmonics, out, to, step } => {
             commands::jumps(&case, &sweep, &harmonics, &out, to, step)
         }

@@ -635,3 +635,29 @@ fn curves_writes_its_header_and_checks_its_options() {
         assert_bad_input(&a, needle);
     }
 }
+
+/// `completions SHELL` prints a script that knows every subcommand; an unknown shell is bad
+/// input.
+#[test]
+fn completions_name_every_subcommand() {
+    let help = stdout(&sweptwing(&["--help"]));
+    // The subcommands as `--help` lists them (indented name, then its description).
+    let names: Vec<String> = help
+        .lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next().map(String::from))
+        .filter(|n| n != "help")
+        .collect();
+    assert!(names.len() > 15 && names.iter().any(|n| n == "completions"), "{names:?}");
+    for shell in ["bash", "zsh", "fish", "elvish", "powershell"] {
+        let o = sweptwing(&["completions", shell]);
+        assert!(o.status.success(), "{shell}: {}", stderr(&o));
+        let script = stdout(&o);
+        for n in &names {
+            assert!(script.contains(n.as_str()), "{shell}: no {n}");
+        }
+    }
+    assert_bad_input(&["completions", "nushell"], "nushell");
+}
