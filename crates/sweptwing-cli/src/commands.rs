@@ -6,12 +6,21 @@ use crate::{CaseArgs, CliError, HarmonicArgs, OutArgs, SpeedArgs, SweepArg, shor
 use std::io::Write;
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
-use sweptwing_core::io::load_case;
+use sweptwing_core::io::{CaseError, read_case};
 use sweptwing_core::ops::{self, Control, Record, RowSink, STATE_COLUMNS, SimulateStop, Speed};
 use sweptwing_core::{Case, LiftSlope, State};
 
 /// The most points a range option may expand to (the sweep cap of the operations layer).
 const MAX_POINTS: usize = ops::limits::MAX_SWEEP_POINTS;
+
+/// The case named on the command line: a built-in name, a TOML file, or `-` for TOML on stdin
+/// (capped as a file is, [`sweptwing_core::io::MAX_CASE_FILE_BYTES`]).
+fn load_case(name: &str) -> Result<Case, CaseError> {
+    if name == "-" {
+        return read_case(std::io::stdin().lock(), "<stdin>");
+    }
+    sweptwing_core::io::load_case(name)
+}
 
 /// The case with the command-line overrides applied and validated.
 pub fn case_of(args: &CaseArgs, sweep: Option<f64>) -> Result<Case, CliError> {

@@ -29,8 +29,8 @@ struct Cli {
 /// The case and the overrides every computing command takes.
 #[derive(Args, Clone)]
 pub struct CaseArgs {
-    /// Built-in case name (see `sweptwing cases`) or a TOML case file.
-    #[arg(long, default_value = "eken-kaya-2015", value_name = "NAME|FILE")]
+    /// Built-in case name (see `sweptwing cases`), a TOML case file, or `-` for TOML on stdin.
+    #[arg(long, default_value = "eken-kaya-2015", value_name = "NAME|FILE|-")]
     pub case: String,
     /// Lift slope: `2pi`, `3d` or a number per radian (overrides the case).
     #[arg(long, value_name = "2pi|3d|NUM")]
@@ -446,7 +446,7 @@ enum CaseCommand {
     /// Print a case as complete TOML (every key; a dimensional case's `[wing.dimensional]`
     /// replaces the keys it determines).
     Show {
-        /// Built-in case name or TOML file.
+        /// Built-in case name, TOML file, or `-` for TOML on stdin.
         name: String,
         /// Write to FILE instead of stdout.
         #[arg(long, short, value_name = "FILE")]

@@ -661,3 +661,37 @@ fn completions_name_every_subcommand() {
     }
     assert_bad_input(&["completions", "nushell"], "nushell");
 }
+
+/// `--case -` reads the case as TOML from stdin: the Goland wing piped through `case show`
+/// gives the flutter point of `--case goland`; an empty stdin is the default case, and a
+/// malformed one is bad input naming `<stdin>`.
+#[test]
+fn a_case_from_stdin() {
+    use std::io::Write;
+    use std::process::Stdio;
+    let piped = |input: &[u8], args: &[&str]| {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_sweptwing"))
+            .args(args)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the binary runs");
+        child.stdin.take().unwrap().write_all(input).unwrap();
+        child.wait_with_output().unwrap()
+    };
+    let toml = stdout(&sweptwing(&["case", "show", "goland"]));
+    let from_stdin = piped(toml.as_bytes(), &["flutter", "--case", "-", "--format", "json"]);
+    assert!(from_stdin.status.success(), "{}", stderr(&from_stdin));
+    let by_name = sweptwing(&["flutter", "--case", "goland", "--format", "json"]);
+    assert_eq!(stdout(&from_stdin), stdout(&by_name));
+    let shown = piped(toml.as_bytes(), &["case", "show", "-"]);
+    assert_eq!(stdout(&shown), toml);
+    let empty = piped(b"", &["case", "show", "-"]);
+    assert_eq!(stdout(&empty), stdout(&sweptwing(&["case", "show", "eken-kaya-2015"])));
+    let bad = piped(b"[wing]\nsweep_deg = \"x\"\n", &["flutter", "--case", "-"]);
+    let err = stderr(&bad);
+    assert_eq!(bad.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("<stdin>"), "{err}");
+}

@@ -171,19 +171,26 @@ pub fn load_case(name_or_path: &str) -> Result<Case, CaseError> {
     if path.is_dir() {
         return Err(CaseError::Directory(name_or_path.into()));
     }
-    let read_error = |e: std::io::Error| CaseError::Read { path: name_or_path.into(), reason: e.to_string() };
-    let file = std::fs::File::open(path).map_err(read_error)?;
+    let file = std::fs::File::open(path)
+        .map_err(|e| CaseError::Read { path: name_or_path.into(), reason: e.to_string() })?;
+    read_case(file, name_or_path)
+}
+
+/// A case from TOML read from `reader` (a file, or stdin for `--case -`), at most
+/// [`MAX_CASE_FILE_BYTES`]; `name` names the source in errors.
+pub fn read_case(reader: impl Read, name: &str) -> Result<Case, CaseError> {
+    let read_error = |e: std::io::Error| CaseError::Read { path: name.into(), reason: e.to_string() };
     // One byte past the cap tells a file at the cap from a larger one (or an endless device).
     let mut bytes = std::vec::Vec::new();
-    file.take(MAX_CASE_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(read_error)?;
+    reader.take(MAX_CASE_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(read_error)?;
     if bytes.len() as u64 > MAX_CASE_FILE_BYTES {
-        return Err(CaseError::TooLarge(name_or_path.into()));
+        return Err(CaseError::TooLarge(name.into()));
     }
     let text = String::from_utf8(bytes).map_err(|e| CaseError::Read {
-        path: name_or_path.into(),
+        path: name.into(),
         reason: format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()),
     })?;
-    parse(&text, name_or_path)
+    parse(&text, name)
 }
 
 #[cfg(test)]
