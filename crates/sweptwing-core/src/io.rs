@@ -171,8 +171,8 @@ pub fn load_case(name_or_path: &str) -> Result<Case, CaseError> {
     if path.is_dir() {
         return Err(CaseError::Directory(name_or_path.into()));
     }
-    let file = std::fs::File::open(path)
-        .map_err(|e| CaseError::Read { path: name_or_path.into(), reason: e.to_string() })?;
+    let file =
+        std::fs::File::open(path).map_err(|e| CaseError::Read { path: name_or_path.into(), reason: e.to_string() })?;
     read_case(file, name_or_path)
 }
 
