@@ -969,23 +969,7 @@ pub fn grid_sweep(
     let options = crate::lco::LcoOptions::default();
     let mut done = settle_all(&work, &options, None, control)?.into_iter();
     // The several-mode runs in parallel, one per point (the lockstep lanes take one mode).
-    let done_several: Vec<Result<Option<crate::lco::Lco>, Error>> = several
-        .par_iter()
-        .map(|&(c, u)| {
-            if control.stopped() {
-                return Ok(None);
-            }
-            let integrals = ModePairIntegrals::of(c);
-            match crate::ops::lco_several(c, &integrals, u, &options, false, control) {
-                Ok((lco, ..)) => {
-                    control.tick();
-                    Ok(Some(lco))
-                }
-                Err(Error::Interrupted) => Ok(None),
-                Err(e) => Err(e),
-            }
-        })
-        .collect();
+    let done_several = crate::ops::lco_several_all(&several, &options, control)?;
     let mut done_several = done_several.into_iter();
     let mut rows = Vec::new();
     for p in prepared {
@@ -998,7 +982,7 @@ pub fn grid_sweep(
                 row.lco = Some(lco);
             }
             Some(GridRun::Several(..)) => {
-                let Some(Some(lco)) = done_several.next().transpose()? else { continue };
+                let Some(Some(lco)) = done_several.next() else { continue };
                 row.lco = Some(lco);
             }
         }

@@ -414,7 +414,8 @@ pub fn atlas(case: &Case, request: &AtlasRequest, control: &Control<'_>) -> Resu
     }
     let options = LcoOptions { dt: r.dt, tau_max: r.tau_end, ..LcoOptions::default() };
     let mut done = crate::sweep::settle_all(&work, &options, None, control)?.into_iter();
-    let mut done_several = settle_several(&cases, &several, &options, control)?.into_iter();
+    let several_runs: Vec<(&Case, f64)> = several.iter().map(|&(j, u)| (&cases[j], u)).collect();
+    let mut done_several = super::time_domain::lco_several_all(&several_runs, &options, control)?.into_iter();
     let requested = points.len();
     let mut kept = Vec::with_capacity(requested);
     for (mut p, j) in points.into_iter().zip(at_param) {
@@ -462,38 +463,6 @@ pub fn atlas(case: &Case, request: &AtlasRequest, control: &Control<'_>) -> Resu
     }
     let points = kept.into_iter().map(|(p, _)| p).collect();
     Ok(AtlasRecord { param: field.key, points, requested, stability: r.stability })
-}
-
-/// The several-mode runs of an atlas, `(case index, U*)` each, in parallel (one run per point:
-/// the lockstep lanes take one mode of each): each point the measurement of [`super::lco`]
-/// ([`super::time_domain::lco_several`]) bit for bit, in input order; `None` where a stop came
-/// first. The error is the first failing point's in input order. Each finished point ticks the
-/// progress.
-fn settle_several(
-    cases: &[Case],
-    runs: &[(usize, f64)],
-    options: &LcoOptions,
-    control: &Control<'_>,
-) -> Result<Vec<Option<Lco>>, Error> {
-    let done: Vec<Result<Option<Lco>, Error>> = runs
-        .par_iter()
-        .map(|&(j, u)| {
-            if control.stopped() {
-                return Ok(None);
-            }
-            let c = &cases[j];
-            let integrals = crate::galerkin::ModePairIntegrals::of(c);
-            match super::time_domain::lco_several(c, &integrals, u, options, false, control) {
-                Ok((lco, ..)) => {
-                    control.tick();
-                    Ok(Some(lco))
-                }
-                Err(Error::Interrupted) => Ok(None),
-                Err(e) => Err(e),
-            }
-        })
-        .collect();
-    done.into_iter().collect()
 }
 
 /// The orbit of a settled periodic point `lco` of a several-mode `case` at U* = `speed`: the

@@ -64,7 +64,7 @@ pub use periodic::{
 };
 pub use schema::{Column, Kind, Record, Table, Value};
 pub use speed::{Speed, SpeedPoint, resolve_speed};
-pub(crate) use time_domain::lco_several;
+pub(crate) use time_domain::lco_several_all;
 pub use time_domain::{
     History, LcoRecord, LcoRequest, LcoSweepRecord, LcoSweepRequest, RowSink, STATE_COLUMNS, SimulateRecord,
     SimulateRequest, SimulateStop, lco, lco_sweep, simulate,

@@ -352,6 +352,35 @@ pub(crate) fn lco_several(
     for_state_dim(ModeCounts::of(case), LcoSeveral { at, options, control, lyapunov })
 }
 
+/// [`lco_several`] at several points `(case, U*)` in parallel, one run per point (the lockstep
+/// lanes take one mode of each): each the measurement of [`lco`] bit for bit, in input order;
+/// `None` where a stop came first. The error is the first failing point's in input order. Each
+/// finished point ticks the progress.
+pub(crate) fn lco_several_all(
+    points: &[(&Case, f64)],
+    options: &LcoOptions,
+    control: &Control<'_>,
+) -> Result<Vec<Option<Lco>>, Error> {
+    use rayon::prelude::*;
+    let done: Vec<Result<Option<Lco>, Error>> = points
+        .par_iter()
+        .map(|&(c, u)| {
+            if control.stopped() {
+                return Ok(None);
+            }
+            match lco_several(c, &ModePairIntegrals::of(c), u, options, false, control) {
+                Ok((lco, ..)) => {
+                    control.tick();
+                    Ok(Some(lco))
+                }
+                Err(Error::Interrupted) => Ok(None),
+                Err(e) => Err(e),
+            }
+        })
+        .collect();
+    done.into_iter().collect()
+}
+
 /// Runs a time history, streaming every `every`-th state to `sink` (in whole rows, as they
 /// come: a front end that writes them keeps what was done when the run stops). Any mode
 /// counts: several modes march the [`crate::modal::ModalModel`] of their state size.
