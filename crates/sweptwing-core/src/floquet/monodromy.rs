@@ -84,7 +84,7 @@ pub trait Orbit {
 pub const MAX_SWITCHES: usize = 2 * crate::harmonic_balance::MAX_CROSSINGS;
 
 /// Steps after which the rotated phase point of a Fourier orbit is computed afresh.
-pub(crate) const REANCHOR_STEPS: usize = 64;
+const REANCHOR_STEPS: usize = 64;
 
 /// Fewest steps per period of a monodromy integration.
 pub const MONODROMY_MIN_STEPS: usize = 64;
