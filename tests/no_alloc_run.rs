@@ -101,7 +101,16 @@ impl Sink for Tally {
 
 const STEPS: u64 = 200_000;
 
+/// The one test of this binary: its parts run one after another on one thread, so that a lazy
+/// initialisation (the SIMD path, the thread pool) that a part's counted region triggers first
+/// is not counted by chance of which parallel test gets there first.
 #[test]
+fn the_core_runs_do_not_allocate() {
+    time_domain_run_lco_and_flutter_do_not_allocate();
+    freeplay_located_runs_batches_and_exponents_do_not_allocate();
+    several_mode_model_and_run_do_not_allocate();
+}
+
 fn time_domain_run_lco_and_flutter_do_not_allocate() {
     let case = Case::lee_1997();
     let (count, (outcome, tally, lco, fl, settled, _, _)) = allocations_during(|| {
@@ -179,7 +188,6 @@ fn time_domain_run_lco_and_flutter_do_not_allocate() {
     assert!(count >= 1, "the counting allocator missed an allocation");
 }
 
-#[test]
 fn freeplay_located_runs_batches_and_exponents_do_not_allocate() {
     let case = Case::lee_1997_freeplay();
     let (count, (switches, lco, settled, lambda)) = allocations_during(|| {
@@ -219,7 +227,6 @@ fn freeplay_located_runs_batches_and_exponents_do_not_allocate() {
     assert_eq!(count, 0, "allocations during the freeplay runs");
 }
 
-#[test]
 fn several_mode_model_and_run_do_not_allocate() {
     let mut case = Case::eken_kaya_2015();
     case.wing.bending_modes = 2;
