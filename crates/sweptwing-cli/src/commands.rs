@@ -189,6 +189,25 @@ fn present<R: Record>(record: &R, out: &OutArgs, dest: &Destination) -> Result<(
     Ok(())
 }
 
+/// `validate`: every published comparison ([`ops::validation`]); exit 1 after the table when a
+/// row lies outside its claimed agreement.
+pub fn validate(out: &OutArgs) -> Result<(), CliError> {
+    let dest = Destination::new(out.output.as_deref())?;
+    let record = controlled(Some((ops::COMPARISONS.len(), "comparisons")), ops::validation)?;
+    present(&record, out, &dest)?;
+    let outside: Vec<_> = record.rows.iter().filter(|r| !r.agrees()).map(|r| r.comparison.source).collect();
+    if outside.is_empty() {
+        Ok(())
+    } else {
+        Err(CliError::compute(format!(
+            "{} of {} comparisons outside their claimed agreement ({})",
+            outside.len(),
+            record.rows.len(),
+            outside.join("; ")
+        )))
+    }
+}
+
 pub fn cases(out: &OutArgs) -> Result<(), CliError> {
     let dest = Destination::new(out.output.as_deref())?;
     dest.write(&render(&ops::presets().table(), out.format()))

@@ -356,6 +356,12 @@ enum Command {
         #[arg(value_enum)]
         shell: clap_complete::Shell,
     },
+    /// Every published number sweptwing is compared with: theirs, ours, the difference and the
+    /// agreement claimed (exit 1 if any lies outside it)
+    #[command(after_help = "Examples:\n  \
+        sweptwing validate\n  \
+        sweptwing validate --format csv -o validation.csv")]
+    Validate(OutArgs),
     /// Jump speeds and bistable ranges, from the branch and from time-domain sweeps up and down.
     #[command(allow_negative_numbers = true)]
     Jumps {
@@ -591,6 +597,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Jumps { case, sweep, harmonics, out, to, step } => {
             commands::jumps(&case, &sweep, &harmonics, &out, to, step)
         }
+        Command::Validate(out) => commands::validate(&out),
     }
 }
 

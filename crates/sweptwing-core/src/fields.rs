@@ -110,6 +110,16 @@ impl Field {
         }
     }
 
+    /// What the field holds and its range, in words (`must be within ...`).
+    pub fn allowed(&self) -> &'static str {
+        match self.kind {
+            Kind::Number { allowed, .. } | Kind::Count { allowed, .. } => allowed,
+            Kind::LiftSlope => LIFT_SLOPE_RANGE,
+            Kind::Reference => REFERENCE_RANGE,
+            Kind::Choice { choices, .. } => choices,
+        }
+    }
+
     /// Whether the field is an input of `[wing.dimensional]` (it needs the table).
     pub fn is_dimensional(&self) -> bool {
         self.key.starts_with("wing.dimensional.")

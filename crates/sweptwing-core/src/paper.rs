@@ -22,3 +22,20 @@ pub const TABLE2: [Table2Row; 4] = [
     Table2Row { sweep_deg: 45.0, barmby_speed: 4.32, barmby_m_s: 121.595, two_pi_m_s: 108.972, three_d_m_s: 121.046 },
     Table2Row { sweep_deg: 60.0, barmby_speed: 5.56, barmby_m_s: 156.464, two_pi_m_s: 136.243, three_d_m_s: 156.057 },
 ];
+
+/// Goland (1945), the Goland wing's flutter speed, m/s, as the literature quotes it (preset
+/// `goland`).
+pub const GOLAND_1945_SPEED_M_S: f64 = 137.2;
+/// Goland (1945), the Goland wing's flutter frequency, rad/s.
+pub const GOLAND_1945_FREQUENCY_RAD_S: f64 = 70.7;
+/// Patil, Hodges & Cesnik (2001), the HALE wing's flutter speed, m/s (geometrically exact beam,
+/// finite-state aerodynamics; preset `hale-patil-2001`).
+pub const PATIL_2001_SPEED_M_S: f64 = 32.21;
+/// Patil, Hodges & Cesnik (2001), the HALE wing's flutter frequency, rad/s.
+pub const PATIL_2001_FREQUENCY_RAD_S: f64 = 22.61;
+/// Lee, Gong & Wong (1997), the linear flutter speed U*_L of their typical section (preset
+/// `lee-1997`), to the four decimals quoted.
+pub const LEE_1997_FLUTTER_SPEED: f64 = 6.2851;
+/// Lee, Gong & Wong (1997): two stable limit cycles coexist roughly between these speed ratios
+/// U/U_L (the lower and the upper fold of the branch), as quoted.
+pub const LEE_1997_BISTABLE: (f64, f64) = (1.85, 2.35);

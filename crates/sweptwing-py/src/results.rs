@@ -863,10 +863,10 @@ fn _schema(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 }
 
 /// The case's fields as the core's registry states them: ``[(TOML key, keyword, unit,
-/// meaning), ...]`` in TOML order.
+/// meaning, allowed values), ...]`` in TOML order.
 #[pyfunction]
-fn _fields() -> Vec<(&'static str, &'static str, &'static str, &'static str)> {
-    sweptwing_core::fields::FIELDS.iter().map(|f| (f.key, f.keyword, f.unit, f.doc)).collect()
+fn _fields() -> Vec<(&'static str, &'static str, &'static str, &'static str, &'static str)> {
+    sweptwing_core::fields::FIELDS.iter().map(|f| (f.key, f.keyword, f.unit, f.doc, f.allowed())).collect()
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

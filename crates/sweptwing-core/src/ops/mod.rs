@@ -27,6 +27,7 @@
 //! | [`atlas()`] | [`AtlasRequest`] | [`AtlasRecord`] |
 //! | [`curves()`] | [`CurvesRequest`] | [`CurvesRecord`] |
 //! | [`equilibria()`] | [`EquilibriaRequest`] | [`EquilibriaRecord`] |
+//! | [`validation()`] | (none: [`COMPARISONS`]) | [`ValidationRecord`] |
 
 pub mod limits;
 pub mod schema;
@@ -41,6 +42,7 @@ mod linear;
 mod periodic;
 mod speed;
 mod time_domain;
+mod validation;
 
 pub use crate::control::Control;
 pub use crate::sweep::Quantity;
@@ -68,6 +70,9 @@ pub(crate) use time_domain::lco_several_all;
 pub use time_domain::{
     History, LcoRecord, LcoRequest, LcoSweepRecord, LcoSweepRequest, RowSink, STATE_COLUMNS, SimulateRecord,
     SimulateRequest, SimulateStop, lco, lco_sweep, simulate,
+};
+pub use validation::{
+    Agreement, COMPARISONS, Comparison, Measure, ValidationRecord, ValidationRow, compare, validation,
 };
 
 /// The reduced frequency ω b/U∞ of an oscillation of frequency ratio ω/ω_α at free-stream speed
