@@ -695,3 +695,23 @@ fn a_case_from_stdin() {
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.contains("<stdin>"), "{err}");
 }
+
+/// `validate`: one JSON row per published comparison, each with theirs, ours and whether it
+/// agrees; the table ends with the note counting them; exit 0 when every row agrees. Every row
+/// of the JSON agrees with its own difference and bound as stated.
+#[test]
+fn validate_prints_every_comparison() {
+    let o = sweptwing(&["validate", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), sweptwing_core::ops::COMPARISONS.len());
+    for r in rows {
+        let (theirs, ours) = (r["theirs"].as_f64().unwrap(), r["ours"].as_f64().unwrap());
+        assert!((r["difference"].as_f64().unwrap() - (ours - theirs)).abs() < 1e-9, "{r}");
+        assert_eq!(r["agrees"], serde_json::Value::Bool(true), "{r}");
+    }
+    let table = stdout(&sweptwing(&["validate"]));
+    let n = rows.len();
+    assert!(table.contains(&format!("{n} of {n} published numbers within the agreement claimed")), "{table}");
+}
