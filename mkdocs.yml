@@ -34,6 +34,7 @@ markdown_extensions:
   - pymdownx.arithmatex: { generic: true }
 
 extra_javascript:
+  - javascripts/mathjax.js
   - https://unpkg.com/mathjax@3/es5/tex-mml-chtml.js
 
 plugins:
@@ -74,6 +75,8 @@ nav:
       - Command line: reference/cli.md
       - Python API: reference/python.md
       - Rust API: reference/rust.md
-  - Theory: MODEL.md
+  - Theory:
+      - The equations: theory.md
+      - The specification: MODEL.md
   - Validation: validation.md
   - Limitations: limitations.md
