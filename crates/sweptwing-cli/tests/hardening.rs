@@ -17,10 +17,30 @@ fn run(args: &[&str]) -> Output {
     Command::new(BIN).args(args).stdin(Stdio::null()).output().expect("the binary runs")
 }
 
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("sweptwing-hardening-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+/// A path in a temporary directory of its own, removed with everything in it when the value
+/// drops (the runs write outputs of tens of megabytes).
+struct Scratch {
+    _dir: tempfile::TempDir,
+    path: PathBuf,
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = PathBuf;
+    fn deref(&self) -> &PathBuf {
+        &self.path
+    }
+}
+
+impl AsRef<std::path::Path> for Scratch {
+    fn as_ref(&self) -> &std::path::Path {
+        &self.path
+    }
+}
+
+fn temp(name: &str) -> Scratch {
+    let dir = tempfile::Builder::new().prefix("sweptwing-hardening-").tempdir().unwrap();
+    let path = dir.path().join(name);
+    Scratch { _dir: dir, path }
 }
 
 fn stderr(o: &Output) -> String {
