@@ -18,8 +18,10 @@
 //! | [`vg()`] | [`VgRequest`] | [`VgRecord`] |
 //! | [`simulate()`] | [`SimulateRequest`] | [`SimulateRecord`] (rows streamed to a [`RowSink`]) |
 //! | [`lco()`] | [`LcoRequest`] | [`LcoRecord`] |
+//! | [`lco_at_speeds()`] | [`LcoRequest`] and speeds | one [`LcoRecord`] per speed |
 //! | [`lco_sweep()`] | [`LcoSweepRequest`] | [`LcoSweepRecord`] |
 //! | [`hb()`] | [`HbRequest`] | [`HbRecord`] |
+//! | [`hb_at_speeds()`] | [`HbRequest`] and speeds | one [`HbRecord`] per speed |
 //! | [`branch()`] | [`BranchRequest`] | [`BranchRecord`] |
 //! | [`jumps()`] | [`JumpsRequest`] | [`JumpsRecord`] |
 //! | [`bifurcation()`] | [`BifurcationRequest`] | [`BifurcationRecord`] |
@@ -60,14 +62,14 @@ pub use linear::{
 };
 pub use periodic::{
     BranchRecord, BranchRequest, Harmonics, HbRecord, HbRequest, JumpEvent, JumpsRecord, JumpsRequest, OrbitRequest,
-    STABILITY_TOL, branch, hb, jumps, orbit,
+    STABILITY_TOL, branch, hb, hb_at_speeds, jumps, orbit,
 };
 pub use schema::{Column, Kind, Record, Table, Value};
 pub use speed::{Speed, SpeedPoint, resolve_speed};
 pub(crate) use time_domain::lco_several_all;
 pub use time_domain::{
     History, LcoRecord, LcoRequest, LcoSweepRecord, LcoSweepRequest, RowSink, STATE_COLUMNS, SimulateRecord,
-    SimulateRequest, SimulateStop, lco, lco_sweep, simulate,
+    SimulateRequest, SimulateStop, lco, lco_at_speeds, lco_sweep, simulate,
 };
 
 /// The reduced frequency ω b/U∞ of an oscillation of frequency ratio ω/ω_α at free-stream speed
@@ -84,4 +86,46 @@ pub fn linspace(a: f64, b: f64, n: usize) -> std::vec::Vec<f64> {
         1 => std::vec![a],
         _ => (0..n).map(|i| a + (b - a) * i as f64 / (n - 1) as f64).collect(),
     }
+}
+
+/// `run` at each of `speeds` in parallel (rayon, on the current pool), one independent point
+/// each, in input order: the point operations of one speed ([`lco`], [`hb`]) run over an array
+/// of speeds, each point exactly the single call's. At least one speed and at most
+/// [`limits::MAX_SWEEP_POINTS`]. Each finished point ticks the progress of `control`; a stop
+/// ends the points not yet started and gives [`crate::Error::Interrupted`]. The error of a
+/// failing point is the first one in input order.
+pub(crate) fn at_speeds<T: Send>(
+    speeds: &[Speed],
+    control: &Control<'_>,
+    run: impl Fn(Speed) -> crate::Result<T> + Sync,
+) -> crate::Result<std::vec::Vec<T>> {
+    use rayon::prelude::*;
+    limits::check("points", speeds.len() as f64, limits::MAX_SWEEP_POINTS as f64, "give fewer speeds")?;
+    if speeds.is_empty() {
+        return Err(crate::Error::InvalidArgument { name: "speeds", value: 0.0, allowed: "give at least one speed" });
+    }
+    let done: std::vec::Vec<crate::Result<Option<T>>> = speeds
+        .par_iter()
+        .map(|&s| {
+            if control.stopped() {
+                return Ok(None);
+            }
+            match run(s) {
+                Ok(v) => {
+                    control.tick();
+                    Ok(Some(v))
+                }
+                Err(crate::Error::Interrupted) => Ok(None),
+                Err(e) => Err(e),
+            }
+        })
+        .collect();
+    let mut out = std::vec::Vec::with_capacity(done.len());
+    for d in done {
+        match d? {
+            Some(v) => out.push(v),
+            None => return Err(crate::Error::Interrupted),
+        }
+    }
+    Ok(out)
 }

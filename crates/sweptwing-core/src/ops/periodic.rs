@@ -150,6 +150,21 @@ pub fn hb(case: &Case, request: &HbRequest, control: &Control<'_>) -> Result<HbR
     Ok(HbRecord::new(speed, request.harmonics, solution, &exponents))
 }
 
+/// [`hb`] at each of `speeds` (the speed of `request` is ignored), in parallel: the limit cycle
+/// by harmonic balance and its Floquet stability at every speed, one record per speed in input
+/// order, each equal to the single call's bit for bit (every point runs [`hb`] itself). At least
+/// one speed and at most [`super::limits::MAX_SWEEP_POINTS`]; each finished point ticks the
+/// progress of `control`, and a stop gives [`Error::Interrupted`]. A point whose Newton iteration
+/// does not converge fails the whole call (the first such point in input order).
+pub fn hb_at_speeds(
+    case: &Case,
+    request: &HbRequest,
+    speeds: &[Speed],
+    control: &Control<'_>,
+) -> Result<Vec<HbRecord>, Error> {
+    super::at_speeds(speeds, control, |speed| hb(case, &HbRequest { speed, ..*request }, control))
+}
+
 impl HbRecord {
     /// The record of an orbit with its exponents: stable within [`STABILITY_TOL`], and the
     /// leading real part besides the phase mode.

@@ -616,6 +616,20 @@ pub fn lco(case: &Case, request: &LcoRequest, control: &Control<'_>) -> Result<L
     Ok(LcoRecord { speed, lco, tau_limit: request.tau_end, lyapunov, tip })
 }
 
+/// [`lco`] at each of `speeds` (the speed of `request` is ignored), in parallel: the motion a
+/// run from the case's initial condition settles into at every speed, one record per speed in
+/// input order, each equal to the single call's bit for bit (every point runs [`lco`] itself).
+/// At least one speed and at most [`super::limits::MAX_SWEEP_POINTS`]; each
+/// finished point ticks the progress of `control`, and a stop gives [`Error::Interrupted`].
+pub fn lco_at_speeds(
+    case: &Case,
+    request: &LcoRequest,
+    speeds: &[Speed],
+    control: &Control<'_>,
+) -> Result<Vec<LcoRecord>, Error> {
+    super::at_speeds(speeds, control, |speed| lco(case, &LcoRequest { speed, ..*request }, control))
+}
+
 /// The motion settled into at each of several speed ratios, each run from the case's initial
 /// condition, in parallel.
 #[derive(Debug, Clone, PartialEq, Default)]
