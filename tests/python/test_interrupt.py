@@ -54,6 +54,13 @@ CALLS = {
     "bifurcation": "sw.bifurcation('lee-1997-freeplay', [0.28], tau_end=1e7)",
     "bifurcation_batched": "sw.bifurcation('lee-1997', [1.2, 1.3], 'from-rest', tau_end=1e7, batched=True)",
     # Lockstep lanes (the settling integrator) across the param values.
+    # Arrays of speeds (issue 14): long runs stopped inside, and many short points stopped between.
+    "lco_array": "sw.lco('lee-1997', np.linspace(1.0001, 1.0002, 64), dt=0.01, tau_end=1e6)",
+    "harmonic_balance_array": "sw.harmonic_balance('lee-1997', np.linspace(1.1, 2.0, 200000))",
+    # With a progress bar (a fake tqdm: the bar is moved from the calling thread while it polls).
+    "lco_array_progress": "__import__('sys').modules.__setitem__('tqdm.auto', type('m', (), {'tqdm': "
+    "type('b', (), {'__init__': lambda s, **k: None, 'update': lambda s, n: None, 'close': lambda s: None})})) "
+    "or sw.lco('lee-1997', np.linspace(1.0001, 1.0002, 64), dt=0.01, tau_end=1e6, progress=True)",
     "atlas": "sw.atlas('lee-1997', ('sweep_deg', [0.0, 10.0]), speed_ratio=[1.0001], dt=0.01, tau_end=1e7)",
 }
 

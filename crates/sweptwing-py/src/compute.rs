@@ -5,10 +5,10 @@
 use crate::case::case_arg;
 use crate::convert::{self, arg, float_array, lift_slope_of, py_shape};
 use crate::results::{
-    Atlas, Bifurcation, Branch, Curves, Equilibria, Flutter, FlutterModes, FlutterSweep, HarmonicBalance, Jumps, Lco,
-    Simulation, Vg, schema_of, table_dict,
+    Atlas, Bifurcation, Branch, Curves, Equilibria, Flutter, FlutterModes, FlutterSweep, HarmonicBalance,
+    HarmonicBalanceTable, Jumps, Lco, LcoTable, Simulation, Vg, schema_of, table_dict,
 };
-use crate::{PyCase, core_err, interruptible};
+use crate::{PyCase, core_err, interruptible, progress_bar};
 use num_complex::Complex64;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -50,6 +50,43 @@ fn run_op<T: Send + 'static>(
     op: impl FnOnce(&Control<'_>) -> sweptwing_core::Result<T> + Send + 'static,
 ) -> PyResult<T> {
     interruptible(py, threads, move |stop| op(&Control::stop_on(stop)))?.map_err(core_err)
+}
+
+/// [`run_op`] with a progress bar (see [`crate::interruptible_with_progress`]): the operation's
+/// control ticks a counter for every finished point, which moves `bar` from the calling thread.
+fn run_op_progress<T: Send + 'static>(
+    py: Python<'_>,
+    threads: Option<usize>,
+    bar: Option<Py<PyAny>>,
+    op: impl FnOnce(&Control<'_>) -> sweptwing_core::Result<T> + Send + 'static,
+) -> PyResult<T> {
+    crate::interruptible_with_progress(py, threads, bar, move |stop, done| {
+        let tick = || {
+            done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        };
+        op(&Control { progress: Some(&tick), stop: Some(stop) })
+    })?
+    .map_err(core_err)
+}
+
+/// The speeds of a point operation: one (the scalar call) or many (a table), from the two speed
+/// arguments, of which exactly one is given.
+enum Speeds {
+    One(Speed),
+    Many(Vec<Speed>),
+}
+
+fn speeds_of(speed_ratio: Option<convert::Points>, speed: Option<convert::Points>) -> PyResult<Speeds> {
+    use convert::Points::{Many, One};
+    let to = |v: Vec<f64>, f: fn(f64) -> Speed| v.into_iter().map(f).collect();
+    match (speed_ratio, speed) {
+        (Some(One(r)), None) => Ok(Speeds::One(Speed::Ratio(r))),
+        (None, Some(One(u))) => Ok(Speeds::One(Speed::Free(u))),
+        (Some(Many(r)), None) => Ok(Speeds::Many(to(r, Speed::Ratio))),
+        (None, Some(Many(u))) => Ok(Speeds::Many(to(u, Speed::Free))),
+        (None, None) => Err(PyValueError::new_err("give speed_ratio (U/U_L) or speed (U*)")),
+        (Some(_), Some(_)) => Err(PyValueError::new_err("give one of speed_ratio and speed, not both")),
+    }
 }
 
 /// Warnings of a record as Python warnings (`UserWarning`).
@@ -155,9 +192,10 @@ fn slopes_of(lift_slope: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<LiftSlope>> 
 /// None for both ``"2pi"`` and ``"3d"`` as the CLI does. Angles where the search finds no
 /// crossing (the wing is unstable from the lowest speed on) have kind ``"not-found"`` and NaN
 /// speeds, with a warning. ``threads`` runs the sweep on a local pool of that many threads
-/// (None: all cores). Releases the GIL; Ctrl-C stops it between points.
+/// (None: all cores); ``progress=True`` shows a tqdm bar of the points done. Releases the GIL;
+/// Ctrl-C stops it between points.
 #[pyfunction]
-#[pyo3(signature = (case, sweep_deg, lift_slope = None, *, max_speed = 100.0, threads = None))]
+#[pyo3(signature = (case, sweep_deg, lift_slope = None, *, max_speed = 100.0, threads = None, progress = false))]
 fn flutter_sweep(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
@@ -165,6 +203,7 @@ fn flutter_sweep(
     lift_slope: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = arg::max_speed)] max_speed: f64,
     #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
+    #[pyo3(from_py_with = arg::progress)] progress: bool,
 ) -> PyResult<FlutterSweep> {
     let c = case_arg(case, None, None)?;
     let request = ops::FlutterSweepRequest {
@@ -172,7 +211,10 @@ fn flutter_sweep(
         lift_slopes: slopes_of(lift_slope)?,
         flutter: ops::FlutterRequest { max_speed, ..Default::default() },
     };
-    let r = run_op(py, threads, move |control| ops::flutter_sweep(&c, &request, control))?;
+    // The CLI's two models when none is given.
+    let models = if request.lift_slopes.is_empty() { 2 } else { request.lift_slopes.len() };
+    let bar = progress_bar(py, progress, request.sweep_deg.len() * models, "flutter_sweep")?;
+    let r = run_op_progress(py, threads, bar, move |control| ops::flutter_sweep(&c, &request, control))?;
     result(py, &r, &[], FlutterSweep::from_dict)
 }
 
@@ -296,32 +338,63 @@ fn simulate(
 /// A divergent motion has None for its amplitudes and mean. With ``lyapunov``, also the largest
 /// Lyapunov exponent of the settled motion per unit τ (``.lyapunov``: > 0 chaos, ≈ 0 a limit
 /// cycle, < 0 rest); a motion without a short period is classified ``"chaotic"`` or
-/// ``"quasi-periodic"`` by it either way. Releases the GIL; Ctrl-C stops it.
+/// ``"quasi-periodic"`` by it either way.
+///
+/// A 1-D array (or list) of speeds runs every point in parallel (on ``threads`` threads; None:
+/// all cores), each exactly the single call at that speed, and gives an ``LcoTable`` with one row
+/// per speed; at most ``MAX_SWEEP_POINTS`` (10⁶) values, each finite. ``progress=True`` shows a
+/// tqdm bar of the points done. Releases the GIL; Ctrl-C stops it.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, *, speed = None, dt = 0.05, tau_end = 10000.0,
-                    sweep_deg = None, lift_slope = None, max_steps = 10_000_000_000, lyapunov = false))]
+                    sweep_deg = None, lift_slope = None, max_steps = 10_000_000_000, lyapunov = false,
+                    threads = None, progress = false))]
 #[allow(clippy::too_many_arguments)]
 fn lco(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
-    #[pyo3(from_py_with = arg::speed_ratio)] speed_ratio: Option<f64>,
-    #[pyo3(from_py_with = arg::speed)] speed: Option<f64>,
+    #[pyo3(from_py_with = arg::speed_ratio_points)] speed_ratio: Option<convert::Points>,
+    #[pyo3(from_py_with = arg::speed_points)] speed: Option<convert::Points>,
     #[pyo3(from_py_with = arg::dt)] dt: f64,
     #[pyo3(from_py_with = arg::tau_end)] tau_end: f64,
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = arg::max_steps)] max_steps: u64,
     #[pyo3(from_py_with = arg::lyapunov)] lyapunov: bool,
-) -> PyResult<Lco> {
+    #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
+    #[pyo3(from_py_with = arg::progress)] progress: bool,
+) -> PyResult<Py<PyAny>> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let request = ops::LcoRequest { speed: speed_of(speed_ratio, speed)?, dt, tau_end, max_steps, lyapunov };
-    let r = run_op(py, None, move |control| ops::lco(&c, &request, control))?;
+    let speeds = speeds_of(speed_ratio, speed)?;
+    let request = ops::LcoRequest { speed: Speed::default(), dt, tau_end, max_steps, lyapunov };
+    match speeds {
+        Speeds::One(speed) => {
+            let request = ops::LcoRequest { speed, ..request };
+            let bar = progress_bar(py, progress, 1, "lco")?;
+            let r = run_op_progress(py, threads, bar, move |control| {
+                let r = ops::lco(&c, &request, control)?;
+                control.tick();
+                Ok(r)
+            })?;
+            Ok(Bound::new(py, lco_of(py, &r)?)?.into_any().unbind())
+        }
+        Speeds::Many(speeds) => {
+            let bar = progress_bar(py, progress, speeds.len(), "lco")?;
+            let rs =
+                run_op_progress(py, threads, bar, move |control| ops::lco_at_speeds(&c, &request, &speeds, control))?;
+            let rows = rs.iter().map(|r| Py::new(py, lco_of(py, r)?)).collect::<PyResult<Vec<_>>>()?;
+            Ok(Bound::new(py, LcoTable { rows })?.into_any().unbind())
+        }
+    }
+}
+
+/// The result object of one `lco` record.
+fn lco_of(py: Python<'_>, r: &ops::LcoRecord) -> PyResult<Lco> {
     let extras = [
         ("plunge_mean", r.lco.plunge_mean.into_pyobject(py)?.into_any()),
         ("state", PyArray1::from_slice(py, &r.lco.state).into_any()),
         ("lyapunov", r.lyapunov.flatten().into_pyobject(py)?.into_any()),
     ];
-    result(py, &r, &extras, Lco::from_dict)
+    result(py, r, &extras, Lco::from_dict)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -331,30 +404,62 @@ fn lco(
 /// ``harmonics`` (odd ones only unless ``all_harmonics``), started from the limit cycle a
 /// time-domain run settles into (or from the flutter mode), with its Floquet stability by the
 /// monodromy matrix (``floquet="monodromy"``, or None: the default) or Hill's method
-/// (``floquet="hill"``)
-/// (``sweptwing hb``). Raises ``RuntimeError`` when Newton does not converge. Releases the GIL.
+/// (``floquet="hill"``) (``sweptwing hb``). The speed is ``speed_ratio`` = U/U_L or ``speed`` = U*.
+///
+/// A 1-D array (or list) of speeds solves every point in parallel (on ``threads`` threads; None:
+/// all cores), each exactly the single call at that speed, and gives a ``HarmonicBalanceTable``
+/// with one row per speed; at most ``MAX_SWEEP_POINTS`` (10⁶) values, each finite.
+/// ``progress=True`` shows a tqdm bar of the points done. Raises ``RuntimeError`` when Newton
+/// does not converge (at any of the speeds). Releases the GIL; Ctrl-C stops an array between
+/// points.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, harmonics = 9, all_harmonics = false, *, speed = None,
-                    sweep_deg = None, lift_slope = None, floquet = None))]
+                    sweep_deg = None, lift_slope = None, floquet = None, threads = None, progress = false))]
 #[allow(clippy::too_many_arguments)]
 fn harmonic_balance(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
-    #[pyo3(from_py_with = arg::speed_ratio)] speed_ratio: Option<f64>,
+    #[pyo3(from_py_with = arg::speed_ratio_points)] speed_ratio: Option<convert::Points>,
     #[pyo3(from_py_with = arg::harmonics)] harmonics: usize,
     #[pyo3(from_py_with = arg::all_harmonics)] all_harmonics: bool,
-    #[pyo3(from_py_with = arg::speed)] speed: Option<f64>,
+    #[pyo3(from_py_with = arg::speed_points)] speed: Option<convert::Points>,
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = arg::floquet)] floquet: Option<Method>,
-) -> PyResult<HarmonicBalance> {
+    #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
+    #[pyo3(from_py_with = arg::progress)] progress: bool,
+) -> PyResult<Py<PyAny>> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
+    let speeds = speeds_of(speed_ratio, speed)?;
     let request = ops::HbRequest {
-        speed: speed_of(speed_ratio, speed)?,
+        speed: Speed::default(),
         harmonics: ops::Harmonics { harmonics, all: all_harmonics },
         floquet: floquet.unwrap_or_default(),
     };
-    let r = run_op(py, None, move |control| ops::hb(&c, &request, control))?;
+    let case_of = c;
+    match speeds {
+        Speeds::One(speed) => {
+            let request = ops::HbRequest { speed, ..request };
+            let bar = progress_bar(py, progress, 1, "harmonic_balance")?;
+            let r = run_op_progress(py, threads, bar, move |control| {
+                let r = ops::hb(&c, &request, control)?;
+                control.tick();
+                Ok(r)
+            })?;
+            Ok(Bound::new(py, hb_of(py, &r, &case_of)?)?.into_any().unbind())
+        }
+        Speeds::Many(speeds) => {
+            let bar = progress_bar(py, progress, speeds.len(), "harmonic_balance")?;
+            let rs =
+                run_op_progress(py, threads, bar, move |control| ops::hb_at_speeds(&c, &request, &speeds, control))?;
+            let rows = rs.iter().map(|r| Py::new(py, hb_of(py, r, &case_of)?)).collect::<PyResult<Vec<_>>>()?;
+            Ok(Bound::new(py, HarmonicBalanceTable { rows })?.into_any().unbind())
+        }
+    }
+}
+
+/// The result object of one `harmonic_balance` record of case `c`.
+fn hb_of(py: Python<'_>, r: &ops::HbRecord, c: &sweptwing_core::Case) -> PyResult<HarmonicBalance> {
     let sol = &r.solution;
     let e = sol.extent();
     let m = sol.layout.order();
@@ -371,9 +476,9 @@ fn harmonic_balance(
         ("exponents", PyArray1::from_slice(py, &r.exponents).into_any()),
         ("cos", arr2(py, cos, m + 1)?.into_bound(py)),
         ("sin", arr2(py, sin, m + 1)?.into_bound(py)),
-        ("case", Bound::new(py, PyCase { inner: c })?.into_any()),
+        ("case", Bound::new(py, PyCase { inner: *c })?.into_any()),
     ];
-    result(py, &r, &extras, HarmonicBalance::from_dict)
+    result(py, r, &extras, HarmonicBalance::from_dict)
 }
 
 /// `HarmonicBalance.orbit`: one period sampled from the stored coefficients.
@@ -517,10 +622,11 @@ fn jumps(
 /// (from rest only) the speeds run in lockstep batches of 8 on the vectorised integrator, each
 /// to ``tau_end``, and the maxima after τ_end/2 are the points (a fixed length instead of the
 /// settling test: faster for dense diagrams; ``mean_deg`` is then NaN). Releases the GIL;
-/// Ctrl-C stops it, keeping the speeds done (with a warning).
+/// ``progress=True`` shows a tqdm bar of the speeds done. Ctrl-C stops it, keeping the speeds
+/// done (with a warning).
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratios, direction = "up", *, tau_end = 10000.0, threads = None,
-                    batched = false, sweep_deg = None, lift_slope = None))]
+                    batched = false, sweep_deg = None, lift_slope = None, progress = false))]
 #[allow(clippy::too_many_arguments)]
 fn bifurcation(
     py: Python<'_>,
@@ -532,6 +638,7 @@ fn bifurcation(
     #[pyo3(from_py_with = arg::batched)] batched: bool,
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
+    #[pyo3(from_py_with = arg::progress)] progress: bool,
 ) -> PyResult<Bifurcation> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
     let request = ops::BifurcationRequest {
@@ -540,7 +647,10 @@ fn bifurcation(
         tau_end,
         batched,
     };
-    let r = run_op(py, threads, move |control| ops::bifurcation(&c, &request, control))?;
+    let runs = request.speed_ratios.len();
+    let total = if request.direction == ops::Direction::Both { 2 * runs } else { runs };
+    let bar = progress_bar(py, progress, total, "bifurcation")?;
+    let r = run_op_progress(py, threads, bar, move |control| ops::bifurcation(&c, &request, control))?;
     result(py, &r, &[], Bifurcation::from_dict)
 }
 
@@ -696,11 +806,12 @@ fn _atlas_grid(
 /// :func:`lco` at that case and speed bit for bit. With ``stability``, each periodic point also
 /// gets its harmonic-balance orbit (all harmonics, H = 9) and Floquet stability: columns
 /// ``hb_amplitude_deg``, ``stable`` and ``leading_multiplier``. ``threads`` sizes a local pool
-/// (None: all cores). Releases the GIL; Ctrl-C stops it. :func:`sweptwing.atlas` presents the
-/// result as an xarray Dataset or a pandas DataFrame.
+/// (None: all cores); ``progress=True`` shows a tqdm bar of the points done (with ``stability``
+/// each point counts twice: its run and its orbit). Releases the GIL; Ctrl-C stops it.
+/// :func:`sweptwing.atlas` presents the result as an xarray Dataset or a pandas DataFrame.
 #[pyfunction]
 #[pyo3(signature = (case, param, *, speed_ratio = None, speed = None, dt = 0.05, tau_end = 10000.0,
-                    stability = false, threads = None))]
+                    stability = false, threads = None, progress = false))]
 #[allow(clippy::too_many_arguments)]
 fn atlas(
     py: Python<'_>,
@@ -712,13 +823,17 @@ fn atlas(
     #[pyo3(from_py_with = arg::tau_end)] tau_end: f64,
     #[pyo3(from_py_with = arg::stability)] stability: bool,
     #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
+    #[pyo3(from_py_with = arg::progress)] progress: bool,
 ) -> PyResult<Atlas> {
     let c = case_arg(case, None, None)?;
     let field = param.0;
     let (axis, request) = atlas_request(param, speed_ratio, speed, dt, tau_end, stability)?;
     let param_values = arr1(py, request.param.1.clone());
     let speed_values = arr1(py, request.speeds.values().to_vec());
-    let r = run_op(py, threads, move |control| ops::atlas(&c, &request, control)).map_err(param_err(field.key))?;
+    let points = request.param.1.len() * request.speeds.values().len();
+    let bar = progress_bar(py, progress, if stability { 2 * points } else { points }, "atlas")?;
+    let r = run_op_progress(py, threads, bar, move |control| ops::atlas(&c, &request, control))
+        .map_err(param_err(field.key))?;
     warn(py, &r)?;
     let t = r.table();
     Ok(Atlas {

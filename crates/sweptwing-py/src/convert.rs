@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyComplex, PyDict, PyFloat, PyInt, PyString};
 use sweptwing_core::case::LiftSlope;
 
-pub use sweptwing_core::ops::limits::MAX_ORBIT_POINTS;
+pub use sweptwing_core::ops::limits::{MAX_ORBIT_POINTS, MAX_SWEEP_POINTS};
 
 fn bad(msg: String) -> PyErr {
     PyValueError::new_err(msg)
@@ -187,6 +187,51 @@ pub fn float_array(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     Ok(a.as_array().iter().copied().collect())
 }
 
+/// A speed argument of a point operation (`lco`, `harmonic_balance`): one number, or a 1-D
+/// array of them (one point per value).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Points {
+    /// A scalar: the single-point call, with its result type.
+    One(f64),
+    /// A 1-D array: one point per value, a table result.
+    Many(Vec<f64>),
+}
+
+/// [`Points`] from `obj`, or `None` for `None`: a real number (as [`real`]; a 0-d array is one)
+/// is one point; a list, tuple or 1-D array of numbers (as [`float_array`]) is many, each finite,
+/// at least one and at most [`MAX_SWEEP_POINTS`]. Strings, bools, complex numbers, 2-D arrays,
+/// an empty array and NaN or infinite values raise `ValueError` naming `name`.
+pub fn points(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Option<Points>> {
+    if obj.is_none() {
+        return Ok(None);
+    }
+    let scalar = real(name, obj);
+    let many = !(obj.is_instance_of::<PyString>()
+        || obj.is_instance_of::<PyBytes>()
+        || obj.is_instance_of::<PyBool>()
+        || obj.is_instance_of::<PyComplex>()
+        || obj.is_instance_of::<PyDict>());
+    let v = match scalar {
+        Ok(x) => return Ok(Some(Points::One(x))),
+        Err(e) if !many => return Err(e),
+        Err(_) => float_array(name, obj)?,
+    };
+    if v.is_empty() {
+        return Err(bad(format!("{name}: got an empty array, give at least one value")));
+    }
+    if v.len() > MAX_SWEEP_POINTS {
+        return Err(bad(format!(
+            "{name}: {} values, more than {MAX_SWEEP_POINTS} (MAX_SWEEP_POINTS, the cap on the points of one \
+             call; each is a run and keeps a row): split the array",
+            v.len()
+        )));
+    }
+    if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        return Err(bad(format!("{name}[{i}] = {x}: every value must be finite")));
+    }
+    Ok(Some(Points::Many(v)))
+}
+
 /// The cores a local pool may use: `std::thread::available_parallelism()` (which honours CPU
 /// affinity and cgroup quotas).
 pub fn available_threads() -> usize {
@@ -354,6 +399,21 @@ pub mod arg {
     /// A thread count (see [`super::threads`]).
     pub fn threads(obj: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {
         super::threads(obj)
+    }
+
+    /// U/U_L: one number, an array of them, or None.
+    pub fn speed_ratio_points(obj: &Bound<'_, PyAny>) -> PyResult<Option<Points>> {
+        super::points("speed_ratio", obj)
+    }
+
+    /// U*: one number, an array of them, or None.
+    pub fn speed_points(obj: &Bound<'_, PyAny>) -> PyResult<Option<Points>> {
+        super::points("speed", obj)
+    }
+
+    /// Show a progress bar (tqdm).
+    pub fn progress(obj: &Bound<'_, PyAny>) -> PyResult<bool> {
+        flag("progress", obj)
     }
 
     /// Points of an orbit: 2 up to [`MAX_ORBIT_POINTS`].

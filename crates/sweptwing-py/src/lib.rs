@@ -25,7 +25,7 @@ mod results;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
 
 pub use case::PyCase;
@@ -60,26 +60,79 @@ where
     F: FnOnce(&AtomicBool) -> T + Send + 'static,
     T: Send + 'static,
 {
+    interruptible_with_progress(py, threads, None, move |stop, _| work(stop))
+}
+
+/// A progress bar (`tqdm.auto.tqdm`) over `total` points, or None when `progress` is False.
+/// tqdm is optional: without it `progress=True` raises `ImportError` naming the extra.
+pub(crate) fn progress_bar(py: Python<'_>, progress: bool, total: usize, desc: &str) -> PyResult<Option<Py<PyAny>>> {
+    if !progress {
+        return Ok(None);
+    }
+    let tqdm = py.import("tqdm.auto").map_err(|_| {
+        pyo3::exceptions::PyImportError::new_err(
+            "progress=True needs tqdm: pip install 'sweptwing[progress]' (or pip install tqdm)",
+        )
+    })?;
+    let kwargs = pyo3::types::PyDict::new(py);
+    kwargs.set_item("total", total)?;
+    kwargs.set_item("desc", desc)?;
+    kwargs.set_item("unit", "point")?;
+    Ok(Some(tqdm.getattr("tqdm")?.call((), Some(&kwargs))?.unbind()))
+}
+
+/// [`interruptible`] with a progress bar: `work` gets a counter of finished points besides the
+/// stop flag (the operation's control ticks it), and every 20 ms the calling thread moves `bar`
+/// (a tqdm bar, with the GIL) by the points finished since; the bar is closed at the end, on
+/// success, error or interrupt alike. The computation is the same with and without a bar.
+pub(crate) fn interruptible_with_progress<T, F>(
+    py: Python<'_>,
+    threads: Option<usize>,
+    bar: Option<Py<PyAny>>,
+    work: F,
+) -> PyResult<T>
+where
+    F: FnOnce(&AtomicBool, &AtomicUsize) -> T + Send + 'static,
+    T: Send + 'static,
+{
     let pool = thread_pool(threads)?;
     let stop = Arc::new(AtomicBool::new(false));
+    let done = Arc::new(AtomicUsize::new(0));
     let (tx, rx) = std::sync::mpsc::channel();
     let flag = Arc::clone(&stop);
+    let count = Arc::clone(&done);
     std::thread::Builder::new()
         .name("sweptwing-call".into())
         .spawn(move || {
             let out = match pool {
-                Some(p) => p.install(|| work(&flag)),
-                None => work(&flag),
+                Some(p) => p.install(|| work(&flag, &count)),
+                None => work(&flag, &count),
             };
             let _ = tx.send(out);
         })
         .map_err(|e| PyRuntimeError::new_err(format!("cannot start a worker thread: {e}")))?;
-    py.detach(move || {
+    let mut shown = 0usize;
+    // Moves the bar to the points finished so far (with the GIL).
+    let mut advance = |py: Python<'_>| -> PyResult<()> {
+        if let Some(b) = &bar {
+            let now = done.load(Ordering::Relaxed);
+            if now > shown {
+                b.call_method1(py, "update", (now - shown,))?;
+                shown = now;
+            }
+        }
+        Ok(())
+    };
+    let step = &mut advance;
+    let out = py.detach(move || {
         loop {
             match rx.recv_timeout(Duration::from_millis(20)) {
                 Ok(v) => return Ok(v),
                 Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
-                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                    if let Err(e) = Python::attach(|py| {
+                        py.check_signals()?;
+                        step(py)
+                    }) {
                         stop.store(true, Ordering::Relaxed);
                         return Err(e);
                     }
@@ -89,7 +142,14 @@ where
                 }
             }
         }
-    })
+    });
+    if let Some(b) = &bar {
+        if out.is_ok() {
+            advance(py)?;
+        }
+        b.call_method0(py, "close")?;
+    }
+    out
 }
 
 /// Nonlinear aeroelastic analysis of swept wings (Eken & Kaya 2015): the compiled core.

@@ -104,6 +104,7 @@ macro_rules! result_class {
             $( $(#[doc = $fdoc:literal])* $field:ident : $ty:ty ),* $(,)?
         }
         methods { $($methods:tt)* }
+        $($tabular:ident)?
     ) => {
         $(#[doc = $doc])*
         #[pyclass(module = "sweptwing._core", frozen, get_all)]
@@ -149,8 +150,62 @@ macro_rules! result_class {
             }
 
             $($methods)*
+
+            $(
+                /// The table as a pandas DataFrame, one row per table row, each column's unit
+                /// and meaning (from the operation's column schema) in ``attrs["units"]`` and
+                /// ``attrs["descriptions"]``.
+                ///
+                /// Returns
+                /// -------
+                /// pandas.DataFrame
+                ///     The columns of ``to_dict()``, null as NaN (numbers) or None.
+                ///
+                /// Raises
+                /// ------
+                /// ImportError
+                ///     Without pandas (``pip install 'sweptwing[pandas]'``).
+                fn to_pandas<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+                    let _ = stringify!($tabular);
+                    frames(slf.as_any(), "to_pandas")
+                }
+
+                /// The table as an xarray Dataset, one data variable per column, each with
+                /// ``attrs["units"]`` and ``attrs["long_name"]`` from the operation's column
+                /// schema.
+                ///
+                /// Returns
+                /// -------
+                /// xarray.Dataset
+                ///     The columns over the dimension ``row`` (a V-g result: over ``speed`` and
+                ///     ``root``).
+                ///
+                /// Raises
+                /// ------
+                /// ImportError
+                ///     Without xarray (``pip install 'sweptwing[xarray]'``).
+                fn to_xarray<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+                    frames(slf.as_any(), "to_xarray")
+                }
+
+                /// A small HTML table of the leading rows with the units, for notebooks.
+                ///
+                /// Returns
+                /// -------
+                /// str
+                ///     The HTML, every text escaped.
+                fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+                    frames(slf.as_any(), "repr_html")
+                }
+            )?
         }
     };
+}
+
+/// `sweptwing._frames.<function>(obj)`: the presentation of a table as pandas, xarray or HTML
+/// (in Python, where the optional libraries are imported lazily).
+fn frames<'py>(obj: &Bound<'py, PyAny>, function: &str) -> PyResult<Bound<'py, PyAny>> {
+    obj.py().import("sweptwing._frames")?.getattr(function)?.call1((obj,))
 }
 
 result_class! {
@@ -229,6 +284,7 @@ result_class! {
             self.kind.len()
         }
     }
+    tabular
 }
 
 result_class! {
@@ -270,6 +326,7 @@ result_class! {
             self.kind.len()
         }
     }
+    tabular
 }
 
 result_class! {
@@ -320,6 +377,7 @@ result_class! {
             self.speed.bind(py).len()
         }
     }
+    tabular
 }
 
 fn column<'py>(states: &Bound<'py, PyAny>, i: usize) -> PyResult<Bound<'py, PyAny>> {
@@ -417,6 +475,7 @@ result_class! {
             self.tau.bind(py).len()
         }
     }
+    tabular
 }
 
 result_class! {
@@ -594,6 +653,7 @@ result_class! {
             self.stable.len()
         }
     }
+    tabular
 }
 
 result_class! {
@@ -634,6 +694,7 @@ result_class! {
             self.source.len()
         }
     }
+    tabular
 }
 
 result_class! {
@@ -662,6 +723,296 @@ result_class! {
         fn __len__(&self) -> usize {
             self.kind.len()
         }
+    }
+    tabular
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tables of point results (an array of speeds): one scalar record per row
+
+/// One column of a row table from the rows' values of one attribute: numbers as numpy arrays
+/// (optional ones with NaN for None), counts as int64, flags as bool, arrays stacked along a new
+/// first axis (one per row), names and cases as lists.
+trait ColumnOf {
+    fn column<'py>(py: Python<'py>, values: Vec<&Self>) -> PyResult<Bound<'py, PyAny>>;
+}
+
+impl ColumnOf for f64 {
+    fn column<'py>(py: Python<'py>, values: Vec<&Self>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(PyArray1::from_vec(py, values.into_iter().copied().collect()).into_any())
+    }
+}
+
+impl ColumnOf for Option<f64> {
+    fn column<'py>(py: Python<'py>, values: Vec<&Self>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(PyArray1::from_vec(py, values.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect()).into_any())
+    }
+}
+
+impl ColumnOf for usize {
+    fn column<'py>(py: Python<'py>, values: Vec<&Self>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(PyArray1::from_vec(py, values.into_iter().map(|&v| v as i64).collect()).into_any())
+    }
+}
+
+impl ColumnOf for bool {
+    fn column<'py>(py: Python<'py>, values: Vec<&Self>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(PyArray1::from_vec(py, values.into_iter().copied().collect()).into_any())
+    }
+}
+
+impl ColumnOf for String {
+    fn column<'py>(py: Python<'py>, values: Vec<&Self>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(PyList::new(py, values)?.into_any())
+    }
+}
+
+impl ColumnOf for Py<PyAny> {
+    fn column<'py>(py: Python<'py>, values: Vec<&Self>) -> PyResult<Bound<'py, PyAny>> {
+        let list = PyList::new(py, values.into_iter().map(|v| v.bind(py)))?;
+        py.import("numpy")?.call_method1("stack", (list,))
+    }
+}
+
+impl ColumnOf for Py<crate::PyCase> {
+    fn column<'py>(py: Python<'py>, values: Vec<&Self>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(PyList::new(py, values.into_iter().map(|v| v.bind(py)))?.into_any())
+    }
+}
+
+/// A table of scalar records of `$row`, one per point of an array argument (`lco`,
+/// `harmonic_balance` at an array of speeds): rows by index as the records themselves, columns
+/// as attributes (the row class's attributes, as [`ColumnOf`] stacks them).
+macro_rules! row_table {
+    (
+        $(#[doc = $doc:literal])*
+        $name:ident <$row:ident> { $( $(#[doc = $fdoc:literal])* $field:ident : $ty:ty ),* $(,)? }
+    ) => {
+        $(#[doc = $doc])*
+        #[pyclass(module = "sweptwing._core", frozen, sequence)]
+        pub struct $name {
+            /// The records, one per point, in the order of the speeds given.
+            pub rows: Vec<Py<$row>>,
+        }
+
+        impl $name {
+            fn column_of<'py, T: ColumnOf>(&self, py: Python<'py>, get: impl Fn(&$row) -> &T) -> PyResult<Bound<'py, PyAny>> {
+                T::column(py, self.rows.iter().map(|r| get(r.get())).collect())
+            }
+        }
+
+        #[pymethods]
+        impl $name {
+            #[new]
+            fn __new__(rows: Vec<Py<$row>>) -> Self {
+                Self { rows }
+            }
+
+            fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyType>, (Vec<Py<$row>>,))> {
+                let py = slf.py();
+                Ok((slf.get_type(), (slf.get().rows.iter().map(|r| r.clone_ref(py)).collect(),)))
+            }
+
+            fn __repr__(&self) -> String {
+                format!("{}(rows={}, columns=[{}])", stringify!($name), self.rows.len(), $row::FIELDS.join(", "))
+            }
+
+            fn __len__(&self) -> usize {
+                self.rows.len()
+            }
+
+            fn __getitem__<'py>(&self, py: Python<'py>, index: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+                if let Ok(slice) = index.cast::<pyo3::types::PySlice>() {
+                    let ix = slice.indices(self.rows.len() as isize)?;
+                    let rows = (0..ix.slicelength)
+                        .map(|k| self.rows[(ix.start + k as isize * ix.step) as usize].clone_ref(py))
+                        .collect();
+                    return Ok(Bound::new(py, Self { rows })?.into_any());
+                }
+                let i: isize = if index.is_instance_of::<pyo3::types::PyBool>() {
+                    None
+                } else {
+                    index.call_method0("__index__").ok().and_then(|v| v.extract::<isize>().ok())
+                }
+                .ok_or_else(|| {
+                    PyValueError::new_err(format!(
+                        "index: expected an integer or a slice, got {}",
+                        crate::convert::describe(index)
+                    ))
+                })?;
+                let n = self.rows.len() as isize;
+                let k = if i < 0 { i + n } else { i };
+                if !(0..n).contains(&k) {
+                    return Err(pyo3::exceptions::PyIndexError::new_err(format!("index {i}: the table has {n} rows")));
+                }
+                Ok(self.rows[k as usize].bind(py).clone().into_any())
+            }
+
+            fn __iter__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyIterator>> {
+                PyList::new(py, self.rows.iter().map(|r| r.bind(py)))?.try_iter()
+            }
+
+            /// The record's columns (the CLI's JSON keys of one point), one list per column with
+            /// a value per row (None where the JSON has null).
+            ///
+            /// Returns
+            /// -------
+            /// dict
+            ///     Column name to list.
+            fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+                let d = PyDict::new(py);
+                for c in $row::SCHEMA {
+                    let values = self.rows.iter().map(|r| r.bind(py).getattr(c.name)).collect::<PyResult<Vec<_>>>()?;
+                    d.set_item(c.name, PyList::new(py, values)?)?;
+                }
+                Ok(d)
+            }
+
+            /// The table as a pandas DataFrame, one row per point, each column's unit and
+            /// meaning (from the operation's column schema) in ``attrs["units"]`` and
+            /// ``attrs["descriptions"]``.
+            ///
+            /// Returns
+            /// -------
+            /// pandas.DataFrame
+            ///     The columns of ``to_dict()``, null as NaN (numbers) or None.
+            ///
+            /// Raises
+            /// ------
+            /// ImportError
+            ///     Without pandas (``pip install 'sweptwing[pandas]'``).
+            fn to_pandas<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+                frames(slf.as_any(), "to_pandas")
+            }
+
+            /// The table as an xarray Dataset over the dimension ``row``, each data variable
+            /// with ``attrs["units"]`` and ``attrs["long_name"]`` from the column schema.
+            ///
+            /// Returns
+            /// -------
+            /// xarray.Dataset
+            ///     One data variable per column of ``to_dict()``.
+            ///
+            /// Raises
+            /// ------
+            /// ImportError
+            ///     Without xarray (``pip install 'sweptwing[xarray]'``).
+            fn to_xarray<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+                frames(slf.as_any(), "to_xarray")
+            }
+
+            /// A small HTML table of the leading rows with the units, for notebooks.
+            ///
+            /// Returns
+            /// -------
+            /// str
+            ///     The HTML, every text escaped.
+            fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+                frames(slf.as_any(), "repr_html")
+            }
+
+            $(
+                $(#[doc = $fdoc])*
+                #[getter]
+                fn $field<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+                    self.column_of::<$ty>(py, |r| &r.$field)
+                }
+            )*
+        }
+    };
+}
+
+row_table! {
+    /// The motion settled into at each of an array of speeds (:func:`lco` with an array): one row
+    /// per speed, in the order given, each row the ``Lco`` record of that speed (bit for bit the
+    /// single call's). Columns are the ``Lco`` attributes over the rows: numbers as numpy arrays
+    /// (NaN for None), ``period_k`` int64, ``converged`` bool, ``state`` of shape (n, 8),
+    /// ``kind`` a list.
+    LcoTable <Lco> {
+        /// Kind of motion of each row.
+        kind: String,
+        /// Half the peak-to-peak of θ, degrees (NaN when divergent).
+        amplitude_deg: Option<f64>,
+        /// Time-averaged θ, degrees (NaN when divergent).
+        mean_deg: Option<f64>,
+        /// Half the peak-to-peak of ξ = h/b (NaN when divergent).
+        plunge_amplitude: Option<f64>,
+        /// ω/ω_α of the oscillation (NaN at rest or when divergent).
+        frequency_ratio: Option<f64>,
+        /// Distinct Poincaré points per period.
+        period_k: usize,
+        /// τ at which each run stopped.
+        tau_end: f64,
+        /// Half the peak-to-peak of the tip twist, degrees (NaN when divergent).
+        tip_twist_deg: Option<f64>,
+        /// Half the peak-to-peak of the tip deflection, semichords (NaN when divergent).
+        tip_deflection: Option<f64>,
+        /// Whether each transient settled before ``tau_end``.
+        converged: bool,
+        /// Free-stream speed U*.
+        speed: f64,
+        /// U/U_L (NaN when given as a speed and the case has no flutter point).
+        speed_ratio: Option<f64>,
+        /// Time-averaged ξ.
+        plunge_mean: f64,
+        /// The final states, shape (n, 8).
+        state: Py<PyAny>,
+        /// The largest Lyapunov exponent per unit τ (NaN unless asked for).
+        lyapunov: Option<f64>,
+    }
+}
+
+row_table! {
+    /// Limit cycles by harmonic balance at each of an array of speeds (:func:`harmonic_balance`
+    /// with an array): one row per speed, in the order given, each row the ``HarmonicBalance``
+    /// record of that speed (bit for bit the single call's). Columns are its attributes over the
+    /// rows: numbers as numpy arrays, ``exponents`` of shape (n, 8), ``cos`` and ``sin`` of shape
+    /// (n, 2, M + 1), ``kind`` and ``case`` lists.
+    HarmonicBalanceTable <HarmonicBalance> {
+        /// Always ``"lco"``.
+        kind: String,
+        /// Half the peak-to-peak of θ, degrees.
+        amplitude_deg: f64,
+        /// Mean of θ, degrees.
+        mean_deg: f64,
+        /// Half the peak-to-peak of ξ.
+        plunge_amplitude: f64,
+        /// ω/ω_α.
+        frequency_ratio: f64,
+        /// 1.
+        period_k: usize,
+        /// NaN (no time marching).
+        tau_end: Option<f64>,
+        /// Highest harmonic H requested.
+        harmonics: usize,
+        /// Whether all harmonics 0..H were carried.
+        all_harmonics: bool,
+        /// Largest equation residual at each solution.
+        residual: f64,
+        /// Share of the top retained harmonic in the motion.
+        truncation: f64,
+        /// Floquet-stable.
+        stable: bool,
+        /// Largest real part of the Floquet exponents other than the phase mode, per unit τ.
+        leading_exponent: f64,
+        /// Free-stream speed U*.
+        speed: f64,
+        /// U/U_L (NaN when the case has no flutter point).
+        speed_ratio: Option<f64>,
+        /// Mean of ξ.
+        plunge_mean: f64,
+        /// Frequency ω per unit τ.
+        omega: f64,
+        /// Newton iterations spent.
+        iterations: usize,
+        /// The Floquet exponents, complex, per unit τ, shape (n, 8).
+        exponents: Py<PyAny>,
+        /// Cosine coefficients a_k, shape (n, 2, M + 1).
+        cos: Py<PyAny>,
+        /// Sine coefficients b_k, shape (n, 2, M + 1).
+        sin: Py<PyAny>,
+        /// The case solved at each row.
+        case: Py<crate::PyCase>,
     }
 }
 
@@ -767,6 +1118,48 @@ macro_rules! table_class {
             /// The CLI's JSON keys and values: one list or array per column.
             fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
                 json_columns(py, self.columns.bind(py), &self.schema)
+            }
+
+            /// The table as a pandas DataFrame, one row per table row, each column's unit and
+            /// meaning in ``attrs["units"]`` and ``attrs["descriptions"]``.
+            ///
+            /// Returns
+            /// -------
+            /// pandas.DataFrame
+            ///     The columns of ``schema``, in order.
+            ///
+            /// Raises
+            /// ------
+            /// ImportError
+            ///     Without pandas (``pip install 'sweptwing[pandas]'``).
+            fn to_pandas<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+                frames(slf.as_any(), "to_pandas")
+            }
+
+            /// The table as an xarray Dataset, each data variable with ``attrs["units"]`` and
+            /// ``attrs["long_name"]`` from ``schema``.
+            ///
+            /// Returns
+            /// -------
+            /// xarray.Dataset
+            ///     An atlas over its grid (param, speed axis); other tables over ``row``.
+            ///
+            /// Raises
+            /// ------
+            /// ImportError
+            ///     Without xarray (``pip install 'sweptwing[xarray]'``).
+            fn to_xarray<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+                frames(slf.as_any(), "to_xarray")
+            }
+
+            /// A small HTML table of the leading rows with the units, for notebooks.
+            ///
+            /// Returns
+            /// -------
+            /// str
+            ///     The HTML, every text escaped.
+            fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+                frames(slf.as_any(), "repr_html")
             }
         }
     };
@@ -882,6 +1275,8 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Branch>()?;
     m.add_class::<Jumps>()?;
     m.add_class::<Bifurcation>()?;
+    m.add_class::<LcoTable>()?;
+    m.add_class::<HarmonicBalanceTable>()?;
     m.add_class::<Atlas>()?;
     m.add_class::<Curves>()?;
     m.add_class::<Equilibria>()?;

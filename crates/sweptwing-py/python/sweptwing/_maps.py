@@ -29,7 +29,8 @@ def _values(column: Any, kind: str) -> "np.ndarray[Any, Any]":
 
 
 def _attrs(unit: str, doc: str) -> Dict[str, str]:
-    return {"units": unit, "description": doc} if unit else {"description": doc}
+    named = {"long_name": doc, "description": doc}
+    return {"units": unit, **named} if unit else named
 
 
 def atlas_dataset(result: Atlas) -> Any:
@@ -102,6 +103,7 @@ def atlas(
     client: Any = None,
     chunk_size: Optional[int] = None,
     threads: Optional[int] = None,
+    progress: bool = False,
 ) -> Any:
     """The atlas: what the motion from the case's initial condition settles into over a grid of
     one case field against speed (``sweptwing atlas``; every point equals :func:`sweptwing.lco`
@@ -127,8 +129,27 @@ def atlas(
     reduced_frequency, period_k, converged, and ``speed`` or ``speed_ratio``), units and
     meanings in their attrs. Else a pandas DataFrame with one row per point (param outer, speed
     inner) when pandas is, else the :class:`sweptwing.Atlas` result object. Releases the GIL;
-    Ctrl-C stops it.
+    Ctrl-C stops it. ``progress=True`` shows a tqdm bar of the points done (a local run only:
+    with a ``client``, Dask's dashboard shows the progress).
     """
+    if progress is not False:
+        if progress is not True:
+            raise ValueError(f"progress: expected True or False, got {type(progress).__name__} {progress!r}")
+        if client is not None:
+            raise ValueError("progress: a bar is shown for a local run only (with a client, see Dask's dashboard)")
+        return _present_atlas(
+            _core.atlas(
+                case,
+                param,
+                speed_ratio=speed_ratio,
+                speed=speed,
+                dt=dt,
+                tau_end=tau_end,
+                stability=stability,
+                threads=threads,
+                progress=True,
+            )
+        )
     result = distributed.atlas(
         case,
         param,
