@@ -20,7 +20,8 @@ def close_figures():
 def test_vg_and_vf(lee, tmp_path):
     r = sw.vg(lee, np.linspace(0.5, 8.0, 30))
     ax = sw.plot.vg(r)
-    assert isinstance(ax, Axes) and len(ax.lines) == 8 + 1  # eight roots and the zero line
+    # The four structural roots and the zero line; the four lag roots are hidden by default.
+    assert isinstance(ax, Axes) and len(ax.lines) == 4 + 1
     assert isinstance(sw.plot.vg(r, quantity="growth_rate"), Axes)
     fig, (a1, a2) = plt.subplots(1, 2)
     assert sw.plot.vg(r, ax=a1) is a1
@@ -29,6 +30,25 @@ def test_vg_and_vf(lee, tmp_path):
     assert (tmp_path / "vg.png").stat().st_size > 1000
     with pytest.raises(ValueError, match="quantity"):
         sw.plot.vg(r, quantity="mass")
+
+
+def test_vg_and_vf_hide_the_aerodynamic_lag_roots_by_default(lee):
+    r = sw.vg(lee, np.linspace(0.5, 8.0, 30))
+    structural = sw.plot.structural_roots(r)
+    # Half the roots are structural; the lag roots never oscillate and sit near -ε₁, -ε₂ < 0.
+    assert structural.sum() == 4
+    assert np.all(np.abs(r.imag[:, ~structural]) < 1e-9) and np.all(r.real[:, ~structural] < 0)
+    assert np.all(np.abs(r.imag[0, structural]) > 1e-3)
+    drawn = [ln.get_label() for ln in sw.plot.vg(r).lines if ln.get_label().startswith("root")]
+    assert drawn == [f"root {k}" for k in np.flatnonzero(structural)]
+    shown = [ln.get_label() for ln in sw.plot.vg(r, show_lag_roots=True).lines if ln.get_label().startswith("root")]
+    assert len(shown) == 8 and sum("(lag)" in x for x in shown) == 4
+    _, ax = plt.subplots()
+    hidden = len(sw.plot.vf(r, ax=ax).lines)
+    _, ax = plt.subplots()
+    assert len(sw.plot.vf(r, ax=ax, show_lag_roots=True).lines) == hidden + 4
+    with pytest.raises(ValueError, match="show_lag_roots"):
+        sw.plot.vg(r, show_lag_roots="yes")
 
 
 def test_flutter_sweep_plot(eken):

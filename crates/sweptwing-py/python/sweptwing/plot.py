@@ -2,8 +2,9 @@
 
 Each function draws one result on ``ax`` (a new figure's axes when None) and returns the Axes:
 
-- :func:`vg` and :func:`vf`: damping (or growth rate) and frequency of every root against
-  speed, from :func:`sweptwing.vg`;
+- :func:`vg` and :func:`vf`: damping (or growth rate) and frequency of every structural root
+  against speed, from :func:`sweptwing.vg` (the aerodynamic lag roots with
+  ``show_lag_roots=True``; :func:`structural_roots` tells them apart);
 - :func:`flutter_sweep`: flutter speed against sweep angle, from :func:`sweptwing.flutter_sweep`;
 - :func:`bifurcation`: Poincaré points against speed ratio, from :func:`sweptwing.bifurcation`;
 - :func:`branch`: an LCO branch, stable parts solid and unstable parts dashed, bifurcations
@@ -22,7 +23,7 @@ import numpy as np
 
 from ._core import Atlas, Bifurcation, Branch, Curves, FlutterSweep, HarmonicBalance, Simulation, Vg
 
-__all__ = ["atlas", "bifurcation", "branch", "flutter_sweep", "phase_portrait", "vf", "vg"]
+__all__ = ["atlas", "bifurcation", "branch", "flutter_sweep", "phase_portrait", "structural_roots", "vf", "vg"]
 
 STATES = ("xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4")
 _STATE_LABELS = {
@@ -49,31 +50,128 @@ def _axes(ax: Any) -> Any:
     return ax
 
 
-def vg(result: Vg, ax: Any = None, *, quantity: str = "damping_ratio", **style: Any) -> Any:
-    """V-g diagram: ``quantity`` (``"damping_ratio"`` ζ or ``"growth_rate"`` σ/ω_α) of every
-    tracked root against free-stream speed U*; a root crossing zero upward is flutter."""
+def structural_roots(result: Vg) -> "np.ndarray[Any, Any]":
+    """Which tracked roots of a V-g result are structural (plunge and pitch modes) rather than
+    aerodynamic lag roots.
+
+    The state has four components per coordinate (deflection, rate and two Wagner lag states),
+    so half of the 4(N + M) roots are structural: the complex pairs of the modes' oscillations.
+    The lag roots stay on the real axis near −ε₁, −ε₂ (per unit τ), moving little with speed.
+    The structural roots are taken as the half of the branches with the largest frequency
+    |ω/ω_α| anywhere in the speed range (a mode that turns real past divergence still has its
+    frequency at the lower speeds).
+
+    Parameters
+    ----------
+    result : Vg
+        The roots against speed, from :func:`sweptwing.vg`.
+
+    Returns
+    -------
+    numpy.ndarray
+        One bool per root (column of ``result.real``): True for a structural root.
+    """
+    f = np.abs(np.asarray(result.frequency_ratio))
+    r = f.shape[1]
+    peak = np.nanmax(f, axis=0) if f.shape[0] else np.zeros(r)
+    out = np.zeros(r, dtype=bool)
+    out[np.argsort(-peak, kind="stable")[: r // 2]] = True
+    return out
+
+
+def vg(
+    result: Vg, ax: Any = None, *, quantity: str = "damping_ratio", show_lag_roots: bool = False, **style: Any
+) -> Any:
+    """V-g diagram: damping (or growth rate) of every tracked root against free-stream speed.
+
+    A root crossing zero upward is flutter. The aerodynamic lag roots (see
+    :func:`structural_roots`) are hidden unless ``show_lag_roots``.
+
+    Parameters
+    ----------
+    result : Vg
+        The roots against speed, from :func:`sweptwing.vg`.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on (None: a new figure's).
+    quantity : {"damping_ratio", "growth_rate", "real"}
+        Damping ratio ζ, growth rate σ/ω_α or Re λ per unit τ.
+    show_lag_roots : bool
+        Also draw the aerodynamic lag roots (dotted, grey).
+    **style
+        Line properties for ``Axes.plot``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``quantity`` or a ``show_lag_roots`` that is not a bool.
+    """
     if quantity not in ("damping_ratio", "growth_rate", "real"):
         raise ValueError(f"quantity = {quantity!r}: must be 'damping_ratio', 'growth_rate' or 'real'")
+    _check_flag("show_lag_roots", show_lag_roots)
     ax = _axes(ax)
     y = np.asarray(getattr(result, quantity))
+    structural = structural_roots(result)
     for k in range(y.shape[1]):
-        ax.plot(result.speed, y[:, k], label=f"root {k}", **style)
+        if structural[k]:
+            ax.plot(result.speed, y[:, k], label=f"root {k}", **style)
+        elif show_lag_roots:
+            ax.plot(result.speed, y[:, k], label=f"root {k} (lag)", **{"color": "0.6", "ls": ":", **style})
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set_xlabel(_SPEED)
     ax.set_ylabel({"damping_ratio": "damping ratio ζ", "growth_rate": "growth rate σ/ω_α", "real": "Re λ"}[quantity])
     return ax
 
 
-def vf(result: Vg, ax: Any = None, **style: Any) -> Any:
-    """V-f diagram: ω/ω_α of every tracked root (positive-frequency ones) against U*."""
+def vf(result: Vg, ax: Any = None, *, show_lag_roots: bool = False, **style: Any) -> Any:
+    """V-f diagram: the frequency ω/ω_α of every tracked root against free-stream speed U*.
+
+    Only the positive-frequency member of each pair is drawn. The aerodynamic lag roots (see
+    :func:`structural_roots`; their frequency is zero) are hidden unless ``show_lag_roots``.
+
+    Parameters
+    ----------
+    result : Vg
+        The roots against speed, from :func:`sweptwing.vg`.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on (None: a new figure's).
+    show_lag_roots : bool
+        Also draw the aerodynamic lag roots (dotted, grey).
+    **style
+        Line properties for ``Axes.plot``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        For a ``show_lag_roots`` that is not a bool.
+    """
+    _check_flag("show_lag_roots", show_lag_roots)
     ax = _axes(ax)
     f = np.asarray(result.frequency_ratio)
+    structural = structural_roots(result)
     for k in range(f.shape[1]):
-        if np.all(f[:, k] >= 0.0) and np.any(f[:, k] > 0.0):
-            ax.plot(result.speed, f[:, k], label=f"root {k}", **style)
+        if structural[k]:
+            if np.all(f[:, k] >= 0.0) and np.any(f[:, k] > 0.0):
+                ax.plot(result.speed, f[:, k], label=f"root {k}", **style)
+        elif show_lag_roots:
+            ax.plot(result.speed, f[:, k], label=f"root {k} (lag)", **{"color": "0.6", "ls": ":", **style})
     ax.set_xlabel(_SPEED)
     ax.set_ylabel("frequency ratio ω/ω_α")
     return ax
+
+
+def _check_flag(name: str, value: Any) -> None:
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name}: expected True or False, got {type(value).__name__} {value!r}")
 
 
 def flutter_sweep(result: FlutterSweep, ax: Any = None, *, y: str = "speed", **style: Any) -> Any:
