@@ -81,7 +81,8 @@ def test_orbit_points(lee):
         (lambda: sw.flutter(LEE, max_speed=5 + 0j), r"max_speed: expected a number, got complex"),
         (lambda: sw.flutter(LEE, sweep_deg="thirty"), r"sweep_deg: expected a number, got str 'thirty'"),
         (lambda: sw.lco(LEE, speed_ratio=True), r"speed_ratio: expected a number, got bool True"),
-        (lambda: sw.lco(LEE, speed=[6.0]), r"speed: expected a number, got list \[6\.0\]"),
+        # (a list of speeds is an array of points: an LcoTable)
+        (lambda: sw.lco(LEE, speed={"u": 6.0}), r"speed: expected a number, got dict"),
         (lambda: sw.simulate(LEE, 1.5, dt="small"), r"dt: expected a number, got str 'small'"),
         (lambda: sw.simulate(LEE, 1.5, tau_end=np.array([10.0])), r"tau_end: expected a number, got numpy"),
         (lambda: sw.branch(LEE, to="3"), r"to: expected a number, got str '3'"),

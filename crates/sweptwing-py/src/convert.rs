@@ -210,7 +210,8 @@ pub fn points(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Option<Points>> {
         || obj.is_instance_of::<PyBytes>()
         || obj.is_instance_of::<PyBool>()
         || obj.is_instance_of::<PyComplex>()
-        || obj.is_instance_of::<PyDict>());
+        || obj.is_instance_of::<PyDict>()
+        || matches!(type_name(obj).as_str(), "numpy.bool" | "numpy.bool_"));
     let v = match scalar {
         Ok(x) => return Ok(Some(Points::One(x))),
         Err(e) if !many => return Err(e),

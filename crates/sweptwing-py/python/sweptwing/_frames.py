@@ -137,7 +137,7 @@ def to_xarray(result: Any) -> Any:
         stated = {name: (unit, doc) for name, unit, _, doc in schema}
         dims = ("speed", "root")
         coords = {d: (d, np.asarray(getattr(result, d)), _attrs(*stated[d])) for d in dims}
-        data = {
+        data: Dict[str, Any] = {
             name: (dims, np.asarray(getattr(result, name)), _attrs(unit, doc))
             for name, unit, _, doc in schema
             if name not in dims
@@ -145,8 +145,8 @@ def to_xarray(result: Any) -> Any:
         return xr.Dataset(data, coords=coords)
     columns, schema = _columns(result)
     n = len(next(iter(columns.values()))) if columns else 0
-    data = {name: ("row", columns[name], _attrs(unit, doc)) for name, unit, _, doc in schema}
-    return xr.Dataset(data, coords={"row": np.arange(n)})
+    rows: Dict[str, Any] = {name: ("row", columns[name], _attrs(unit, doc)) for name, unit, _, doc in schema}
+    return xr.Dataset(rows, coords={"row": np.arange(n)})
 
 
 def _cell(v: Any) -> str:
