@@ -175,6 +175,16 @@ fn fmt_value(v: Value) -> String {
 ///
 /// Cases are immutable; ``replace(**changes)`` returns a changed copy. They compare by value,
 /// hash, and pickle.
+///
+/// Parameters
+/// ----------
+/// **fields
+///     Case fields by keyword or full TOML key, each set on the ``eken-kaya-2015`` case.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For an unknown field or a bad value (the message names the field).
 #[pyclass(module = "sweptwing._core", name = "Case", frozen)]
 #[derive(Debug, Clone, PartialEq)]
 pub struct PyCase {
@@ -193,6 +203,21 @@ impl PyCase {
     /// slope, b·ω_α = 28.1587 m/s), ``"lee-1997"`` (Lee, Gong & Wong 1997 typical section,
     /// γ_α = 80), ``"lee-1997-freeplay"``, or the dimensional ``"goland"`` (Goland 1945) and
     /// ``"hale-patil-2001"`` (Patil, Hodges & Cesnik 2001) wings.
+    ///
+    /// Parameters
+    /// ----------
+    /// name : str
+    ///     One of ``sweptwing.PRESETS``.
+    ///
+    /// Returns
+    /// -------
+    /// Case
+    ///     The preset case.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     For an unknown name.
     #[staticmethod]
     fn preset(name: &str) -> PyResult<Self> {
         Case::preset(name).map(|inner| Self { inner }).ok_or_else(|| {
@@ -202,6 +227,21 @@ impl PyCase {
 
     /// Reads a TOML case file (str or path-like). Omitted keys take the ``eken-kaya-2015``
     /// values; unknown keys and bad values raise ``ValueError`` naming the file, line and key.
+    ///
+    /// Parameters
+    /// ----------
+    /// path : str or os.PathLike
+    ///     The TOML file.
+    ///
+    /// Returns
+    /// -------
+    /// Case
+    ///     The case the file describes.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     For a file that cannot be read, unknown keys or bad values.
     #[staticmethod]
     fn from_toml(path: &Bound<'_, PyAny>) -> PyResult<Self> {
         let path: std::path::PathBuf = path.extract().map_err(|_| {
@@ -211,17 +251,42 @@ impl PyCase {
     }
 
     /// Parses a case from TOML text (see ``from_toml``).
+    ///
+    /// Parameters
+    /// ----------
+    /// text : str
+    ///     The TOML text of a case.
+    ///
+    /// Returns
+    /// -------
+    /// Case
+    ///     The case the text describes.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     For unknown keys or bad values.
     #[staticmethod]
     fn from_toml_str(text: &str) -> PyResult<Self> {
         Case::from_toml_str(text).map(|inner| Self { inner }).map_err(|e| PyValueError::new_err(e.to_string()))
     }
 
     /// The case as complete TOML (every key), as ``sweptwing case show`` prints it.
+    ///
+    /// Returns
+    /// -------
+    /// str
+    ///     The TOML text.
     fn to_toml(&self) -> String {
         self.inner.to_toml()
     }
 
     /// Every field by keyword, in TOML order: ``Case(**case.to_dict()) == case``.
+    ///
+    /// Returns
+    /// -------
+    /// dict
+    ///     Keyword to value.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         for f in &FIELDS {
@@ -231,6 +296,21 @@ impl PyCase {
     }
 
     /// A copy with the given fields changed (same keywords as the constructor), validated.
+    ///
+    /// Parameters
+    /// ----------
+    /// **changes
+    ///     Case fields by keyword or full TOML key, with their new values.
+    ///
+    /// Returns
+    /// -------
+    /// Case
+    ///     The changed copy.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     For an unknown field or a bad value (the message names the field).
     #[pyo3(signature = (**changes))]
     fn replace(&self, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         Ok(Self { inner: apply(self.inner, changes)? })

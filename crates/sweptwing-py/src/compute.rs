@@ -132,6 +132,29 @@ fn flutter_of(py: Python<'_>, r: &ops::FlutterRecord) -> PyResult<Flutter> {
 /// ``aero`` is ``"jones"`` (R. T. Jones's approximation of Wagner's function, the state-space
 /// eigenvalues) or ``"theodorsen"`` (Theodorsen's exact C(k), in the frequency domain).
 /// Releases the GIL.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+/// max_speed : float
+///     Top of the search, U*.
+/// aero : {"jones", "theodorsen"}
+///     The unsteady aerodynamics.
+///
+/// Returns
+/// -------
+/// Flutter
+///     The crossing (or ``kind="stable"``).
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
 #[pyfunction]
 #[pyo3(signature = (case, *, sweep_deg = None, lift_slope = None, max_speed = 100.0, aero = "jones"))]
 fn flutter(
@@ -194,6 +217,33 @@ fn slopes_of(lift_slope: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<LiftSlope>> 
 /// speeds, with a warning. ``threads`` runs the sweep on a local pool of that many threads
 /// (None: all cores); ``progress=True`` shows a tqdm bar of the points done. Releases the GIL;
 /// Ctrl-C stops it between points.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// sweep_deg : array_like
+///     Sweep angles Λ, degrees (1-D).
+/// lift_slope : str, float or sequence of them, optional
+///     The lift-slope models (None: ``"2pi"`` and ``"3d"``).
+/// max_speed : float
+///     Top of each search, U*.
+/// threads : int, optional
+///     Size of a local thread pool (None: all cores).
+/// progress : bool
+///     Show a tqdm progress bar of the points done (needs ``sweptwing[progress]``).
+///
+/// Returns
+/// -------
+/// FlutterSweep
+///     One row per angle and model.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
+/// ImportError
+///     With ``progress=True`` and no tqdm.
 #[pyfunction]
 #[pyo3(signature = (case, sweep_deg, lift_slope = None, *, max_speed = 100.0, threads = None, progress = false))]
 fn flutter_sweep(
@@ -221,6 +271,27 @@ fn flutter_sweep(
 /// The flutter boundary with 1+1 up to N+N bending and torsion modes (``sweptwing
 /// flutter-modes``), with R. T. Jones's lags and with Theodorsen's function: how far the
 /// paper's single mode is from convergence. ``max_modes`` is N, 1 to 4. Releases the GIL.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// max_modes : int
+///     The largest N of the N+N modes, 1 to 4.
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+///
+/// Returns
+/// -------
+/// FlutterModes
+///     One row per mode count.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
 #[pyfunction]
 #[pyo3(signature = (case, max_modes = 4, *, sweep_deg = None, lift_slope = None))]
 fn flutter_modes(
@@ -239,6 +310,27 @@ fn flutter_modes(
 /// Damping and frequency of every root of J against free-stream speed (``sweptwing vg``; V-g
 /// and V-f data), each root followed by continuity through the speeds U* given (> 0, ascending
 /// or descending). Releases the GIL.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// speeds : array_like
+///     Free-stream speeds U* (> 0, monotonic, 1-D).
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+///
+/// Returns
+/// -------
+/// Vg
+///     The roots against speed.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
 #[pyfunction]
 #[pyo3(signature = (case, speeds, *, sweep_deg = None, lift_slope = None))]
 fn vg(
@@ -286,6 +378,41 @@ fn vg(
 /// memory: a run that would keep more than ``max_rows`` rows (τ_end/dτ/every) or take more than
 /// ``max_steps`` steps is refused before it starts. Returns numpy arrays ``tau`` (n,) and
 /// ``states`` (n, 8). Releases the GIL; Ctrl-C stops it.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// speed_ratio : float, optional
+///     U/U_L.
+/// speed : float, optional
+///     Free-stream U* (instead of ``speed_ratio``).
+/// tau_end : float
+///     End of the run, τ.
+/// dt : float
+///     RK4 step, τ.
+/// every : int
+///     Keep every ``every``-th step.
+/// decay_stop : bool
+///     End the run once the motion has come to rest.
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+/// max_rows : int
+///     Cap on the rows kept.
+/// max_steps : int
+///     Cap on the steps.
+///
+/// Returns
+/// -------
+/// Simulation
+///     The time history.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, *, speed = None, tau_end = 1000.0, dt = 0.05, every = 1,
                     decay_stop = true, sweep_deg = None, lift_slope = None, max_rows = 10_000_000,
@@ -344,6 +471,43 @@ fn simulate(
 /// all cores), each exactly the single call at that speed, and gives an ``LcoTable`` with one row
 /// per speed; at most ``MAX_SWEEP_POINTS`` (10⁶) values, each finite. ``progress=True`` shows a
 /// tqdm bar of the points done. Releases the GIL; Ctrl-C stops it.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// speed_ratio : float or array_like, optional
+///     U/U_L: one value, or a 1-D array for a table.
+/// speed : float or array_like, optional
+///     Free-stream U* (instead of ``speed_ratio``): one value or a 1-D array.
+/// dt : float
+///     RK4 step, τ.
+/// tau_end : float
+///     Longest run, τ.
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+/// max_steps : int
+///     Cap on the steps of each run.
+/// lyapunov : bool
+///     Also the largest Lyapunov exponent.
+/// threads : int, optional
+///     Size of a local thread pool (None: all cores).
+/// progress : bool
+///     Show a tqdm progress bar of the points done (needs ``sweptwing[progress]``).
+///
+/// Returns
+/// -------
+/// Lco or LcoTable
+///     The record of one speed; for an array, a table with one row per speed.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
+/// ImportError
+///     With ``progress=True`` and no tqdm.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, *, speed = None, dt = 0.05, tau_end = 10000.0,
                     sweep_deg = None, lift_slope = None, max_steps = 10_000_000_000, lyapunov = false,
@@ -412,6 +576,43 @@ fn lco_of(py: Python<'_>, r: &ops::LcoRecord) -> PyResult<Lco> {
 /// ``progress=True`` shows a tqdm bar of the points done. Raises ``RuntimeError`` when Newton
 /// does not converge (at any of the speeds). Releases the GIL; Ctrl-C stops an array between
 /// points.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// speed_ratio : float or array_like, optional
+///     U/U_L: one value, or a 1-D array for a table.
+/// harmonics : int
+///     Highest harmonic H, 1 to 25.
+/// all_harmonics : bool
+///     Carry every harmonic 0..H (else the odd ones).
+/// speed : float or array_like, optional
+///     Free-stream U* (instead of ``speed_ratio``): one value or a 1-D array.
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+/// floquet : {"monodromy", "hill"}, optional
+///     How the Floquet stability is computed (None: the monodromy matrix).
+/// threads : int, optional
+///     Size of a local thread pool (None: all cores).
+/// progress : bool
+///     Show a tqdm progress bar of the points done (needs ``sweptwing[progress]``).
+///
+/// Returns
+/// -------
+/// HarmonicBalance or HarmonicBalanceTable
+///     The orbit of one speed; for an array, a table with one row per speed.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
+/// RuntimeError
+///     When Newton does not converge.
+/// ImportError
+///     With ``progress=True`` and no tqdm.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, harmonics = 9, all_harmonics = false, *, speed = None,
                     sweep_deg = None, lift_slope = None, floquet = None, threads = None, progress = false))]
@@ -518,6 +719,39 @@ pub(crate) fn hb_orbit<'py>(
 /// harmonic balance up to U/U_L = ``to``, through folds, with the Floquet stability of every
 /// point (skipped when ``stability`` is False; ``floquet`` as in :func:`harmonic_balance`) and
 /// bifurcation labels (``sweptwing branch``). Releases the GIL.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// to : float
+///     The end of the continuation, U/U_L.
+/// harmonics : int
+///     Highest harmonic H, 1 to 25.
+/// all_harmonics : bool
+///     Carry every harmonic 0..H (else the odd ones).
+/// stability : bool
+///     Compute the Floquet stability of every point.
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+/// floquet : {"monodromy", "hill"}, optional
+///     How the Floquet stability is computed.
+/// from_ : float, optional
+///     Start from the LCO at this U/U_L instead of the Hopf point.
+///
+/// Returns
+/// -------
+/// Branch
+///     The branch in arclength order.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
+/// RuntimeError
+///     When the computation cannot finish.
 #[pyfunction]
 #[pyo3(signature = (case, to = 3.0, harmonics = 9, all_harmonics = false, *, stability = true,
                     sweep_deg = None, lift_slope = None, floquet = None, from_ = None))]
@@ -571,6 +805,37 @@ fn sweep_dict<'py>(py: Python<'py>, pts: &[sweptwing_core::sweep::SweepPoint]) -
 /// continued LCO branch and confirmed by time-domain sweeps up and back down in steps of
 /// ``step`` (in U/U_L), each run continuing from the previous one; ``floquet`` as in
 /// :func:`harmonic_balance`. Releases the GIL.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// to : float
+///     The highest speed, U/U_L.
+/// harmonics : int
+///     Highest harmonic H, 1 to 25.
+/// all_harmonics : bool
+///     Carry every harmonic 0..H (else the odd ones).
+/// step : float
+///     Step of the time-domain sweeps, U/U_L.
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+/// floquet : {"monodromy", "hill"}, optional
+///     How the Floquet stability is computed.
+///
+/// Returns
+/// -------
+/// Jumps
+///     One row per event.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
+/// RuntimeError
+///     When the computation cannot finish.
 #[pyfunction]
 #[pyo3(signature = (case, to = 3.0, harmonics = 9, all_harmonics = false, *, step = 0.01,
                     sweep_deg = None, lift_slope = None, floquet = None))]
@@ -624,6 +889,39 @@ fn jumps(
 /// settling test: faster for dense diagrams; ``mean_deg`` is then NaN). Releases the GIL;
 /// ``progress=True`` shows a tqdm bar of the speeds done. Ctrl-C stops it, keeping the speeds
 /// done (with a warning).
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// speed_ratios : array_like
+///     Speed ratios U/U_L (1-D).
+/// direction : {"up", "down", "both", "from-rest"}
+///     The order of the runs.
+/// tau_end : float
+///     Longest run at each speed, τ.
+/// threads : int, optional
+///     Size of a local thread pool (None: all cores).
+/// batched : bool
+///     Lockstep batches of 8 (from rest only).
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+/// progress : bool
+///     Show a tqdm progress bar of the points done (needs ``sweptwing[progress]``).
+///
+/// Returns
+/// -------
+/// Bifurcation
+///     One row per Poincaré point.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
+/// ImportError
+///     With ``progress=True`` and no tqdm.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratios, direction = "up", *, tau_end = 10000.0, threads = None,
                     batched = false, sweep_deg = None, lift_slope = None, progress = false))]
@@ -809,6 +1107,39 @@ fn _atlas_grid(
 /// (None: all cores); ``progress=True`` shows a tqdm bar of the points done (with ``stability``
 /// each point counts twice: its run and its orbit). Releases the GIL; Ctrl-C stops it.
 /// :func:`sweptwing.atlas` presents the result as an xarray Dataset or a pandas DataFrame.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// param : tuple
+///     ``(field, values)``: a numeric case field and a 1-D array of its values.
+/// speed_ratio : array_like, optional
+///     Speed ratios U/U_L (1-D).
+/// speed : array_like, optional
+///     Free-stream speeds U* (1-D; instead of ``speed_ratio``).
+/// dt : float
+///     RK4 step, τ.
+/// tau_end : float
+///     Longest run at each point, τ.
+/// stability : bool
+///     Also the harmonic-balance orbit and Floquet stability of each periodic point.
+/// threads : int, optional
+///     Size of a local thread pool (None: all cores).
+/// progress : bool
+///     Show a tqdm progress bar of the points done (needs ``sweptwing[progress]``).
+///
+/// Returns
+/// -------
+/// Atlas
+///     One row per grid point.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
+/// ImportError
+///     With ``progress=True`` and no tqdm.
 #[pyfunction]
 #[pyo3(signature = (case, param, *, speed_ratio = None, speed = None, dt = 0.05, tau_end = 10000.0,
                     stability = false, threads = None, progress = false))]
@@ -857,6 +1188,31 @@ fn atlas(
 /// ends included) whose branches seed the LCO curves; ``max_points`` the most points per curve.
 /// Releases the GIL; Ctrl-C stops it. :func:`sweptwing.curves` presents the result as a pandas
 /// DataFrame.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// param : tuple
+///     ``(field, (lo, hi))``: a numeric case field and its range.
+/// harmonics : int
+///     Highest harmonic H of the LCO curves.
+/// to : float
+///     Highest U/U_L of the seeding branches and the curves.
+/// seeds : int
+///     Param values whose branches seed the LCO curves.
+/// max_points : int
+///     Most points per curve.
+///
+/// Returns
+/// -------
+/// Curves
+///     One row per curve point.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
 #[pyfunction]
 #[pyo3(signature = (case, param, *, harmonics = 9, to = 3.0, seeds = 5, max_points = 400))]
 fn curves(
@@ -890,6 +1246,29 @@ fn curves(
 /// freeplay gap with no stiffness and no angle-dependent aerodynamic moment — and the linear
 /// stability of each region of its piecewise springs (stable, flutter, divergence or neutral).
 /// Give ``speed_ratio`` (U/U_L) or ``speed`` (U*) (``sweptwing equilibria``).
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// speed_ratio : float, optional
+///     U/U_L.
+/// speed : float, optional
+///     Free-stream U* (instead of ``speed_ratio``).
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+///
+/// Returns
+/// -------
+/// Equilibria
+///     One row per equilibrium and per region.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, *, speed = None, sweep_deg = None, lift_slope = None))]
 fn equilibria(

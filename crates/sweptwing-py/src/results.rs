@@ -107,6 +107,10 @@ macro_rules! result_class {
         $($tabular:ident)?
     ) => {
         $(#[doc = $doc])*
+        ///
+        /// Parameters
+        /// ----------
+        $( #[doc = stringify!($field)] $(#[doc = concat!("   ", $fdoc)])* )*
         #[pyclass(module = "sweptwing._core", frozen, get_all)]
         pub struct $name {
             $( $(#[doc = $fdoc])* pub $field: $ty, )*
@@ -588,6 +592,16 @@ result_class! {
         /// One period of the orbit at ``points`` equally spaced phases (both ends included):
         /// ``(tau, states)`` with ``tau`` of shape (points,) from 0 to 2π/ω and ``states`` of shape
         /// (points, 8), the lag states from w = x/(ikω + ε).
+        ///
+        /// Parameters
+        /// ----------
+        /// points : int
+        ///     Samples of the period, 2 up to 10⁷.
+        ///
+        /// Returns
+        /// -------
+        /// tuple of numpy.ndarray
+        ///     ``(tau, states)``.
         #[pyo3(signature = (points = 256))]
         fn orbit<'py>(
             &self,
@@ -789,6 +803,11 @@ macro_rules! row_table {
         $name:ident <$row:ident> { $( $(#[doc = $fdoc:literal])* $field:ident : $ty:ty ),* $(,)? }
     ) => {
         $(#[doc = $doc])*
+        ///
+        /// Parameters
+        /// ----------
+        /// rows : list
+        ///    The row records, one per point (what ``list(table)`` gives back).
         #[pyclass(module = "sweptwing._core", frozen, sequence)]
         pub struct $name {
             /// The records, one per point, in the order of the speeds given.
@@ -1056,6 +1075,10 @@ macro_rules! table_class {
         }
     ) => {
         $(#[doc = $doc])*
+        ///
+        /// Parameters
+        /// ----------
+        $( #[doc = stringify!($field)] $(#[doc = concat!("   ", $fdoc)])* )*
         #[pyclass(module = "sweptwing._core", frozen, get_all)]
         pub struct $name {
             $( $(#[doc = $fdoc])* pub $field: $ty, )*

@@ -131,6 +131,43 @@ def atlas(
     inner) when pandas is, else the :class:`sweptwing.Atlas` result object. Releases the GIL;
     Ctrl-C stops it. ``progress=True`` shows a tqdm bar of the points done (a local run only:
     with a ``client``, Dask's dashboard shows the progress).
+
+    Parameters
+    ----------
+    case : Case, str or os.PathLike
+        A ``Case``, a preset name or a TOML file path.
+    param : tuple
+        ``(field, values)``: a numeric case field and a 1-D array of its values.
+    speed_ratio : array_like, optional
+        Speed ratios U/U_L (1-D).
+    speed : array_like, optional
+        Free-stream speeds U* (1-D; instead of ``speed_ratio``).
+    dt : float
+        RK4 step, τ.
+    tau_end : float
+        Longest run at each point, τ.
+    stability : bool
+        Also the harmonic-balance orbit and Floquet stability of each periodic point.
+    client : dask.distributed.Client, optional
+        Where the chunks run (None: here).
+    chunk_size : int, optional
+        Param values per chunk.
+    threads : int, optional
+        Threads of the local pool (or of each chunk's).
+    progress : bool
+        Show a tqdm progress bar (a local run only; needs ``sweptwing[progress]``).
+
+    Returns
+    -------
+    xarray.Dataset, pandas.DataFrame or Atlas
+        The atlas, as the installed libraries allow.
+
+    Raises
+    ------
+    ValueError
+        For a bad argument (the message names it).
+    ImportError
+        With ``progress=True`` and no tqdm.
     """
     if progress is not False:
         if progress is not True:
@@ -186,6 +223,31 @@ def curves(
     param keyword, speed_ratio, speed, frequency_ratio, amplitude_deg, mean_deg, lyapunov,
     label; the rows of one curve, grouped by (curve, curve_id), in arclength order), else the
     :class:`sweptwing.Curves` result object. Releases the GIL; Ctrl-C stops it.
+
+    Parameters
+    ----------
+    case : Case, str or os.PathLike
+        A ``Case``, a preset name or a TOML file path.
+    param : tuple
+        ``(field, (lo, hi))``: a numeric case field and its range.
+    harmonics : int
+        Highest harmonic H of the LCO curves.
+    to : float
+        Highest U/U_L of the seeding branches and the curves.
+    seeds : int
+        Param values whose branches seed the LCO curves.
+    max_points : int
+        Most points per curve.
+
+    Returns
+    -------
+    pandas.DataFrame or Curves
+        One row per curve point.
+
+    Raises
+    ------
+    ValueError
+        For a bad argument (the message names it).
     """
     result = _core.curves(case, param, harmonics=harmonics, to=to, seeds=seeds, max_points=max_points)
     try:

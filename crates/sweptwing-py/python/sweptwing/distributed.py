@@ -68,7 +68,25 @@ def _axes(grid: Mapping[str, Any]) -> List[Axis]:
 
 def chunks(axes: Sequence[Axis], size: int) -> List[List[Axis]]:
     """Splits the Cartesian product of ``axes`` into sub-products of at most ``size`` points
-    (one point at least), whose concatenation in order is the whole product in C order."""
+    (one point at least), whose concatenation in order is the whole product in C order.
+
+    Parameters
+    ----------
+    axes : sequence of (str, array_like)
+        The axes of the product, in order.
+    size : int
+        The most points per chunk (>= 1).
+
+    Returns
+    -------
+    list of list of (str, array_like)
+        The sub-products, in order.
+
+    Raises
+    ------
+    ValueError
+        For a ``size`` below 1.
+    """
     if size < 1:
         raise ValueError(f"chunk_size = {size}: must be >= 1")
     axes = list(axes)
@@ -139,6 +157,33 @@ def sweep(
     cores (or ``threads``).
 
     Returns a pandas DataFrame when pandas is installed, else a dict of numpy arrays.
+
+    Parameters
+    ----------
+    case : Case, str or os.PathLike
+        A ``Case``, a preset name or a TOML file path.
+    grid : mapping of str to array_like
+        Numeric case field → its values.
+    client : dask.distributed.Client, optional
+        Where the chunks run (None: here).
+    what : {"flutter", "lco"}
+        The quantity of each point.
+    speed_ratio : float, optional
+        U/U_L of the LCO of each point (``what="lco"``).
+    chunk_size : int, optional
+        Points per chunk.
+    threads : int, optional
+        Threads of each chunk's pool.
+
+    Returns
+    -------
+    pandas.DataFrame or dict
+        One row per grid point.
+
+    Raises
+    ------
+    ValueError
+        For an unknown field or a bad argument.
     """
     case = _as_case(case)
     axes = _axes(grid)
@@ -207,6 +252,35 @@ def atlas(
     computed independently, so the rows, concatenated in order, equal the local run's exactly.
     Without a client the atlas runs here. ``options`` are the run settings (``dt``,
     ``tau_end``, ``stability``), passed on unchanged. Returns the result object, :class:`sweptwing.Atlas`.
+
+    Parameters
+    ----------
+    case : Case, str or os.PathLike
+        A ``Case``, a preset name or a TOML file path.
+    param : tuple
+        ``(field, values)``: a numeric case field and a 1-D array of its values.
+    client : dask.distributed.Client, optional
+        Where the chunks run (None: here).
+    speed_ratio : array_like, optional
+        Speed ratios U/U_L.
+    speed : array_like, optional
+        Free-stream speeds U* (instead of ``speed_ratio``).
+    chunk_size : int, optional
+        Param values per chunk.
+    threads : int, optional
+        Threads of each chunk's pool.
+    **options
+        ``dt``, ``tau_end``, ``stability``, as for :func:`sweptwing.atlas`.
+
+    Returns
+    -------
+    Atlas
+        One row per grid point.
+
+    Raises
+    ------
+    ValueError
+        For a bad argument.
     """
     case = _as_case(case)
     # Every argument checked here, before anything is sent.

@@ -1,0 +1,47 @@
+"""Every public name of the Python API has a numpydoc docstring: a docstring (GL08), every
+parameter documented (PR01) and no unknown one (PR02), and a Returns section (RT01).
+
+Walks ``sweptwing.__all__`` (functions and classes, and the public methods and properties of
+the classes) and the ``__all__`` of ``sweptwing.plot`` and ``sweptwing.distributed``."""
+
+import inspect
+
+import pytest
+
+import sweptwing as sw
+
+validate = pytest.importorskip("numpydoc.validate")
+
+CHECKED = {"GL08", "PR01", "PR02", "RT01"}
+
+
+def public_names():
+    names = []
+    for module, prefix in ((sw, "sweptwing"), (sw.plot, "sweptwing.plot"), (sw.distributed, "sweptwing.distributed")):
+        for name in module.__all__:
+            obj = getattr(module, name)
+            if inspect.ismodule(obj) or not (callable(obj) or inspect.isclass(obj)):
+                continue  # submodules are walked themselves; constants have no sections
+            names.append(f"{prefix}.{name}")
+            if inspect.isclass(obj):
+                for attr, member in vars(obj).items():
+                    if attr.startswith("_"):
+                        continue
+                    names.append(f"{prefix}.{name}.{attr}")
+    return names
+
+
+NAMES = public_names()
+
+
+def test_the_walk_finds_the_api():
+    assert "sweptwing.lco" in NAMES and "sweptwing.LcoTable.to_pandas" in NAMES
+    assert "sweptwing.plot.vg" in NAMES and "sweptwing.distributed.sweep" in NAMES
+    assert len(NAMES) > 200
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_numpydoc_sections(name):
+    result = validate.validate(name)
+    errors = [f"{code}: {message}" for code, message in result["errors"] if code in CHECKED]
+    assert not errors, f"{name}:\n" + "\n".join(errors)
