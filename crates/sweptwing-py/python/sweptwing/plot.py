@@ -177,7 +177,29 @@ def _check_flag(name: str, value: Any) -> None:
 def flutter_sweep(result: FlutterSweep, ax: Any = None, *, y: str = "speed", **style: Any) -> Any:
     """Flutter speed against sweep angle Λ, one line per lift-slope model (paper Fig. 2).
     ``y`` is ``"speed"`` (U*), ``"speed_normal"`` (U_n*), ``"velocity_m_s"`` or
-    ``"frequency_ratio"``."""
+    ``"frequency_ratio"``.
+
+    Parameters
+    ----------
+    result : FlutterSweep
+        From :func:`sweptwing.flutter_sweep`.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on (None: a new figure's).
+    y : {"speed", "speed_normal", "velocity_m_s", "frequency_ratio"}
+        The quantity drawn.
+    **style
+        Properties for the matplotlib call.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``y``.
+    """
     if y not in ("speed", "speed_normal", "velocity_m_s", "frequency_ratio"):
         raise ValueError(f"y = {y!r}: must be 'speed', 'speed_normal', 'velocity_m_s' or 'frequency_ratio'")
     ax = _axes(ax)
@@ -197,7 +219,22 @@ def flutter_sweep(result: FlutterSweep, ax: Any = None, *, y: str = "speed", **s
 
 def bifurcation(result: Bifurcation, ax: Any = None, **style: Any) -> Any:
     """Bifurcation diagram: the Poincaré points θ_max (deg) against U/U_L, one colour per sweep
-    direction (paper Fig. 5a)."""
+    direction (paper Fig. 5a).
+
+    Parameters
+    ----------
+    result : Bifurcation
+        From :func:`sweptwing.bifurcation`.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on (None: a new figure's).
+    **style
+        Properties for the matplotlib call.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _axes(ax)
     direction = np.asarray(result.direction)
     x = np.asarray(result.speed_ratio)
@@ -230,7 +267,26 @@ def _runs(stable: List[Optional[bool]]) -> List[Tuple[int, int, Optional[bool]]]
 def branch(result: Branch, ax: Any = None, *, y: str = "amplitude_deg", color: Any = "C0", **style: Any) -> Any:
     """An LCO branch against U/U_L: stable parts solid, unstable parts dashed (unknown
     stability dotted), bifurcations marked and labelled. ``y`` is any array column
-    (``"amplitude_deg"``, ``"mean_deg"``, ``"plunge_amplitude"``, ``"frequency_ratio"``)."""
+    (``"amplitude_deg"``, ``"mean_deg"``, ``"plunge_amplitude"``, ``"frequency_ratio"``).
+
+    Parameters
+    ----------
+    result : Branch
+        From :func:`sweptwing.branch`.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on (None: a new figure's).
+    y : str
+        The column drawn against U/U_L.
+    color : matplotlib color
+        The colour of the branch.
+    **style
+        Properties for the matplotlib call.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _axes(ax)
     x = np.asarray(result.speed_ratio)
     values = np.asarray(getattr(result, y))
@@ -240,10 +296,20 @@ def branch(result: Branch, ax: Any = None, *, y: str = "amplitude_deg", color: A
         ax.plot(x[i : j + 1], values[i : j + 1], ls=ls, color=color, **style)
     ax.plot([], [], "-", color=color, label="stable")
     ax.plot([], [], "--", color=color, label="unstable")
+    # Labels of nearby bifurcations (a fold next to a Neimark–Sacker point) are stacked instead
+    # of drawn over each other, each on a light box so that it reads over the diagram's points.
+    span = (float(np.ptp(x)) or 1.0, float(np.nanmax(values) - np.nanmin(values)) or 1.0) if len(x) else (1.0, 1.0)
+    placed: List[Tuple[float, float]] = []
     for k, label in enumerate(result.label):
         if label is not None:
-            ax.plot(x[k], values[k], "o", color="k", ms=4)
-            ax.annotate(label, (x[k], values[k]), textcoords="offset points", xytext=(4, 4), fontsize=8)
+            ax.plot(x[k], values[k], "o", color="k", ms=4, zorder=5)
+            here = (float(x[k]) / span[0], float(values[k]) / span[1])
+            near = sum(abs(here[0] - p[0]) < 0.12 and abs(here[1] - p[1]) < 0.08 for p in placed)
+            placed.append(here)
+            ax.annotate(label, (x[k], values[k]), textcoords="offset points", xytext=(8, 6 + 13 * near),
+                        fontsize=8, zorder=4, va="bottom",
+                        bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.85},
+                        arrowprops={"arrowstyle": "-", "lw": 0.5, "color": "0.3", "shrinkA": 0, "shrinkB": 2})
     ax.set_xlabel("speed ratio U/U_L")
     ax.set_ylabel({"amplitude_deg": "LCO pitch amplitude (deg)", "mean_deg": "mean pitch (deg)",
                    "plunge_amplitude": "plunge amplitude ξ", "frequency_ratio": "ω/ω_α"}.get(y, y))
@@ -267,7 +333,35 @@ def phase_portrait(
     """Phase portrait: state ``y`` against state ``x`` (names as in ``sweptwing.STATE_NAMES``;
     θ and θ′ in degrees when ``degrees``). ``result`` is a :func:`sweptwing.simulate` run (the
     first ``skip_tau`` of reduced time dropped, to hide the transient), a
-    :func:`sweptwing.harmonic_balance` solution (its orbit), or a ``(tau, states)`` pair."""
+    :func:`sweptwing.harmonic_balance` solution (its orbit), or a ``(tau, states)`` pair.
+
+    Parameters
+    ----------
+    result : Simulation, HarmonicBalance or tuple
+        A run, an orbit, or ``(tau, states)``.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on (None: a new figure's).
+    x : str
+        The state on the horizontal axis.
+    y : str
+        The state on the vertical axis.
+    skip_tau : float
+        Reduced time dropped from the start of a run, τ.
+    degrees : bool
+        θ and θ′ in degrees.
+    **style
+        Properties for the matplotlib call.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        For an unknown state name or a bad ``result``.
+    """
     for name in (x, y):
         if name not in STATES:
             raise ValueError(f"{name!r} is not a state: give one of {', '.join(STATES)}")
@@ -363,7 +457,33 @@ def atlas(data: Any, var: str = "mean_deg", curves: Any = None, ax: Any = None, 
     returns, or its :class:`sweptwing.Atlas` result. With ``curves``, the DataFrame of
     :func:`sweptwing.curves` over the same param, each curve (one per curve, curve_id) is drawn
     over the map as a line against the same speed axis, with a legend by kind. ``style`` goes
-    to ``pcolormesh``."""
+    to ``pcolormesh``.
+
+    Parameters
+    ----------
+    data : xarray.Dataset, pandas.DataFrame or Atlas
+        The atlas of :func:`sweptwing.atlas`.
+    var : str
+        The data variable drawn.
+    curves : pandas.DataFrame or Curves, optional
+        The bifurcation curves of :func:`sweptwing.curves` over the same param.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on (None: a new figure's).
+    cmap : str or matplotlib colormap, optional
+        The colour map.
+    **style
+        Properties for the matplotlib call.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``var`` or curves over another param.
+    """
     param, x, axis, y, z, unit, param_unit = _atlas_grid(data, var)
     ax = _axes(ax)
     categories: Optional[List[str]] = None
