@@ -80,7 +80,7 @@ def test_dataset_dims_coords_and_values_are_the_table(ds, raw):
     # Row k of the table is the point (k // 2, k % 2).
     assert ds["amplitude_deg"].sel(sweep_deg=30.0, speed_ratio=1.5).item() == raw.amplitude_deg[3]
     described = {c[0]: c[3] for c in raw.schema}
-    assert ds["mean_deg"].attrs == {"units": "deg", "description": described["mean_deg"]}
+    assert ds["mean_deg"].attrs == {"units": "deg", "long_name": described["mean_deg"], "description": described["mean_deg"]}
     assert ds["speed"].attrs["units"] == "U*" and "description" in ds["speed"].attrs
     assert "units" not in ds["frequency_ratio"].attrs and ds["frequency_ratio"].attrs["description"]
     assert ds["sweep_deg"].attrs["units"] == "deg"
