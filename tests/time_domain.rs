@@ -460,3 +460,46 @@ fn a_physical_divergence_stays_divergent_without_a_mean() {
     assert_eq!(l.amplitude_deg, f64::INFINITY);
     assert!(l.mean_deg.is_nan() && l.plunge_mean.is_nan(), "{l:?}");
 }
+
+/// `ops::lco_at_speeds` and `ops::hb_at_speeds`: every record the single call's exactly (on one
+/// and two threads), one tick per point, a stop giving `Interrupted`, no speeds refused.
+#[test]
+fn point_operations_over_arrays_of_speeds_equal_the_single_calls() {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use sweptwing_core::ops::{self, Control, HbRequest, LcoRequest};
+    let case = Case::lee_1997();
+    let speeds: Vec<Speed> = [1.2, 1.5, 1.8].into_iter().map(Speed::Ratio).chain([Speed::Free(9.0)]).collect();
+    let lco = LcoRequest { tau_end: 3000.0, ..LcoRequest::default() };
+    let hb = HbRequest::default();
+    let ticks = AtomicUsize::new(0);
+    let tick = || {
+        ticks.fetch_add(1, Ordering::Relaxed);
+    };
+    let counted = Control { progress: Some(&tick), stop: None };
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let (many, orbits) = pool.install(|| {
+            (
+                ops::lco_at_speeds(&case, &lco, &speeds, &counted).unwrap(),
+                ops::hb_at_speeds(&case, &hb, &speeds, &counted).unwrap(),
+            )
+        });
+        for ((r, o), &speed) in many.iter().zip(&orbits).zip(&speeds) {
+            // By their Debug text: every number in its shortest round-trip form (NaN included,
+            // which `==` would call unequal: the aperiodic point has NaN amplitudes).
+            let one = ops::lco(&case, &LcoRequest { speed, ..lco }, &Control::NONE).unwrap();
+            assert_eq!(format!("{r:?}"), format!("{one:?}"));
+            let one = ops::hb(&case, &HbRequest { speed, ..hb }, &Control::NONE).unwrap();
+            assert_eq!(format!("{o:?}"), format!("{one:?}"));
+        }
+    }
+    assert_eq!(ticks.load(Ordering::Relaxed), 2 * 2 * speeds.len());
+    let stop = AtomicBool::new(true);
+    assert!(matches!(ops::lco_at_speeds(&case, &lco, &speeds, &Control::stop_on(&stop)), Err(Error::Interrupted)));
+    assert!(matches!(ops::hb_at_speeds(&case, &hb, &[], &Control::NONE), Err(Error::InvalidArgument { .. })));
+    // A failing point fails the call with its own error (the first one in input order).
+    let bad = [Speed::Ratio(1.2), Speed::Ratio(-1.0), Speed::Ratio(1.5), Speed::Free(-2.0)];
+    let one = ops::lco(&case, &LcoRequest { speed: bad[1], ..lco }, &Control::NONE).unwrap_err();
+    let many = ops::lco_at_speeds(&case, &lco, &bad, &Control::NONE).unwrap_err();
+    assert_eq!(format!("{many:?}"), format!("{one:?}"));
+}

@@ -7,6 +7,7 @@ threads; the units of every frame must be the operations' column schema (one pla
 import inspect
 import math
 import pickle
+import struct
 import sys
 import types
 
@@ -25,13 +26,15 @@ def fields(record):
 
 
 def assert_same(a, b):
-    """Two records equal field by field, exactly: numbers by ``==``, arrays element by element
-    (same shape and dtype), cases by value."""
+    """Two records equal field by field, bit for bit: floats by their bytes (stricter than
+    ``==``, and NaN equals itself), arrays by shape, dtype and bytes, the rest by ``==``."""
     assert type(a) is type(b)
     for x, y in zip(fields(a), fields(b), strict=True):
         if isinstance(x, np.ndarray):
             assert x.shape == y.shape and x.dtype == y.dtype
-            assert np.array_equal(x, y), (x, y)
+            assert x.tobytes() == y.tobytes(), (x, y)
+        elif isinstance(x, float):
+            assert isinstance(y, float) and struct.pack("<d", x) == struct.pack("<d", y), (x, y)
         else:
             assert x == y, (x, y)
 

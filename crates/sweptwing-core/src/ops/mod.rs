@@ -92,8 +92,9 @@ pub fn linspace(a: f64, b: f64, n: usize) -> std::vec::Vec<f64> {
 /// each, in input order: the point operations of one speed ([`lco`], [`hb`]) run over an array
 /// of speeds, each point exactly the single call's. At least one speed and at most
 /// [`limits::MAX_SWEEP_POINTS`]. Each finished point ticks the progress of `control`; a stop
-/// ends the points not yet started and gives [`crate::Error::Interrupted`]. The error of a
-/// failing point is the first one in input order.
+/// ends the points not yet started and gives [`crate::Error::Interrupted`]. A failing point
+/// fails the call with its error (the first failing point in input order; the points after it
+/// are skipped).
 pub(crate) fn at_speeds<T: Send>(
     speeds: &[Speed],
     control: &Control<'_>,
@@ -104,28 +105,38 @@ pub(crate) fn at_speeds<T: Send>(
     if speeds.is_empty() {
         return Err(crate::Error::InvalidArgument { name: "speeds", value: 0.0, allowed: "give at least one speed" });
     }
-    let done: std::vec::Vec<crate::Result<Option<T>>> = speeds
+    // Only the points run are kept (a stop leaves the rest out without holding room for them:
+    // a record can be a few kB); rayon keeps them in input order. After a failing point the
+    // points beyond it are skipped: the error reported is the first in input order, and every
+    // point before it still runs.
+    let first_error = core::sync::atomic::AtomicUsize::new(usize::MAX);
+    let done: std::vec::Vec<crate::Result<T>> = speeds
         .par_iter()
-        .map(|&s| {
-            if control.stopped() {
-                return Ok(None);
+        .enumerate()
+        .filter_map(|(i, &s)| {
+            if control.stopped() || i > first_error.load(core::sync::atomic::Ordering::Relaxed) {
+                return None;
             }
             match run(s) {
                 Ok(v) => {
                     control.tick();
-                    Ok(Some(v))
+                    Some(Ok(v))
                 }
-                Err(crate::Error::Interrupted) => Ok(None),
-                Err(e) => Err(e),
+                Err(crate::Error::Interrupted) => None,
+                Err(e) => {
+                    first_error.fetch_min(i, core::sync::atomic::Ordering::Relaxed);
+                    Some(Err(e))
+                }
             }
         })
         .collect();
+    let complete = done.len() == speeds.len();
     let mut out = std::vec::Vec::with_capacity(done.len());
     for d in done {
-        match d? {
-            Some(v) => out.push(v),
-            None => return Err(crate::Error::Interrupted),
-        }
+        out.push(d?);
+    }
+    if !complete {
+        return Err(crate::Error::Interrupted);
     }
     Ok(out)
 }
