@@ -45,3 +45,12 @@ def test_numpydoc_sections(name):
     result = validate.validate(name)
     errors = [f"{code}: {message}" for code, message in result["errors"] if code in CHECKED]
     assert not errors, f"{name}:\n" + "\n".join(errors)
+
+
+def test_compiled_functions_have_text_signatures():
+    """numpydoc reads the parameters of a compiled function from its ``__text_signature__``."""
+    compiled = [getattr(sw, n) for n in sw.__all__ if inspect.isbuiltin(getattr(sw, n))]
+    assert len(compiled) >= 10
+    for f in compiled:
+        assert f.__text_signature__, f.__name__
+        assert list(inspect.signature(f).parameters)[0] == "case", f.__name__
