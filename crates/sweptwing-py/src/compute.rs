@@ -5,10 +5,10 @@
 use crate::case::case_arg;
 use crate::convert::{self, arg, float_array, lift_slope_of, py_shape};
 use crate::results::{
-    Atlas, Bifurcation, Branch, Curves, Equilibria, Flutter, FlutterModes, FlutterSweep, HarmonicBalance, Jumps, Lco,
-    Simulation, Vg, schema_of, table_dict,
+    Atlas, Bifurcation, Branch, Curves, Equilibria, Flutter, FlutterModes, FlutterSweep, HarmonicBalance,
+    HarmonicBalanceTable, Jumps, Lco, LcoTable, Simulation, Vg, schema_of, table_dict,
 };
-use crate::{PyCase, core_err, interruptible};
+use crate::{PyCase, core_err, interruptible, progress_bar};
 use num_complex::Complex64;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -50,6 +50,43 @@ fn run_op<T: Send + 'static>(
     op: impl FnOnce(&Control<'_>) -> sweptwing_core::Result<T> + Send + 'static,
 ) -> PyResult<T> {
     interruptible(py, threads, move |stop| op(&Control::stop_on(stop)))?.map_err(core_err)
+}
+
+/// [`run_op`] with a progress bar (see [`crate::interruptible_with_progress`]): the operation's
+/// control ticks a counter for every finished point, which moves `bar` from the calling thread.
+fn run_op_progress<T: Send + 'static>(
+    py: Python<'_>,
+    threads: Option<usize>,
+    bar: Option<Py<PyAny>>,
+    op: impl FnOnce(&Control<'_>) -> sweptwing_core::Result<T> + Send + 'static,
+) -> PyResult<T> {
+    crate::interruptible_with_progress(py, threads, bar, move |stop, done| {
+        let tick = || {
+            done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        };
+        op(&Control { progress: Some(&tick), stop: Some(stop) })
+    })?
+    .map_err(core_err)
+}
+
+/// The speeds of a point operation: one (the scalar call) or many (a table), from the two speed
+/// arguments, of which exactly one is given.
+enum Speeds {
+    One(Speed),
+    Many(Vec<Speed>),
+}
+
+fn speeds_of(speed_ratio: Option<convert::Points>, speed: Option<convert::Points>) -> PyResult<Speeds> {
+    use convert::Points::{Many, One};
+    let to = |v: Vec<f64>, f: fn(f64) -> Speed| v.into_iter().map(f).collect();
+    match (speed_ratio, speed) {
+        (Some(One(r)), None) => Ok(Speeds::One(Speed::Ratio(r))),
+        (None, Some(One(u))) => Ok(Speeds::One(Speed::Free(u))),
+        (Some(Many(r)), None) => Ok(Speeds::Many(to(r, Speed::Ratio))),
+        (None, Some(Many(u))) => Ok(Speeds::Many(to(u, Speed::Free))),
+        (None, None) => Err(PyValueError::new_err("give speed_ratio (U/U_L) or speed (U*)")),
+        (Some(_), Some(_)) => Err(PyValueError::new_err("give one of speed_ratio and speed, not both")),
+    }
 }
 
 /// Warnings of a record as Python warnings (`UserWarning`).
@@ -95,6 +132,29 @@ fn flutter_of(py: Python<'_>, r: &ops::FlutterRecord) -> PyResult<Flutter> {
 /// ``aero`` is ``"jones"`` (R. T. Jones's approximation of Wagner's function, the state-space
 /// eigenvalues) or ``"theodorsen"`` (Theodorsen's exact C(k), in the frequency domain).
 /// Releases the GIL.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+/// max_speed : float
+///     Top of the search, U*.
+/// aero : {"jones", "theodorsen"}
+///     The unsteady aerodynamics.
+///
+/// Returns
+/// -------
+/// Flutter
+///     The crossing (or ``kind="stable"``).
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
 #[pyfunction]
 #[pyo3(signature = (case, *, sweep_deg = None, lift_slope = None, max_speed = 100.0, aero = "jones"))]
 fn flutter(
@@ -155,9 +215,37 @@ fn slopes_of(lift_slope: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<LiftSlope>> 
 /// None for both ``"2pi"`` and ``"3d"`` as the CLI does. Angles where the search finds no
 /// crossing (the wing is unstable from the lowest speed on) have kind ``"not-found"`` and NaN
 /// speeds, with a warning. ``threads`` runs the sweep on a local pool of that many threads
-/// (None: all cores). Releases the GIL; Ctrl-C stops it between points.
+/// (None: all cores); ``progress=True`` shows a tqdm bar of the points done. Releases the GIL;
+/// Ctrl-C stops it between points.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// sweep_deg : array_like
+///     Sweep angles Λ, degrees (1-D).
+/// lift_slope : str, float or sequence of them, optional
+///     The lift-slope models (None: ``"2pi"`` and ``"3d"``).
+/// max_speed : float
+///     Top of each search, U*.
+/// threads : int, optional
+///     Size of a local thread pool (None: all cores).
+/// progress : bool
+///     Show a tqdm progress bar of the points done (needs ``sweptwing[progress]``).
+///
+/// Returns
+/// -------
+/// FlutterSweep
+///     One row per angle and model.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
+/// ImportError
+///     With ``progress=True`` and no tqdm.
 #[pyfunction]
-#[pyo3(signature = (case, sweep_deg, lift_slope = None, *, max_speed = 100.0, threads = None))]
+#[pyo3(signature = (case, sweep_deg, lift_slope = None, *, max_speed = 100.0, threads = None, progress = false))]
 fn flutter_sweep(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
@@ -165,6 +253,7 @@ fn flutter_sweep(
     lift_slope: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = arg::max_speed)] max_speed: f64,
     #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
+    #[pyo3(from_py_with = arg::progress)] progress: bool,
 ) -> PyResult<FlutterSweep> {
     let c = case_arg(case, None, None)?;
     let request = ops::FlutterSweepRequest {
@@ -172,13 +261,37 @@ fn flutter_sweep(
         lift_slopes: slopes_of(lift_slope)?,
         flutter: ops::FlutterRequest { max_speed, ..Default::default() },
     };
-    let r = run_op(py, threads, move |control| ops::flutter_sweep(&c, &request, control))?;
+    // The CLI's two models when none is given.
+    let models = if request.lift_slopes.is_empty() { 2 } else { request.lift_slopes.len() };
+    let bar = progress_bar(py, progress, request.sweep_deg.len() * models, "flutter_sweep")?;
+    let r = run_op_progress(py, threads, bar, move |control| ops::flutter_sweep(&c, &request, control))?;
     result(py, &r, &[], FlutterSweep::from_dict)
 }
 
 /// The flutter boundary with 1+1 up to N+N bending and torsion modes (``sweptwing
 /// flutter-modes``), with R. T. Jones's lags and with Theodorsen's function: how far the
 /// paper's single mode is from convergence. ``max_modes`` is N, 1 to 4. Releases the GIL.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// max_modes : int
+///     The largest N of the N+N modes, 1 to 4.
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+///
+/// Returns
+/// -------
+/// FlutterModes
+///     One row per mode count.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
 #[pyfunction]
 #[pyo3(signature = (case, max_modes = 4, *, sweep_deg = None, lift_slope = None))]
 fn flutter_modes(
@@ -197,6 +310,27 @@ fn flutter_modes(
 /// Damping and frequency of every root of J against free-stream speed (``sweptwing vg``; V-g
 /// and V-f data), each root followed by continuity through the speeds U* given (> 0, ascending
 /// or descending). Releases the GIL.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// speeds : array_like
+///     Free-stream speeds U* (> 0, monotonic, 1-D).
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+///
+/// Returns
+/// -------
+/// Vg
+///     The roots against speed.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
 #[pyfunction]
 #[pyo3(signature = (case, speeds, *, sweep_deg = None, lift_slope = None))]
 fn vg(
@@ -244,6 +378,41 @@ fn vg(
 /// memory: a run that would keep more than ``max_rows`` rows (τ_end/dτ/every) or take more than
 /// ``max_steps`` steps is refused before it starts. Returns numpy arrays ``tau`` (n,) and
 /// ``states`` (n, 8). Releases the GIL; Ctrl-C stops it.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// speed_ratio : float, optional
+///     U/U_L.
+/// speed : float, optional
+///     Free-stream U* (instead of ``speed_ratio``).
+/// tau_end : float
+///     End of the run, τ.
+/// dt : float
+///     RK4 step, τ.
+/// every : int
+///     Keep every ``every``-th step.
+/// decay_stop : bool
+///     End the run once the motion has come to rest.
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+/// max_rows : int
+///     Cap on the rows kept.
+/// max_steps : int
+///     Cap on the steps.
+///
+/// Returns
+/// -------
+/// Simulation
+///     The time history.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, *, speed = None, tau_end = 1000.0, dt = 0.05, every = 1,
                     decay_stop = true, sweep_deg = None, lift_slope = None, max_rows = 10_000_000,
@@ -296,32 +465,100 @@ fn simulate(
 /// A divergent motion has None for its amplitudes and mean. With ``lyapunov``, also the largest
 /// Lyapunov exponent of the settled motion per unit τ (``.lyapunov``: > 0 chaos, ≈ 0 a limit
 /// cycle, < 0 rest); a motion without a short period is classified ``"chaotic"`` or
-/// ``"quasi-periodic"`` by it either way. Releases the GIL; Ctrl-C stops it.
+/// ``"quasi-periodic"`` by it either way.
+///
+/// A 1-D array (or list) of speeds runs every point in parallel (on ``threads`` threads; None:
+/// all cores), each exactly the single call at that speed, and gives an ``LcoTable`` with one row
+/// per speed; at most ``MAX_SWEEP_POINTS`` (10⁶) values, each finite. ``progress=True`` shows a
+/// tqdm bar of the points done. Releases the GIL; Ctrl-C stops it.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// speed_ratio : float or array_like, optional
+///     U/U_L: one value, or a 1-D array for a table.
+/// speed : float or array_like, optional
+///     Free-stream U* (instead of ``speed_ratio``): one value or a 1-D array.
+/// dt : float
+///     RK4 step, τ.
+/// tau_end : float
+///     Longest run, τ.
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+/// max_steps : int
+///     Cap on the steps of each run.
+/// lyapunov : bool
+///     Also the largest Lyapunov exponent.
+/// threads : int, optional
+///     Size of a local thread pool (None: all cores).
+/// progress : bool
+///     Show a tqdm progress bar of the points done (needs ``sweptwing[progress]``).
+///
+/// Returns
+/// -------
+/// Lco or LcoTable
+///     The record of one speed; for an array, a table with one row per speed.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
+/// ImportError
+///     With ``progress=True`` and no tqdm.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, *, speed = None, dt = 0.05, tau_end = 10000.0,
-                    sweep_deg = None, lift_slope = None, max_steps = 10_000_000_000, lyapunov = false))]
+                    sweep_deg = None, lift_slope = None, max_steps = 10_000_000_000, lyapunov = false,
+                    threads = None, progress = false))]
 #[allow(clippy::too_many_arguments)]
 fn lco(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
-    #[pyo3(from_py_with = arg::speed_ratio)] speed_ratio: Option<f64>,
-    #[pyo3(from_py_with = arg::speed)] speed: Option<f64>,
+    #[pyo3(from_py_with = arg::speed_ratio_points)] speed_ratio: Option<convert::Points>,
+    #[pyo3(from_py_with = arg::speed_points)] speed: Option<convert::Points>,
     #[pyo3(from_py_with = arg::dt)] dt: f64,
     #[pyo3(from_py_with = arg::tau_end)] tau_end: f64,
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = arg::max_steps)] max_steps: u64,
     #[pyo3(from_py_with = arg::lyapunov)] lyapunov: bool,
-) -> PyResult<Lco> {
+    #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
+    #[pyo3(from_py_with = arg::progress)] progress: bool,
+) -> PyResult<Py<PyAny>> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
-    let request = ops::LcoRequest { speed: speed_of(speed_ratio, speed)?, dt, tau_end, max_steps, lyapunov };
-    let r = run_op(py, None, move |control| ops::lco(&c, &request, control))?;
+    let speeds = speeds_of(speed_ratio, speed)?;
+    let request = ops::LcoRequest { speed: Speed::default(), dt, tau_end, max_steps, lyapunov };
+    match speeds {
+        Speeds::One(speed) => {
+            let request = ops::LcoRequest { speed, ..request };
+            let bar = progress_bar(py, progress, 1, "lco")?;
+            let r = run_op_progress(py, threads, bar, move |control| {
+                let r = ops::lco(&c, &request, control)?;
+                control.tick();
+                Ok(r)
+            })?;
+            Ok(Bound::new(py, lco_of(py, &r)?)?.into_any().unbind())
+        }
+        Speeds::Many(speeds) => {
+            let bar = progress_bar(py, progress, speeds.len(), "lco")?;
+            let rs =
+                run_op_progress(py, threads, bar, move |control| ops::lco_at_speeds(&c, &request, &speeds, control))?;
+            let rows = rs.iter().map(|r| Py::new(py, lco_of(py, r)?)).collect::<PyResult<Vec<_>>>()?;
+            Ok(Bound::new(py, LcoTable { rows })?.into_any().unbind())
+        }
+    }
+}
+
+/// The result object of one `lco` record.
+fn lco_of(py: Python<'_>, r: &ops::LcoRecord) -> PyResult<Lco> {
     let extras = [
         ("plunge_mean", r.lco.plunge_mean.into_pyobject(py)?.into_any()),
         ("state", PyArray1::from_slice(py, &r.lco.state).into_any()),
         ("lyapunov", r.lyapunov.flatten().into_pyobject(py)?.into_any()),
     ];
-    result(py, &r, &extras, Lco::from_dict)
+    result(py, r, &extras, Lco::from_dict)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -331,30 +568,99 @@ fn lco(
 /// ``harmonics`` (odd ones only unless ``all_harmonics``), started from the limit cycle a
 /// time-domain run settles into (or from the flutter mode), with its Floquet stability by the
 /// monodromy matrix (``floquet="monodromy"``, or None: the default) or Hill's method
-/// (``floquet="hill"``)
-/// (``sweptwing hb``). Raises ``RuntimeError`` when Newton does not converge. Releases the GIL.
+/// (``floquet="hill"``) (``sweptwing hb``). The speed is ``speed_ratio`` = U/U_L or ``speed`` = U*.
+///
+/// A 1-D array (or list) of speeds solves every point in parallel (on ``threads`` threads; None:
+/// all cores), each exactly the single call at that speed, and gives a ``HarmonicBalanceTable``
+/// with one row per speed; at most ``MAX_SWEEP_POINTS`` (10⁶) values, each finite.
+/// ``progress=True`` shows a tqdm bar of the points done. Raises ``RuntimeError`` when Newton
+/// does not converge (at any of the speeds). Releases the GIL; Ctrl-C stops an array between
+/// points.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// speed_ratio : float or array_like, optional
+///     U/U_L: one value, or a 1-D array for a table.
+/// harmonics : int
+///     Highest harmonic H, 1 to 25.
+/// all_harmonics : bool
+///     Carry every harmonic 0..H (else the odd ones).
+/// speed : float or array_like, optional
+///     Free-stream U* (instead of ``speed_ratio``): one value or a 1-D array.
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+/// floquet : {"monodromy", "hill"}, optional
+///     How the Floquet stability is computed (None: the monodromy matrix).
+/// threads : int, optional
+///     Size of a local thread pool (None: all cores).
+/// progress : bool
+///     Show a tqdm progress bar of the points done (needs ``sweptwing[progress]``).
+///
+/// Returns
+/// -------
+/// HarmonicBalance or HarmonicBalanceTable
+///     The orbit of one speed; for an array, a table with one row per speed.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
+/// RuntimeError
+///     When Newton does not converge.
+/// ImportError
+///     With ``progress=True`` and no tqdm.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, harmonics = 9, all_harmonics = false, *, speed = None,
-                    sweep_deg = None, lift_slope = None, floquet = None))]
+                    sweep_deg = None, lift_slope = None, floquet = None, threads = None, progress = false))]
 #[allow(clippy::too_many_arguments)]
 fn harmonic_balance(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
-    #[pyo3(from_py_with = arg::speed_ratio)] speed_ratio: Option<f64>,
+    #[pyo3(from_py_with = arg::speed_ratio_points)] speed_ratio: Option<convert::Points>,
     #[pyo3(from_py_with = arg::harmonics)] harmonics: usize,
     #[pyo3(from_py_with = arg::all_harmonics)] all_harmonics: bool,
-    #[pyo3(from_py_with = arg::speed)] speed: Option<f64>,
+    #[pyo3(from_py_with = arg::speed_points)] speed: Option<convert::Points>,
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = arg::floquet)] floquet: Option<Method>,
-) -> PyResult<HarmonicBalance> {
+    #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
+    #[pyo3(from_py_with = arg::progress)] progress: bool,
+) -> PyResult<Py<PyAny>> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
+    let speeds = speeds_of(speed_ratio, speed)?;
     let request = ops::HbRequest {
-        speed: speed_of(speed_ratio, speed)?,
+        speed: Speed::default(),
         harmonics: ops::Harmonics { harmonics, all: all_harmonics },
         floquet: floquet.unwrap_or_default(),
     };
-    let r = run_op(py, None, move |control| ops::hb(&c, &request, control))?;
+    let case_of = c;
+    match speeds {
+        Speeds::One(speed) => {
+            let request = ops::HbRequest { speed, ..request };
+            let bar = progress_bar(py, progress, 1, "harmonic_balance")?;
+            let r = run_op_progress(py, threads, bar, move |control| {
+                let r = ops::hb(&c, &request, control)?;
+                control.tick();
+                Ok(r)
+            })?;
+            Ok(Bound::new(py, hb_of(py, &r, &case_of)?)?.into_any().unbind())
+        }
+        Speeds::Many(speeds) => {
+            let bar = progress_bar(py, progress, speeds.len(), "harmonic_balance")?;
+            let rs =
+                run_op_progress(py, threads, bar, move |control| ops::hb_at_speeds(&c, &request, &speeds, control))?;
+            let rows = rs.iter().map(|r| Py::new(py, hb_of(py, r, &case_of)?)).collect::<PyResult<Vec<_>>>()?;
+            Ok(Bound::new(py, HarmonicBalanceTable { rows })?.into_any().unbind())
+        }
+    }
+}
+
+/// The result object of one `harmonic_balance` record of case `c`.
+fn hb_of(py: Python<'_>, r: &ops::HbRecord, c: &sweptwing_core::Case) -> PyResult<HarmonicBalance> {
     let sol = &r.solution;
     let e = sol.extent();
     let m = sol.layout.order();
@@ -371,9 +677,9 @@ fn harmonic_balance(
         ("exponents", PyArray1::from_slice(py, &r.exponents).into_any()),
         ("cos", arr2(py, cos, m + 1)?.into_bound(py)),
         ("sin", arr2(py, sin, m + 1)?.into_bound(py)),
-        ("case", Bound::new(py, PyCase { inner: c })?.into_any()),
+        ("case", Bound::new(py, PyCase { inner: *c })?.into_any()),
     ];
-    result(py, &r, &extras, HarmonicBalance::from_dict)
+    result(py, r, &extras, HarmonicBalance::from_dict)
 }
 
 /// `HarmonicBalance.orbit`: one period sampled from the stored coefficients.
@@ -413,6 +719,39 @@ pub(crate) fn hb_orbit<'py>(
 /// harmonic balance up to U/U_L = ``to``, through folds, with the Floquet stability of every
 /// point (skipped when ``stability`` is False; ``floquet`` as in :func:`harmonic_balance`) and
 /// bifurcation labels (``sweptwing branch``). Releases the GIL.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// to : float
+///     The end of the continuation, U/U_L.
+/// harmonics : int
+///     Highest harmonic H, 1 to 25.
+/// all_harmonics : bool
+///     Carry every harmonic 0..H (else the odd ones).
+/// stability : bool
+///     Compute the Floquet stability of every point.
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+/// floquet : {"monodromy", "hill"}, optional
+///     How the Floquet stability is computed.
+/// from_ : float, optional
+///     Start from the LCO at this U/U_L instead of the Hopf point.
+///
+/// Returns
+/// -------
+/// Branch
+///     The branch in arclength order.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
+/// RuntimeError
+///     When the computation cannot finish.
 #[pyfunction]
 #[pyo3(signature = (case, to = 3.0, harmonics = 9, all_harmonics = false, *, stability = true,
                     sweep_deg = None, lift_slope = None, floquet = None, from_ = None))]
@@ -466,6 +805,37 @@ fn sweep_dict<'py>(py: Python<'py>, pts: &[sweptwing_core::sweep::SweepPoint]) -
 /// continued LCO branch and confirmed by time-domain sweeps up and back down in steps of
 /// ``step`` (in U/U_L), each run continuing from the previous one; ``floquet`` as in
 /// :func:`harmonic_balance`. Releases the GIL.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// to : float
+///     The highest speed, U/U_L.
+/// harmonics : int
+///     Highest harmonic H, 1 to 25.
+/// all_harmonics : bool
+///     Carry every harmonic 0..H (else the odd ones).
+/// step : float
+///     Step of the time-domain sweeps, U/U_L.
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+/// floquet : {"monodromy", "hill"}, optional
+///     How the Floquet stability is computed.
+///
+/// Returns
+/// -------
+/// Jumps
+///     One row per event.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
+/// RuntimeError
+///     When the computation cannot finish.
 #[pyfunction]
 #[pyo3(signature = (case, to = 3.0, harmonics = 9, all_harmonics = false, *, step = 0.01,
                     sweep_deg = None, lift_slope = None, floquet = None))]
@@ -517,10 +887,44 @@ fn jumps(
 /// (from rest only) the speeds run in lockstep batches of 8 on the vectorised integrator, each
 /// to ``tau_end``, and the maxima after τ_end/2 are the points (a fixed length instead of the
 /// settling test: faster for dense diagrams; ``mean_deg`` is then NaN). Releases the GIL;
-/// Ctrl-C stops it, keeping the speeds done (with a warning).
+/// ``progress=True`` shows a tqdm bar of the speeds done. Ctrl-C stops it, keeping the speeds
+/// done (with a warning).
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// speed_ratios : array_like
+///     Speed ratios U/U_L (1-D).
+/// direction : {"up", "down", "both", "from-rest"}
+///     The order of the runs.
+/// tau_end : float
+///     Longest run at each speed, τ.
+/// threads : int, optional
+///     Size of a local thread pool (None: all cores).
+/// batched : bool
+///     Lockstep batches of 8 (from rest only).
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+/// progress : bool
+///     Show a tqdm progress bar of the points done (needs ``sweptwing[progress]``).
+///
+/// Returns
+/// -------
+/// Bifurcation
+///     One row per Poincaré point.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
+/// ImportError
+///     With ``progress=True`` and no tqdm.
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratios, direction = "up", *, tau_end = 10000.0, threads = None,
-                    batched = false, sweep_deg = None, lift_slope = None))]
+                    batched = false, sweep_deg = None, lift_slope = None, progress = false))]
 #[allow(clippy::too_many_arguments)]
 fn bifurcation(
     py: Python<'_>,
@@ -532,6 +936,7 @@ fn bifurcation(
     #[pyo3(from_py_with = arg::batched)] batched: bool,
     #[pyo3(from_py_with = arg::sweep_deg)] sweep_deg: Option<f64>,
     lift_slope: Option<&Bound<'_, PyAny>>,
+    #[pyo3(from_py_with = arg::progress)] progress: bool,
 ) -> PyResult<Bifurcation> {
     let c = case_arg(case, sweep_deg, lift_slope)?;
     let request = ops::BifurcationRequest {
@@ -540,7 +945,10 @@ fn bifurcation(
         tau_end,
         batched,
     };
-    let r = run_op(py, threads, move |control| ops::bifurcation(&c, &request, control))?;
+    let runs = request.speed_ratios.len();
+    let total = if request.direction == ops::Direction::Both { 2 * runs } else { runs };
+    let bar = progress_bar(py, progress, total, "bifurcation")?;
+    let r = run_op_progress(py, threads, bar, move |control| ops::bifurcation(&c, &request, control))?;
     result(py, &r, &[], Bifurcation::from_dict)
 }
 
@@ -696,11 +1104,45 @@ fn _atlas_grid(
 /// :func:`lco` at that case and speed bit for bit. With ``stability``, each periodic point also
 /// gets its harmonic-balance orbit (all harmonics, H = 9) and Floquet stability: columns
 /// ``hb_amplitude_deg``, ``stable`` and ``leading_multiplier``. ``threads`` sizes a local pool
-/// (None: all cores). Releases the GIL; Ctrl-C stops it. :func:`sweptwing.atlas` presents the
-/// result as an xarray Dataset or a pandas DataFrame.
+/// (None: all cores); ``progress=True`` shows a tqdm bar of the points done (with ``stability``
+/// each point counts twice: its run and its orbit). Releases the GIL; Ctrl-C stops it.
+/// :func:`sweptwing.atlas` presents the result as an xarray Dataset or a pandas DataFrame.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// param : tuple
+///     ``(field, values)``: a numeric case field and a 1-D array of its values.
+/// speed_ratio : array_like, optional
+///     Speed ratios U/U_L (1-D).
+/// speed : array_like, optional
+///     Free-stream speeds U* (1-D; instead of ``speed_ratio``).
+/// dt : float
+///     RK4 step, τ.
+/// tau_end : float
+///     Longest run at each point, τ.
+/// stability : bool
+///     Also the harmonic-balance orbit and Floquet stability of each periodic point.
+/// threads : int, optional
+///     Size of a local thread pool (None: all cores).
+/// progress : bool
+///     Show a tqdm progress bar of the points done (needs ``sweptwing[progress]``).
+///
+/// Returns
+/// -------
+/// Atlas
+///     One row per grid point.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
+/// ImportError
+///     With ``progress=True`` and no tqdm.
 #[pyfunction]
 #[pyo3(signature = (case, param, *, speed_ratio = None, speed = None, dt = 0.05, tau_end = 10000.0,
-                    stability = false, threads = None))]
+                    stability = false, threads = None, progress = false))]
 #[allow(clippy::too_many_arguments)]
 fn atlas(
     py: Python<'_>,
@@ -712,13 +1154,17 @@ fn atlas(
     #[pyo3(from_py_with = arg::tau_end)] tau_end: f64,
     #[pyo3(from_py_with = arg::stability)] stability: bool,
     #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
+    #[pyo3(from_py_with = arg::progress)] progress: bool,
 ) -> PyResult<Atlas> {
     let c = case_arg(case, None, None)?;
     let field = param.0;
     let (axis, request) = atlas_request(param, speed_ratio, speed, dt, tau_end, stability)?;
     let param_values = arr1(py, request.param.1.clone());
     let speed_values = arr1(py, request.speeds.values().to_vec());
-    let r = run_op(py, threads, move |control| ops::atlas(&c, &request, control)).map_err(param_err(field.key))?;
+    let points = request.param.1.len() * request.speeds.values().len();
+    let bar = progress_bar(py, progress, if stability { 2 * points } else { points }, "atlas")?;
+    let r = run_op_progress(py, threads, bar, move |control| ops::atlas(&c, &request, control))
+        .map_err(param_err(field.key))?;
     warn(py, &r)?;
     let t = r.table();
     Ok(Atlas {
@@ -742,6 +1188,31 @@ fn atlas(
 /// ends included) whose branches seed the LCO curves; ``max_points`` the most points per curve.
 /// Releases the GIL; Ctrl-C stops it. :func:`sweptwing.curves` presents the result as a pandas
 /// DataFrame.
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// param : tuple
+///     ``(field, (lo, hi))``: a numeric case field and its range.
+/// harmonics : int
+///     Highest harmonic H of the LCO curves.
+/// to : float
+///     Highest U/U_L of the seeding branches and the curves.
+/// seeds : int
+///     Param values whose branches seed the LCO curves.
+/// max_points : int
+///     Most points per curve.
+///
+/// Returns
+/// -------
+/// Curves
+///     One row per curve point.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
 #[pyfunction]
 #[pyo3(signature = (case, param, *, harmonics = 9, to = 3.0, seeds = 5, max_points = 400))]
 fn curves(
@@ -775,6 +1246,29 @@ fn curves(
 /// freeplay gap with no stiffness and no angle-dependent aerodynamic moment — and the linear
 /// stability of each region of its piecewise springs (stable, flutter, divergence or neutral).
 /// Give ``speed_ratio`` (U/U_L) or ``speed`` (U*) (``sweptwing equilibria``).
+///
+/// Parameters
+/// ----------
+/// case : Case, str or os.PathLike
+///     A ``Case``, a preset name or a TOML file path.
+/// speed_ratio : float, optional
+///     U/U_L.
+/// speed : float, optional
+///     Free-stream U* (instead of ``speed_ratio``).
+/// sweep_deg : float, optional
+///     Sweep angle Λ override, degrees.
+/// lift_slope : {"2pi", "3d"} or float, optional
+///     Lift-slope override: a model or C_Lα per radian.
+///
+/// Returns
+/// -------
+/// Equilibria
+///     One row per equilibrium and per region.
+///
+/// Raises
+/// ------
+/// ValueError
+///     For a bad argument or case field (the message names it).
 #[pyfunction]
 #[pyo3(signature = (case, speed_ratio = None, *, speed = None, sweep_deg = None, lift_slope = None))]
 fn equilibria(

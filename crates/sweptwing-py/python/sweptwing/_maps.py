@@ -29,7 +29,8 @@ def _values(column: Any, kind: str) -> "np.ndarray[Any, Any]":
 
 
 def _attrs(unit: str, doc: str) -> Dict[str, str]:
-    return {"units": unit, "description": doc} if unit else {"description": doc}
+    named = {"long_name": doc, "description": doc}
+    return {"units": unit, **named} if unit else named
 
 
 def atlas_dataset(result: Atlas) -> Any:
@@ -102,6 +103,7 @@ def atlas(
     client: Any = None,
     chunk_size: Optional[int] = None,
     threads: Optional[int] = None,
+    progress: bool = False,
 ) -> Any:
     """The atlas: what the motion from the case's initial condition settles into over a grid of
     one case field against speed (``sweptwing atlas``; every point equals :func:`sweptwing.lco`
@@ -127,8 +129,64 @@ def atlas(
     reduced_frequency, period_k, converged, and ``speed`` or ``speed_ratio``), units and
     meanings in their attrs. Else a pandas DataFrame with one row per point (param outer, speed
     inner) when pandas is, else the :class:`sweptwing.Atlas` result object. Releases the GIL;
-    Ctrl-C stops it.
+    Ctrl-C stops it. ``progress=True`` shows a tqdm bar of the points done (a local run only:
+    with a ``client``, Dask's dashboard shows the progress).
+
+    Parameters
+    ----------
+    case : Case, str or os.PathLike
+        A ``Case``, a preset name or a TOML file path.
+    param : tuple
+        ``(field, values)``: a numeric case field and a 1-D array of its values.
+    speed_ratio : array_like, optional
+        Speed ratios U/U_L (1-D).
+    speed : array_like, optional
+        Free-stream speeds U* (1-D; instead of ``speed_ratio``).
+    dt : float
+        RK4 step, τ.
+    tau_end : float
+        Longest run at each point, τ.
+    stability : bool
+        Also the harmonic-balance orbit and Floquet stability of each periodic point.
+    client : dask.distributed.Client, optional
+        Where the chunks run (None: here).
+    chunk_size : int, optional
+        Param values per chunk.
+    threads : int, optional
+        Threads of the local pool (or of each chunk's).
+    progress : bool
+        Show a tqdm progress bar (a local run only; needs ``sweptwing[progress]``).
+
+    Returns
+    -------
+    xarray.Dataset, pandas.DataFrame or Atlas
+        The atlas, as the installed libraries allow.
+
+    Raises
+    ------
+    ValueError
+        For a bad argument (the message names it).
+    ImportError
+        With ``progress=True`` and no tqdm.
     """
+    if progress is not False:
+        if progress is not True:
+            raise ValueError(f"progress: expected True or False, got {type(progress).__name__} {progress!r}")
+        if client is not None:
+            raise ValueError("progress: a bar is shown for a local run only (with a client, see Dask's dashboard)")
+        return _present_atlas(
+            _core.atlas(
+                case,
+                param,
+                speed_ratio=speed_ratio,
+                speed=speed,
+                dt=dt,
+                tau_end=tau_end,
+                stability=stability,
+                threads=threads,
+                progress=True,
+            )
+        )
     result = distributed.atlas(
         case,
         param,
@@ -165,6 +223,31 @@ def curves(
     param keyword, speed_ratio, speed, frequency_ratio, amplitude_deg, mean_deg, lyapunov,
     label; the rows of one curve, grouped by (curve, curve_id), in arclength order), else the
     :class:`sweptwing.Curves` result object. Releases the GIL; Ctrl-C stops it.
+
+    Parameters
+    ----------
+    case : Case, str or os.PathLike
+        A ``Case``, a preset name or a TOML file path.
+    param : tuple
+        ``(field, (lo, hi))``: a numeric case field and its range.
+    harmonics : int
+        Highest harmonic H of the LCO curves.
+    to : float
+        Highest U/U_L of the seeding branches and the curves.
+    seeds : int
+        Param values whose branches seed the LCO curves.
+    max_points : int
+        Most points per curve.
+
+    Returns
+    -------
+    pandas.DataFrame or Curves
+        One row per curve point.
+
+    Raises
+    ------
+    ValueError
+        For a bad argument (the message names it).
     """
     result = _core.curves(case, param, harmonics=harmonics, to=to, seeds=seeds, max_points=max_points)
     try:

@@ -2,8 +2,9 @@
 
 Each function draws one result on ``ax`` (a new figure's axes when None) and returns the Axes:
 
-- :func:`vg` and :func:`vf`: damping (or growth rate) and frequency of every root against
-  speed, from :func:`sweptwing.vg`;
+- :func:`vg` and :func:`vf`: damping (or growth rate) and frequency of every structural root
+  against speed, from :func:`sweptwing.vg` (the aerodynamic lag roots with
+  ``show_lag_roots=True``; :func:`structural_roots` tells them apart);
 - :func:`flutter_sweep`: flutter speed against sweep angle, from :func:`sweptwing.flutter_sweep`;
 - :func:`bifurcation`: Poincaré points against speed ratio, from :func:`sweptwing.bifurcation`;
 - :func:`branch`: an LCO branch, stable parts solid and unstable parts dashed, bifurcations
@@ -22,7 +23,7 @@ import numpy as np
 
 from ._core import Atlas, Bifurcation, Branch, Curves, FlutterSweep, HarmonicBalance, Simulation, Vg
 
-__all__ = ["atlas", "bifurcation", "branch", "flutter_sweep", "phase_portrait", "vf", "vg"]
+__all__ = ["atlas", "bifurcation", "branch", "flutter_sweep", "phase_portrait", "structural_roots", "vf", "vg"]
 
 STATES = ("xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4")
 _STATE_LABELS = {
@@ -49,37 +50,156 @@ def _axes(ax: Any) -> Any:
     return ax
 
 
-def vg(result: Vg, ax: Any = None, *, quantity: str = "damping_ratio", **style: Any) -> Any:
-    """V-g diagram: ``quantity`` (``"damping_ratio"`` ζ or ``"growth_rate"`` σ/ω_α) of every
-    tracked root against free-stream speed U*; a root crossing zero upward is flutter."""
+def structural_roots(result: Vg) -> "np.ndarray[Any, Any]":
+    """Which tracked roots of a V-g result are structural (plunge and pitch modes) rather than
+    aerodynamic lag roots.
+
+    The state has four components per coordinate (deflection, rate and two Wagner lag states),
+    so half of the 4(N + M) roots are structural: the complex pairs of the modes' oscillations.
+    The lag roots stay on the real axis near −ε₁, −ε₂ (per unit τ), moving little with speed.
+    The structural roots are taken as the half of the branches with the largest frequency
+    |ω/ω_α| anywhere in the speed range (a mode that turns real past divergence still has its
+    frequency at the lower speeds).
+
+    Parameters
+    ----------
+    result : Vg
+        The roots against speed, from :func:`sweptwing.vg`.
+
+    Returns
+    -------
+    numpy.ndarray
+        One bool per root (column of ``result.real``): True for a structural root.
+    """
+    f = np.abs(np.asarray(result.frequency_ratio))
+    r = f.shape[1]
+    peak = np.nanmax(f, axis=0) if f.shape[0] else np.zeros(r)
+    out = np.zeros(r, dtype=bool)
+    out[np.argsort(-peak, kind="stable")[: r // 2]] = True
+    return out
+
+
+def vg(
+    result: Vg, ax: Any = None, *, quantity: str = "damping_ratio", show_lag_roots: bool = False, **style: Any
+) -> Any:
+    """V-g diagram: damping (or growth rate) of every tracked root against free-stream speed.
+
+    A root crossing zero upward is flutter. The aerodynamic lag roots (see
+    :func:`structural_roots`) are hidden unless ``show_lag_roots``.
+
+    Parameters
+    ----------
+    result : Vg
+        The roots against speed, from :func:`sweptwing.vg`.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on (None: a new figure's).
+    quantity : {"damping_ratio", "growth_rate", "real"}
+        Damping ratio ζ, growth rate σ/ω_α or Re λ per unit τ.
+    show_lag_roots : bool
+        Also draw the aerodynamic lag roots (dotted, grey).
+    **style
+        Line properties for ``Axes.plot``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``quantity`` or a ``show_lag_roots`` that is not a bool.
+    """
     if quantity not in ("damping_ratio", "growth_rate", "real"):
         raise ValueError(f"quantity = {quantity!r}: must be 'damping_ratio', 'growth_rate' or 'real'")
+    _check_flag("show_lag_roots", show_lag_roots)
     ax = _axes(ax)
     y = np.asarray(getattr(result, quantity))
+    structural = structural_roots(result)
     for k in range(y.shape[1]):
-        ax.plot(result.speed, y[:, k], label=f"root {k}", **style)
+        if structural[k]:
+            ax.plot(result.speed, y[:, k], label=f"root {k}", **style)
+        elif show_lag_roots:
+            ax.plot(result.speed, y[:, k], label=f"root {k} (lag)", **{"color": "0.6", "ls": ":", **style})
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set_xlabel(_SPEED)
     ax.set_ylabel({"damping_ratio": "damping ratio ζ", "growth_rate": "growth rate σ/ω_α", "real": "Re λ"}[quantity])
     return ax
 
 
-def vf(result: Vg, ax: Any = None, **style: Any) -> Any:
-    """V-f diagram: ω/ω_α of every tracked root (positive-frequency ones) against U*."""
+def vf(result: Vg, ax: Any = None, *, show_lag_roots: bool = False, **style: Any) -> Any:
+    """V-f diagram: the frequency ω/ω_α of every tracked root against free-stream speed U*.
+
+    Only the positive-frequency member of each pair is drawn. The aerodynamic lag roots (see
+    :func:`structural_roots`; their frequency is zero) are hidden unless ``show_lag_roots``.
+
+    Parameters
+    ----------
+    result : Vg
+        The roots against speed, from :func:`sweptwing.vg`.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on (None: a new figure's).
+    show_lag_roots : bool
+        Also draw the aerodynamic lag roots (dotted, grey).
+    **style
+        Line properties for ``Axes.plot``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        For a ``show_lag_roots`` that is not a bool.
+    """
+    _check_flag("show_lag_roots", show_lag_roots)
     ax = _axes(ax)
     f = np.asarray(result.frequency_ratio)
+    structural = structural_roots(result)
     for k in range(f.shape[1]):
-        if np.all(f[:, k] >= 0.0) and np.any(f[:, k] > 0.0):
-            ax.plot(result.speed, f[:, k], label=f"root {k}", **style)
+        if structural[k]:
+            if np.all(f[:, k] >= 0.0) and np.any(f[:, k] > 0.0):
+                ax.plot(result.speed, f[:, k], label=f"root {k}", **style)
+        elif show_lag_roots:
+            ax.plot(result.speed, f[:, k], label=f"root {k} (lag)", **{"color": "0.6", "ls": ":", **style})
     ax.set_xlabel(_SPEED)
     ax.set_ylabel("frequency ratio ω/ω_α")
     return ax
 
 
+def _check_flag(name: str, value: Any) -> None:
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name}: expected True or False, got {type(value).__name__} {value!r}")
+
+
 def flutter_sweep(result: FlutterSweep, ax: Any = None, *, y: str = "speed", **style: Any) -> Any:
     """Flutter speed against sweep angle Λ, one line per lift-slope model (paper Fig. 2).
     ``y`` is ``"speed"`` (U*), ``"speed_normal"`` (U_n*), ``"velocity_m_s"`` or
-    ``"frequency_ratio"``."""
+    ``"frequency_ratio"``.
+
+    Parameters
+    ----------
+    result : FlutterSweep
+        From :func:`sweptwing.flutter_sweep`.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on (None: a new figure's).
+    y : {"speed", "speed_normal", "velocity_m_s", "frequency_ratio"}
+        The quantity drawn.
+    **style
+        Properties for the matplotlib call.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``y``.
+    """
     if y not in ("speed", "speed_normal", "velocity_m_s", "frequency_ratio"):
         raise ValueError(f"y = {y!r}: must be 'speed', 'speed_normal', 'velocity_m_s' or 'frequency_ratio'")
     ax = _axes(ax)
@@ -99,7 +219,22 @@ def flutter_sweep(result: FlutterSweep, ax: Any = None, *, y: str = "speed", **s
 
 def bifurcation(result: Bifurcation, ax: Any = None, **style: Any) -> Any:
     """Bifurcation diagram: the Poincaré points θ_max (deg) against U/U_L, one colour per sweep
-    direction (paper Fig. 5a)."""
+    direction (paper Fig. 5a).
+
+    Parameters
+    ----------
+    result : Bifurcation
+        From :func:`sweptwing.bifurcation`.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on (None: a new figure's).
+    **style
+        Properties for the matplotlib call.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _axes(ax)
     direction = np.asarray(result.direction)
     x = np.asarray(result.speed_ratio)
@@ -132,7 +267,26 @@ def _runs(stable: List[Optional[bool]]) -> List[Tuple[int, int, Optional[bool]]]
 def branch(result: Branch, ax: Any = None, *, y: str = "amplitude_deg", color: Any = "C0", **style: Any) -> Any:
     """An LCO branch against U/U_L: stable parts solid, unstable parts dashed (unknown
     stability dotted), bifurcations marked and labelled. ``y`` is any array column
-    (``"amplitude_deg"``, ``"mean_deg"``, ``"plunge_amplitude"``, ``"frequency_ratio"``)."""
+    (``"amplitude_deg"``, ``"mean_deg"``, ``"plunge_amplitude"``, ``"frequency_ratio"``).
+
+    Parameters
+    ----------
+    result : Branch
+        From :func:`sweptwing.branch`.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on (None: a new figure's).
+    y : str
+        The column drawn against U/U_L.
+    color : matplotlib color
+        The colour of the branch.
+    **style
+        Properties for the matplotlib call.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+    """
     ax = _axes(ax)
     x = np.asarray(result.speed_ratio)
     values = np.asarray(getattr(result, y))
@@ -142,10 +296,20 @@ def branch(result: Branch, ax: Any = None, *, y: str = "amplitude_deg", color: A
         ax.plot(x[i : j + 1], values[i : j + 1], ls=ls, color=color, **style)
     ax.plot([], [], "-", color=color, label="stable")
     ax.plot([], [], "--", color=color, label="unstable")
+    # Labels of nearby bifurcations (a fold next to a Neimark–Sacker point) are stacked instead
+    # of drawn over each other, each on a light box so that it reads over the diagram's points.
+    span = (float(np.ptp(x)) or 1.0, float(np.nanmax(values) - np.nanmin(values)) or 1.0) if len(x) else (1.0, 1.0)
+    placed: List[Tuple[float, float]] = []
     for k, label in enumerate(result.label):
         if label is not None:
-            ax.plot(x[k], values[k], "o", color="k", ms=4)
-            ax.annotate(label, (x[k], values[k]), textcoords="offset points", xytext=(4, 4), fontsize=8)
+            ax.plot(x[k], values[k], "o", color="k", ms=4, zorder=5)
+            here = (float(x[k]) / span[0], float(values[k]) / span[1])
+            near = sum(abs(here[0] - p[0]) < 0.12 and abs(here[1] - p[1]) < 0.08 for p in placed)
+            placed.append(here)
+            ax.annotate(label, (x[k], values[k]), textcoords="offset points", xytext=(8, 6 + 13 * near),
+                        fontsize=8, zorder=4, va="bottom",
+                        bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.85},
+                        arrowprops={"arrowstyle": "-", "lw": 0.5, "color": "0.3", "shrinkA": 0, "shrinkB": 2})
     ax.set_xlabel("speed ratio U/U_L")
     ax.set_ylabel({"amplitude_deg": "LCO pitch amplitude (deg)", "mean_deg": "mean pitch (deg)",
                    "plunge_amplitude": "plunge amplitude ξ", "frequency_ratio": "ω/ω_α"}.get(y, y))
@@ -169,7 +333,35 @@ def phase_portrait(
     """Phase portrait: state ``y`` against state ``x`` (names as in ``sweptwing.STATE_NAMES``;
     θ and θ′ in degrees when ``degrees``). ``result`` is a :func:`sweptwing.simulate` run (the
     first ``skip_tau`` of reduced time dropped, to hide the transient), a
-    :func:`sweptwing.harmonic_balance` solution (its orbit), or a ``(tau, states)`` pair."""
+    :func:`sweptwing.harmonic_balance` solution (its orbit), or a ``(tau, states)`` pair.
+
+    Parameters
+    ----------
+    result : Simulation, HarmonicBalance or tuple
+        A run, an orbit, or ``(tau, states)``.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on (None: a new figure's).
+    x : str
+        The state on the horizontal axis.
+    y : str
+        The state on the vertical axis.
+    skip_tau : float
+        Reduced time dropped from the start of a run, τ.
+    degrees : bool
+        θ and θ′ in degrees.
+    **style
+        Properties for the matplotlib call.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        For an unknown state name or a bad ``result``.
+    """
     for name in (x, y):
         if name not in STATES:
             raise ValueError(f"{name!r} is not a state: give one of {', '.join(STATES)}")
@@ -265,7 +457,33 @@ def atlas(data: Any, var: str = "mean_deg", curves: Any = None, ax: Any = None, 
     returns, or its :class:`sweptwing.Atlas` result. With ``curves``, the DataFrame of
     :func:`sweptwing.curves` over the same param, each curve (one per curve, curve_id) is drawn
     over the map as a line against the same speed axis, with a legend by kind. ``style`` goes
-    to ``pcolormesh``."""
+    to ``pcolormesh``.
+
+    Parameters
+    ----------
+    data : xarray.Dataset, pandas.DataFrame or Atlas
+        The atlas of :func:`sweptwing.atlas`.
+    var : str
+        The data variable drawn.
+    curves : pandas.DataFrame or Curves, optional
+        The bifurcation curves of :func:`sweptwing.curves` over the same param.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw on (None: a new figure's).
+    cmap : str or matplotlib colormap, optional
+        The colour map.
+    **style
+        Properties for the matplotlib call.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn on.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``var`` or curves over another param.
+    """
     param, x, axis, y, z, unit, param_unit = _atlas_grid(data, var)
     ax = _axes(ax)
     categories: Optional[List[str]] = None
