@@ -50,6 +50,12 @@ plugins:
         python:
           options:
             docstring_style: numpy
+            # The compiled functions and classes state their types in the stub (_core.pyi) and
+            # their parameters in numpydoc sections that tests/python/test_docstrings.py checks;
+            # griffe reads neither for a compiled module's classes.
+            docstring_options:
+              warn_unknown_params: false
+              warn_missing_types: false
             allow_inspection: true
             show_source: false
             show_root_heading: true

@@ -28,10 +28,13 @@ print(case.pitch_kind, "gap start", case.pitch_gap_start_deg, "deg, width", case
 # %% [markdown]
 # ## Time marching below flutter
 
+# %% [markdown]
+# An array of speeds runs the points in parallel and gives one table, a row per speed (each row
+# equal to the single call); in a notebook it shows as a table with units.
+
 # %%
-for r in (0.6, 0.7, 0.8, 0.9):
-    l = sw.lco(case, speed_ratio=r)
-    print(f"U/U_L = {r}: {l.kind:>9}, pitch amplitude {l.amplitude_deg:.4f} deg")
+table = sw.lco(case, speed_ratio=np.array([0.6, 0.7, 0.8, 0.9]))
+table
 
 # %% [markdown]
 # ## The branch from 0.8 U_L

@@ -38,10 +38,12 @@ ax = sw.plot.flutter_sweep(fs, y="velocity_m_s")
 ax.figure.set_size_inches(6, 3.5)
 plt.show()
 
+# %% [markdown]
+# The rows of Table 2, as a pandas DataFrame (the units in its `attrs`):
+
 # %%
-t2 = sw.flutter_sweep(wing, [0.0, 30.0, 45.0, 60.0])
-for s, l, v in zip(t2.sweep_deg, t2.lift_slope, t2.velocity_m_s):
-    print(f"{s:4.0f} deg  {l:>3}  {v:7.2f} m/s")
+t2 = sw.flutter_sweep(wing, [0.0, 30.0, 45.0, 60.0]).to_pandas()
+t2[["sweep_deg", "lift_slope", "velocity_m_s", "frequency_ratio"]]
 
 # %% [markdown]
 # ## The LCO branch at 30°

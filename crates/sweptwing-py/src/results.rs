@@ -807,7 +807,7 @@ macro_rules! row_table {
         /// Parameters
         /// ----------
         /// rows : list
-        ///    The row records, one per point (what ``list(table)`` gives back).
+        ///     The row records, one per point (what ``list(table)`` gives back).
         #[pyclass(module = "sweptwing._core", frozen, sequence)]
         pub struct $name {
             /// The records, one per point, in the order of the speeds given.
