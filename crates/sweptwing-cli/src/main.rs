@@ -14,6 +14,32 @@ use output::Format;
 use std::process::ExitCode;
 use sweptwing_core::curves::CurveOptions;
 
+/// The "Examples:" block of each command's `--help`: real command lines, each run by the test
+/// `help_examples` (tests/help_examples.rs), so none can go stale.
+mod examples {
+    pub const CASES: &str = "Examples:\n  sweptwing cases\n  sweptwing cases --format json";
+    pub const CASE: &str = "Examples:\n  sweptwing case show eken-kaya-2015\n  sweptwing case show goland --derived";
+    pub const FLUTTER: &str = "Examples:\n  sweptwing flutter --sweep-deg 30\n  sweptwing flutter --sweep-deg 45 --lift-slope 2pi --format json\n  sweptwing flutter --case goland --aero theodorsen";
+    pub const FLUTTER_SWEEP: &str =
+        "Examples:\n  sweptwing flutter-sweep --sweep-deg 0:60:10 -o flutter.csv\n  sweptwing flutter-sweep --table2";
+    pub const FLUTTER_MODES: &str = "Examples:\n  sweptwing flutter-modes --sweep-deg 30 --max-modes 2";
+    pub const VG: &str = "Examples:\n  sweptwing vg --sweep-deg 30 --speeds 1:6:26 -o vg.csv";
+    pub const SIMULATE: &str = "Examples:\n  sweptwing simulate --speed-ratio 1.2 --tau-end 200 --every 10 -o history.csv\n  sweptwing simulate --sweep-deg 60 --speed 5 --tau-end 50 --format json -o history.json";
+    pub const LCO: &str = "Examples:\n  sweptwing lco --sweep-deg 30 --speed-ratio 1.2\n  sweptwing lco --speed 4 --lyapunov --format json\n  sweptwing lco --case goland --modes 2+2 --speed-ratio 1.1";
+    pub const EQUILIBRIA: &str = "Examples:\n  sweptwing equilibria --speed-ratio 1.5\n  sweptwing equilibria --case lee-1997-freeplay --speed-ratio 0.5";
+    pub const HB: &str = "Examples:\n  sweptwing hb --speed-ratio 1.2 --harmonics 5\n  sweptwing hb --sweep-deg 60 --speed-ratio 1.8 --all-harmonics --floquet hill";
+    pub const BRANCH: &str = "Examples:\n  sweptwing branch --sweep-deg 30 --to 2 -o branch.csv\n  sweptwing branch --case lee-1997-freeplay --from 0.85 --to 0.3";
+    pub const BIFURCATION: &str = "Examples:\n  sweptwing bifurcation --sweep-deg 60 --from 1 --to 2 --points 11 -o fig5a.csv\n  sweptwing bifurcation --sweep-deg 60 --from 1 --to 2 --points 8 --direction from-rest --batched --tau-end 500";
+    pub const ATLAS: &str = "Examples:\n  sweptwing atlas --param sweep_deg=0:60:30 --speed-ratio 1.1:1.5:0.2 -o atlas.csv --plot maps\n  sweptwing atlas --param mu=50:150:50 --speed-ratio 1.2 --stability --format json";
+    pub const CURVES: &str =
+        "Examples:\n  sweptwing curves --param sweep_deg=50:60 --seeds 2 --max-points 20 --harmonics 5 -o curves.csv";
+    pub const REPRODUCE: &str = "Examples:\n  sweptwing reproduce --quick --out results";
+    pub const JUMPS: &str = "Examples:\n  sweptwing jumps --sweep-deg 60 --to 2 --step 0.05";
+    pub const CASE_SHOW: &str =
+        "Examples:\n  sweptwing case show lee-1997 -o lee.toml\n  sweptwing case show goland --derived --format json";
+    pub const COMPLETIONS: &str = "Examples:\n  sweptwing completions bash > ~/.local/share/bash-completion/completions/sweptwing\n  sweptwing completions zsh > ~/.zfunc/_sweptwing\n  sweptwing completions fish > ~/.config/fish/completions/sweptwing.fish";
+}
+
 #[derive(Parser)]
 #[command(
     name = "sweptwing",
@@ -70,12 +96,15 @@ impl OutArgs {
 #[derive(Subcommand)]
 enum Command {
     /// List the built-in cases.
+    #[command(after_help = examples::CASES)]
     Cases(OutArgs),
     /// Work with one case.
     #[command(subcommand)]
+    #[command(after_help = examples::CASE)]
     Case(CaseCommand),
     /// Linear flutter (or divergence) speed and frequency.
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = examples::FLUTTER)]
     Flutter {
         #[command(flatten)]
         case: CaseArgs,
@@ -94,6 +123,7 @@ enum Command {
     },
     /// Flutter speed against sweep angle for both lift slopes (paper Fig. 2).
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = examples::FLUTTER_SWEEP)]
     FlutterSweep {
         #[command(flatten)]
         case: CaseArgs,
@@ -109,6 +139,7 @@ enum Command {
     /// Flutter with 1+1, 2+2, ... modes: the convergence of the boundary in the number of
     /// bending and torsion modes, with R. T. Jones's lags and with Theodorsen's function.
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = examples::FLUTTER_MODES)]
     FlutterModes {
         #[command(flatten)]
         case: CaseArgs,
@@ -122,6 +153,7 @@ enum Command {
     },
     /// Damping and frequency of every root against speed (V-g / V-f data).
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = examples::VG)]
     Vg {
         #[command(flatten)]
         case: CaseArgs,
@@ -135,6 +167,7 @@ enum Command {
     },
     /// Time history by RK4: τ and the eight states (paper Figs. 4 and 5b).
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = examples::SIMULATE)]
     Simulate {
         #[command(flatten)]
         case: CaseArgs,
@@ -169,6 +202,7 @@ enum Command {
     },
     /// Measure the limit cycle (or rest, or divergence) a run settles into.
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = examples::LCO)]
     Lco {
         #[command(flatten)]
         case: CaseArgs,
@@ -195,6 +229,7 @@ enum Command {
     /// Static equilibria (isolated, or a continuum across a freeplay gap) and the linear
     /// stability of each region of the piecewise springs: stable, flutter, divergence or neutral.
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = examples::EQUILIBRIA)]
     Equilibria {
         #[command(flatten)]
         case: CaseArgs,
@@ -207,6 +242,7 @@ enum Command {
     },
     /// The limit cycle by Newton harmonic balance, with its Floquet stability.
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = examples::HB)]
     Hb {
         #[command(flatten)]
         case: CaseArgs,
@@ -221,6 +257,7 @@ enum Command {
     },
     /// The LCO branch from the flutter point by continuation, with stability and bifurcations.
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = examples::BRANCH)]
     Branch {
         #[command(flatten)]
         case: CaseArgs,
@@ -244,6 +281,7 @@ enum Command {
     },
     /// Bifurcation diagram: pitch maxima after transients against speed (paper Fig. 5a).
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = examples::BIFURCATION)]
     Bifurcation {
         #[command(flatten)]
         case: CaseArgs,
@@ -275,6 +313,7 @@ enum Command {
     /// The atlas: the motion settled from rest over a case field against speed, one row per
     /// grid point (param outer, speed inner).
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = examples::ATLAS)]
     Atlas {
         #[command(flatten)]
         case: CaseArgs,
@@ -314,6 +353,7 @@ enum Command {
     /// branch points, period doublings and Neimark-Sacker curves of the limit cycles, by
     /// continuation.
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = examples::CURVES)]
     Curves {
         #[command(flatten)]
         case: CaseArgs,
@@ -338,6 +378,7 @@ enum Command {
     },
     /// Every table and figure of Eken & Kaya (2015) and a sweep × speed atlas: CSV data, SVG plots and report.md.
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = examples::REPRODUCE)]
     Reproduce {
         /// Output folder.
         #[arg(long, default_value = "results/eken-kaya-2015", value_name = "DIR")]
@@ -347,10 +388,7 @@ enum Command {
         quick: bool,
     },
     /// Print the shell completion script of `sweptwing` for bash, zsh, fish, elvish or powershell.
-    #[command(after_help = "Examples:\n  \
-        sweptwing completions bash > ~/.local/share/bash-completion/completions/sweptwing\n  \
-        sweptwing completions zsh > ~/.zfunc/_sweptwing\n  \
-        sweptwing completions fish > ~/.config/fish/completions/sweptwing.fish")]
+    #[command(after_help = examples::COMPLETIONS)]
     Completions {
         /// The shell.
         #[arg(value_enum)]
@@ -358,6 +396,7 @@ enum Command {
     },
     /// Jump speeds and bistable ranges, from the branch and from time-domain sweeps up and down.
     #[command(allow_negative_numbers = true)]
+    #[command(after_help = examples::JUMPS)]
     Jumps {
         #[command(flatten)]
         case: CaseArgs,
@@ -445,6 +484,7 @@ fn floquet_parser() -> impl clap::builder::TypedValueParser<Value = sweptwing_co
 enum CaseCommand {
     /// Print a case as complete TOML (every key; a dimensional case's `[wing.dimensional]`
     /// replaces the keys it determines).
+    #[command(after_help = examples::CASE_SHOW)]
     Show {
         /// Built-in case name, TOML file, or `-` for TOML on stdin.
         name: String,

@@ -6,10 +6,23 @@ use std::process::Command;
 fn quick_reproduction_writes_every_file() {
     let dir = std::env::temp_dir().join(format!("sweptwing-reproduce-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let o = Command::new(env!("CARGO_BIN_EXE_sweptwing"))
-        .args(["reproduce", "--quick", "--out", dir.to_str().unwrap()])
-        .output()
-        .unwrap();
+    // The command line is the example of `reproduce --help` (tests/help_examples.rs runs the
+    // others), its --out folder replaced by ours.
+    let help = Command::new(env!("CARGO_BIN_EXE_sweptwing")).args(["reproduce", "--help"]).output().unwrap();
+    let help = String::from_utf8(help.stdout).unwrap();
+    let example: Vec<&str> = help
+        .lines()
+        .skip_while(|l| l.trim() != "Examples:")
+        .nth(1)
+        .expect("reproduce --help has an example")
+        .split_whitespace()
+        .collect();
+    assert_eq!(example[..2], ["sweptwing", "reproduce"]);
+    assert!(example.contains(&"--quick"), "the example is the quick one: {example:?}");
+    let mut args: Vec<&str> = example[1..].to_vec();
+    let out = args.iter().position(|a| *a == "--out").expect("the example names --out");
+    args[out + 1] = dir.to_str().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_sweptwing")).args(&args).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let expected_csv = [
         "table2.csv",
