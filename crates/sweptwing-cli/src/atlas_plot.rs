@@ -77,8 +77,13 @@ pub fn read_curves(path: &Path) -> Result<Vec<CurveLine>, CliError> {
         return Err(bad("larger than 256 MiB: not a curves CSV".into()));
     }
     let text = std::fs::read_to_string(path).map_err(|e| bad(format!("cannot read: {e}")))?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').map(str::trim).collect();
+    let mut reader = csv::ReaderBuilder::new().has_headers(false).flexible(true).from_reader(text.as_bytes());
+    let mut records = reader.records();
+    let header: Vec<String> = match records.next() {
+        Some(Ok(r)) => r.iter().map(|h| h.trim().to_string()).collect(),
+        Some(Err(e)) => return Err(bad(format!("not CSV: {e}"))),
+        None => vec![],
+    };
     let col = |name: &str| {
         header
             .iter()
@@ -92,20 +97,21 @@ pub fn read_curves(path: &Path) -> Result<Vec<CurveLine>, CliError> {
     let param = header[2].to_string();
     let mut out: Vec<CurveLine> = vec![];
     let mut last: Option<(String, String)> = None;
-    for (n, line) in lines.enumerate() {
-        if line.trim().is_empty() {
+    for record in records {
+        let cells = record.map_err(|e| bad(format!("not CSV: {e}")))?;
+        let line = cells.position().map_or(0, |p| p.line());
+        if cells.iter().all(|c| c.trim().is_empty()) {
             continue;
         }
-        let cells: Vec<&str> = line.split(',').collect();
         if cells.len() != header.len() {
-            return Err(bad(format!("line {}: {} cells for {} columns", n + 2, cells.len(), header.len())));
+            return Err(bad(format!("line {line}: {} cells for {} columns", cells.len(), header.len())));
         }
         let num = |i: usize| -> Result<f64, CliError> {
             let c = cells[i].trim();
             if c.is_empty() {
                 return Ok(f64::NAN);
             }
-            c.parse().map_err(|_| bad(format!("line {}: '{}' is not a number", n + 2, crate::shorten(c))))
+            c.parse().map_err(|_| bad(format!("line {line}: '{}' is not a number", crate::shorten(c))))
         };
         let id = (cells[ck].trim().to_string(), cells[ci].trim().to_string());
         if last.as_ref() != Some(&id) {

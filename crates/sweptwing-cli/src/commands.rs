@@ -1,7 +1,7 @@
 //! One function per command: parse the options into a request, run the operation, present the
 //! record. Every computation lives in `sweptwing_core::ops`.
 
-use crate::output::{Destination, Format, number, render, row_number};
+use crate::output::{Destination, Format, csv_lines, number, render, row_number};
 use crate::{CaseArgs, CliError, HarmonicArgs, OutArgs, SpeedArgs, SweepArg, shorten};
 use std::io::Write;
 use std::ops::ControlFlow;
@@ -300,7 +300,7 @@ impl StateWriter<'_> {
     fn header(&mut self) -> ControlFlow<()> {
         let names: Vec<&str> = STATE_COLUMNS.iter().map(|c| c.name).collect();
         match self.format {
-            Format::Csv => self.line(&format!("{}\n", names.join(","))),
+            Format::Csv => self.line(&csv_lines([names])),
             Format::Table => {
                 let head: String = names.iter().map(|c| format!("{c:>14}")).collect();
                 self.line(&format!("{head}\n"))
@@ -353,7 +353,7 @@ impl RowSink for StateWriter<'_> {
             Format::Csv => {
                 let cells: Vec<String> =
                     std::iter::once(tau).chain(x.iter().copied()).chain(tip).map(row_number).collect();
-                self.line(&format!("{}\n", cells.join(",")))
+                self.line(&csv_lines([cells]))
             }
             Format::Table => {
                 let cells: String =

@@ -55,13 +55,30 @@ fn json_value(v: &Value) -> String {
     }
 }
 
+/// A cell's CSV text before quoting (the `csv` writer quotes it where needed).
 fn csv_value(v: &Value) -> String {
     match v {
         Value::Null => String::new(),
-        Value::Text(s) if s.contains([',', '"', '\n', '\r']) => format!("\"{}\"", s.replace('"', "\"\"")),
         Value::Text(s) => s.to_string(),
         other => json_value(other),
     }
+}
+
+/// Rows as CSV text by the `csv` crate: fields with a comma, quote or line break are quoted
+/// (RFC 4180), others written as they are; lines end in `\n`.
+pub fn csv_lines<I, R, F>(rows: I) -> String
+where
+    I: IntoIterator<Item = R>,
+    R: IntoIterator<Item = F>,
+    F: AsRef<[u8]>,
+{
+    let mut w = csv::WriterBuilder::new().flexible(true).from_writer(Vec::new());
+    for r in rows {
+        // Writing to memory cannot fail.
+        let _ = w.write_record(r);
+    }
+    let bytes = w.into_inner().unwrap_or_default();
+    String::from_utf8(bytes).unwrap_or_default()
 }
 
 /// Seven significant digits for people; full precision stays in CSV and JSON.
@@ -119,13 +136,8 @@ pub fn render(t: &Table, format: Format) -> String {
             s
         }
         Format::Csv => {
-            let mut s = t.columns.iter().map(|c| c.name).collect::<Vec<_>>().join(",");
-            s.push('\n');
-            for r in &t.rows {
-                s.push_str(&r.iter().map(csv_value).collect::<Vec<_>>().join(","));
-                s.push('\n');
-            }
-            s
+            let header = t.columns.iter().map(|c| c.name.to_string()).collect::<Vec<_>>();
+            csv_lines(std::iter::once(header).chain(t.rows.iter().map(|r| r.iter().map(csv_value).collect())))
         }
         Format::Table if t.single => {
             let w = t.columns.iter().map(|c| c.name.len()).max().unwrap_or(0);
@@ -218,5 +230,43 @@ impl Destination {
         }
         let what = self.path.as_deref().map_or_else(|| "stdout".to_string(), crate::shorten);
         Err(CliError::compute(format!("writing {what} failed: {e}")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sweptwing_core::ops::Kind;
+    use sweptwing_core::ops::schema::col;
+
+    const COLUMNS: &[Column] = &[
+        col("name", "", Kind::Text, "a name"),
+        col("x", "", Kind::Float, "a number"),
+        col("note", "", Kind::OptText, "a note"),
+    ];
+
+    #[test]
+    fn csv_quotes_commas_quotes_and_line_breaks_and_reads_back() {
+        let awkward = "wing \"A\", swept\nsecond line";
+        let t = Table {
+            columns: COLUMNS,
+            single: false,
+            rows: vec![
+                vec![Value::string(awkward.into()), Value::Float(1.5), Value::Null],
+                vec![Value::text("plain"), Value::Float(-2.0), Value::text("a,b")],
+            ],
+            notes: vec![],
+            warnings: vec![],
+        };
+        let text = render(&t, Format::Csv);
+        let mut r = csv::Reader::from_reader(text.as_bytes());
+        assert_eq!(r.headers().unwrap().iter().collect::<Vec<_>>(), ["name", "x", "note"]);
+        let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+        assert_eq!(rows.len(), 2);
+        assert_eq!(rows[0].iter().collect::<Vec<_>>(), [awkward, "1.5", ""]);
+        assert_eq!(rows[1].iter().collect::<Vec<_>>(), ["plain", "-2.0", "a,b"]);
+        // Ordinary fields are written bare, as before the csv crate.
+        assert!(text.starts_with("name,x,note\n"), "{text}");
+        assert!(text.ends_with("plain,-2.0,\"a,b\"\n"), "{text}");
     }
 }
