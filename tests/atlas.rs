@@ -117,7 +117,8 @@ fn atlas_columns_are_named_after_the_param_in_grid_order() {
             "frequency_ratio",
             "reduced_frequency",
             "period_k",
-            "converged"
+            "converged",
+            "valid"
         ]
     );
     assert_eq!(table.columns[0].unit, "deg");
@@ -190,19 +191,19 @@ fn stability_columns_give_the_balanced_orbit_of_each_settled_lco() {
     assert_eq!(one.rows(), two.rows());
     let table = one.table();
     let names: Vec<_> = table.columns.iter().map(|c| c.name).collect();
-    assert_eq!(names.len(), 14);
-    assert_eq!(names[..11], atlas_names()[..]);
-    assert_eq!(names[11..], ["hb_amplitude_deg", "stable", "leading_multiplier"]);
-    assert_eq!(table.columns[11].unit, "deg");
+    assert_eq!(names.len(), 15);
+    assert_eq!(names[..12], atlas_names()[..]);
+    assert_eq!(names[12..], ["hb_amplitude_deg", "stable", "leading_multiplier"]);
+    assert_eq!(table.columns[12].unit, "deg");
     assert!(table.notes.is_empty(), "{:?}", table.notes);
     let mut periodic = 0;
     for (p, row) in one.points.iter().zip(&table.rows) {
-        assert_eq!(row.len(), 14);
+        assert_eq!(row.len(), 15);
         let lco = p.lco.unwrap();
         if lco.kind.as_str() != "lco" {
             // No oscillation: nothing to balance.
             assert_eq!(p.orbit, None);
-            assert_eq!(row[11..], [ops::Value::Null, ops::Value::Null, ops::Value::Null]);
+            assert_eq!(row[12..], [ops::Value::Null, ops::Value::Null, ops::Value::Null]);
             continue;
         }
         periodic += 1;
@@ -215,16 +216,16 @@ fn stability_columns_give_the_balanced_orbit_of_each_settled_lco() {
         assert!(leading_multiplier < 1.0 && leading_multiplier > 0.0, "{leading_multiplier}");
         let rel = (amplitude_deg - lco.amplitude_deg).abs() / lco.amplitude_deg;
         assert!(rel < 1e-3, "HB {amplitude_deg} vs RK4 {} deg ({rel:e})", lco.amplitude_deg);
-        assert_eq!(row[11], ops::Value::Float(amplitude_deg));
-        assert_eq!(row[12], ops::Value::Bool(true));
-        assert_eq!(row[13], ops::Value::Float(leading_multiplier));
+        assert_eq!(row[12], ops::Value::Float(amplitude_deg));
+        assert_eq!(row[13], ops::Value::Bool(true));
+        assert_eq!(row[14], ops::Value::Float(leading_multiplier));
     }
     assert_eq!(periodic, 2);
     // The motion columns are those of the atlas without stability.
     let plain = ops::atlas(&case, &AtlasRequest { stability: false, ..request }, &Control::NONE).unwrap();
-    assert_eq!(plain.table().columns.len(), 11);
+    assert_eq!(plain.table().columns.len(), 12);
     for (a, b) in plain.rows().iter().zip(one.rows()) {
-        assert_eq!(a[..], b[..11]);
+        assert_eq!(a[..], b[..12]);
     }
 }
 
@@ -236,7 +237,7 @@ fn a_failed_balance_is_a_null_row_and_a_note() {
     record.points[i].orbit = Some(ops::AtlasOrbit::Failed);
     assert_eq!(record.orbits_failed(), 1);
     let table = record.table();
-    assert_eq!(table.rows[i][11..], [ops::Value::Null, ops::Value::Null, ops::Value::Null]);
+    assert_eq!(table.rows[i][12..], [ops::Value::Null, ops::Value::Null, ops::Value::Null]);
     assert_eq!(table.notes.len(), 1);
     assert!(table.notes[0].contains("1 of 2 periodic points"), "{:?}", table.notes);
 }

@@ -31,7 +31,7 @@ def ds():
 def test_result_object_states_its_columns(raw):
     names = [c[0] for c in raw.schema]
     assert names == ["sweep_deg", "speed_ratio", "speed", "kind", "amplitude_deg", "mean_deg", "plunge_amplitude",
-                     "frequency_ratio", "reduced_frequency", "period_k", "converged"]  # fmt: skip
+                     "frequency_ratio", "reduced_frequency", "period_k", "converged", "valid"]  # fmt: skip
     assert raw.param == "sweep_deg" and raw.speed_axis == "speed_ratio" and len(raw) == 4
     assert dict((c[0], c[1]) for c in raw.schema)["amplitude_deg"] == "deg"
     # Param outer, speed inner.
@@ -73,8 +73,8 @@ def test_dataset_dims_coords_and_values_are_the_table(ds, raw):
         if name == "kind":
             assert ds[name].dtype.kind == "U"
             assert ds[name].values.ravel().tolist() == raw.kind
-        elif name == "converged":
-            assert ds[name].values.ravel().tolist() == raw.converged
+        elif name in ("converged", "valid"):
+            assert ds[name].values.ravel().tolist() == raw[name]
         else:
             np.testing.assert_array_equal(ds[name].values.ravel(), raw[name], err_msg=name)
     # Row k of the table is the point (k // 2, k % 2).

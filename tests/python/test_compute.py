@@ -19,15 +19,15 @@ CLI_KEYS = {
     "simulate": ["tau", "xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4", "tip_twist_deg",
                  "tip_deflection"],
     "lco": ["kind", "amplitude_deg", "mean_deg", "plunge_amplitude", "frequency_ratio", "period_k", "tau_end",
-            "tip_twist_deg", "tip_deflection", "converged", "speed", "speed_ratio"],
+            "tip_twist_deg", "tip_deflection", "converged", "speed", "speed_ratio", "valid"],
     "hb": ["kind", "amplitude_deg", "mean_deg", "plunge_amplitude", "frequency_ratio", "period_k", "tau_end",
            "harmonics", "all_harmonics", "residual", "truncation", "stable", "leading_exponent", "speed",
-           "speed_ratio"],
+           "speed_ratio", "valid"],
     "branch": ["speed_ratio", "speed", "velocity_m_s", "frequency_rad_s", "frequency_hz", "amplitude_deg",
                "mean_deg", "plunge_amplitude", "frequency_ratio", "stable", "leading_exponent", "label",
-               "label_at", "truncation"],
+               "label_at", "truncation", "valid"],
     "jumps": ["source", "event", "speed_ratio", "speed_ratio_to"],
-    "bifurcation": ["speed_ratio", "direction", "alpha_deg", "kind", "mean_deg", "converged"],
+    "bifurcation": ["speed_ratio", "direction", "alpha_deg", "kind", "mean_deg", "converged", "valid"],
 }  # fmt: skip
 
 

@@ -116,8 +116,8 @@ def test_cluster_lco_sweep_equals_the_local_run(client, lee):
     remote = sweep(lee, grid, client=client, what="lco", speed_ratio=1.5, chunk_size=1)
     pd.testing.assert_frame_equal(remote, local, check_exact=True)
     assert (local["lco_kind"] == "lco").all()
-    assert list(local.columns)[-7:] == ["lco_kind", "amplitude_deg", "mean_deg", "plunge_amplitude",
-                                        "lco_frequency_ratio", "period_k", "converged"]  # fmt: skip
+    assert list(local.columns)[-8:] == ["lco_kind", "amplitude_deg", "mean_deg", "plunge_amplitude",
+                                        "lco_frequency_ratio", "period_k", "converged", "valid"]  # fmt: skip
 
 
 def test_cluster_runs_computations_on_workers(client, lee):

@@ -367,3 +367,21 @@ def test_equilibria(tmp_path):
         py = sw.equilibria(case, **kwargs).to_dict()
         assert len(py["what"]) > 0
         assert_parity(cli("equilibria", "--case", case, *args), py, f"equilibria {case}")
+
+
+def test_validity_flag():
+    """A small orbit (1.03 U_L, about 9°) is within the model's 15° validity, a large one
+    (1.2 U_L, about 26°) is not; the CLI and Python agree, record by record."""
+    assert sw.MAX_VALID_PITCH_DEG == 15.0
+    for ratio, valid in [(1.03, True), (1.2, False)]:
+        r = sw.lco("eken-kaya-2015", speed_ratio=ratio)
+        assert r.valid is valid and (abs(r.mean_deg) + r.amplitude_deg <= 15.0) is valid, ratio
+        j = cli("lco", "--speed-ratio", str(ratio))
+        assert j["valid"] is valid
+        assert_parity(j, r.to_dict(), f"lco {ratio}")
+        h = sw.harmonic_balance("eken-kaya-2015", speed_ratio=ratio)
+        assert h.valid is valid and cli("hb", "--speed-ratio", str(ratio))["valid"] is valid
+    b = sw.branch("eken-kaya-2015", to=1.5, stability=False)
+    assert b.valid.dtype == np.bool_ and b.valid[0] and not b.valid[-1]
+    np.testing.assert_array_equal(b.valid, np.abs(b.mean_deg) + b.amplitude_deg <= 15.0)
+    assert [row["valid"] for row in cli("branch", "--to", "1.5", "--no-stability")] == b.valid.tolist()

@@ -70,3 +70,37 @@ def test_phase_portraits(lee):
     assert isinstance(sw.plot.phase_portrait((sim.tau, sim.states)), Axes)
     with pytest.raises(ValueError, match="not a state"):
         sw.plot.phase_portrait(sim, x="alpha")
+
+
+def _legend_texts(ax) -> list:
+    from matplotlib.legend import Legend
+
+    legends = [ax.get_legend(), *(a for a in ax.artists if isinstance(a, Legend))]
+    return [t.get_text() for leg in legends if leg is not None for t in leg.get_texts()]
+
+
+def test_amplitude_plots_shade_beyond_the_model_validity(eken):
+    # Up to 1.5 U_L the amplitude passes 15°: the region above is shaded, with a legend entry.
+    r = sw.branch(eken, to=1.5, stability=False)
+    ax = sw.plot.branch(r)
+    assert sw.plot.OUTSIDE_VALIDITY in _legend_texts(ax)
+    lo, hi = ax.get_ylim()
+    spans = [p for p in ax.patches if p.get_label() == sw.plot.OUTSIDE_VALIDITY]
+    assert len(spans) == 1 and hi > sw.MAX_VALID_PITCH_DEG
+    # Below 15° throughout: nothing shaded.
+    small = sw.branch(eken, to=1.03, stability=False)
+    assert sw.plot.OUTSIDE_VALIDITY not in _legend_texts(sw.plot.branch(small))
+    diagram = sw.bifurcation(eken, np.array([1.02, 1.5]), "from-rest")
+    assert sw.plot.OUTSIDE_VALIDITY in _legend_texts(sw.plot.bifurcation(diagram))
+
+
+def test_atlas_map_veils_the_points_beyond_the_model_validity(eken):
+    raw = sw._core.atlas(eken, ("sweep_deg", [0.0, 60.0]), speed_ratio=[1.02, 1.5])
+    assert list(raw.valid) == [True, False, True, False]
+    for data in (raw, sw.atlas(eken, ("sweep_deg", [0.0, 60.0]), speed_ratio=[1.02, 1.5])):
+        ax = sw.plot.atlas(data, "amplitude_deg")
+        assert sw.plot.OUTSIDE_VALIDITY in _legend_texts(ax)
+        assert len(ax.collections) == 2  # the map and its veil
+    # All valid: no veil.
+    ax = sw.plot.atlas(sw._core.atlas(eken, ("sweep_deg", [0.0, 60.0]), speed_ratio=[1.02]), "amplitude_deg")
+    assert len(ax.collections) == 1 and sw.plot.OUTSIDE_VALIDITY not in _legend_texts(ax)

@@ -44,6 +44,11 @@ pub struct Target<'a> {
 /// The grey cells' legend entry.
 pub const NULL_NOTE: &str = "no value: rest (no oscillation), divergent, or no flutter point";
 
+/// The legend entry of the cells whose orbit lies outside the model's validity (`valid` false).
+pub fn outside_note() -> String {
+    format!("outside model validity (peak |θ| > {}°)", sweptwing_core::lco::MAX_VALID_PITCH_DEG)
+}
+
 /// One curve of a `sweptwing curves` CSV: its kind, the param's values and both speeds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CurveLine {
@@ -226,6 +231,7 @@ pub fn write_to(
         map.y_label = axis.label().into();
         map.quantity = quantity.into();
         map.null_note = NULL_NOTE.into();
+        map.outside_note = outside_note();
         map.curves = lines.clone();
         let path = target.dir.join(format!("{}_{file}", target.prefix));
         heatmap(&map, &path).map_err(CliError::compute)?;

@@ -458,7 +458,7 @@ fn atlas_csv_has_one_row_per_grid_point() {
     assert_eq!(
         lines[0],
         "sweep_deg,speed_ratio,speed,kind,amplitude_deg,mean_deg,plunge_amplitude,frequency_ratio,\
-         reduced_frequency,period_k,converged"
+         reduced_frequency,period_k,converged,valid"
     );
     assert_eq!(lines.len(), 1 + 3 * 2);
     // Param outer, speed inner.
@@ -509,16 +509,17 @@ fn atlas_stability_adds_the_balanced_orbit_columns() {
     assert!(o.status.success(), "{}", stderr(&o));
     let s = stdout(&o);
     let lines: Vec<&str> = s.lines().collect();
-    assert!(lines[0].ends_with(",converged,hb_amplitude_deg,stable,leading_multiplier"), "{}", lines[0]);
+    assert!(lines[0].ends_with(",converged,valid,hb_amplitude_deg,stable,leading_multiplier"), "{}", lines[0]);
     assert_eq!(lines.len(), 1 + 4);
     // Rest below flutter: nothing to balance; the settled LCO above it is stable.
-    assert!(lines[1].contains(",equilibrium,") && lines[1].ends_with(",true,,,"), "{s}");
+    assert!(lines[1].contains(",equilibrium,") && lines[1].ends_with(",true,true,,,"), "{s}");
     let lco: Vec<&str> = lines[2].split(',').collect();
     assert_eq!(lco[3], "lco", "{s}");
-    let (rk4, hb): (f64, f64) = (lco[4].parse().unwrap(), lco[11].parse().unwrap());
+    let (rk4, hb): (f64, f64) = (lco[4].parse().unwrap(), lco[12].parse().unwrap());
     assert!((hb - rk4).abs() < 1e-3 * rk4, "{rk4} vs {hb}");
-    assert_eq!(lco[12], "true");
-    let mu: f64 = lco[13].parse().unwrap();
+    assert_eq!(lco[11], if rk4 <= 15.0 { "true" } else { "false" }, "valid, {rk4}°");
+    assert_eq!(lco[13], "true");
+    let mu: f64 = lco[14].parse().unwrap();
     assert!(mu > 0.0 && mu < 1.0, "{mu}");
     // JSON keys: the stability columns, with null where no orbit was balanced.
     let o = sweptwing(&["atlas", "--param", "sweep_deg=0", "--speed-ratio", "0.9", "--stability", "--format", "json"]);
@@ -694,4 +695,47 @@ fn a_case_from_stdin() {
     assert_eq!(bad.status.code(), Some(2), "{err}");
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.contains("<stdin>"), "{err}");
+}
+
+#[test]
+fn lco_records_say_whether_the_orbit_is_within_the_model_validity() {
+    // 1.03 U_L: about 9° of pitch (valid); 1.2 U_L: about 26° (beyond the 15° limit).
+    for (command, ratio, valid) in
+        [("lco", "1.03", true), ("lco", "1.2", false), ("hb", "1.03", true), ("hb", "1.2", false)]
+    {
+        let o = sweptwing(&[command, "--speed-ratio", ratio, "--format", "json"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+        let peak = v["amplitude_deg"].as_f64().unwrap() + v["mean_deg"].as_f64().unwrap().abs();
+        assert_eq!(peak <= 15.0, valid, "{command} {ratio}: peak {peak}");
+        assert_eq!(v["valid"], serde_json::Value::Bool(valid), "{command} {ratio}");
+    }
+    // The atlas maps lighten the points outside validity, with a legend entry.
+    let dir = std::env::temp_dir().join(format!("sweptwing-cli-validity-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = sweptwing(&[
+        "atlas",
+        "--param",
+        "sweep_deg=0:60:60",
+        "--speed-ratio",
+        "1.02,1.5",
+        "--format",
+        "csv",
+        "--plot",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.lines().next().unwrap().ends_with(",valid"), "{text}");
+    let flags: Vec<&str> = text.lines().skip(1).map(|l| l.rsplit(',').next().unwrap()).collect();
+    assert_eq!(flags, ["true", "false", "true", "false"]);
+    let svg = std::fs::read_to_string(dir.join("atlas_amplitude.svg")).unwrap();
+    assert!(svg.contains("outside model validity"), "no legend entry");
+    // All valid: no entry.
+    let o =
+        sweptwing(&["atlas", "--param", "sweep_deg=0:60:60", "--speed-ratio", "1.02", "--plot", dir.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(dir.join("atlas_amplitude.svg")).unwrap();
+    assert!(!svg.contains("outside model validity"));
+    let _ = std::fs::remove_dir_all(&dir);
 }

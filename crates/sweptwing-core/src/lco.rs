@@ -152,6 +152,39 @@ impl Default for LcoOptions {
     }
 }
 
+/// The largest pitch |θ| (degrees) at which the model holds: the limit of its validity, against
+/// which every LCO record's `valid` flag ([`within_validity`]) is taken.
+///
+/// Two assumptions of the model end near 15°:
+/// - **small angles**: the kinematics and the aerodynamic loads take sin θ ≈ θ and cos θ ≈ 1;
+///   at 15° (0.2618 rad) sin θ is 1.1 % below θ and cos θ is 3.4 % below 1, so the neglected
+///   terms reach about 1–3.5 % there and grow quadratically beyond;
+/// - **attached flow**: thin-airfoil lift, Wagner's indicial function, R. T. Jones's
+///   approximation of it and Theodorsen's function all assume attached flow and small
+///   disturbances; the lift is linear in θ only below static stall, typically 12–16° for the
+///   airfoils of this class of wing, and above it the real wing stalls (dynamic stall, not
+///   modelled).
+///
+/// An orbit beyond it is the model's answer, not the wing's: its amplitude is still computed and
+/// shown, flagged `valid = false`.
+pub const MAX_VALID_PITCH_DEG: f64 = 15.0;
+
+/// Whether a motion of pitch amplitude `amplitude_deg` (half the peak-to-peak of θ) about the
+/// mean `mean_deg` lies within the model's validity: its peak pitch |mean| + amplitude is at most
+/// [`MAX_VALID_PITCH_DEG`]. False when either is not finite (a divergent motion).
+///
+/// ```
+/// use sweptwing_core::lco::{MAX_VALID_PITCH_DEG, within_validity};
+/// assert!(within_validity(5.0, 2.0));
+/// assert!(within_validity(MAX_VALID_PITCH_DEG, 0.0));
+/// assert!(!within_validity(14.0, -2.0)); // the peak |θ| is 16°
+/// assert!(!within_validity(f64::INFINITY, f64::NAN));
+/// ```
+pub fn within_validity(amplitude_deg: f64, mean_deg: f64) -> bool {
+    let peak = amplitude_deg.abs() + mean_deg.abs();
+    peak.is_finite() && peak <= MAX_VALID_PITCH_DEG
+}
+
 /// The measured motion.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Lco {

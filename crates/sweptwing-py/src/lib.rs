@@ -99,6 +99,7 @@ where
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("PRESETS", pyo3::types::PyTuple::new(m.py(), sweptwing_core::case::PRESETS)?)?;
+    m.add("MAX_VALID_PITCH_DEG", sweptwing_core::lco::MAX_VALID_PITCH_DEG)?;
     m.add_class::<PyCase>()?;
     results::register(m)?;
     compute::register(m)?;

@@ -460,6 +460,9 @@ result_class! {
         /// ≈ 0 a limit cycle or torus, < 0 rest. None unless asked for (``lyapunov=True``) and
         /// when divergent.
         lyapunov: Option<f64>,
+        /// Whether the orbit lies within the model's validity: peak pitch |mean| + amplitude at
+        /// most ``MAX_VALID_PITCH_DEG`` = 15° (small angles, attached flow); False when divergent.
+        valid: bool,
     }
     methods {
         /// The CLI's keys.
@@ -518,6 +521,9 @@ result_class! {
         cos: Py<PyAny>,
         /// Sine coefficients b_k, shape (2, M + 1).
         sin: Py<PyAny>,
+        /// Whether the orbit lies within the model's validity: peak pitch |mean| + amplitude at
+        /// most ``MAX_VALID_PITCH_DEG`` = 15° (small angles, attached flow).
+        valid: bool,
         /// The case solved.
         case: Py<crate::PyCase>,
     }
@@ -584,6 +590,9 @@ result_class! {
         /// ``"max-points"``, or for a branch started with ``from_``: ``"grazing"`` (the orbit
         /// shrank onto a gap's edge), ``"unbounded"`` or ``"equilibrium"`` (the Hopf point).
         end: String,
+        /// Whether each orbit lies within the model's validity (peak pitch |mean| + amplitude at
+        /// most 15°), bool array.
+        valid: Py<PyAny>,
     }
     methods {
         /// One array (or list) per CLI column.
@@ -653,6 +662,9 @@ result_class! {
         mean_deg: Py<PyAny>,
         /// Whether the motion settled before ``tau_end`` (batched: did not diverge).
         converged: Py<PyAny>,
+        /// Whether each point lies within the model's validity (peak pitch at most 15°), bool
+        /// array.
+        valid: Py<PyAny>,
     }
     methods {
         /// One array (or list) per CLI column.

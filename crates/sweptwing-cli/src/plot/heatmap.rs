@@ -48,7 +48,15 @@ pub struct HeatMap {
     pub null_note: String,
     /// Lines over the map, in data units; labelled ones get a legend entry.
     pub curves: Vec<Series>,
+    /// Cells outside the model's validity, indexed as `z` (empty: none), drawn lightened.
+    pub outside: Vec<bool>,
+    /// The legend entry of the lightened cells; empty for none.
+    pub outside_note: String,
 }
+
+/// The veil over cells outside the model's validity: white at this opacity, so their colour
+/// still reads.
+const OUTSIDE_VEIL: f64 = 0.55;
 
 /// The cell edges of grid values: halfway between neighbours, the outer ones as far out as the
 /// nearest inner one (one value: ± 0.5, or ± 5 % of it).
@@ -100,9 +108,11 @@ pub fn heatmap(map: &HeatMap, path: &Path) -> Result<(), String> {
     std::fs::write(path, svg).map_err(|e| at(format!("cannot write the SVG file: {e}")))
 }
 
-/// The legend entries: a grey swatch for the null cells, then each labelled line.
+/// The legend entries: a grey swatch for the null cells, a veiled one for the cells outside the
+/// model's validity, then each labelled line.
 enum Entry<'a> {
     Grey(&'a str),
+    Veiled(&'a str),
     Line(&'a Series),
 }
 
@@ -116,6 +126,9 @@ fn draw(root: &Area<'_>, map: &HeatMap) -> Result<(), String> {
     let mut entries: Vec<Entry> = Vec::new();
     if !map.null_note.is_empty() && map.z.iter().any(|z| !z.is_some_and(f64::is_finite)) {
         entries.push(Entry::Grey(&map.null_note));
+    }
+    if !map.outside_note.is_empty() && map.outside.iter().any(|&o| o) {
+        entries.push(Entry::Veiled(&map.outside_note));
     }
     entries.extend(map.curves.iter().filter(|c| !c.label.is_empty()).map(Entry::Line));
     let (w, h) = inner.dim_in_pixel();
@@ -143,6 +156,12 @@ fn draw(root: &Area<'_>, map: &HeatMap) -> Result<(), String> {
         })
     });
     chart.draw_series(cells).map_err(drawing_error)?;
+    let veil = WHITE.mix(OUTSIDE_VEIL).filled();
+    let veiled = map.outside.iter().enumerate().filter(|(_, o)| **o).map(|(k, _)| {
+        let (i, j) = (k / map.y.len(), k % map.y.len());
+        Rectangle::new([(xe[i], ye[j]), (xe[i + 1], ye[j + 1])], veil)
+    });
+    chart.draw_series(veiled).map_err(drawing_error)?;
     for c in &map.curves {
         line::draw_lines(&mut chart, &prepared(c, x_range, y_range), g)?;
     }
@@ -294,7 +313,7 @@ fn colour_bar(
 fn entry_width(e: &Entry, g: &Geometry) -> u32 {
     let sample = (Geometry::px(g.legend) * 2.2).round();
     let text = match e {
-        Entry::Grey(t) => t,
+        Entry::Grey(t) | Entry::Veiled(t) => t,
         Entry::Line(s) => s.label.as_str(),
     };
     (sample + Geometry::px(g.legend) * 0.6 + text_width(text, g.legend) + 28.0 * SF).ceil() as u32
@@ -339,6 +358,17 @@ fn draw_legend(area: &Area<'_>, rows: &[Vec<&Entry>], g: &Geometry, row_h: u32) 
                         .and_then(|_| area.draw(&outline(a, b, RGBColor(0x80, 0x80, 0x80).stroke_width(S))));
                     (*t, drawn)
                 }
+                Entry::Veiled(t) => {
+                    let half = (font_px * 0.45).round() as i32;
+                    let a = (x + sample / 2 - half, yc - half);
+                    let b = (x + sample / 2 + half, yc + half);
+                    let under = ViridisRGB.get_color_normalized(0.5, 0.0, 1.0);
+                    let drawn = area
+                        .draw(&Rectangle::new([a, b], under.filled()))
+                        .and_then(|_| area.draw(&Rectangle::new([a, b], WHITE.mix(OUTSIDE_VEIL).filled())))
+                        .and_then(|_| area.draw(&outline(a, b, RGBColor(0x80, 0x80, 0x80).stroke_width(S))));
+                    (*t, drawn)
+                }
                 Entry::Line(s) => {
                     let colour = PALETTE[s.colour % PALETTE.len()];
                     let line = colour.stroke_width(g.line_width);
@@ -371,20 +401,25 @@ pub fn atlas_map(table: &Table, quantity: &str, y: &[f64]) -> Result<HeatMap, St
     let x_of = |r: &Vec<Value>| r[0].as_f64().unwrap_or(f64::NAN);
     let mut x: Vec<f64> = vec![];
     let mut z: Vec<Option<f64>> = vec![];
+    let vi = table.index("valid");
+    let mut outside: Vec<bool> = vec![];
     let mut filled = 0;
     for r in &table.rows {
         let v = x_of(r);
         if x.last().is_none_or(|u| u.to_bits() != v.to_bits()) || filled == y.len() {
             x.push(v);
             z.resize(x.len() * y.len(), None);
+            outside.resize(x.len() * y.len(), false);
             filled = 0;
         }
         if filled < y.len() {
             z[(x.len() - 1) * y.len() + filled] = r[qi].as_f64();
+            // Null (not run) is not "outside": only an orbit measured beyond the limit is.
+            outside[(x.len() - 1) * y.len() + filled] = vi.is_some_and(|i| r[i] == Value::Bool(false));
             filled += 1;
         }
     }
-    Ok(HeatMap { x, y: y.to_vec(), z, ..HeatMap::default() })
+    Ok(HeatMap { x, y: y.to_vec(), z, outside, ..HeatMap::default() })
 }
 
 #[cfg(test)]
@@ -411,7 +446,32 @@ mod tests {
             z,
             null_note: "no oscillation (rest, divergent or no flutter point)".into(),
             curves,
+            ..HeatMap::default()
         }
+    }
+
+    #[test]
+    fn cells_outside_the_model_validity_are_veiled_with_a_legend_entry() {
+        let path = temp_dir("heatmap-veil").join("map.svg");
+        let plain = sample(vec![]);
+        heatmap(&plain, &path).unwrap();
+        let (before, rects) = (read(&path), |svg: &str| svg.matches("<rect").count());
+        let mut map = sample(vec![]);
+        map.outside = map.z.iter().map(|z| z.is_some_and(|v| v > 15.0)).collect();
+        let veiled = map.outside.iter().filter(|&&o| o).count();
+        assert!(veiled > 0);
+        map.outside_note = "outside model validity".into();
+        heatmap(&map, &path).unwrap();
+        let svg = read(&path);
+        assert_svg(&svg);
+        assert!(svg.contains("outside model validity") && !before.contains("outside model validity"));
+        // One veil per outside cell, and the legend's swatch (its colour and its veil).
+        assert_eq!(rects(&svg), rects(&before) + veiled + 2, "veils missing");
+        assert!(svg.contains("opacity=\"0.55\""), "the veil is not translucent");
+        // None outside: no legend entry though the note is set.
+        map.outside.iter_mut().for_each(|o| *o = false);
+        heatmap(&map, &path).unwrap();
+        assert!(!read(&path).contains("outside model validity"));
     }
 
     #[test]

@@ -138,7 +138,7 @@ impl AtlasRecord {
 }
 
 /// The columns after the param's: the speed, then the motion.
-const MOTION: [Column; 10] = [
+const MOTION: [Column; 11] = [
     col("speed_ratio", "", OptFloat, "U/U_L(param) (null when the point's case has no flutter point)"),
     col("speed", "U*", OptFloat, "free-stream speed U/(b ω_α) (null when not run: no flutter point)"),
     col(
@@ -154,12 +154,18 @@ const MOTION: [Column; 10] = [
     col("reduced_frequency", "", OptFloat, "ω b/U∞ = (ω/ω_α)/U*: per unit free-stream reduced time U∞ t/b"),
     col("period_k", "", Int, "distinct pitch maxima per period: 1 for a period-1 LCO, 0 without oscillation"),
     col("converged", "", OptBool, "whether the transient settled before the τ limit (null when not run)"),
+    col(
+        "valid",
+        "",
+        OptBool,
+        "peak pitch |mean| + amplitude within the model's validity, 15° (small angles, attached flow; null when not run)",
+    ),
 ];
 
 /// The generic statement: a param column named `param`. [`AtlasRecord::table`] names it after
 /// the field ([`atlas_columns`]).
-const COLUMNS: [Column; 11] = {
-    let mut c = [col("param", "", Float, "the param's value"); 11];
+const COLUMNS: [Column; 12] = {
+    let mut c = [col("param", "", Float, "the param's value"); 12];
     let mut i = 0;
     while i < MOTION.len() {
         c[i + 1] = MOTION[i];
@@ -186,8 +192,8 @@ pub const STABILITY_COLUMNS: [Column; 3] = [
 ];
 
 /// The generic statement with the stability columns.
-const STABILITY_TABLE: [Column; 14] = {
-    let mut c = [COLUMNS[0]; 14];
+const STABILITY_TABLE: [Column; 15] = {
+    let mut c = [COLUMNS[0]; 15];
     let mut i = 0;
     while i < COLUMNS.len() {
         c[i] = COLUMNS[i];
@@ -213,7 +219,7 @@ pub fn atlas_columns(key: &str) -> &'static [Column] {
 /// [`atlas_columns`], with the [`STABILITY_COLUMNS`] at the end when `stability` is set.
 pub fn atlas_columns_for(key: &str, stability: bool) -> &'static [Column] {
     use std::sync::OnceLock;
-    type Sets = Vec<(&'static str, [Column; 11], [Column; 14])>;
+    type Sets = Vec<(&'static str, [Column; 12], [Column; 15])>;
     static ALL: OnceLock<Sets> = OnceLock::new();
     let all = ALL.get_or_init(|| {
         crate::fields::FIELDS
@@ -251,6 +257,7 @@ impl Record for AtlasRecord {
                         Value::Null,
                         Value::int(0),
                         Value::Null,
+                        Value::Null,
                     ]),
                     Some(l) => {
                         let divergent = l.kind == LcoKind::Divergent;
@@ -264,6 +271,7 @@ impl Record for AtlasRecord {
                             Value::opt(p.reduced_frequency()),
                             Value::int(l.period_k),
                             Value::Bool(l.converged),
+                            Value::Bool(crate::lco::within_validity(l.amplitude_deg, l.mean_deg)),
                         ]);
                     }
                 }

@@ -85,6 +85,12 @@ impl Record for BifurcationRecord {
         col("kind", "", Text, "what the motion settled into at that speed"),
         col("mean_deg", "deg", OptFloat, "time-averaged pitch (null from a batched diagram)"),
         col("converged", "", Bool, "whether the motion settled before the τ limit (batched: did not diverge)"),
+        col(
+            "valid",
+            "",
+            Bool,
+            "the peak pitch, |mean| + |alpha − mean| (|alpha| without a mean), within the model's validity, 15°",
+        ),
     ];
     fn rows(&self) -> Vec<Vec<Value>> {
         let mut out = Vec::new();
@@ -97,6 +103,7 @@ impl Record for BifurcationRecord {
                     Value::text(p.kind.as_str()),
                     Value::opt(p.mean_deg),
                     Value::Bool(p.converged),
+                    Value::Bool(point_valid(p.kind, *a, p.mean_deg)),
                 ]);
             }
         }
@@ -108,6 +115,18 @@ impl Record for BifurcationRecord {
     fn warnings(&self) -> Vec<String> {
         super::schema::interrupted(self.points.len(), self.requested, "speeds").into_iter().collect()
     }
+}
+
+/// Whether a Poincaré point (pitch maximum `alpha_deg`) of a motion about `mean_deg` lies within
+/// the model's validity: as [`crate::lco::within_validity`] with the amplitude alpha − mean, so
+/// the peak |θ| is the larger of |alpha| and the mirrored minimum |2 mean − alpha|; |alpha| alone
+/// without a mean (a batched diagram). Never for a divergent motion.
+fn point_valid(kind: crate::lco::LcoKind, alpha_deg: f64, mean_deg: Option<f64>) -> bool {
+    kind != crate::lco::LcoKind::Divergent
+        && match mean_deg {
+            Some(m) => crate::lco::within_validity(alpha_deg - m, m),
+            None => crate::lco::within_validity(alpha_deg, 0.0),
+        }
 }
 
 /// A bifurcation diagram over `request.speed_ratios`.

@@ -31,7 +31,7 @@ pub struct GridRecord {
 }
 
 /// The columns of a grid point after its axis values: the flutter point, then the LCO.
-const GRID_COLUMNS: [Column; 14] = [
+const GRID_COLUMNS: [Column; 15] = [
     col("kind", "", Text, "flutter, divergence or stable (up to the search limit)"),
     col("speed", "U*", Float, "flutter speed U/(b ω_α)"),
     col("speed_normal", "U*", Float, "U* cos Λ"),
@@ -46,6 +46,7 @@ const GRID_COLUMNS: [Column; 14] = [
     col("lco_frequency_ratio", "", OptFloat, "ω/ω_α of the oscillation"),
     col("period_k", "", Int, "distinct pitch maxima per period"),
     col("converged", "", Bool, "whether the transient settled before the τ limit"),
+    super::schema::VALID,
 ];
 
 /// The flutter columns alone.
@@ -85,6 +86,7 @@ impl Record for GridRecord {
                         Value::opt(l.frequency_ratio),
                         Value::int(l.period_k),
                         Value::Bool(l.converged),
+                        Value::Bool(crate::lco::within_validity(l.amplitude_deg, l.mean_deg)),
                     ]);
                 }
                 row

@@ -1,7 +1,7 @@
 //! Periodic-orbit operations: one limit cycle by harmonic balance, the continued branch, and
 //! the jumps it implies.
 
-use super::schema::{Column, Kind::*, Record, SPEED, SPEED_RATIO, Value, col};
+use super::schema::{Column, Kind::*, Record, SPEED, SPEED_RATIO, VALID, Value, col};
 use super::speed::{Speed, SpeedPoint, resolve_speed};
 use super::time_domain::MOTION_COLUMNS;
 use crate::case::Case;
@@ -9,6 +9,7 @@ use crate::continuation::{Branch, BranchEnd, BranchOptions, JumpOptions, Jumps, 
 use crate::control::Control;
 use crate::error::{Error, Shown};
 use crate::harmonic_balance::{HarmonicBalance, HarmonicSet, HbOptions, Layout};
+use crate::lco::within_validity;
 use crate::model::Aeroelastic;
 use num_complex::Complex64;
 use std::borrow::Cow;
@@ -100,6 +101,7 @@ impl Record for HbRecord {
         col("leading_exponent", "1/τ", Float, "largest real part of the Floquet exponents besides the phase mode"),
         SPEED,
         SPEED_RATIO,
+        VALID,
     ];
     const SINGLE: bool = true;
     fn rows(&self) -> Vec<Vec<Value>> {
@@ -121,6 +123,7 @@ impl Record for HbRecord {
             Value::float(self.leading_exponent),
             Value::float(self.speed.speed),
             Value::opt(self.speed.speed_ratio),
+            Value::Bool(within_validity(e.amplitude.to_degrees(), e.mean.to_degrees())),
         ]]
     }
     fn notes(&self) -> Vec<String> {
@@ -324,6 +327,7 @@ impl Record for BranchRecord {
         col("label", "", OptText, "hopf, fold, period-doubling, neimark-sacker, branch-point"),
         col("label_at", "", OptFloat, "for a labelled stability change, the interpolated U/U_L of the crossing"),
         col("truncation", "", Float, "share of the top retained harmonic"),
+        VALID,
     ];
     fn rows(&self) -> Vec<Vec<Value>> {
         self.branch
@@ -345,6 +349,7 @@ impl Record for BranchRecord {
                     p.label.map_or(Value::Null, |l| Value::text(l.as_str())),
                     Value::opt(p.label_at),
                     Value::float(p.truncation),
+                    Value::Bool(within_validity(p.amplitude_deg, p.mean_deg)),
                 ]
             })
             .collect()

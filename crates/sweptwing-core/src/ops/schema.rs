@@ -63,6 +63,16 @@ pub const SPEED_RATIO: Column =
 /// Whether a time-domain measurement settled.
 pub const CONVERGED: Column = col("converged", "", Kind::Bool, "whether the transient settled before the τ limit");
 
+/// Whether an LCO record's orbit lies within the model's validity
+/// ([`crate::lco::within_validity`]: peak |θ| = |mean| + amplitude at most
+/// [`crate::lco::MAX_VALID_PITCH_DEG`], small angles and attached flow).
+pub const VALID: Column = col(
+    "valid",
+    "",
+    Kind::Bool,
+    "peak pitch |mean| + amplitude within the model's validity, 15° (small angles, attached flow)",
+);
+
 /// The warning of a sweep stopped before its end.
 pub fn interrupted(done: usize, requested: usize, what: &str) -> Option<String> {
     (done < requested).then(|| std::format!("interrupted: {done} of {requested} {what} done"))

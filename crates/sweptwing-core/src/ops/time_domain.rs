@@ -1,14 +1,14 @@
 //! Time-domain operations: a time history by RK4, and the motion it settles into.
 
 use super::limits::{MAX_ROWS, MAX_STEPS, check};
-use super::schema::{CONVERGED, Column, Kind::*, Record, SPEED, SPEED_RATIO, Table, Value, col};
+use super::schema::{CONVERGED, Column, Kind::*, Record, SPEED, SPEED_RATIO, Table, VALID, Value, col};
 use super::speed::{Speed, SpeedPoint, resolve_speed};
 use crate::case::Case;
 use crate::control::Control;
 use crate::error::{Error, Shown};
 use crate::galerkin::{ModeCounts, ModePairIntegrals};
 use crate::integrate::{DecayStop, Dynamics, Rk4, RunOptions, Sink, StopReason, initial_state, run};
-use crate::lco::{Lco, LcoKind, LcoOptions, measure_controlled, measure_of};
+use crate::lco::{Lco, LcoKind, LcoOptions, measure_controlled, measure_of, within_validity};
 use crate::modal::{ForStateDim, ModalModel, Tip, for_state_dim, tip_amplitudes};
 use crate::model::{Aeroelastic, State};
 use core::ops::ControlFlow;
@@ -513,13 +513,14 @@ impl Record for LcoRecord {
         CONVERGED,
         SPEED,
         SPEED_RATIO,
+        VALID,
     ];
     const SINGLE: bool = true;
     fn table(&self) -> Table {
-        const WITH_LYAPUNOV: [Column; 13] = {
-            let mut c = [LYAPUNOV; 13];
+        const WITH_LYAPUNOV: [Column; 14] = {
+            let mut c = [LYAPUNOV; 14];
             let mut i = 0;
-            while i < 12 {
+            while i < 13 {
                 c[i] = <LcoRecord as Record>::COLUMNS[i];
                 i += 1;
             }
@@ -551,6 +552,7 @@ impl Record for LcoRecord {
                 Value::Bool(m.converged),
                 Value::float(self.speed.speed),
                 Value::opt(self.speed.speed_ratio),
+                Value::Bool(within_validity(m.amplitude_deg, m.mean_deg)),
             ]
             .into_iter()
             .chain(self.lyapunov.map(Value::opt))
@@ -673,6 +675,7 @@ impl Record for LcoSweepRecord {
         MOTION_COLUMNS[6],
         CONVERGED,
         SPEED,
+        VALID,
     ];
     fn rows(&self) -> Vec<Vec<Value>> {
         self.points
@@ -691,10 +694,13 @@ impl Record for LcoSweepRecord {
                 }
                 .rows()
                 .remove(0);
+                // [.., speed, speed_ratio, valid]: the speed ratio comes first here.
+                let valid = row.pop().unwrap_or(Value::Null);
                 row.pop();
                 // No tip columns in a sweep.
                 row.drain(7..9);
                 row.insert(0, Value::float(p.speed_ratio));
+                row.push(valid);
                 row
             })
             .collect()

@@ -36,6 +36,7 @@ Submodules: :mod:`sweptwing.plot` (matplotlib helpers) and :mod:`sweptwing.distr
 """
 
 from ._core import (
+    MAX_VALID_PITCH_DEG,
     PRESETS,
     Atlas,
     Bifurcation,
@@ -71,6 +72,7 @@ from ._maps import atlas, curves
 STATE_NAMES = ("xi", "xi_rate", "theta", "theta_rate", "w1", "w2", "w3", "w4")
 
 __all__ = [
+    "MAX_VALID_PITCH_DEG",
     "PRESETS",
     "STATE_NAMES",
     "Atlas",

@@ -19,6 +19,7 @@ __all__ = [
     "HarmonicBalance",
     "Jumps",
     "Lco",
+    "MAX_VALID_PITCH_DEG",
     "PRESETS",
     "Simulation",
     "Vg",
@@ -45,6 +46,7 @@ __all__ = [
 
 __version__: str
 PRESETS: Tuple[str, ...]
+MAX_VALID_PITCH_DEG: float
 
 _FloatArray = npt.NDArray[np.float64]
 _ComplexArray = npt.NDArray[np.complex128]
@@ -463,6 +465,7 @@ class Lco:
         plunge_mean: float,
         state: Any,
         lyapunov: Optional[float],
+        valid: bool,
     ) -> Lco: ...
     def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
     def to_dict(self) -> Dict[str, Any]: ...
@@ -492,6 +495,8 @@ class Lco:
     def state(self) -> _FloatArray: ...
     @property
     def lyapunov(self) -> Optional[float]: ...
+    @property
+    def valid(self) -> bool: ...
     @property
     def tip_twist_deg(self) -> Optional[float]: ...
     @property
@@ -524,6 +529,7 @@ class HarmonicBalance:
         exponents: Any,
         cos: Any,
         sin: Any,
+        valid: bool,
         case: Case,
     ) -> HarmonicBalance: ...
     def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
@@ -572,6 +578,8 @@ class HarmonicBalance:
     @property
     def sin(self) -> _FloatArray: ...
     @property
+    def valid(self) -> bool: ...
+    @property
     def case(self) -> Case: ...
 
 @final
@@ -598,6 +606,7 @@ class Branch:
         criticality: str,
         hopf_coefficient: float,
         end: str,
+        valid: Any,
     ) -> Branch: ...
     def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
     def __len__(self) -> int: ...
@@ -638,6 +647,8 @@ class Branch:
     def hopf_coefficient(self) -> float: ...
     @property
     def end(self) -> str: ...
+    @property
+    def valid(self) -> npt.NDArray[np.bool_]: ...
 
 @final
 class Jumps:
@@ -698,6 +709,7 @@ class Bifurcation:
         kind: List[str],
         mean_deg: Any,
         converged: Any,
+        valid: Any,
     ) -> Bifurcation: ...
     def __reduce__(self) -> Tuple[type, Tuple[Any, ...]]: ...
     def __len__(self) -> int: ...
@@ -714,6 +726,8 @@ class Bifurcation:
     def mean_deg(self) -> _FloatArray: ...
     @property
     def converged(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def valid(self) -> npt.NDArray[np.bool_]: ...
 
 _Column = Tuple[str, str, str, str]
 

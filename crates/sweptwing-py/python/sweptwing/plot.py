@@ -20,7 +20,7 @@ from typing import Any, List, Optional, Tuple, Union
 
 import numpy as np
 
-from ._core import Atlas, Bifurcation, Branch, Curves, FlutterSweep, HarmonicBalance, Simulation, Vg
+from ._core import MAX_VALID_PITCH_DEG, Atlas, Bifurcation, Branch, Curves, FlutterSweep, HarmonicBalance, Simulation, Vg
 
 __all__ = ["atlas", "bifurcation", "branch", "flutter_sweep", "phase_portrait", "vf", "vg"]
 
@@ -36,6 +36,22 @@ _STATE_LABELS = {
     "w4": "w4",
 }
 _SPEED = "U* = U/(b ω_α)"
+#: The legend entry of the region (or cells) beyond the model's validity, MAX_VALID_PITCH_DEG.
+OUTSIDE_VALIDITY = "outside model validity"
+_VEIL = {"color": "0.6", "alpha": 0.2, "lw": 0}
+
+
+def _shade_outside_validity(ax: Any, both_signs: bool = False) -> None:
+    """Shades the pitch range beyond MAX_VALID_PITCH_DEG (above it, and below minus it with
+    ``both_signs``) lightly, behind the data, with one legend entry; the axis limits are kept."""
+    lo, hi = ax.get_ylim()
+    label: Optional[str] = OUTSIDE_VALIDITY
+    if hi > MAX_VALID_PITCH_DEG:
+        ax.axhspan(MAX_VALID_PITCH_DEG, hi, zorder=0, label=label, **_VEIL)
+        label = None
+    if both_signs and lo < -MAX_VALID_PITCH_DEG:
+        ax.axhspan(lo, -MAX_VALID_PITCH_DEG, zorder=0, label=label, **_VEIL)
+    ax.set_ylim(lo, hi)
 
 
 def _axes(ax: Any) -> Any:
@@ -110,7 +126,8 @@ def bifurcation(result: Bifurcation, ax: Any = None, **style: Any) -> Any:
         ax.scatter(x[sel], a[sel], label=d, **kw)
     ax.set_xlabel("speed ratio U/U_L")
     ax.set_ylabel("pitch maxima θ_max (deg)")
-    if len(set(direction.tolist())) > 1:
+    _shade_outside_validity(ax, both_signs=True)
+    if len(set(direction.tolist())) > 1 or not all(np.asarray(result.valid)):
         ax.legend()
     return ax
 
@@ -142,6 +159,8 @@ def branch(result: Branch, ax: Any = None, *, y: str = "amplitude_deg", color: A
         ax.plot(x[i : j + 1], values[i : j + 1], ls=ls, color=color, **style)
     ax.plot([], [], "-", color=color, label="stable")
     ax.plot([], [], "--", color=color, label="unstable")
+    if y == "amplitude_deg":
+        _shade_outside_validity(ax)
     for k, label in enumerate(result.label):
         if label is not None:
             ax.plot(x[k], values[k], "o", color="k", ms=4)
@@ -243,6 +262,25 @@ def _atlas_grid(data: Any, var: str) -> Tuple[str, Any, str, Any, Any, str, str]
             units.get(param, ""))
 
 
+def _veil_outside_validity(ax: Any, data: Any, x: Any, y: Any) -> None:
+    """Lightens the atlas cells whose orbit lies outside the model's validity (``valid`` false),
+    with one legend entry; nothing for data without the column."""
+    try:
+        valid = _atlas_grid(data, "valid")[4]
+    except (ValueError, KeyError):
+        return
+    outside = np.array([[v is False or v is np.False_ for v in row] for row in valid.tolist()], dtype=bool)
+    if not outside.any():
+        return
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    veil = np.ma.masked_array(np.ones(outside.shape), mask=~outside)
+    ax.pcolormesh(x, y, veil.T, shading="nearest", cmap=ListedColormap(["white"]), alpha=0.55, vmin=0, vmax=1)
+    ax.add_artist(ax.legend(handles=[Patch(facecolor="white", edgecolor="0.5", label=OUTSIDE_VALIDITY)],
+                            loc="upper left", fontsize="small"))
+
+
 def _curve_groups(curves: Any) -> List[Tuple[str, Any]]:
     """The curves of a :func:`sweptwing.curves` DataFrame (or result) as (kind, columns) in
     order of appearance, one per (curve, curve_id)."""
@@ -291,6 +329,7 @@ def atlas(data: Any, var: str = "mean_deg", curves: Any = None, ax: Any = None, 
         bar.set_ticks(np.arange(len(categories)))
         bar.set_ticklabels(categories)
     bar.set_label(_label(var, unit))
+    _veil_outside_validity(ax, data, x, y)
     if curves is not None:
         columns = curves.columns if isinstance(curves, Curves) else curves
         if param not in columns or axis not in columns:
