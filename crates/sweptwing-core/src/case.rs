@@ -591,6 +591,15 @@ impl Default for Case {
 
 impl Case {
     /// `eken-kaya-2015`: paper Table 1 at Λ = 0, 3-D lift slope, b ω_α = 28.1587 m/s.
+    ///
+    /// ```
+    /// use sweptwing_core::Case;
+    ///
+    /// let case = Case::eken_kaya_2015();
+    /// assert_eq!(case.wing.sweep_deg, 0.0);
+    /// // Its free-stream speeds in m/s: U = U* b ω_α.
+    /// assert!((case.velocity_m_s(1.0).unwrap() - 28.1587).abs() < 1e-12);
+    /// ```
     pub fn eken_kaya_2015() -> Self {
         Self {
             section: Section::default(),
@@ -682,6 +691,18 @@ impl Case {
     }
 
     /// A built-in case by name (see [`PRESETS`]).
+    ///
+    /// ```
+    /// use sweptwing_core::Case;
+    /// use sweptwing_core::case::PRESETS;
+    ///
+    /// for name in PRESETS {
+    ///     let case = Case::preset(name).expect("a preset");
+    ///     assert!(case.validate().is_ok(), "{name}");
+    /// }
+    /// assert_eq!(Case::preset("eken-kaya-2015"), Some(Case::eken_kaya_2015()));
+    /// assert_eq!(Case::preset("no-such-wing"), None);
+    /// ```
     pub fn preset(name: &str) -> Option<Self> {
         match name {
             "eken-kaya-2015" => Some(Self::eken_kaya_2015()),

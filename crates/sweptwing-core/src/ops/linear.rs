@@ -125,6 +125,23 @@ impl Record for FlutterRecord {
 }
 
 /// The linear flutter (or divergence) speed and frequency of `case`.
+///
+/// ```
+/// use sweptwing_core::{Case, FlutterKind};
+/// use sweptwing_core::ops::{self, AeroMethod, Control, FlutterRequest};
+///
+/// let mut case = Case::eken_kaya_2015();
+/// case.wing.sweep_deg = 30.0;
+/// let jones = ops::flutter(&case, &FlutterRequest::default(), &Control::NONE)?.flutter;
+/// assert_eq!(jones.kind, FlutterKind::Flutter);
+/// // The section sees the flow normal to the elastic axis: U_n = U cos Λ.
+/// assert!((jones.speed_normal - jones.speed * 30f64.to_radians().cos()).abs() < 1e-12);
+/// // Jones's approximation of Wagner's function against Theodorsen's exact C(k): within 1 %.
+/// let exact = FlutterRequest { aero: AeroMethod::Theodorsen, ..FlutterRequest::default() };
+/// let theodorsen = ops::flutter(&case, &exact, &Control::NONE)?.flutter;
+/// assert!((jones.speed - theodorsen.speed).abs() < 0.01 * theodorsen.speed);
+/// # Ok::<(), sweptwing_core::Error>(())
+/// ```
 pub fn flutter(case: &Case, request: &FlutterRequest, _control: &Control<'_>) -> Result<FlutterRecord, Error> {
     let options = request.options()?;
     let f = match request.aero {

@@ -140,6 +140,21 @@ impl Record for HbRecord {
 
 /// The limit cycle at one speed, started from the motion a time-domain run settles into, with
 /// its Floquet stability.
+///
+/// ```
+/// use sweptwing_core::Case;
+/// use sweptwing_core::ops::{self, Control, HbRequest, LcoRequest, Speed};
+///
+/// let case = Case::eken_kaya_2015();
+/// let speed = Speed::Ratio(1.2);
+/// let hb = ops::hb(&case, &HbRequest { speed, ..HbRequest::default() }, &Control::NONE)?;
+/// assert!(hb.stable && hb.solution.residual < 1e-10);
+/// // The balanced orbit is the one time marching settles into.
+/// let rk4 = ops::lco(&case, &LcoRequest { speed, ..LcoRequest::default() }, &Control::NONE)?.lco;
+/// let amplitude = hb.solution.extent().amplitude.to_degrees();
+/// assert!((amplitude - rk4.amplitude_deg).abs() < 1e-3 * rk4.amplitude_deg);
+/// # Ok::<(), sweptwing_core::Error>(())
+/// ```
 pub fn hb(case: &Case, request: &HbRequest, control: &Control<'_>) -> Result<HbRecord, Error> {
     let layout = request.harmonics.layout()?;
     if !crate::galerkin::ModeCounts::of(case).single() {
@@ -380,6 +395,21 @@ impl Record for BranchRecord {
 }
 
 /// The LCO branch from the flutter point up to `request.to`.
+///
+/// ```
+/// use sweptwing_core::Case;
+/// use sweptwing_core::continuation::Criticality;
+/// use sweptwing_core::ops::{self, BranchRequest, Control};
+///
+/// let request = BranchRequest { to: 1.3, stability: false, ..BranchRequest::default() };
+/// let b = ops::branch(&Case::eken_kaya_2015(), &request, &Control::NONE)?.branch;
+/// // The hardening cubic spring: small stable LCOs grow from the flutter (Hopf) point.
+/// assert_eq!(b.criticality, Criticality::Supercritical);
+/// let (first, last) = (&b.points[0], &b.points[b.points.len() - 1]);
+/// assert!((first.speed_ratio - 1.0).abs() < 0.05 && first.amplitude_deg < 5.0);
+/// assert!(last.speed_ratio >= 1.29 && last.amplitude_deg > first.amplitude_deg);
+/// # Ok::<(), sweptwing_core::Error>(())
+/// ```
 pub fn branch(case: &Case, request: &BranchRequest, control: &Control<'_>) -> Result<BranchRecord, Error> {
     let options = request.options()?;
     Ok(BranchRecord { branch: crate::continuation::branch_with(case, &options, control)?, case: *case })

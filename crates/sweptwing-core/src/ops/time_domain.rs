@@ -577,6 +577,23 @@ impl Record for LcoRecord {
 /// Measures what the motion settles into at one speed. Several modes march the
 /// [`crate::modal::ModalModel`] of their state size, and their Lyapunov exponent is Benettin's
 /// on it with its Jacobian ([`crate::lyapunov::modal_exponent`]).
+///
+/// ```
+/// use sweptwing_core::Case;
+/// use sweptwing_core::lco::LcoKind;
+/// use sweptwing_core::ops::{self, Control, LcoRequest, Speed};
+///
+/// let case = Case::eken_kaya_2015();
+/// let at = |ratio| ops::lco(&case, &LcoRequest { speed: Speed::Ratio(ratio), ..LcoRequest::default() }, &Control::NONE);
+/// // Below the flutter speed the motion decays to rest; above it, a limit cycle that grows with speed.
+/// assert_eq!(at(0.9)?.lco.kind, LcoKind::Equilibrium);
+/// let (slow, fast) = (at(1.05)?.lco, at(1.2)?.lco);
+/// assert!(slow.kind == LcoKind::Lco && slow.converged && slow.period_k == 1);
+/// assert!(fast.amplitude_deg > slow.amplitude_deg);
+/// // Symmetric wing, symmetric orbit: no mean pitch.
+/// assert!(fast.mean_deg.abs() < 1e-6);
+/// # Ok::<(), sweptwing_core::Error>(())
+/// ```
 pub fn lco(case: &Case, request: &LcoRequest, control: &Control<'_>) -> Result<LcoRecord, Error> {
     let steps_request = SimulateRequest {
         dt: request.dt,
