@@ -98,3 +98,19 @@ fn the_bifurcation_diagram_judges_each_maximum() {
     }
     assert_eq!(seen, [true, true]);
 }
+
+#[test]
+fn the_curves_flag_their_orbits() {
+    let case = Case::eken_kaya_2015();
+    let options = sweptwing_core::curves::CurveOptions { harmonics: 5, to: 2.0, seeds: 2, max_points: 20 };
+    let request = ops::CurvesRequest { param: ("sweep_deg".into(), 50.0, 60.0), options };
+    let t = ops::curves(&case, &request, &Control::NONE).unwrap().table();
+    let flags = valid_column(&t);
+    // The Hopf curve (zero amplitude) is valid; the symmetry-breaking curve near 1.7 U_L is not.
+    let kind = t.index("curve").unwrap();
+    let of = |name: &'static str| {
+        t.rows.iter().zip(&flags).filter(move |(r, _)| r[kind] == Value::text(name)).map(|(_, v)| *v)
+    };
+    assert!(of("hopf").count() > 0 && of("hopf").all(|v| v));
+    assert!(of("branch-point").count() > 0 && of("branch-point").all(|v| !v));
+}

@@ -170,7 +170,7 @@ def test_curves_are_a_dataframe_with_the_record_columns(monkeypatch):
     pd = pytest.importorskip("pandas")
     raw = sw._core.curves(LEE, ("sweep_deg", (0.0, 30.0)), harmonics=5, to=1.5, seeds=2, max_points=50)
     names = ["curve", "curve_id", "sweep_deg", "speed_ratio", "speed", "frequency_ratio", "amplitude_deg",
-             "mean_deg", "lyapunov", "label"]  # fmt: skip
+             "mean_deg", "lyapunov", "label", "valid"]  # fmt: skip
     assert [c[0] for c in raw.schema] == names and raw.param == "sweep_deg" and raw.range == (0.0, 30.0)
     df = sw.curves(LEE, param=("sweep_deg", (0.0, 30.0)), harmonics=5, to=1.5, seeds=2, max_points=50)
     assert isinstance(df, pd.DataFrame) and list(df.columns) == names and len(df) == len(raw)

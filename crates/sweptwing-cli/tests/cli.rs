@@ -610,7 +610,7 @@ fn curves_writes_its_header_and_checks_its_options() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(
         stdout(&o).lines().next(),
-        Some("curve,curve_id,sweep_deg,speed_ratio,speed,frequency_ratio,amplitude_deg,mean_deg,lyapunov,label")
+        Some("curve,curve_id,sweep_deg,speed_ratio,speed,frequency_ratio,amplitude_deg,mean_deg,lyapunov,label,valid")
     );
     let o = sweptwing(&["curves", "--param", "mu=20:100", "--seeds", "3", "--format", "json"]);
     assert!(o.status.success(), "{}", stderr(&o));

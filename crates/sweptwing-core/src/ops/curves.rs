@@ -54,7 +54,7 @@ impl CurvesRecord {
     }
 }
 
-const COLUMNS: [Column; 10] = [
+const COLUMNS: [Column; 11] = [
     col("curve", "", Text, "hopf, fold, branch-point, period-doubling or neimark-sacker"),
     col("curve_id", "", Int, "which curve of its kind (0, 1, ...): rows of one curve are in arclength order"),
     col("param", "", Float, "the param's value"),
@@ -76,12 +76,13 @@ const COLUMNS: [Column; 10] = [
         "seed, bautin, turn; at a curve's ends why it stopped: end-range, end-speed, end-amplitude (met the Hopf \
          curve), end-step-too-small, end-max-points, end-superseded",
     ),
+    super::schema::VALID,
 ];
 
 /// The columns of the curves over the field with TOML key `key`: `param` named after the field.
 pub fn curves_columns(key: &str) -> &'static [Column] {
     use std::sync::OnceLock;
-    static ALL: OnceLock<Vec<(&'static str, [Column; 10])>> = OnceLock::new();
+    static ALL: OnceLock<Vec<(&'static str, [Column; 11])>> = OnceLock::new();
     let all = ALL.get_or_init(|| {
         crate::fields::FIELDS
             .iter()
@@ -120,6 +121,7 @@ impl Record for CurvesRecord {
                     Value::float(p.mean_deg),
                     Value::opt(p.lyapunov),
                     label,
+                    Value::Bool(crate::lco::within_validity(p.amplitude_deg, p.mean_deg)),
                 ]);
             }
             *id += 1;
