@@ -1,7 +1,7 @@
 //! Periodic-orbit operations: one limit cycle by harmonic balance, the continued branch, and
 //! the jumps it implies.
 
-use super::schema::{Column, Kind::*, Record, SPEED, SPEED_RATIO, Value, col};
+use super::schema::{Column, Kind::*, Record, SPEED, SPEED_RATIO, VALID, Value, col};
 use super::speed::{Speed, SpeedPoint, resolve_speed};
 use super::time_domain::MOTION_COLUMNS;
 use crate::case::Case;
@@ -9,6 +9,7 @@ use crate::continuation::{Branch, BranchEnd, BranchOptions, JumpOptions, Jumps, 
 use crate::control::Control;
 use crate::error::{Error, Shown};
 use crate::harmonic_balance::{HarmonicBalance, HarmonicSet, HbOptions, Layout};
+use crate::lco::within_validity;
 use crate::model::Aeroelastic;
 use num_complex::Complex64;
 use std::borrow::Cow;
@@ -100,6 +101,7 @@ impl Record for HbRecord {
         col("leading_exponent", "1/τ", Float, "largest real part of the Floquet exponents besides the phase mode"),
         SPEED,
         SPEED_RATIO,
+        VALID,
     ];
     const SINGLE: bool = true;
     fn rows(&self) -> Vec<Vec<Value>> {
@@ -121,6 +123,7 @@ impl Record for HbRecord {
             Value::float(self.leading_exponent),
             Value::float(self.speed.speed),
             Value::opt(self.speed.speed_ratio),
+            Value::Bool(within_validity(e.amplitude.to_degrees(), e.mean.to_degrees())),
         ]]
     }
     fn notes(&self) -> Vec<String> {
@@ -137,6 +140,21 @@ impl Record for HbRecord {
 
 /// The limit cycle at one speed, started from the motion a time-domain run settles into, with
 /// its Floquet stability.
+///
+/// ```
+/// use sweptwing_core::Case;
+/// use sweptwing_core::ops::{self, Control, HbRequest, LcoRequest, Speed};
+///
+/// let case = Case::eken_kaya_2015();
+/// let speed = Speed::Ratio(1.2);
+/// let hb = ops::hb(&case, &HbRequest { speed, ..HbRequest::default() }, &Control::NONE)?;
+/// assert!(hb.stable && hb.solution.residual < 1e-10);
+/// // The balanced orbit is the one time marching settles into.
+/// let rk4 = ops::lco(&case, &LcoRequest { speed, ..LcoRequest::default() }, &Control::NONE)?.lco;
+/// let amplitude = hb.solution.extent().amplitude.to_degrees();
+/// assert!((amplitude - rk4.amplitude_deg).abs() < 1e-3 * rk4.amplitude_deg);
+/// # Ok::<(), sweptwing_core::Error>(())
+/// ```
 pub fn hb(case: &Case, request: &HbRequest, control: &Control<'_>) -> Result<HbRecord, Error> {
     let layout = request.harmonics.layout()?;
     if !crate::galerkin::ModeCounts::of(case).single() {
@@ -339,6 +357,7 @@ impl Record for BranchRecord {
         col("label", "", OptText, "hopf, fold, period-doubling, neimark-sacker, branch-point"),
         col("label_at", "", OptFloat, "for a labelled stability change, the interpolated U/U_L of the crossing"),
         col("truncation", "", Float, "share of the top retained harmonic"),
+        VALID,
     ];
     fn rows(&self) -> Vec<Vec<Value>> {
         self.branch
@@ -360,6 +379,7 @@ impl Record for BranchRecord {
                     p.label.map_or(Value::Null, |l| Value::text(l.as_str())),
                     Value::opt(p.label_at),
                     Value::float(p.truncation),
+                    Value::Bool(within_validity(p.amplitude_deg, p.mean_deg)),
                 ]
             })
             .collect()
@@ -390,6 +410,21 @@ impl Record for BranchRecord {
 }
 
 /// The LCO branch from the flutter point up to `request.to`.
+///
+/// ```
+/// use sweptwing_core::Case;
+/// use sweptwing_core::continuation::Criticality;
+/// use sweptwing_core::ops::{self, BranchRequest, Control};
+///
+/// let request = BranchRequest { to: 1.3, stability: false, ..BranchRequest::default() };
+/// let b = ops::branch(&Case::eken_kaya_2015(), &request, &Control::NONE)?.branch;
+/// // The hardening cubic spring: small stable LCOs grow from the flutter (Hopf) point.
+/// assert_eq!(b.criticality, Criticality::Supercritical);
+/// let (first, last) = (&b.points[0], &b.points[b.points.len() - 1]);
+/// assert!((first.speed_ratio - 1.0).abs() < 0.05 && first.amplitude_deg < 5.0);
+/// assert!(last.speed_ratio >= 1.29 && last.amplitude_deg > first.amplitude_deg);
+/// # Ok::<(), sweptwing_core::Error>(())
+/// ```
 pub fn branch(case: &Case, request: &BranchRequest, control: &Control<'_>) -> Result<BranchRecord, Error> {
     let options = request.options()?;
     Ok(BranchRecord { branch: crate::continuation::branch_with(case, &options, control)?, case: *case })
