@@ -30,6 +30,9 @@ markdown_extensions:
   - tables
   - toc: { permalink: true }
   - pymdownx.superfences
+  - pymdownx.snippets:
+      base_path: [!relative $config_dir]
+      check_paths: true
   - pymdownx.details
   - pymdownx.arithmatex: { generic: true }
 

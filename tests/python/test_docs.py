@@ -1,6 +1,6 @@
 """The documentation cannot rot: every code block in docs/ runs when the site is built
-(markdown-exec, ``exec="on"``), or is one of the README's set-up commands, which CI runs as
-itself. The notebooks are jupytext percent scripts that mkdocs-jupyter executes."""
+(markdown-exec, ``exec="on"``), or shows a Rust example that scripts/test runs, or is one of the
+README's set-up commands, which CI runs as itself. The notebooks are jupytext percent scripts that mkdocs-jupyter executes."""
 
 import re
 from pathlib import Path
@@ -13,8 +13,15 @@ def readme_blocks():
     return {body for _, body in FENCE.findall((ROOT / "README.md").read_text())}
 
 
+def examples_ci_runs():
+    """The snippet includes of the Rust examples that scripts/test runs."""
+    script = (ROOT / "scripts/test").read_text()
+    runs = re.findall(r"cargo run --quiet --example (\w+)", script)
+    return {f'--8<-- "crates/sweptwing-core/examples/{name}.rs"\n' for name in runs}
+
+
 def test_every_docs_code_block_runs_or_is_the_readmes():
-    allowed = readme_blocks()
+    allowed = readme_blocks() | examples_ci_runs()
     pages = sorted((ROOT / "docs").rglob("*.md"))
     assert len(pages) >= 10
     unrun = []

@@ -117,6 +117,21 @@ def table2_modes_60_3d(column: str) -> float:
     return float(row[column])
 
 
+#: The speed of sound at sea level in the International Standard Atmosphere, m/s (ISO 2533).
+SEA_LEVEL_SPEED_OF_SOUND_M_S = 340.294
+
+
+@lru_cache(maxsize=None)
+def validity_crossing(sweep: float) -> tuple:
+    """`sweptwing branch --to 1.3 --no-stability [--sweep-deg S]`: the last point within 15° of
+    peak pitch and the first beyond it, (speed ratio, peak) each."""
+    b = sw.branch("eken-kaya-2015", to=1.3, stability=False, sweep_deg=sweep)
+    peak = np.asarray(b.amplitude_deg) + np.abs(np.asarray(b.mean_deg))
+    i = int(np.argmax(peak > sw.MAX_VALID_PITCH_DEG))
+    assert i > 0 and not b.valid[i] and b.valid[i - 1]
+    return (float(b.speed_ratio[i - 1]), float(peak[i - 1])), (float(b.speed_ratio[i]), float(peak[i]))
+
+
 def eken(sweep: float, slope: str, **kw) -> sw.Flutter:
     return sw.flutter("eken-kaya-2015", sweep_deg=sweep, lift_slope=slope, **kw)
 
@@ -202,6 +217,21 @@ CLAIMS: Dict[str, List[Callable[[], float]]] = {
     "15%": [lambda: -table2_modes_60_3d("change_3_3_pct"),
             lambda: 100 * (1 - table2_modes_60_3d("modes_3_3_m_s")
                            / compared("Barmby", "eken-kaya-2015", "flutter speed", "60°", "theirs"))],
+    # Limitations: Mach numbers at sea level, the paper's wing normal to the elastic axis, the
+    # small-angle errors at the 15° limit, where the paper's LCOs pass it.
+    "0.40": [lambda: table("goland", "1+1", "velocity_m_s") / SEA_LEVEL_SPEED_OF_SOUND_M_S],
+    "0.30": [lambda: eken(0.0, "3d").velocity_m_s / SEA_LEVEL_SPEED_OF_SOUND_M_S],
+    "103.4": [lambda: eken(0.0, "3d").velocity_m_s],
+    "156.1": [lambda: eken(60.0, "3d").velocity_m_s],
+    "78.0": [lambda: eken(60.0, "3d").velocity_m_s * np.cos(np.radians(60.0))],
+    "1.1%": [lambda: 100 * (1 - np.sin(np.radians(15.0)) / np.radians(15.0))],
+    "3.4%": [lambda: 100 * (1 - np.cos(np.radians(15.0)))],
+    "1.075": [lambda: validity_crossing(0.0)[0][0]],
+    "14.9": [lambda: validity_crossing(0.0)[0][1]],
+    "1.103": [lambda: validity_crossing(0.0)[1][0]],
+    "17.7": [lambda: validity_crossing(0.0)[1][1]],
+    "1.055": [lambda: validity_crossing(60.0)[0][0]],
+    "1.079": [lambda: validity_crossing(60.0)[1][0]],
     # The 60° symmetry breaking with 1+1, 2+2, 3+3 modes (reproduce --quick; H = 7 and 9 agree to
     # these digits).
     "1.22": [lambda: symmetry_breaking("2+2")],
@@ -254,6 +284,8 @@ INPUTS = {
     "30.0", "45.0", "1.0", "0.0", "0.5", "0.25",  # sweep, initial pitch, freeplay gap of the TOML examples
     "0.9", "2.6", "0.05", "3.0", "0.85", "0.02", "1.5", "0.4", "0.75", "0.80", "0.2", "0.99", "0.55",
     "0.72",  # a figure's speed range
+    "1.1", "1.2", "1.3",  # speed ratios of the examples shown
+    "0.3",  # the Mach number below which incompressible flow holds, the usual engineering rule
 }
 
 

@@ -990,6 +990,9 @@ row_table! {
         state: Py<PyAny>,
         /// The largest Lyapunov exponent per unit τ (NaN unless asked for).
         lyapunov: Option<f64>,
+        /// Whether each orbit lies within the model's validity (peak pitch |mean| + amplitude at
+        /// most ``MAX_VALID_PITCH_DEG``).
+        valid: bool,
     }
 }
 
@@ -1042,6 +1045,9 @@ row_table! {
         cos: Py<PyAny>,
         /// Sine coefficients b_k, shape (n, 2, M + 1).
         sin: Py<PyAny>,
+        /// Whether each orbit lies within the model's validity (peak pitch |mean| + amplitude at
+        /// most ``MAX_VALID_PITCH_DEG``).
+        valid: bool,
         /// The case solved at each row.
         case: Py<crate::PyCase>,
     }
