@@ -1,16 +1,11 @@
 """The documentation cannot rot: every code block in docs/ runs when the site is built
-(markdown-exec, ``exec="on"``), or shows a Rust example that scripts/test runs, or is one of the
-README's set-up commands, which CI runs as itself. The notebooks are jupytext percent scripts that mkdocs-jupyter executes."""
+(markdown-exec, ``exec="on"``), or shows a Rust example that scripts/test runs. The notebooks are jupytext percent scripts that mkdocs-jupyter executes."""
 
 import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 FENCE = re.compile(r"^```([^\n]*)\n(.*?)^```", re.M | re.S)
-
-
-def readme_blocks():
-    return {body for _, body in FENCE.findall((ROOT / "README.md").read_text())}
 
 
 def examples_ci_runs():
@@ -20,8 +15,8 @@ def examples_ci_runs():
     return {f'--8<-- "crates/sweptwing-core/examples/{name}.rs"\n' for name in runs}
 
 
-def test_every_docs_code_block_runs_or_is_the_readmes():
-    allowed = readme_blocks() | examples_ci_runs()
+def test_every_docs_code_block_runs():
+    allowed = examples_ci_runs()
     pages = sorted((ROOT / "docs").rglob("*.md"))
     assert len(pages) >= 10
     unrun = []

@@ -54,3 +54,24 @@ def test_compiled_functions_have_text_signatures():
     for f in compiled:
         assert f.__text_signature__, f.__name__
         assert list(inspect.signature(f).parameters)[0] == "case", f.__name__
+
+
+def test_compiled_functions_and_methods_have_a_returns_section():
+    """RT01 for what numpydoc cannot see: it looks for a ``return`` in the source, and a compiled
+    function has none, so every public compiled function and method must state its Returns
+    section itself (properties return their value and are described instead)."""
+    compiled = []
+    for name in sw.__all__:
+        obj = getattr(sw, name)
+        if inspect.isbuiltin(obj):
+            compiled.append((name, obj))
+        elif inspect.isclass(obj) and obj.__module__ == "sweptwing._core":
+            for attr, member in vars(obj).items():
+                if attr.startswith("_") or isinstance(member, property) or inspect.isgetsetdescriptor(member):
+                    continue
+                function = getattr(obj, attr)  # the function itself, for a static method
+                if inspect.isbuiltin(function) or inspect.ismethoddescriptor(function):
+                    compiled.append((f"{name}.{attr}", function))
+    assert len(compiled) >= 20
+    missing = [n for n, f in compiled if "Returns\n" not in inspect.cleandoc(f.__doc__ or "")]
+    assert not missing, f"no Returns section: {missing}"

@@ -319,10 +319,12 @@ def test_curves():
 def test_curves_with_several_modes():
     """curves --modes 2+2 and sw._core.curves on the 2+2 case: the Hopf, fold and
     symmetry-breaking curves of the condensed balance, value for value."""
+    # 40 points a curve: the 2+2 torus curve alone would take 400 (most of the run) for nothing
+    # more to compare.
     args = ["curves", "--case", "eken-kaya-2015", "--modes", "2+2", "--param", "sweep_deg=55:60", "--seeds", "2",
-            "--to", "1.24"]  # fmt: skip
+            "--to", "1.24", "--max-points", "40"]  # fmt: skip
     several = sw.Case.preset("eken-kaya-2015").replace(bending_modes=2, torsion_modes=2)
-    py = sw._core.curves(several, ("sweep_deg", (55.0, 60.0)), seeds=2, to=1.24).to_dict()
+    py = sw._core.curves(several, ("sweep_deg", (55.0, 60.0)), seeds=2, to=1.24, max_points=40).to_dict()
     assert {"hopf", "fold", "branch-point"} <= set(py["curve"])
     assert_parity(cli(*args), py, "curves --modes 2+2")
 

@@ -173,7 +173,7 @@ fn ctrl_c_stops_a_long_bifurcation_and_keeps_the_speeds_done() {
         let (o, secs) = interrupt(spawn(&args), Duration::from_millis(800));
         assert_eq!(o.status.code(), Some(130), "{args:?}: {}", stderr(&o));
         assert!(secs < PROMPT, "{args:?}: {secs} s from SIGINT to exit");
-        assert_whole_csv(&file, 6);
+        assert_whole_csv(&file, <sweptwing_core::ops::BifurcationRecord as sweptwing_core::ops::Record>::COLUMNS.len());
     }
 }
 
@@ -332,7 +332,7 @@ fn ctrl_c_stops_an_atlas_with_stability_and_keeps_whole_rows() {
     let (o, secs) = interrupt(spawn(&args), Duration::from_millis(800));
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     assert!(secs < PROMPT, "{secs} s from SIGINT to exit");
-    // The motion's eleven columns and the three of the balanced orbit.
-    let rows = assert_whole_csv(&file, 14);
+    // The motion's columns and the three of the balanced orbit, as the schema states them.
+    let rows = assert_whole_csv(&file, sweptwing_core::ops::atlas_columns_for("wing.sweep_deg", true).len());
     assert!(rows < 121 * 191, "{rows} rows");
 }

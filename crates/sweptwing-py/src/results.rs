@@ -246,6 +246,11 @@ result_class! {
     methods {
         /// The CLI's keys: kind, speed, speed_normal, frequency_ratio, velocity_m_s,
         /// frequency_rad_s, frequency_hz, sweep_deg, lift_slope.
+        ///
+        /// Returns
+        /// -------
+        /// dict
+        ///     Column name (the CLI's JSON key) → value.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
             schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
@@ -281,6 +286,11 @@ result_class! {
     }
     methods {
         /// One array per column.
+        ///
+        /// Returns
+        /// -------
+        /// dict
+        ///     Column name (the CLI's JSON key) → value.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
             schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
@@ -323,6 +333,11 @@ result_class! {
     }
     methods {
         /// One array per column.
+        ///
+        /// Returns
+        /// -------
+        /// dict
+        ///     Column name (the CLI's JSON key) → value.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
             schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
@@ -359,6 +374,11 @@ result_class! {
     methods {
         /// The CLI's rows (one per speed and root, r·n rows): speed, root, real, imag,
         /// growth_rate, damping_ratio, frequency_ratio.
+        ///
+        /// Returns
+        /// -------
+        /// dict
+        ///     Column name (the CLI's JSON key) → value.
         fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
             let np = py.import("numpy")?;
             let n: usize = self.speed.bind(py).len()?;
@@ -466,6 +486,11 @@ result_class! {
         }
         /// The CLI's columns: tau, the eight states and the tip values by name (views, no
         /// copies).
+        ///
+        /// Returns
+        /// -------
+        /// dict
+        ///     Column name (the CLI's JSON key) → value.
         fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
             let d = PyDict::new(py);
             d.set_item("tau", self.tau.bind(py))?;
@@ -529,6 +554,11 @@ result_class! {
     }
     methods {
         /// The CLI's keys.
+        ///
+        /// Returns
+        /// -------
+        /// dict
+        ///     Column name (the CLI's JSON key) → value.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
             schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
@@ -592,6 +622,11 @@ result_class! {
     }
     methods {
         /// The CLI's keys.
+        ///
+        /// Returns
+        /// -------
+        /// dict
+        ///     Column name (the CLI's JSON key) → value.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
             schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
@@ -669,6 +704,11 @@ result_class! {
     }
     methods {
         /// One array (or list) per CLI column.
+        ///
+        /// Returns
+        /// -------
+        /// dict
+        ///     Column name (the CLI's JSON key) → value.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
             schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
@@ -710,6 +750,11 @@ result_class! {
     }
     methods {
         /// The CLI's rows as columns.
+        ///
+        /// Returns
+        /// -------
+        /// dict
+        ///     Column name (the CLI's JSON key) → value.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
             schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
@@ -743,6 +788,11 @@ result_class! {
     }
     methods {
         /// One array (or list) per CLI column.
+        ///
+        /// Returns
+        /// -------
+        /// dict
+        ///     Column name (the CLI's JSON key) → value.
         fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
             schema_dict(slf.as_any(), Self::SCHEMA, Self::SINGLE)
         }
@@ -1157,6 +1207,11 @@ macro_rules! table_class {
             }
 
             /// The CLI's JSON keys and values: one list or array per column.
+            ///
+            /// Returns
+            /// -------
+            /// dict
+            ///     Column name (the CLI's JSON key) → value.
             fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
                 json_columns(py, self.columns.bind(py), &self.schema)
             }
