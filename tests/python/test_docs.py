@@ -11,7 +11,7 @@ FENCE = re.compile(r"^```([^\n]*)\n(.*?)^```", re.M | re.S)
 def examples_ci_runs():
     """The snippet includes of the Rust examples that scripts/test runs."""
     script = (ROOT / "scripts/test").read_text()
-    runs = re.findall(r"cargo run --quiet --example (\w+)", script)
+    runs = re.findall(r"^target/debug/examples/(\w+)$", script, re.M)
     return {f'--8<-- "crates/sweptwing-core/examples/{name}.rs"\n' for name in runs}
 
 
