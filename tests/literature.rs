@@ -52,3 +52,16 @@ fn an_agreement_is_a_bound_that_can_fail() {
     r.ours = None;
     assert!(!r.agrees());
 }
+
+/// The rows of `validation` (which shares one branch between a case's two fold comparisons) are
+/// each comparison computed alone.
+#[test]
+fn the_shared_fold_branch_gives_each_comparison_alone() {
+    let record = record();
+    for (row, c) in record.rows.iter().zip(&COMPARISONS) {
+        if matches!(c.measure, ops::Measure::LowerFold | ops::Measure::UpperFold) {
+            assert_eq!(row.ours, ops::compare(c, &Control::NONE).unwrap().ours, "{}", c.measure.describe());
+        }
+    }
+    assert_eq!(record.disagreeing().count(), 0);
+}

@@ -195,7 +195,7 @@ pub fn validate(out: &OutArgs) -> Result<(), CliError> {
     let dest = Destination::new(out.output.as_deref())?;
     let record = controlled(Some((ops::COMPARISONS.len(), "comparisons")), ops::validation)?;
     present(&record, out, &dest)?;
-    let outside: Vec<_> = record.rows.iter().filter(|r| !r.agrees()).map(|r| r.comparison.source).collect();
+    let outside: Vec<_> = record.disagreeing().map(|r| r.comparison.source).collect();
     if outside.is_empty() {
         Ok(())
     } else {

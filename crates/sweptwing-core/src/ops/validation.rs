@@ -350,6 +350,13 @@ pub struct ValidationRecord {
     pub rows: Vec<ValidationRow>,
 }
 
+impl ValidationRecord {
+    /// The rows whose value lies outside the agreement claimed (or was not found).
+    pub fn disagreeing(&self) -> impl Iterator<Item = &ValidationRow> {
+        self.rows.iter().filter(|r| !r.agrees())
+    }
+}
+
 impl Record for ValidationRecord {
     const COLUMNS: &'static [Column] = &[
         col("source", "", Text, "the publication"),
@@ -386,7 +393,7 @@ impl Record for ValidationRecord {
             .collect()
     }
     fn notes(&self) -> Vec<String> {
-        let (n, agree) = (self.rows.len(), self.rows.iter().filter(|r| r.agrees()).count());
+        let (n, agree) = (self.rows.len(), self.rows.len() - self.disagreeing().count());
         let mut notes = std::vec![format!("{agree} of {n} published numbers within the agreement claimed")];
         if let Some(i) = super::schema::interrupted(n, COMPARISONS.len(), "comparisons") {
             notes.push(i);
@@ -408,9 +415,26 @@ fn folds(case: &Case, control: &Control<'_>) -> Result<Option<(f64, f64)>, Error
     Ok(speeds.fold(None, |acc: Option<(f64, f64)>, s| Some(acc.map_or((s, s), |(lo, hi)| (lo.min(s), hi.max(s))))))
 }
 
+/// Fold speeds already computed, by case: the lower and the upper fold comparisons of a case
+/// share one branch.
+type FoldCache = Vec<(&'static str, Option<(f64, f64)>)>;
+
 /// Computes one comparison.
 pub fn compare(comparison: &Comparison, control: &Control<'_>) -> Result<ValidationRow, Error> {
+    compare_with(comparison, control, &mut FoldCache::new())
+}
+
+/// [`compare`], with the fold speeds of earlier comparisons in `cache`.
+fn compare_with(comparison: &Comparison, control: &Control<'_>, cache: &mut FoldCache) -> Result<ValidationRow, Error> {
     let case = comparison.case()?;
+    let mut folds_of = |case: &Case| -> Result<Option<(f64, f64)>, Error> {
+        if let Some(&(_, f)) = cache.iter().find(|(name, _)| *name == comparison.case) {
+            return Ok(f);
+        }
+        let f = folds(case, control)?;
+        cache.push((comparison.case, f));
+        Ok(f)
+    };
     let ours = match comparison.measure {
         Measure::FlutterSpeed | Measure::FlutterVelocity | Measure::FlutterFrequency => {
             let request = FlutterRequest { aero: comparison.aero, ..FlutterRequest::default() };
@@ -421,8 +445,8 @@ pub fn compare(comparison: &Comparison, control: &Control<'_>) -> Result<Validat
                 _ => f.frequency_rad_s,
             }
         }
-        Measure::LowerFold => folds(&case, control)?.map(|f| f.0),
-        Measure::UpperFold => folds(&case, control)?.map(|f| f.1),
+        Measure::LowerFold => folds_of(&case)?.map(|f| f.0),
+        Measure::UpperFold => folds_of(&case)?.map(|f| f.1),
     };
     Ok(ValidationRow { comparison: *comparison, ours })
 }
@@ -431,11 +455,12 @@ pub fn compare(comparison: &Comparison, control: &Control<'_>) -> Result<Validat
 /// rows done).
 pub fn validation(control: &Control<'_>) -> Result<ValidationRecord, Error> {
     let mut rows = Vec::with_capacity(COMPARISONS.len());
+    let mut cache = FoldCache::new();
     for c in &COMPARISONS {
         if control.stopped() {
             break;
         }
-        rows.push(compare(c, control)?);
+        rows.push(compare_with(c, control, &mut cache)?);
         control.tick();
     }
     Ok(ValidationRecord { rows })
